@@ -338,6 +338,15 @@ int st_receptance_eval_groups(const st_track *t, double f_hz,
                               size_t n, size_t n_groups, st_rec_ws *ws,
                               double complex *alpha, st_error *err);
 
+/* Response of the infinite periodic track at f_hz to the travelling-wave
+ * load e^{−iκx} (N/m, on each rail: symmetric loading) for each κ of
+ * kappa[]: u[i + q n_resp] = deflection at resp[i] (m) for kappa[q] (rad/m).
+ * The building block of the moving-load Green's function (docs/MOVING.md);
+ * exact like st_receptance_eval.  Workspace: st_rec_ws_alloc(t, ≥ n_resp). */
+int st_wave_load_response(const st_track *t, double f_hz, const double *kappa,
+                          size_t n_kappa, const st_point *resp, size_t n_resp,
+                          st_rec_ws *ws, double complex *u, st_error *err);
+
 /* ------------------------------------------------------------- vehicle */
 
 /* The vertical multibody train of MODEL.md §4 (or the single `wheel`),
