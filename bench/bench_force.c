@@ -46,7 +46,7 @@ int main(void)
            t_setup);
     printf("  stationary force spectrum, 2000 frequencies, 1 core: %8.3f s  "
            "(target < 1 s)  %.1f us/frequency\n", best, 1e6 * best / 2000);
-    st_moving_opts o = {10, 0};
+    st_moving_opts o = {.harmonics = 10};
     st_moving *m;
     t0 = now();
     if (st_moving_solve(t, &o, 2000.0, 1.0, &m, &e) != ST_OK) {

@@ -46,7 +46,7 @@ int main(void)
     c.solver.fmax = o.rough_fmax + 11 * fL;
     st_track *t = NULL;
     st_moving *m = NULL;
-    st_moving_opts mo = {10, 0};
+    st_moving_opts mo = {.harmonics = 10};
     t0 = now();
     if (st_track_alloc(&c, &t, &e) != ST_OK ||
         st_moving_solve(t, &mo, o.rough_fmax, 1.0, &m, &e) != ST_OK) {

@@ -456,7 +456,14 @@ typedef struct {
     int n_xi;      /* positions per period for the Fourier coefficients of
                     * the receptance, ≥ 4N + 1; 0: a multiple of the rail
                     * segments per period, ≥ 192 (docs/MOVING.md) */
+    int quasi_static;  /* 1: receptance at the force's own frequency (no
+                        * Doppler shift; the formulation before the
+                        * moving-load Green's function); 0: exact */
+    double kappa_max;  /* Doppler integral over |κ| ≤ kappa_max (rad/m);
+                        * 0: ST_DOPPLER_KAPPA_MAX */
 } st_moving_opts;
+
+#define ST_DOPPLER_KAPPA_MAX 20.0
 
 /* The moving formulation of the case's train (src/moving_load/moving.c):
  * Ω_k = (k + ½) δ, δ = f_L/round(f_L/df), f_L = v/L_u, for Ω_k ≤ fmax.
@@ -471,6 +478,11 @@ size_t st_moving_n_wheels(const st_moving *m);
 double st_moving_df(const st_moving *m);
 double st_moving_passing_hz(const st_moving *m);
 double st_moving_freq(const st_moving *m, size_t k);
+/* The receptance harmonic B^{ab}_m(Ω_k) (m/N): rail deflection under wheel
+ * a at Ω_k + m f_L per unit force of wheel b at Ω_k, |m| ≤ 2N (with the
+ * Doppler correction unless quasi_static). */
+double complex st_moving_receptance(const st_moving *m, size_t k, int mm,
+                                    size_t a, size_t b);
 /* Force of wheel j at Ω_k + n f_L per unit roughness at Ω_k (N/m). */
 double complex st_moving_force(const st_moving *m, size_t k, int n, size_t j);
 /* Force PSD per wheel at the Ω_k (nk × nw), every sideband of every

@@ -49,7 +49,7 @@ static void test_convergence(void)
     st_moving *m[4];
     st_error e;
     for (int q = 0; q < 4; q++) {
-        st_moving_opts o = {Ns[q], 0};
+        st_moving_opts o = {.harmonics = Ns[q]};
         if (st_moving_solve(t, &o, 300.0, 2.0, &m[q], &e)) {
             st_test_true(0, "moving N = %d: %s", Ns[q], e.msg);
             return;
@@ -87,7 +87,7 @@ static double low_speed_gap(double v, double f_target)
         return INFINITY;
     int N = 12;
     double fL = v / st_case_period(&c);
-    st_moving_opts o = {N, 0};
+    st_moving_opts o = {.harmonics = N};
     st_moving *m;
     st_error e;
     if (st_moving_solve(t, &o, f_target + fL, fL, &m, &e)) {
@@ -155,7 +155,7 @@ static void test_parametric_rigid(void)
     if (!t)
         return;
     int N = 10, nf = c.slab.fasteners;
-    st_moving_opts o = {N, 0};
+    st_moving_opts o = {.harmonics = N};
     double complex F[21];
     st_error e;
     if (st_moving_parametric(t, &o, F, &e)) {
@@ -295,10 +295,86 @@ static void test_doppler(void)
     gsl_integration_workspace_free(w);
 }
 
+/* The exact moving formulation (Doppler correction on) on the smeared
+ * track — fasteners at d/20 with k_p/20, c_p/20 on a rigid base, as in the
+ * continuous-support limit of tests/test_receptance.c — against the
+ * closed-form moving-load receptance of the Timoshenko beam on the pads,
+ * by GSL wavenumber quadrature (independent of the periodic solver and of
+ * the Floquet lattice).  The quasi-stationary form misses by the Doppler
+ * error printed above. */
+static void test_doppler_exact(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_RIGID;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    double d = c.fastener.spacing / 20;
+    c.fastener.spacing = d;
+    c.fastener.stiffness /= 20;
+    c.fastener.damping /= 20;
+    c.slab.first_fastener = 0.5 * d;
+    c.slab.length = 9 * d;
+    c.slab.gap = 0.0;
+    c.vehicle.wheel_x = c.slab.first_fastener + 0.5 * d;
+    c.vehicle.speed = 300 / 3.6;
+    c.solver.fmax = 2000.0;
+    st_track *t = track_of(&c);
+    if (!t)
+        return;
+    smeared s;
+    double A = c.rail.mass / c.rail.density;
+    s.EI = c.rail.youngs_modulus * c.rail.second_moment;
+    s.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
+            (2 * (1 + c.rail.poisson_ratio)) * A;
+    s.ra = c.rail.mass;
+    s.ri = c.rail.density * c.rail.second_moment;
+    s.eta = c.rail.loss_factor;
+    s.kf = c.fastener.stiffness / d;
+    s.cf = c.fastener.damping / d;
+    s.v = c.vehicle.speed;
+    gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
+    double worst[2] = {0, 0}, fw[2] = {0, 0};
+    for (int exact = 0; exact < 2; exact++) {
+        st_moving_opts o = {.harmonics = 0, .quasi_static = !exact};
+        st_moving *m = NULL;
+        st_error e;
+        if (st_moving_solve(t, &o, 1200.0, 2.0, &m, &e) != ST_OK) {
+            st_test_true(0, "moving formulation: %s", e.msg);
+            break;
+        }
+        for (size_t k = 0; k < st_moving_n_freq(m); k += 7) {
+            double f = st_moving_freq(m, k);
+            if (f < 5.0)
+                continue;
+            s.Om = 2 * M_PI * f;
+            double complex ref = moving_receptance(&s, w);
+            double complex b = st_moving_receptance(m, k, 0, 0, 0);
+            double err = cabs(b - ref) / cabs(ref);
+            if (err > worst[exact])
+                worst[exact] = err, fw[exact] = f;
+        }
+        st_moving_free(m);
+    }
+    st_test_note("smeared track, 300 km/h, 5-1200 Hz: quasi-stationary "
+                 "moving receptance vs the exact closed form: worst %.2e at "
+                 "%.0f Hz", worst[0], fw[0]);
+    st_test_le(worst[1], 2e-3, "smeared track, 300 km/h: moving receptance "
+               "with the moving-load Green's function (Floquet lattice, "
+               "kappa_max %.0f rad/m) vs the closed-form moving-load "
+               "receptance, 5-1200 Hz: worst complex rel. error (at %.0f Hz)",
+               ST_DOPPLER_KAPPA_MAX, fw[1]);
+    st_test_true(worst[1] < 0.2 * worst[0], "the Doppler correction removes "
+                 "most of the quasi-stationary error (%.2e -> %.2e)",
+                 worst[0], worst[1]);
+    gsl_integration_workspace_free(w);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     test_doppler();
+    test_doppler_exact();
     test_parametric_rigid();
     test_convergence();
     test_low_speed();

@@ -71,7 +71,7 @@ static int fd_spectrum(const st_case *c0, const st_td_opts *o, double df,
     st_track *t = NULL;
     st_roughness *r = NULL;
     st_moving *m = NULL;
-    st_moving_opts mo = {N_HARM, 0};
+    st_moving_opts mo = {.harmonics = N_HARM};
     double t0 = now();
     if (st_track_alloc(&c, &t, &e) || st_roughness_alloc(&c, &r, &e) ||
         st_moving_solve(t, &mo, o->rough_fmax, df, &m, &e)) {
@@ -245,7 +245,7 @@ static void smooth_line(double v, int assert)
     st_case cf = c;
     cf.solver.fmax = 300.0;
     st_track *t = NULL;
-    st_moving_opts mo = {N_HARM, 0};
+    st_moving_opts mo = {.harmonics = N_HARM};
     double complex Fn[2 * N_HARM + 1];
     if (st_track_alloc(&cf, &t, &e) || st_moving_parametric(t, &mo, Fn, &e)) {
         st_test_true(0, "smooth rail: moving formulation: %s", e.msg);

@@ -100,7 +100,7 @@ static int compute_moving(const st_track *t, const st_roughness *rough,
     const st_case *c = st_track_case(t);
     double fmin = g->f[0], fmax = g->f[g->n - 1];
     double df = g->n > 1 ? (fmax - fmin) / (double)(g->n - 1) : 1.0;
-    st_moving_opts o = {N, 0};
+    st_moving_opts o = {.harmonics = N};
     st_moving *m;
     st_error e;
     if (st_moving_solve(t, &o, fmax, df, &m, &e) != ST_OK)

@@ -25,7 +25,7 @@
 #include <fftw3.h>
 #include <lapacke.h>
 
-#include "st_impl.h"
+#include "moving_load_impl.h"
 
 struct st_moving {
     size_t nw;
@@ -322,6 +322,11 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
         x0[j] = c->vehicle.wheel_x - m->s[j];
     st_vehicle_free(veh);
     rc = sweep(t, m, x0, err);
+    if (rc == ST_OK && !o->quasi_static)
+        rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N, m->n_xi, m->delta,
+                                m->ni, o->kappa_max > 0.0 ? o->kappa_max
+                                                          : ST_DOPPLER_KAPPA_MAX,
+                                m->coef, err);
     free(x0);
     if (rc == ST_OK)
         rc = hill_all(m, err);
@@ -349,6 +354,15 @@ double st_moving_passing_hz(const st_moving *m) { return m->fL; }
 double st_moving_freq(const st_moving *m, size_t k)
 {
     return ((double)k + 0.5) * m->delta;
+}
+
+double complex st_moving_receptance(const st_moving *m, size_t k, int mm,
+                                    size_t a, size_t b)
+{
+    if (mm < -2 * m->N || mm > 2 * m->N || k >= m->ni)
+        return 0.0;
+    size_t n2 = m->nw * m->nw;
+    return m->coef[(k * nm(m) + (size_t)(mm + 2 * m->N)) * n2 + a + b * m->nw];
 }
 
 double complex st_moving_force(const st_moving *m, size_t k, int n, size_t j)

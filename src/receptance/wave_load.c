@@ -181,3 +181,86 @@ int st_wave_load_response(const st_track *t, double f_hz, const double *kappa,
     }
     return ST_OK;
 }
+
+/* The periodic part p(x) = e^{iκx} u(x) for the uniform wavenumbers
+ * κ_q = k0 + q dk, q < n_kappa (the moving-load integral's lattice):
+ *     p = e^{iκ(x0+s)} d                               on a node,
+ *     p = W + e^{iκ(x0+s)} T d − e^{iκ d1} T d_p⁰       inside a segment
+ * (d the cell solution, d_p⁰ the particular end values without their
+ * phase, d1 the distance from the segment start).  The phases advance by
+ * one complex product per κ and are re-seeded exactly every PHASE_RESEED
+ * steps, so rounding does not accumulate. */
+#define PHASE_RESEED 32
+
+int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
+                          double dk, size_t n_kappa, const st_point *resp,
+                          size_t n_resp, st_rec_ws *ws, double complex *p,
+                          double complex *phase, st_error *err)
+{
+    double omega = 2.0 * M_PI * f_hz;
+    int rc = st_rec_begin(t, f_hz, 0, n_resp, ws, err);
+    if (rc == ST_OK)
+        rc = st_rec_prepare_points(t, omega, NULL, 0, resp, n_resp, ws, err);
+    if (rc == ST_OK)
+        rc = st_rec_prepare_lines(t, omega, ST_LOAD_SYMMETRIC, ws, err);
+    if (rc != ST_OK)
+        return rc;
+    if (!isfinite(k0) || !isfinite(dk))
+        ST_ERROR(err, ST_EINVAL, "travelling-wave load: kappa not finite");
+    ws->n_last = 0;
+    const line_state *ls = &ws->line[0];
+    const point_op *pr = ws->pts + ws->max_points;
+    double complex *cell = ws->u;
+    int nd = ls->nd;
+    /* phase[6 i ..]: e^{iκ(x0+s)}, e^{iκ d1}, e^{−iκh} (h: the segment's
+     * length) and their steps */
+    for (size_t q = 0; q < n_kappa; q++) {
+        double k = k0 + dk * (double)q;
+        int reseed = q % PHASE_RESEED == 0;
+        for (size_t i = 0; i < n_resp; i++) {
+            double complex *z = phase + 6 * i;
+            double xs = t->x0 + pr[i].s;
+            int sg = pr[i].seg;
+            double d1 = pr[i].node >= 0 ? 0.0 : pr[i].s - t->base_s[sg];
+            double h = pr[i].node >= 0 ? 0.0 : t->base_s[sg + 1] - t->base_s[sg];
+            if (reseed) {
+                z[0] = cexp(I * k * xs);
+                z[1] = cexp(I * k * d1);
+                z[2] = cexp(-I * k * h);
+                z[3] = cexp(I * dk * xs);
+                z[4] = cexp(I * dk * d1);
+                z[5] = cexp(-I * dk * h);
+            } else {
+                z[0] *= z[3];
+                z[1] *= z[4];
+                z[2] *= z[5];
+            }
+        }
+        wave_part wp = particular(&t->c.rail, omega, k);
+        rc = cell_solve(t, ws, ls, &wp, k, cell, err);
+        if (rc != ST_OK)
+            return rc;
+        for (size_t i = 0; i < n_resp; i++) {
+            const point_op *qp = &pr[i];
+            const double complex *z = phase + 6 * i;
+            int r = ls->R == 2 ? qp->rail : 0;
+            double complex v;
+            if (qp->node >= 0) {
+                v = z[0] * cell[qp->node * nd + 2 * r];
+            } else {
+                double complex e = z[2];
+                int a0 = qp->seg * nd + 2 * r, b0 = (qp->seg + 1) * nd + 2 * r;
+                double complex td = qp->T[0] * cell[a0] + qp->T[2] * cell[a0 + 1] +
+                                    qp->T[4] * cell[b0] + qp->T[6] * cell[b0 + 1];
+                double complex tp = (qp->T[0] + qp->T[4] * e) * wp.W +
+                                    (qp->T[2] + qp->T[6] * e) * wp.Psi;
+                v = wp.W + z[0] * td - z[1] * tp;
+            }
+            if (!isfinite(creal(v)) || !isfinite(cimag(v)))
+                ST_ERROR(err, ST_ENAN, "travelling-wave load at %g Hz, kappa "
+                         "= %g rad/m: response not finite", f_hz, k);
+            p[i + q * n_resp] = v;
+        }
+    }
+    return ST_OK;
+}

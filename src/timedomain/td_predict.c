@@ -82,7 +82,7 @@ static int lines(const st_track *t, st_vehicle *veh, int N, size_t j,
                  st_error *err)
 {
     size_t nw = st_vehicle_n_wheels(veh);
-    st_moving_opts o = {N, 0};
+    st_moving_opts o = {.harmonics = N};
     double complex *Fn = malloc((size_t)(2 * N + 1) * nw * sizeof *Fn);
     if (!Fn)
         ST_ERROR(err, ST_ENOMEM, "prediction: out of memory");
@@ -116,7 +116,7 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     st_vehicle *veh = NULL;
     st_roughness *rg = NULL;
     st_moving *m = NULL;
-    st_moving_opts o = {N, 0};
+    st_moving_opts o = {.harmonics = N};
     int st = st_vehicle_alloc(c, &veh, err);
     if (st == ST_OK && wheel >= st_vehicle_n_wheels(veh)) {
         ST_ERROR_SET(err, ST_EINVAL, "prediction: wheel %zu of %zu", wheel + 1,

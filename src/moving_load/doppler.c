@@ -1,0 +1,262 @@
+/* src/moving_load/doppler.c — the moving-load Green's function of the
+ * periodic track (after Sheng, Jones & Thompson 2005): the Doppler
+ * correction of the moving formulation's receptance harmonics.
+ *
+ * A force e^{iΩt} riding at x = X_j + vt is, at frequency ω, the travelling
+ * wave (1/v) e^{−iκ(x − X_j)}, κ = (ω − Ω)/v, whose response is
+ * e^{−iκx} p(x; κ, ω), p periodic in x (st_wave_load_response).  Seen from
+ * wheel k riding at X_k + vt the response is
+ *     Σ_m e^{i(Ω + mω_L)t} B^{kj}_m(Ω),
+ *     B^{kj}_m(Ω) = (1/2π) ∫ dκ e^{−iκ(X_k − X_j)} e^{i2πmX_k/L} p_m(κ, Ω + vκ),
+ * p_m the Fourier coefficients of p over the period.  At ω = Ω (no Doppler
+ * shift) the integral is the quasi-stationary a_m(Ω) that moving.c computes
+ * exactly from point receptances, so only the difference is integrated here:
+ *     B_m = a_m + (1/2π) ∫ dκ e^{..} [p_m(κ, Ω + vκ) − p_m(κ, Ω)].
+ * Its integrand falls off faster than either term (the free rail's
+ * κ^{-2} tail cancels), and is cut at |κ| ≤ κ_max (docs/MOVING.md gives the
+ * convergence).
+ *
+ * The κ-integral is a trapezoidal sum on the frequency grid itself:
+ * ω_i = (i + ½)δ and κ_q = (ω_i − Ω_k)/v = q·2πδ/v, so every lattice point
+ * (q, i) is one travelling-wave solve at a grid frequency, used once for
+ * the moving term of Ω_{i−q} and once for the quasi-stationary term of Ω_i.
+ * The sum's error is that of a ring of v/δ = m_sub·L_u: the load's images
+ * m_sub units away, which the track's waves reach damped by m_sub times
+ * their decay per unit (≥ 4.6 dB per unit on the reference track: 70 dB).
+ *
+ * Rows of the lattice are solved in fixed chunks, in parallel; each chunk
+ * accumulates into its own buffer, added to the result in chunk order: the
+ * same sums in the same order whatever the number of threads. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <complex.h>
+#include <fftw3.h>
+
+#include "moving_load_impl.h"
+
+#define CHUNK 16 /* lattice rows per chunk */
+
+typedef struct {
+    const st_track *t;
+    double speed, delta, dk, period;
+    const double *x0;
+    size_t nw, ni, n_rows;
+    int N, n_xi, Q;
+    double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
+    double complex *eq; /* nk × nw: e^{−iκ_q X_a} */
+} dop;
+
+static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
+
+/* Per-thread resources: the samples' travelling-wave responses and their
+ * Fourier coefficients over the period. */
+typedef struct {
+    st_rec_ws *ws;
+    st_point *pts;
+    double *kap;
+    double complex *u, *ft; /* n_xi × nk */
+    double complex *phase;  /* 6 n_xi */
+    double complex *cm;     /* CHUNK × nk × nm: p_m of the chunk's rows */
+    double complex *buf;    /* (CHUNK + 2Q) × nm × nw² */
+    fftw_plan plan;
+} dop_ws;
+
+static void ws_free(dop_ws *w)
+{
+    st_rec_ws_free(w->ws);
+    free(w->pts), free(w->kap), free(w->cm), free(w->buf), free(w->phase);
+    if (w->plan) {
+#pragma omp critical(st_fftw_planner)
+        fftw_destroy_plan(w->plan);
+    }
+    fftw_free(w->u), fftw_free(w->ft);
+}
+
+static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
+{
+    size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
+    memset(w, 0, sizeof *w);
+    w->ws = st_rec_ws_alloc(d->t, nx);
+    w->pts = malloc(nx * sizeof *w->pts);
+    w->kap = malloc(nk * sizeof *w->kap);
+    w->phase = malloc(6 * nx * sizeof *w->phase);
+    w->u = fftw_malloc(nx * nk * sizeof *w->u);
+    w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
+    w->cm = malloc(CHUNK * nk * nmh(d) * sizeof *w->cm);
+    w->buf = malloc((CHUNK + 2 * (size_t)d->Q) * nmh(d) * d->nw * d->nw *
+                    sizeof *w->buf);
+    if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
+        !w->phase)
+        return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: out of memory");
+    int n = d->n_xi;
+#pragma omp critical(st_fftw_planner)
+    w->plan = fftw_plan_many_dft(1, &n, (int)nk, (fftw_complex *)w->u, NULL, 1,
+                                 n, (fftw_complex *)w->ft, NULL, 1, n,
+                                 FFTW_FORWARD, FFTW_ESTIMATE);
+    if (!w->plan)
+        return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: no FFTW plan");
+    for (int q = 0; q < n; q++)
+        w->pts[q] = (st_point){d->period * q / n, ST_RAIL_LEFT};
+    for (int q = -d->Q; q <= d->Q; q++)
+        w->kap[q + d->Q] = q * d->dk;
+    return ST_OK;
+}
+
+/* p_m(κ_q, ω_i) for every q and |m| ≤ 2N into cm (nk × nm), origin x = 0. */
+static int row_coefficients(const dop *d, dop_ws *w, size_t i,
+                            double complex *cm, st_error *err)
+{
+    size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
+    double f = ((double)i + 0.5) * d->delta;
+    int rc = st_wave_load_periodic(d->t, f, -d->Q * d->dk, d->dk, nk, w->pts,
+                                   nx, w->ws, w->u, w->phase, err);
+    if (rc != ST_OK)
+        return rc;
+    fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
+    for (size_t q = 0; q < nk; q++)
+        for (int m = -2 * d->N; m <= 2 * d->N; m++) {
+            size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
+            cm[q * nmh(d) + (size_t)(m + 2 * d->N)] =
+                w->ft[row + q * nx] / (double)nx;
+        }
+    return ST_OK;
+}
+
+/* buf[k − k0] += sign · (δ/v) Σ_ab e^{−iκ(X_a − X_b)} e^{i2πmX_a/L} c_m,
+ * κ = ±κ_q (neg: −κ_q, a mirrored row at negative frequency, where
+ * p_m(−κ, −ω) = conj p_{−m}(κ, ω)). */
+static void add_term(const dop *d, double complex *buf, long k0, long k,
+                     int q, const double complex *c, double sign, int neg)
+{
+    size_t nw = d->nw, n2 = nw * nw, nm = nmh(d);
+    const double complex *e = d->eq + (size_t)(q + d->Q) * nw;
+    double complex ea[64], eb[64];
+    double wgt = sign * d->delta / d->speed;
+    for (size_t a = 0; a < nw; a++) {
+        ea[a] = wgt * (neg ? conj(e[a]) : e[a]);
+        eb[a] = neg ? e[a] : conj(e[a]);
+    }
+    double complex *out = buf + (size_t)(k - k0) * nm * n2;
+    for (size_t mi = 0; mi < nm; mi++) {
+        double complex cv = neg ? conj(c[nm - 1 - mi]) : c[mi];
+        const double complex *ph = d->ph + mi * nw;
+        double complex *o = out + mi * n2;
+        for (size_t a = 0; a < nw; a++) {
+            double complex pa = ea[a] * ph[a] * cv;
+            for (size_t b = 0; b < nw; b++)
+                o[a + b * nw] += pa * eb[b];
+        }
+    }
+}
+
+/* Contributions of lattice row i (its p_m in c) to buf (Ω from k0). */
+static void row_terms(const dop *d, size_t i, const double complex *c,
+                      double complex *buf, long k0)
+{
+    size_t nm = nmh(d);
+    for (int q = -d->Q; q <= d->Q; q++) {
+        const double complex *cq = c + (size_t)(q + d->Q) * nm;
+        long k = (long)i - q; /* moving term of Ω_k = ω_i − vκ_q */
+        if (k >= 0 && k < (long)d->ni)
+            add_term(d, buf, k0, k, q, cq, 1.0, 0);
+        /* the row's mirror at −ω_i is row −i−1: its κ is −κ_q, and it is
+         * the moving term of Ω_k, k = −i−1 + q */
+        long km = -(long)i - 1 + q;
+        if (km >= 0 && km < (long)d->ni)
+            add_term(d, buf, k0, km, q, cq, 1.0, 1);
+        /* quasi-stationary term of Ω_i at κ_q, where its moving partner
+         * (row i + q) lies in the band */
+        if (i < d->ni && (long)i + q < (long)d->n_rows)
+            add_term(d, buf, k0, (long)i, q, cq, -1.0, 0);
+    }
+}
+
+int st_doppler_correct(const st_track *t, double speed, const double *x0,
+                       size_t nw, int N, int n_xi, double delta, size_t ni,
+                       double kappa_max, double complex *coef, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
+        ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
+                 "speed > 0 and kappa_max > 0");
+    dop d = {t, speed, delta, 2.0 * M_PI * delta / speed,
+             st_case_period(c), x0, nw, ni, 0, N, n_xi, 0, NULL, NULL};
+    d.Q = (int)floor(kappa_max / d.dk);
+    if (d.Q < 1)
+        d.Q = 1;
+    d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
+    d.eq = malloc((size_t)(2 * d.Q + 1) * nw * sizeof *d.eq);
+    if (!d.ph || !d.eq) {
+        free(d.ph), free(d.eq);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    for (int m = -2 * N; m <= 2 * N; m++)
+        for (size_t a = 0; a < nw; a++)
+            d.ph[(size_t)(m + 2 * N) * nw + a] =
+                cexp(I * 2.0 * M_PI * m * x0[a] / d.period);
+    for (int q = -d.Q; q <= d.Q; q++)
+        for (size_t a = 0; a < nw; a++)
+            d.eq[(size_t)(q + d.Q) * nw + a] = cexp(-I * q * d.dk * x0[a]);
+    double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
+    d.n_rows = (size_t)floor(flim / delta - 0.5) + 1;
+    if (d.n_rows > ni + (size_t)d.Q)
+        d.n_rows = ni + (size_t)d.Q; /* no Ω_k < ni reaches further */
+    size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1);
+    size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
+    size_t span = CHUNK + 2 * (size_t)d.Q; /* Ω reached by a chunk */
+    int bad = 0;
+    st_error first = {0};
+#pragma omp parallel
+    {
+        dop_ws w;
+        st_error e;
+        int rc = ws_alloc(&d, &w, &e);
+#pragma omp for ordered schedule(static, 1)
+        for (size_t ch = 0; ch < n_chunks; ch++) {
+            size_t i0 = ch * CHUNK, i1 = i0 + CHUNK < d.n_rows ? i0 + CHUNK : d.n_rows;
+            long k0 = (long)i0 - d.Q;
+            if (rc == ST_OK && !bad) {
+                memset(w.buf, 0, span * nm * n2 * sizeof *w.buf);
+                for (size_t i = i0; rc == ST_OK && i < i1; i++) {
+                    double complex *cm = w.cm + (i - i0) * nk * nm;
+                    rc = row_coefficients(&d, &w, i, cm, &e);
+                    if (rc == ST_OK)
+                        row_terms(&d, i, cm, w.buf, k0);
+                }
+            }
+#pragma omp ordered
+            {
+                if (rc == ST_OK && !bad) {
+                    /* mirrored rows reach Ω_k below k0 only from the first
+                     * chunks; the buffer covers [k0, k0 + span) */
+                    for (size_t s = 0; s < span; s++) {
+                        long k = k0 + (long)s;
+                        if (k < 0 || k >= (long)ni)
+                            continue;
+                        double complex *dst = coef + (size_t)k * nm * n2;
+                        const double complex *src = w.buf + s * nm * n2;
+                        for (size_t z = 0; z < nm * n2; z++)
+                            dst[z] += src[z];
+                    }
+                }
+            }
+        }
+        if (rc != ST_OK) {
+#pragma omp critical(slabtrack_doppler_err)
+            if (!bad) {
+                bad = 1;
+                first = e;
+            }
+        }
+        ws_free(&w);
+    }
+    free(d.ph), free(d.eq);
+    if (bad) {
+        if (err)
+            *err = first;
+        return first.code ? first.code : ST_EINVAL;
+    }
+    return ST_OK;
+}
