@@ -54,6 +54,10 @@ $(BUILD)/bench/%: $(BUILD)/bench/%.o $(TSUP_OBJ) $(LIB)
 	$(CC) $< $(TSUP_OBJ) $(LIB) $(LDLIBS) -o $@
 
 # The tests use tests/support and the CLI binary (bad-input tests).
+# The moving-load lattice's inner loops: plain complex products (no C99
+# Annex G inf/NaN recovery, which costs a branch per product); both files
+# check their results for non-finite values.
+$(BUILD)/src/receptance/wave_load.o $(BUILD)/src/moving_load/doppler.o: CFLAGS += -fcx-limited-range
 $(BUILD)/tests/%.o: CFLAGS += -Itests/support
 $(BUILD)/tests/support/%.o: CFLAGS += -Itests/support
 $(BUILD)/bench/%.o: CFLAGS += -Itests/support

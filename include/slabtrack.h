@@ -147,6 +147,9 @@ typedef struct {
     int log_spacing;       /* 1: log-spaced points */
     int harmonics;         /* moving formulation: N */
     int n_units;           /* finite models: number of slab units */
+    int doppler;           /* moving formulation: 1 exact moving-load
+                            * Green's function, 0 quasi-stationary */
+    double kappa_max;      /* its wavenumber range |κ| ≤ kappa_max, rad/m */
 } st_solver_params;
 
 /* A whole case, plain data.  Filled by st_case_load(). */
@@ -463,7 +466,7 @@ typedef struct {
                         * 0: ST_DOPPLER_KAPPA_MAX */
 } st_moving_opts;
 
-#define ST_DOPPLER_KAPPA_MAX 20.0
+#define ST_DOPPLER_KAPPA_MAX 12.0
 
 /* The moving formulation of the case's train (src/moving_load/moving.c):
  * Ω_k = (k + ½) δ, δ = f_L/round(f_L/df), f_L = v/L_u, for Ω_k ≤ fmax.

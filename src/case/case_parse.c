@@ -46,6 +46,7 @@ enum { REQ = ST_KEY_REQ, RBED = ST_KEY_REQ_BED | ST_KEY_BED, BED = ST_KEY_BED };
 static const char *const bed_models[] = {"rigid", "beam", "plate", "file", NULL};
 static const char *const vehicle_models[] = {"train", "wheel", NULL};
 static const char *const filters[] = {"none", "hertz1d", NULL};
+static const char *const dopplers[] = {"quasi-static", "exact", NULL};
 
 static const st_case_key rail_keys[] = {
     NUM("mass", ST_KIND_MASS_LENGTH, rail.mass, 0, INF, POS | REQ, 0),
@@ -142,6 +143,9 @@ static const st_case_key solver_keys[] = {
     NUM("log", ST_KIND_BOOL, solver.log_spacing, 0, 1, 0, 0),
     NUM("harmonics", ST_KIND_INT, solver.harmonics, 0, 1000, 0, 10),
     NUM("n_units", ST_KIND_INT, solver.n_units, 1, 1000, 0, 5),
+    NAMES("doppler", solver.doppler, dopplers, 0, 1),
+    NUM("kappa_max", ST_KIND_NONE, solver.kappa_max, 0, 1000, POS,
+        ST_DOPPLER_KAPPA_MAX),
 };
 
 #define SECTION(n, t) {n, t, sizeof t / sizeof t[0]}

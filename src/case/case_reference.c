@@ -63,6 +63,8 @@ void st_case_reference(st_case *c)
                                    .points = 0,
                                    .log_spacing = 0,
                                    .harmonics = 10,
+                                   .doppler = 1,
+                                   .kappa_max = ST_DOPPLER_KAPPA_MAX,
                                    .n_units = 5};
 }
 

@@ -100,7 +100,8 @@ static int compute_moving(const st_track *t, const st_roughness *rough,
     const st_case *c = st_track_case(t);
     double fmin = g->f[0], fmax = g->f[g->n - 1];
     double df = g->n > 1 ? (fmax - fmin) / (double)(g->n - 1) : 1.0;
-    st_moving_opts o = {.harmonics = N};
+    st_moving_opts o = {.harmonics = N, .quasi_static = !c->solver.doppler,
+                        .kappa_max = c->solver.kappa_max};
     st_moving *m;
     st_error e;
     if (st_moving_solve(t, &o, fmax, df, &m, &e) != ST_OK)
@@ -234,8 +235,12 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
     cli_csv_header(o.fp, a, c);
     if (r->moving)
         fprintf(o.fp, "# formulation: moving, %d slab-passing harmonics, "
-                      "f_L = v/L_u = %.5g Hz, frequencies (k + 1/2) %.5g Hz\n",
-                r->N, r->fL, g->n > 1 ? g->f[1] - g->f[0] : 0.0);
+                      "f_L = v/L_u = %.5g Hz, frequencies (k + 1/2) %.5g Hz; "
+                      "%s\n",
+                r->N, r->fL, g->n > 1 ? g->f[1] - g->f[0] : 0.0,
+                c->solver.doppler ? "moving-load Green's function (Doppler "
+                                    "included)"
+                                  : "quasi-stationary receptance (no Doppler)");
     else
         fprintf(o.fp, "# formulation: stationary\n");
     fprintf(o.fp, "# roughness: %s; speed %.4g m/s; wheels at x =",

@@ -31,10 +31,12 @@ int st_error_set(st_error *err, int code, const char *src_file, int src_line,
 #endif
 
 /* src/receptance/wave_load.c: p(x) = e^{iκx} u(x) of st_wave_load_response
- * for uniform κ_q = k0 + q dk (p[i + q n_resp]); phase: 6 n_resp scratch. */
+ * for uniform κ_q = k0 + q dk (p[i + q n_resp]); scratch: at least
+ * st_wave_load_scratch(t, n_resp, n_kappa) complex values. */
+size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa);
 int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                           double dk, size_t n_kappa, const st_point *resp,
                           size_t n_resp, st_rec_ws *ws, double complex *p,
-                          double complex *phase, st_error *err);
+                          double complex *scratch, st_error *err);
 
 #endif /* ST_IMPL_H */

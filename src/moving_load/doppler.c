@@ -45,7 +45,9 @@ typedef struct {
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
     double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
-    double complex *eq; /* nk × nw: e^{−iκ_q X_a} */
+    size_t nu;          /* distinct wheel separations X_a − X_b */
+    int *pair;          /* nw²: the separation of pair (a, b) */
+    double complex *eq; /* nk × nu: (δ/v) e^{−iκ_q Δ_u} */
 } dop;
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
@@ -81,11 +83,11 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->ws = st_rec_ws_alloc(d->t, nx);
     w->pts = malloc(nx * sizeof *w->pts);
     w->kap = malloc(nk * sizeof *w->kap);
-    w->phase = malloc(6 * nx * sizeof *w->phase);
+    w->phase = malloc(st_wave_load_scratch(d->t, nx, nk) * sizeof *w->phase);
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
     w->cm = malloc(CHUNK * nk * nmh(d) * sizeof *w->cm);
-    w->buf = malloc((CHUNK + 2 * (size_t)d->Q) * nmh(d) * d->nw * d->nw *
+    w->buf = malloc((CHUNK + 2 * (size_t)d->Q) * nmh(d) * d->nu *
                     sizeof *w->buf);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
         !w->phase)
@@ -124,29 +126,24 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
     return ST_OK;
 }
 
-/* buf[k − k0] += sign · (δ/v) Σ_ab e^{−iκ(X_a − X_b)} e^{i2πmX_a/L} c_m,
- * κ = ±κ_q (neg: −κ_q, a mirrored row at negative frequency, where
- * p_m(−κ, −ω) = conj p_{−m}(κ, ω)). */
+/* buf[k − k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
+ * κ = −κ_q with neg (a mirrored row at negative frequency, where
+ * p_m(−κ, −ω) = conj p_{−m}(κ, ω)).  The wheel factor e^{i2πmX_a/L} is
+ * common to every term and applied once at the end. */
 static void add_term(const dop *d, double complex *buf, long k0, long k,
                      int q, const double complex *c, double sign, int neg)
 {
-    size_t nw = d->nw, n2 = nw * nw, nm = nmh(d);
-    const double complex *e = d->eq + (size_t)(q + d->Q) * nw;
-    double complex ea[64], eb[64];
-    double wgt = sign * d->delta / d->speed;
-    for (size_t a = 0; a < nw; a++) {
-        ea[a] = wgt * (neg ? conj(e[a]) : e[a]);
-        eb[a] = neg ? e[a] : conj(e[a]);
-    }
-    double complex *out = buf + (size_t)(k - k0) * nm * n2;
+    size_t nu = d->nu, nm = nmh(d);
+    const double complex *e = d->eq + (size_t)(q + d->Q) * nu;
+    double *out = (double *)(buf + (size_t)(k - k0) * nm * nu);
     for (size_t mi = 0; mi < nm; mi++) {
-        double complex cv = neg ? conj(c[nm - 1 - mi]) : c[mi];
-        const double complex *ph = d->ph + mi * nw;
-        double complex *o = out + mi * n2;
-        for (size_t a = 0; a < nw; a++) {
-            double complex pa = ea[a] * ph[a] * cv;
-            for (size_t b = 0; b < nw; b++)
-                o[a + b * nw] += pa * eb[b];
+        double complex cv = sign * (neg ? conj(c[nm - 1 - mi]) : c[mi]);
+        double cr = creal(cv), ci = cimag(cv), sg = neg ? -1.0 : 1.0;
+        double *o = out + 2 * mi * nu;
+        for (size_t u = 0; u < nu; u++) {
+            double er = creal(e[u]), ei = sg * cimag(e[u]);
+            o[2 * u] += cr * er - ci * ei;
+            o[2 * u + 1] += cr * ei + ci * er;
         }
     }
 }
@@ -182,14 +179,31 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
                  "speed > 0 and kappa_max > 0");
     dop d = {t, speed, delta, 2.0 * M_PI * delta / speed,
-             st_case_period(c), x0, nw, ni, 0, N, n_xi, 0, NULL, NULL};
+             st_case_period(c), x0, nw, ni, 0, N, n_xi, 0, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
     d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
-    d.eq = malloc((size_t)(2 * d.Q + 1) * nw * sizeof *d.eq);
-    if (!d.ph || !d.eq) {
-        free(d.ph), free(d.eq);
+    d.pair = malloc(nw * nw * sizeof *d.pair);
+    double *sep = malloc(nw * nw * sizeof *sep);
+    if (!d.ph || !d.pair || !sep) {
+        free(d.ph), free(d.pair), free(sep);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    /* the integrand depends on a wheel pair through X_a − X_b only */
+    for (size_t a = 0; a < nw; a++)
+        for (size_t b = 0; b < nw; b++) {
+            double s = x0[a] - x0[b];
+            size_t u = 0;
+            while (u < d.nu && fabs(sep[u] - s) > 1e-9 * d.period)
+                u++;
+            if (u == d.nu)
+                sep[d.nu++] = s;
+            d.pair[a + b * nw] = (int)u;
+        }
+    d.eq = malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq);
+    if (!d.eq) {
+        free(d.ph), free(d.pair), free(sep);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     for (int m = -2 * N; m <= 2 * N; m++)
@@ -197,13 +211,15 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             d.ph[(size_t)(m + 2 * N) * nw + a] =
                 cexp(I * 2.0 * M_PI * m * x0[a] / d.period);
     for (int q = -d.Q; q <= d.Q; q++)
-        for (size_t a = 0; a < nw; a++)
-            d.eq[(size_t)(q + d.Q) * nw + a] = cexp(-I * q * d.dk * x0[a]);
+        for (size_t u = 0; u < d.nu; u++)
+            d.eq[(size_t)(q + d.Q) * d.nu + u] =
+                delta / speed * cexp(-I * q * d.dk * sep[u]);
+    free(sep);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
     d.n_rows = (size_t)floor(flim / delta - 0.5) + 1;
     if (d.n_rows > ni + (size_t)d.Q)
         d.n_rows = ni + (size_t)d.Q; /* no Ω_k < ni reaches further */
-    size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1);
+    size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1), nu = d.nu;
     size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
     size_t span = CHUNK + 2 * (size_t)d.Q; /* Ω reached by a chunk */
     int bad = 0;
@@ -218,7 +234,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             size_t i0 = ch * CHUNK, i1 = i0 + CHUNK < d.n_rows ? i0 + CHUNK : d.n_rows;
             long k0 = (long)i0 - d.Q;
             if (rc == ST_OK && !bad) {
-                memset(w.buf, 0, span * nm * n2 * sizeof *w.buf);
+                memset(w.buf, 0, span * nm * nu * sizeof *w.buf);
                 for (size_t i = i0; rc == ST_OK && i < i1; i++) {
                     double complex *cm = w.cm + (i - i0) * nk * nm;
                     rc = row_coefficients(&d, &w, i, cm, &e);
@@ -236,9 +252,11 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                         if (k < 0 || k >= (long)ni)
                             continue;
                         double complex *dst = coef + (size_t)k * nm * n2;
-                        const double complex *src = w.buf + s * nm * n2;
-                        for (size_t z = 0; z < nm * n2; z++)
-                            dst[z] += src[z];
+                        const double complex *src = w.buf + s * nm * nu;
+                        for (size_t mi = 0; mi < nm; mi++)
+                            for (size_t z = 0; z < n2; z++)
+                                dst[mi * n2 + z] += d.ph[mi * nw + z % nw] *
+                                                    src[mi * nu + (size_t)d.pair[z]];
                     }
                 }
             }
@@ -252,7 +270,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         }
         ws_free(&w);
     }
-    free(d.ph), free(d.eq);
+    free(d.ph), free(d.eq), free(d.pair);
     if (bad) {
         if (err)
             *err = first;

@@ -132,6 +132,18 @@ static int hill_solve(const st_moving *m, size_t k, double complex *H,
  * itself and never onto the slab-passing lines. */
 #define N_XI_MIN 192
 
+/* Positions per period for the Doppler correction: the same rule with a
+ * lower floor, since only the correction (a few per cent of the
+ * receptance) carries its aliasing (docs/MOVING.md). */
+#define N_XI_DOPPLER_MIN 96
+
+static int auto_n_xi_doppler(const st_track *t, int N)
+{
+    int nseg = (int)st_track_n_segments(t);
+    int want = 4 * N + 1 > N_XI_DOPPLER_MIN ? 4 * N + 1 : N_XI_DOPPLER_MIN;
+    return nseg * ((want + nseg - 1) / nseg);
+}
+
 static int auto_n_xi(const st_track *t, int N)
 {
     int nseg = (int)st_track_n_segments(t);
@@ -323,7 +335,9 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
     st_vehicle_free(veh);
     rc = sweep(t, m, x0, err);
     if (rc == ST_OK && !o->quasi_static)
-        rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N, m->n_xi, m->delta,
+        rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N,
+                                o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
+                                m->delta,
                                 m->ni, o->kappa_max > 0.0 ? o->kappa_max
                                                           : ST_DOPPLER_KAPPA_MAX,
                                 m->coef, err);

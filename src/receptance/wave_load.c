@@ -22,6 +22,7 @@
 #include <math.h>
 #include <string.h>
 
+#include <cblas.h>
 #include <lapacke.h>
 
 #include "receptance_impl.h"
@@ -49,13 +50,15 @@ static wave_part particular(const st_rail_params *r, double omega, double k)
     return p;
 }
 
-/* Particular end values d_p and end forces F_p of base segment b. */
+/* Particular end values d_p and end forces F_p of base segment b; sp: its
+ * phases e^{−iκ(x0 + s_b)}, e^{−iκh_b} if known, else NULL. */
 static void segment_particular(const st_track *t, const wave_part *wp,
-                               double k, size_t b, double complex dp[4],
-                               double complex fp[4])
+                               double k, size_t b, const double complex *sp,
+                               double complex dp[4], double complex fp[4])
 {
     double s0 = t->base_s[b], h = t->base_s[b + 1] - s0;
-    double complex ph = cexp(-I * k * (t->x0 + s0)), e = cexp(-I * k * h);
+    double complex ph = sp ? sp[0] : cexp(-I * k * (t->x0 + s0));
+    double complex e = sp ? sp[1] : cexp(-I * k * h);
     dp[0] = ph * wp->W;
     dp[1] = ph * wp->Psi;
     dp[2] = ph * e * wp->W;
@@ -69,13 +72,15 @@ static void segment_particular(const st_track *t, const wave_part *wp,
 /* Displacements of the base cell (nt DOFs, into u) under e^{−iκx}. */
 static int cell_solve(const st_track *t, const st_rec_ws *ws,
                       const line_state *ls, const wave_part *wp, double k,
-                      double complex *u, st_error *err)
+                      const double complex *seg_phase, double complex *u,
+                      st_error *err)
 {
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
     memset(u, 0, (size_t)nt * sizeof *u);
     for (size_t b = 0; b + 1 < t->n_base; b++) {
         double complex dp[4], fp[4];
-        segment_particular(t, wp, k, b, dp, fp);
+        segment_particular(t, wp, k, b, seg_phase ? seg_phase + 4 * b : NULL,
+                           dp, fp);
         const double complex *K = ws->kseg + 16 * b;
         for (int i = 0; i < 4; i++) {
             double complex v = -fp[i];
@@ -138,7 +143,7 @@ static double complex point_w(const st_track *t, const line_state *ls,
         w = u[q->node * nd + 2 * r];
     } else {
         double complex dp[4], fp[4];
-        segment_particular(t, wp, k, (size_t)q->seg, dp, fp);
+        segment_particular(t, wp, k, (size_t)q->seg, NULL, dp, fp);
         int a = q->seg * nd + 2 * r, b = (q->seg + 1) * nd + 2 * r;
         w = wp->W * cexp(-I * k * (t->x0 + q->s)) +
             q->T[0] * (u[a] - dp[0]) + q->T[2] * (u[a + 1] - dp[1]) +
@@ -167,7 +172,7 @@ int st_wave_load_response(const st_track *t, double f_hz, const double *kappa,
         if (!isfinite(kappa[q]))
             ST_ERROR(err, ST_EINVAL, "travelling-wave load: kappa not finite");
         wave_part wp = particular(&t->c.rail, omega, kappa[q]);
-        rc = cell_solve(t, ws, ls, &wp, kappa[q], cell, err);
+        rc = cell_solve(t, ws, ls, &wp, kappa[q], NULL, cell, err);
         if (rc != ST_OK)
             return rc;
         for (size_t i = 0; i < n_resp; i++) {
@@ -187,15 +192,39 @@ int st_wave_load_response(const st_track *t, double f_hz, const double *kappa,
  *     p = e^{iκ(x0+s)} d                               on a node,
  *     p = W + e^{iκ(x0+s)} T d − e^{iκ d1} T d_p⁰       inside a segment
  * (d the cell solution, d_p⁰ the particular end values without their
- * phase, d1 the distance from the segment start).  The phases advance by
- * one complex product per κ and are re-seeded exactly every PHASE_RESEED
- * steps, so rounding does not accumulate. */
+ * phase, d1 the distance from the segment start).  All κ share the
+ * frequency's factorisations, and their cell solves are batched (one
+ * condensation product, one interior back-substitution with n_kappa right
+ * sides, one interior update).  The phases advance by one complex product
+ * per κ and are re-seeded exactly every PHASE_RESEED steps, so rounding
+ * does not accumulate. */
 #define PHASE_RESEED 32
+
+size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa)
+{
+    size_t nt = 4 * t->n_base; /* two rails at most */
+    return 6 * n_resp + 4 * t->n_base + (nt + 8 + 2) * n_kappa;
+}
+
+/* z[0..1] = e^{±iκa}, e^{±iκb}; z[2..3] their steps; re-seeded or advanced. */
+static void phase_step(double complex *z, double sa, double sb, double k,
+                       double dk, int reseed)
+{
+    if (reseed) {
+        z[0] = cexp(I * k * sa);
+        z[1] = cexp(I * k * sb);
+        z[2] = cexp(I * dk * sa);
+        z[3] = cexp(I * dk * sb);
+    } else {
+        z[0] *= z[2];
+        z[1] *= z[3];
+    }
+}
 
 int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                           double dk, size_t n_kappa, const st_point *resp,
                           size_t n_resp, st_rec_ws *ws, double complex *p,
-                          double complex *phase, st_error *err)
+                          double complex *scratch, st_error *err)
 {
     double omega = 2.0 * M_PI * f_hz;
     int rc = st_rec_begin(t, f_hz, 0, n_resp, ws, err);
@@ -210,51 +239,114 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     ws->n_last = 0;
     const line_state *ls = &ws->line[0];
     const point_op *pr = ws->pts + ws->max_points;
-    double complex *cell = ws->u;
-    int nd = ls->nd;
-    /* phase[6 i ..]: e^{iκ(x0+s)}, e^{iκ d1}, e^{−iκh} (h: the segment's
-     * length) and their steps */
-    for (size_t q = 0; q < n_kappa; q++) {
+    int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
+    size_t nseg = t->n_base - 1, nk = n_kappa;
+    double complex *zp = scratch;                 /* 6 n_resp: points */
+    double complex *zs = zp + 6 * n_resp;         /* 4 n_base: segments */
+    double complex *U = zs + 4 * t->n_base;       /* nt × nk: cells */
+    double complex *G = U + (size_t)nt * nk;      /* nb × nk: boundary */
+    double complex *WP = G + (size_t)nb * nk;     /* 2 × nk: W, Ψ */
+    /* 1. equivalent nodal loads of every κ */
+    memset(U, 0, (size_t)nt * nk * sizeof *U);
+    for (size_t q = 0; q < nk; q++) {
         double k = k0 + dk * (double)q;
-        int reseed = q % PHASE_RESEED == 0;
-        for (size_t i = 0; i < n_resp; i++) {
-            double complex *z = phase + 6 * i;
-            double xs = t->x0 + pr[i].s;
-            int sg = pr[i].seg;
-            double d1 = pr[i].node >= 0 ? 0.0 : pr[i].s - t->base_s[sg];
-            double h = pr[i].node >= 0 ? 0.0 : t->base_s[sg + 1] - t->base_s[sg];
-            if (reseed) {
-                z[0] = cexp(I * k * xs);
-                z[1] = cexp(I * k * d1);
-                z[2] = cexp(-I * k * h);
-                z[3] = cexp(I * dk * xs);
-                z[4] = cexp(I * dk * d1);
-                z[5] = cexp(-I * dk * h);
-            } else {
-                z[0] *= z[3];
-                z[1] *= z[4];
-                z[2] *= z[5];
+        wave_part wp = particular(&t->c.rail, omega, k);
+        WP[2 * q] = wp.W;
+        WP[2 * q + 1] = wp.Psi;
+        double complex *u = U + q * (size_t)nt;
+        for (size_t b = 0; b < nseg; b++) {
+            double complex *z = zs + 4 * b, sp[2], dp[4], fp[4];
+            phase_step(z, -(t->x0 + t->base_s[b]),
+                       -(t->base_s[b + 1] - t->base_s[b]), k, dk,
+                       q % PHASE_RESEED == 0);
+            sp[0] = z[0];
+            sp[1] = z[1];
+            segment_particular(t, &wp, k, b, sp, dp, fp);
+            const double complex *K = ws->kseg + 16 * b;
+            for (int i = 0; i < 4; i++) {
+                double complex v = -fp[i];
+                for (int j = 0; j < 4; j++)
+                    v += K[i + 4 * j] * dp[j];
+                int node = (int)b + i / 2;
+                for (int r = 0; r < R; r++)
+                    u[node * nd + 2 * r + i % 2] += v;
             }
         }
-        wave_part wp = particular(&t->c.rail, omega, k);
-        rc = cell_solve(t, ws, ls, &wp, k, cell, err);
-        if (rc != ST_OK)
-            return rc;
+    }
+    /* 2. condensed boundary loads g = f_B − Xᵀ f_I */
+    for (size_t q = 0; q < nk; q++)
+        for (int a = 0; a < nb; a++)
+            G[a + q * nb] = U[q * nt + (a < nd ? a : nt - nb + a)];
+    const double complex one = 1.0, mone = -1.0;
+    cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, (int)nk, ni, &mone,
+                ls->X, ni, U + nd, nt, &one, G, nb);
+    /* 3. Floquet closure per κ: u_B = (u_L, λ u_L) into G */
+    for (size_t q = 0; q < nk; q++) {
+        double k = k0 + dk * (double)q;
+        double complex lam = cexp(-I * k * t->period), il = 1.0 / lam;
+        double complex M[16], rhs[4], *g = G + q * nb;
+        for (int j = 0; j < nd; j++) {
+            for (int i = 0; i < nd; i++)
+                M[i + j * nd] = ls->A[i + j * nd] + ls->C[i + j * nd] +
+                                lam * ls->B[i + j * nd] + il * ls->B[j + i * nd];
+            rhs[j] = g[j] + il * g[nd + j];
+        }
+        lapack_int piv[4];
+        if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, nd, 1, M, nd, piv, rhs, nd))
+            ST_ERROR(err, ST_ESING, "travelling-wave load: Floquet cell "
+                     "singular at kappa = %g rad/m", k);
+        for (int j = 0; j < nd; j++) {
+            g[j] = rhs[j];
+            g[nd + j] = lam * rhs[j];
+        }
+    }
+    /* 4. interior: u_I = D_II⁻¹ f_I − X u_B, all κ at once */
+    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ni, (lapack_int)nk, ls->lu,
+                            ni, ls->piv, U + nd, nt) != 0)
+        ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve failed");
+    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, (int)nk, nb,
+                &mone, ls->X, ni, G, nb, &one, U + nd, nt);
+    for (size_t q = 0; q < nk; q++)
+        for (int j = 0; j < nd; j++) {
+            U[q * nt + j] = G[q * nb + j];
+            U[q * nt + nt - nd + j] = G[q * nb + nd + j];
+        }
+    /* 5. the response points */
+    for (size_t q = 0; q < nk; q++) {
+        double k = k0 + dk * (double)q;
+        int reseed = q % PHASE_RESEED == 0;
+        const double complex *cell = U + q * (size_t)nt;
+        double complex W = WP[2 * q], Psi = WP[2 * q + 1];
         for (size_t i = 0; i < n_resp; i++) {
             const point_op *qp = &pr[i];
-            const double complex *z = phase + 6 * i;
-            int r = ls->R == 2 ? qp->rail : 0;
+            double complex *z = zp + 6 * i;
+            int sg = qp->seg, r = R == 2 ? qp->rail : 0;
+            double d1 = qp->node >= 0 ? 0.0 : qp->s - t->base_s[sg];
+            double h = qp->node >= 0 ? 0.0 : t->base_s[sg + 1] - t->base_s[sg];
+            /* z: e^{iκ(x0+s)}, e^{iκd1} and steps; z[4], z[5]: e^{−iκh} */
+            if (reseed) {
+                z[0] = cexp(I * k * (t->x0 + qp->s));
+                z[1] = cexp(I * k * d1);
+                z[2] = cexp(I * dk * (t->x0 + qp->s));
+                z[3] = cexp(I * dk * d1);
+                z[4] = cexp(-I * k * h);
+                z[5] = cexp(-I * dk * h);
+            } else {
+                z[0] *= z[2];
+                z[1] *= z[3];
+                z[4] *= z[5];
+            }
             double complex v;
             if (qp->node >= 0) {
                 v = z[0] * cell[qp->node * nd + 2 * r];
             } else {
-                double complex e = z[2];
-                int a0 = qp->seg * nd + 2 * r, b0 = (qp->seg + 1) * nd + 2 * r;
+                double complex e = z[4];
+                int a0 = sg * nd + 2 * r, b0 = (sg + 1) * nd + 2 * r;
                 double complex td = qp->T[0] * cell[a0] + qp->T[2] * cell[a0 + 1] +
                                     qp->T[4] * cell[b0] + qp->T[6] * cell[b0 + 1];
-                double complex tp = (qp->T[0] + qp->T[4] * e) * wp.W +
-                                    (qp->T[2] + qp->T[6] * e) * wp.Psi;
-                v = wp.W + z[0] * td - z[1] * tp;
+                double complex tp = (qp->T[0] + qp->T[4] * e) * W +
+                                    (qp->T[2] + qp->T[6] * e) * Psi;
+                v = W + z[0] * td - z[1] * tp;
             }
             if (!isfinite(creal(v)) || !isfinite(cimag(v)))
                 ST_ERROR(err, ST_ENAN, "travelling-wave load at %g Hz, kappa "

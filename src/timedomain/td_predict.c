@@ -116,7 +116,8 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     st_vehicle *veh = NULL;
     st_roughness *rg = NULL;
     st_moving *m = NULL;
-    st_moving_opts o = {.harmonics = N};
+    st_moving_opts o = {.harmonics = N, .quasi_static = !c->solver.doppler,
+                        .kappa_max = c->solver.kappa_max};
     int st = st_vehicle_alloc(c, &veh, err);
     if (st == ST_OK && wheel >= st_vehicle_n_wheels(veh)) {
         ST_ERROR_SET(err, ST_EINVAL, "prediction: wheel %zu of %zu", wheel + 1,
