@@ -5,6 +5,8 @@
  * baseline measured in the same run. */
 #include <math.h>
 #include <stdio.h>
+
+#include <omp.h>
 #include <time.h>
 
 #include "slabtrack.h"
@@ -46,18 +48,44 @@ int main(void)
            t_setup);
     printf("  stationary force spectrum, 2000 frequencies, 1 core: %8.3f s  "
            "(target < 1 s)  %.1f us/frequency\n", best, 1e6 * best / 2000);
-    st_moving_opts o = {.harmonics = 10};
-    st_moving *m;
-    t0 = now();
-    if (st_moving_solve(t, &o, 2000.0, 1.0, &m, &e) != ST_OK) {
-        fprintf(stderr, "bench: %s\n", e.msg);
-        return 1;
+    static const char *what[2] = {"quasi-stationary receptance",
+                                  "moving-load Green's function"};
+    double tq = 0.0;
+    for (int exact = 0; exact < 2; exact++) {
+        st_moving_opts o = {.harmonics = 10, .quasi_static = !exact};
+        st_moving *m;
+        t0 = now();
+        if (st_moving_solve(t, &o, 2000.0, 1.0, &m, &e) != ST_OK) {
+            fprintf(stderr, "bench: %s\n", e.msg);
+            return 1;
+        }
+        double tm = now() - t0;
+        if (!exact)
+            tq = tm;
+        printf("  moving formulation, %s, +-10 harmonics, %zu frequencies to "
+               "2000 Hz, 1 core: %8.3f s  (target < 10 s)  ratio to "
+               "stationary %.1f x%s\n", what[exact], st_moving_n_freq(m), tm,
+               tm / best, exact ? "" : "");
+        if (exact)
+            printf("    the Doppler correction costs %.1f x the quasi-stationary "
+                   "form (kappa_max %.0f rad/m)\n", tm / tq,
+                   ST_DOPPLER_KAPPA_MAX);
+        st_moving_free(m);
     }
-    double tm = now() - t0;
-    printf("  moving formulation, +-10 harmonics, %zu frequencies to 2000 Hz, "
-           "1 core: %8.3f s  (target < 10 s)  ratio to stationary %.1f x\n",
-           st_moving_n_freq(m), tm, tm / best);
-    st_moving_free(m);
+    /* the same on both cores (the run's OMP_NUM_THREADS=1 is overridden) */
+    omp_set_num_threads(2);
+    {
+        st_moving_opts o = {.harmonics = 10};
+        st_moving *m;
+        t0 = now();
+        if (st_moving_solve(t, &o, 2000.0, 1.0, &m, &e) != ST_OK) {
+            fprintf(stderr, "bench: %s\n", e.msg);
+            return 1;
+        }
+        printf("  moving formulation, moving-load Green's function, 2 cores: "
+               "%8.3f s\n", now() - t0);
+        st_moving_free(m);
+    }
     st_force_ws_free(ws);
     st_track_free(t);
     return 0;

@@ -155,7 +155,10 @@ static void test_parametric_rigid(void)
     if (!t)
         return;
     int N = 10, nf = c.slab.fasteners;
-    st_moving_opts o = {.harmonics = N};
+    /* quasi-stationary: the first-order estimate below is built from the
+     * static receptance, so it has no Doppler effect either (the exact
+     * line is checked against the time-domain solver, test_timedomain.c) */
+    st_moving_opts o = {.harmonics = N, .quasi_static = 1};
     double complex F[21];
     st_error e;
     if (st_moving_parametric(t, &o, F, &e)) {

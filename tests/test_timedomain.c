@@ -11,7 +11,10 @@
  *    st_moving_psd with the same roughness PSD, one-third-octave bands
  *    20–1000 Hz, rigid case and vibration-damping case (beam bed, 25 MPa/m);
  *  - smooth rail: the fastener-passing line v/d of the contact force
- *    (frequency and amplitude) vs st_moving_parametric. */
+ *    (frequency and amplitude) vs st_moving_parametric, 72 and 300 km/h.
+ * The frequency domain uses the moving-load Green's function (Doppler);
+ * its quasi-stationary form misses the damping mat and the smooth-rail
+ * line at 300 km/h by up to 7.6 dB (docs/MOVING.md). */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -382,7 +385,7 @@ int main(void)
     if (have_dir)
         rmdir(tmpdir);
     smooth_line(20.0, 1);
-    smooth_line(300.0 / 3.6, 0);
+    smooth_line(300.0 / 3.6, 1); /* Doppler: the quasi-stationary form was 1.7 dB low */
     /* 25 MPa/m at 18 km/h: the slab resonances are slow compared with the
      * time a wheel spends on a slab, so the moving formulation's
      * quasi-stationary receptance holds; 20-200 Hz. */
@@ -393,11 +396,14 @@ int main(void)
     o.dt = 2e-4, o.n_el = 4, o.n_units = 9, o.end_units = 2;
     o.duration = 8.0, o.rough_fmax = 300.0;
     rough_agreement(&c, &o, 8192, 0.25, -17, -7, 1, "beam bed 25 MPa/m, 18 km/h", NULL);
-    /* The same at 300 km/h: printed, not asserted (docs/TIMEDOMAIN.md). */
+    /* The same at 300 km/h, where the slab bounce rings longer than a
+     * wheel takes to cross a slab: the moving formulation needs the
+     * moving-load Green's function (the quasi-stationary receptance was
+     * 7.6 dB off at 25 Hz; docs/MOVING.md). */
     make_case(&c, 1);
     o = st_td_defaults();
     o.dynamic_only = 1;
     o.n_el = 4, o.n_units = 9, o.end_units = 2, o.duration = 3.0;
-    rough_agreement(&c, &o, 16384, 1.0, -17, 0, 0, "beam bed 25 MPa/m, 300 km/h", NULL);
+    rough_agreement(&c, &o, 16384, 1.0, -17, 0, 1, "beam bed 25 MPa/m, 300 km/h", NULL);
     return st_test_summary();
 }

@@ -32,15 +32,20 @@
 #include <string.h>
 
 #include <complex.h>
+#include <cblas.h>
 #include <fftw3.h>
 
 #include "moving_load_impl.h"
 
 #define CHUNK 16 /* lattice rows per chunk */
+/* The lattice's ring, in units: its images are this far away, where the
+ * slowest wave of the reference track has decayed by ≥ 55 dB (4.6 dB per
+ * unit near the pinned–pinned frequency, docs/MOVING.md). */
+#define DOPPLER_RING_MIN 12
 
 typedef struct {
     const st_track *t;
-    double speed, delta, dk, period;
+    double speed, delta, dk, period, phi;
     const double *x0;
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
@@ -111,7 +116,9 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
                             double complex *cm, st_error *err)
 {
     size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
-    double f = ((double)i + 0.5) * d->delta;
+    double f = ((double)i + d->phi) * d->delta;
+    if (f == 0.0)
+        f = ST_FREQ_STATIC_REL * d->delta; /* the static row, just above 0 */
     int rc = st_wave_load_periodic(d->t, f, -d->Q * d->dk, d->dk, nk, w->pts,
                                    nx, w->ws, w->u, w->phase, err);
     if (rc != ST_OK)
@@ -158,10 +165,12 @@ static void row_terms(const dop *d, size_t i, const double complex *c,
         long k = (long)i - q; /* moving term of Ω_k = ω_i − vκ_q */
         if (k >= 0 && k < (long)d->ni)
             add_term(d, buf, k0, k, q, cq, 1.0, 0);
-        /* the row's mirror at −ω_i is row −i−1: its κ is −κ_q, and it is
-         * the moving term of Ω_k, k = −i−1 + q */
-        long km = -(long)i - 1 + q;
-        if (km >= 0 && km < (long)d->ni)
+        /* the row's mirror at −ω_i is row −i−1 (grid (i + ½)δ) or −i (grid
+         * iδ, where row 0 is its own mirror): its κ is −κ_q, and it is the
+         * moving term of Ω_k, k = mirror + q */
+        int half = d->phi != 0.0;
+        long km = -(long)i - half + q;
+        if ((half || i > 0) && km >= 0 && km < (long)d->ni)
             add_term(d, buf, k0, km, q, cq, 1.0, 1);
         /* quasi-stationary term of Ω_i at κ_q, where its moving partner
          * (row i + q) lies in the band */
@@ -171,15 +180,31 @@ static void row_terms(const dop *d, size_t i, const double complex *c,
 }
 
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
-                       size_t nw, int N, int n_xi, double delta, size_t ni,
-                       double kappa_max, double complex *coef, st_error *err)
+                       size_t nw, int N, int n_xi, double delta, double phi,
+                       size_t ni, double kappa_max, double complex *coef,
+                       st_error *err)
 {
     const st_case *c = st_track_case(t);
-    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
+    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0) ||
+        (phi != 0.0 && phi != 0.5))
         ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
                  "speed > 0 and kappa_max > 0");
-    dop d = {t, speed, delta, 2.0 * M_PI * delta / speed,
-             st_case_period(c), x0, nw, ni, 0, N, n_xi, 0, NULL, 0, NULL, NULL};
+    /* The lattice is a ring of v/δ (m_sub units); when the output grid is
+     * too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
+     * only every r-th Ω (offset off) is kept: r odd keeps the (k + ½) grid
+     * on the finer one. */
+    double L = st_case_period(c);
+    long ring = (long)floor(speed / (delta * L) + 0.5);
+    if (ring < 1)
+        ring = 1;
+    long r = 1;
+    while (r * ring < DOPPLER_RING_MIN)
+        r += phi != 0.0 ? 2 : 1;
+    long off = phi != 0.0 ? (r - 1) / 2 : 0;
+    double dd = delta / (double)r;
+    size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
+    dop d = {t, speed, dd, 2.0 * M_PI * dd / speed, L, phi, x0, nw, ni_in,
+             0, N, n_xi, 0, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -213,17 +238,21 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     for (int q = -d.Q; q <= d.Q; q++)
         for (size_t u = 0; u < d.nu; u++)
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
-                delta / speed * cexp(-I * q * d.dk * sep[u]);
+                dd / speed * cexp(-I * q * d.dk * sep[u]);
     free(sep);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
-    d.n_rows = (size_t)floor(flim / delta - 0.5) + 1;
-    if (d.n_rows > ni + (size_t)d.Q)
-        d.n_rows = ni + (size_t)d.Q; /* no Ω_k < ni reaches further */
+    d.n_rows = (size_t)floor(flim / dd - phi) + 1;
+    if (d.n_rows > ni_in + (size_t)d.Q)
+        d.n_rows = ni_in + (size_t)d.Q; /* no Ω_k < ni reaches further */
     size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1), nu = d.nu;
     size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
     size_t span = CHUNK + 2 * (size_t)d.Q; /* Ω reached by a chunk */
     int bad = 0;
     st_error first = {0};
+    /* BLAS inside the parallel loop runs on its thread alone: OpenBLAS's own
+     * threads on top of OpenMP's would oversubscribe the cores */
+    int blas_threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
 #pragma omp parallel
     {
         dop_ws w;
@@ -249,9 +278,10 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                      * chunks; the buffer covers [k0, k0 + span) */
                     for (size_t s = 0; s < span; s++) {
                         long k = k0 + (long)s;
-                        if (k < 0 || k >= (long)ni)
+                        if (k < off || k >= (long)ni_in || (k - off) % r)
                             continue;
-                        double complex *dst = coef + (size_t)k * nm * n2;
+                        double complex *dst =
+                            coef + (size_t)((k - off) / r) * nm * n2;
                         const double complex *src = w.buf + s * nm * nu;
                         for (size_t mi = 0; mi < nm; mi++)
                             for (size_t z = 0; z < n2; z++)
@@ -270,6 +300,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         }
         ws_free(&w);
     }
+    openblas_set_num_threads(blas_threads);
     free(d.ph), free(d.eq), free(d.pair);
     if (bad) {
         if (err)

@@ -337,8 +337,7 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
     if (rc == ST_OK && !o->quasi_static)
         rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N,
                                 o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
-                                m->delta,
-                                m->ni, o->kappa_max > 0.0 ? o->kappa_max
+                                m->delta, 0.5, m->ni, o->kappa_max > 0.0 ? o->kappa_max
                                                           : ST_DOPPLER_KAPPA_MAX,
                                 m->coef, err);
     free(x0);
@@ -411,7 +410,8 @@ void st_moving_psd(const st_moving *m, const double *sr, double *psd)
  * is dropped and a_n(0) P_0 drives the others:
  *     (A_W(nω_L) + A_C) F_n + Σ_{n'≠0} a_{n−n'}(n'ω_L) F_n' = −a_n(0) P_0 1.
  * The static receptance a_n(0) is taken at FREQ_STATIC_REL f_L. */
-#define FREQ_STATIC_REL 1e-6
+#define FREQ_STATIC_REL ST_FREQ_STATIC_REL
+#define PARAMETRIC_RING_MIN 12
 
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err)
@@ -455,6 +455,30 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                           coef + q * nm(&m) * n2, NULL, err);
         if (rc == ST_OK && q > 0)
             rc = st_vehicle_receptance(veh, f, aw + q * n2, err);
+    }
+    if (rc == ST_OK && !o->quasi_static) {
+        /* The Doppler correction on the grid q f_L / M: its lattice is a
+         * ring of M units, so M must be large enough for the track's
+         * waves to die out over M units (docs/MOVING.md). */
+        int M = (int)floor(m.fL / c->solver.df + 0.5);
+        if (M < PARAMETRIC_RING_MIN)
+            M = PARAMETRIC_RING_MIN;
+        size_t ni = (size_t)(2 * m.N) * (size_t)M + 1;
+        double complex *corr = calloc(ni * nm(&m) * n2, sizeof *corr);
+        if (!corr)
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of "
+                              "memory");
+        else
+            rc = st_doppler_correct(t, m.speed, x0, nw, m.N,
+                                    o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N),
+                                    m.fL / M, 0.0, ni,
+                                    o->kappa_max > 0.0 ? o->kappa_max
+                                                       : ST_DOPPLER_KAPPA_MAX,
+                                    corr, err);
+        for (size_t q = 0; rc == ST_OK && q < ncf; q++)
+            for (size_t z = 0; z < nm(&m) * n2; z++)
+                coef[q * nm(&m) * n2 + z] += corr[q * (size_t)M * nm(&m) * n2 + z];
+        free(corr);
     }
     /* a_m at the signed multiple q of f_L */
 #define COEF(q, mm) (coef + ((size_t)((q) < 0 ? -(q) : (q)) * nm(&m) + \

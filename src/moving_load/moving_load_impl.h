@@ -75,11 +75,15 @@ int st_rough_file_load(const st_case *c, int alone, st_rough_source *s,
                        st_error *err);
 
 /* doppler.c: add to the quasi-stationary receptance harmonics coef
- * (ni × (4N+1) × nw², as moving.c keeps them, at (i + ½)δ) the Doppler
- * correction of the moving-load Green's function, wavenumbers |κ| ≤
- * kappa_max (rad/m), positions x0 of the wheels at t = 0. */
+ * (ni × (4N+1) × nw², as moving.c keeps them, at (i + phi)δ, phi = ½ or 0)
+ * the Doppler correction of the moving-load Green's function, wavenumbers
+ * |κ| ≤ kappa_max (rad/m), positions x0 of the wheels at t = 0. */
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
-                       size_t nw, int N, int n_xi, double delta, size_t ni,
-                       double kappa_max, double complex *coef, st_error *err);
+                       size_t nw, int N, int n_xi, double delta, double phi,
+                       size_t ni, double kappa_max, double complex *coef,
+                       st_error *err);
+
+/* A static receptance is taken at this fraction of the grid step. */
+#define ST_FREQ_STATIC_REL 1e-6
 
 #endif /* MOVING_LOAD_IMPL_H */

@@ -82,7 +82,9 @@ static int lines(const st_track *t, st_vehicle *veh, int N, size_t j,
                  st_error *err)
 {
     size_t nw = st_vehicle_n_wheels(veh);
-    st_moving_opts o = {.harmonics = N};
+    const st_case *c = st_track_case(t);
+    st_moving_opts o = {.harmonics = N, .quasi_static = !c->solver.doppler,
+                        .kappa_max = c->solver.kappa_max};
     double complex *Fn = malloc((size_t)(2 * N + 1) * nw * sizeof *Fn);
     if (!Fn)
         ST_ERROR(err, ST_ENOMEM, "prediction: out of memory");
