@@ -62,53 +62,52 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The moving-formulation force PSD under the roughness band of o, on a
- * grid of step df. */
+/* The moving-formulation PSDs of the contact force and of the rail
+ * deflection under the contact (st_td_predict: u_n = r δ_n0 − (A_W F_n)
+ * − F_n/k_H, its acceleration PSD divided by ω⁴) under the roughness band
+ * of o, on a grid of step df. */
 static int fd_spectrum(const st_case *c0, const st_td_opts *o, double df,
-                       spectrum *s)
+                       spectrum *s, spectrum *su)
 {
     st_case c = *c0;
     double fL = c.vehicle.speed / st_case_period(&c);
     c.solver.fmax = o->rough_fmax + (N_HARM + 1) * fL;
     st_error e;
     st_track *t = NULL;
-    st_roughness *r = NULL;
-    st_moving *m = NULL;
-    st_moving_opts mo = {.harmonics = N_HARM};
+    st_td_prediction *p = NULL;
     double t0 = now();
-    if (st_track_alloc(&c, &t, &e) || st_roughness_alloc(&c, &r, &e) ||
-        st_moving_solve(t, &mo, o->rough_fmax, df, &m, &e)) {
+    if (st_track_alloc(&c, &t, &e) ||
+        st_td_predict(t, N_HARM, o->rough_fmax, df, o->rough_fmin, 0, &p, &e)) {
         st_test_true(0, "frequency domain: %s", e.msg);
-        st_moving_free(m), st_roughness_free(r), st_track_free(t);
+        st_track_free(t);
         return 1;
     }
-    size_t nk = st_moving_n_freq(m);
-    double *sr = malloc(nk * sizeof *sr);
     st_test_note("frequency domain: moving formulation, %d harmonics, %zu "
-                 "frequencies up to %g Hz in %.2f s", N_HARM, nk, o->rough_fmax,
-                 now() - t0);
-    s->n = nk;
-    s->f = malloc(nk * sizeof *s->f);
-    s->psd = malloc(nk * sizeof *s->psd);
-    for (size_t k = 0; k < nk; k++) {
-        double f = st_moving_freq(m, k);
-        s->f[k] = f;
-        sr[k] = (f >= o->rough_fmin && f <= o->rough_fmax)
-                    ? st_roughness_psd_f(r, f, c.vehicle.speed) : 0.0;
+                 "frequencies up to %g Hz in %.2f s", N_HARM, p->n,
+                 o->rough_fmax, now() - t0);
+    s->n = su->n = p->n;
+    s->f = malloc(p->n * sizeof *s->f);
+    s->psd = malloc(p->n * sizeof *s->psd);
+    su->f = malloc(p->n * sizeof *su->f);
+    su->psd = malloc(p->n * sizeof *su->psd);
+    for (size_t k = 0; k < p->n; k++) {
+        double w2 = pow(2 * M_PI * p->f[k], 2);
+        s->f[k] = su->f[k] = p->f[k];
+        s->psd[k] = p->force_psd[k];
+        su->psd[k] = p->accel_psd[k] / (w2 * w2);
     }
-    st_moving_psd(m, sr, s->psd);
-    free(sr);
-    st_moving_free(m), st_roughness_free(r), st_track_free(t);
+    st_td_prediction_free(p);
+    st_track_free(t);
     return 0;
 }
 
-static int td_spectrum(const st_td_result *res, size_t seg, spectrum *s,
-                       size_t *segs)
+static int td_spectrum(const st_td_result *res, const double *x, size_t seg,
+                       spectrum *s, size_t *segs)
 {
     st_error e;
     s->psd = malloc((seg / 2 + 1) * sizeof *s->psd);
     s->f = malloc((seg / 2 + 1) * sizeof *s->f);
-    if (st_welch_psd(res->force, res->n, res->dt, seg, s->psd, &s->n, &e)) {
+    if (st_welch_psd(x, res->n, res->dt, seg, s->psd, &s->n, &e)) {
         st_test_true(0, "welch: %s", e.msg);
         return 1;
     }
@@ -166,40 +165,53 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
                  o->run_in + o->duration, res->seconds);
     if (csv && write_record(res, csv))
         st_test_true(0, "%s: cannot write %s", what, csv);
-    spectrum td = {0}, fd = {0};
+    spectrum td = {0}, fd = {0}, tdu = {0}, fdu = {0};
     size_t segs = 0;
-    if (td_spectrum(res, seg, &td, &segs) || fd_spectrum(c, o, df, &fd)) {
+    if (td_spectrum(res, res->force, seg, &td, &segs) ||
+        td_spectrum(res, res->rail_u, seg, &tdu, &segs) ||
+        fd_spectrum(c, o, df, &fd, &fdu)) {
         spectrum_free(&td), spectrum_free(&fd), st_td_result_free(res);
+        spectrum_free(&tdu), spectrum_free(&fdu);
         return;
     }
-    double worst = 0, worst_fc = 0, worst_sd = 0, sd_max = 0;
-    for (int k = k_lo; k <= k_hi; k++) {
-        double fc = st_third_octave_centre(k);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
-        double bt = st_band_integral(td.f, td.psd, td.n, lo, hi);
-        double bf = st_band_integral(fd.f, fd.psd, fd.n, lo, hi);
-        double d = 10 * log10(bt / bf);
-        /* relative std of a band of a Welch estimate ≈ 1/sqrt(K bins) */
-        double bins = (hi - lo) * (double)seg * res->dt;
-        double sd = 10 * log10(1 + 1 / sqrt((double)segs * bins));
-        sd_max = fmax(sd_max, sd);
-        st_test_note("%s: band %7.2f Hz: time %.4e, frequency %.4e N^2, "
-                     "diff %+.2f dB (stat. %.2f dB)", what, fc, bt, bf, d, sd);
-        if (fabs(d) > fabs(worst))
-            worst = d, worst_fc = fc, worst_sd = sd;
+    static const char *qty[2] = {"contact-force", "rail-deflection (under "
+                                 "the contact)"};
+    for (int iq = 0; iq < 2; iq++) {
+        const spectrum *a = iq ? &tdu : &td, *b = iq ? &fdu : &fd;
+        double worst = 0, worst_fc = 0, worst_sd = 0, sd_max = 0;
+        for (int k = k_lo; k <= k_hi; k++) {
+            double fc = st_third_octave_centre(k);
+            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+            double bt = st_band_integral(a->f, a->psd, a->n, lo, hi);
+            double bf = st_band_integral(b->f, b->psd, b->n, lo, hi);
+            double d = 10 * log10(bt / bf);
+            /* relative std of a band of a Welch estimate ≈ 1/sqrt(K bins) */
+            double bins = (hi - lo) * (double)seg * res->dt;
+            double sd = 10 * log10(1 + 1 / sqrt((double)segs * bins));
+            sd_max = fmax(sd_max, sd);
+            st_test_note("%s, %s: band %7.2f Hz: time %.4e, frequency %.4e, "
+                         "diff %+.2f dB (stat. %.2f dB)", what, qty[iq], fc,
+                         bt, bf, d, sd);
+            if (fabs(d) > fabs(worst))
+                worst = d, worst_fc = fc, worst_sd = sd;
+        }
+        if (iq == 0)
+            last_worst = worst;
+        if (assert)
+            st_test_le(fabs(worst), 1.0, "%s: worst 1/3-octave band %.0f-%.0f "
+                       "Hz of the %s PSD, |time domain - moving formulation| "
+                       "(dB), at %.1f Hz (%zu Welch segments, stat. error "
+                       "there %.2f dB, at most %.2f dB)", what,
+                       st_third_octave_centre(k_lo),
+                       st_third_octave_centre(k_hi), qty[iq], worst_fc, segs,
+                       worst_sd, sd_max);
+        else
+            st_test_note("%s: NOT ASSERTED: %s worst band %+.2f dB at %.1f Hz "
+                         "(stat. %.2f dB)", what, qty[iq], worst, worst_fc,
+                         worst_sd);
     }
-    last_worst = worst;
-    if (assert)
-        st_test_le(fabs(worst), 1.0, "%s: worst 1/3-octave band %.0f-%.0f Hz "
-                   "of the contact-force PSD, |time domain - moving "
-                   "formulation| (dB), at %.1f Hz (%zu Welch segments, stat. "
-                   "error there %.2f dB, at most %.2f dB)", what,
-                   st_third_octave_centre(k_lo), st_third_octave_centre(k_hi),
-                   worst_fc, segs, worst_sd, sd_max);
-    else
-        st_test_note("%s: NOT ASSERTED: worst band %+.2f dB at %.1f Hz "
-                     "(stat. %.2f dB)", what, worst, worst_fc, worst_sd);
     spectrum_free(&td), spectrum_free(&fd), st_td_result_free(res);
+    spectrum_free(&tdu), spectrum_free(&fdu);
 }
 
 /* Windowed DFT amplitude of x at f (Hann: exact for a line far from the
@@ -403,7 +415,7 @@ int main(void)
     make_case(&c, 1);
     o = st_td_defaults();
     o.dynamic_only = 1;
-    o.n_el = 4, o.n_units = 9, o.end_units = 2, o.duration = 3.0;
+    o.n_el = 4, o.n_units = 9, o.end_units = 2, o.duration = 6.0;
     rough_agreement(&c, &o, 16384, 1.0, -17, 0, 1, "beam bed 25 MPa/m, 300 km/h", NULL);
     return st_test_summary();
 }
