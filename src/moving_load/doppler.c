@@ -155,27 +155,69 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
     }
 }
 
-/* Contributions of lattice row i (its p_m in c) to buf (Ω from k0). */
+/* Mirror and quasi-stationary terms of lattice row i (its p_m in c) into
+ * buf (Ω from k0).  The quasi-stationary terms all go to Ω_i: one matrix
+ * product over κ, (nu × nk)(nk × nm). */
 static void row_terms(const dop *d, size_t i, const double complex *c,
                       double complex *buf, long k0)
 {
-    size_t nm = nmh(d);
+    size_t nm = nmh(d), nu = d->nu;
+    int half = d->phi != 0.0;
     for (int q = -d->Q; q <= d->Q; q++) {
-        const double complex *cq = c + (size_t)(q + d->Q) * nm;
-        long k = (long)i - q; /* moving term of Ω_k = ω_i − vκ_q */
-        if (k >= 0 && k < (long)d->ni)
-            add_term(d, buf, k0, k, q, cq, 1.0, 0);
         /* the row's mirror at −ω_i is row −i−1 (grid (i + ½)δ) or −i (grid
          * iδ, where row 0 is its own mirror): its κ is −κ_q, and it is the
          * moving term of Ω_k, k = mirror + q */
-        int half = d->phi != 0.0;
         long km = -(long)i - half + q;
         if ((half || i > 0) && km >= 0 && km < (long)d->ni)
-            add_term(d, buf, k0, km, q, cq, 1.0, 1);
-        /* quasi-stationary term of Ω_i at κ_q, where its moving partner
-         * (row i + q) lies in the band */
-        if (i < d->ni && (long)i + q < (long)d->n_rows)
-            add_term(d, buf, k0, (long)i, q, cq, -1.0, 0);
+            add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm, 1.0, 1);
+    }
+    if (i >= d->ni)
+        return;
+    /* quasi-stationary term of Ω_i at κ_q, where its moving partner (row
+     * i + q) lies in the band: q < n_rows − i */
+    long nq = (long)d->n_rows - (long)i + d->Q;
+    if (nq > 2 * d->Q + 1)
+        nq = 2 * d->Q + 1;
+    if (nq <= 0)
+        return;
+    const double complex mone = -1.0, one = 1.0;
+    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
+                (int)nq, &mone, d->eq, (int)nu, c, (int)nm, &one,
+                buf + (size_t)((long)i - k0) * nm * nu, (int)nu);
+}
+
+/* Moving terms of the chunk's rows [i0, i1) (their p_m in cm, nk × nm
+ * each): Ω_k receives row i at κ_q, q = i − k.  Target by target, so that
+ * each Ω's block stays in cache while its ≤ CHUNK terms are added. */
+static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
+                               const double complex *cm, double complex *buf,
+                               long k0)
+{
+    size_t nm = nmh(d), nu = d->nu, nk = (size_t)(2 * d->Q + 1);
+    long klo = (long)i0 - d->Q, khi = (long)i1 + d->Q;
+    if (klo < 0)
+        klo = 0;
+    if (khi > (long)d->ni)
+        khi = (long)d->ni;
+    for (long k = klo; k < khi; k++) {
+        double *out = (double *)(buf + (size_t)(k - k0) * nm * nu);
+        long ia = k - d->Q > (long)i0 ? k - d->Q : (long)i0;
+        long ib = k + d->Q + 1 < (long)i1 ? k + d->Q + 1 : (long)i1;
+        for (long i = ia; i < ib; i++) {
+            long q = i - k;
+            const double complex *c =
+                cm + ((size_t)(i - (long)i0) * nk + (size_t)(q + d->Q)) * nm;
+            const double *e = (const double *)(d->eq + (size_t)(q + d->Q) * nu);
+            for (size_t mi = 0; mi < nm; mi++) {
+                double cr = creal(c[mi]), ci = cimag(c[mi]);
+                double *o = out + 2 * mi * nu;
+                for (size_t u = 0; u < nu; u++) {
+                    double er = e[2 * u], ei = e[2 * u + 1];
+                    o[2 * u] += cr * er - ci * ei;
+                    o[2 * u + 1] += cr * ei + ci * er;
+                }
+            }
+        }
     }
 }
 
@@ -270,6 +312,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                     if (rc == ST_OK)
                         row_terms(&d, i, cm, w.buf, k0);
                 }
+                if (rc == ST_OK)
+                    chunk_moving_terms(&d, i0, i1, w.cm, w.buf, k0);
             }
 #pragma omp ordered
             {

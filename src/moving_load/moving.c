@@ -135,7 +135,7 @@ static int hill_solve(const st_moving *m, size_t k, double complex *H,
 /* Positions per period for the Doppler correction: the same rule with a
  * lower floor, since only the correction (a few per cent of the
  * receptance) carries its aliasing (docs/MOVING.md). */
-#define N_XI_DOPPLER_MIN 96
+#define N_XI_DOPPLER_MIN 64
 
 static int auto_n_xi_doppler(const st_track *t, int N)
 {
