@@ -27,6 +27,12 @@ done
 "$exe" force $ref --formulation moving -o "$out/force_moving.csv" \
     --plot "$out/force_moving.png"
 "$exe" force cases/crts3_damping.ini -o "$out/force_stationary_damping.csv"
+# The soft layer at speed: the moving-load Green's function against the
+# quasi-stationary receptance (docs/MOVING.md).
+"$exe" force cases/crts3_damping.ini --formulation moving \
+    -o "$out/force_moving_damping.csv" --plot "$out/force_moving_damping.png"
+"$exe" force cases/crts3_damping.ini --formulation moving \
+    --set solver.doppler=quasi-static -o "$out/force_moving_damping_qs.csv"
 
 # Coupled modes of the wheel on the finite track, stiff and soft layer.
 "$exe" modes $ref -o "$out/modes_geotextile.csv" --plot "$out/modes_geotextile.png"
@@ -109,8 +115,26 @@ sum="$out/summary.md"
         l=$(grep '^# summary: wheel 1:' "$out/force_$f.csv" | sed 's/# summary: wheel 1: //')
         echo "| $f | $(echo "$l" | sed 's/ over.*//; s/rms force //') | $(echo "$l" | sed 's/.*peak |F\/r| = //') |"
     done
-    l=$(grep '^# summary: wheel 1:' "$out/force_stationary_damping.csv" | sed 's/# summary: wheel 1: //')
-    echo "| stationary, damping mat 25 MPa/m | $(echo "$l" | sed 's/ over.*//; s/rms force //') | $(echo "$l" | sed 's/.*peak |F\/r| = //') |"
+    for f in stationary_damping:"stationary, damping mat 25 MPa/m" \
+             moving_damping:"moving, damping mat 25 MPa/m" \
+             moving_damping_qs:"moving, damping mat, quasi-stationary receptance (no Doppler)"; do
+        l=$(grep '^# summary: wheel 1:' "$out/force_${f%%:*}.csv" | sed 's/# summary: wheel 1: //')
+        echo "| ${f#*:} | $(echo "$l" | sed 's/ over.*//; s/rms force //') | $(echo "$l" | sed 's/.*peak |F\/r| = //') |"
+    done
+    echo
+    echo "The moving formulation uses the moving-load Green's function of the periodic"
+    echo "track (Doppler shift and the track's memory of a passed load). One-third-octave"
+    echo "force levels of wheel 1 on the damping mat, with and without it (dB re 1 N):"
+    echo
+    echo "| band (Hz) | moving-load Green's function | quasi-stationary |"
+    echo "|---|---|---|"
+    a=$(grep '^# third-octave force levels, wheel 1' "$out/force_moving_damping.csv" | sed 's/.*): //')
+    b=$(grep '^# third-octave force levels, wheel 1' "$out/force_moving_damping_qs.csv" | sed 's/.*): //')
+    for band in 19.69 24.8 31.25 39.37 49.61 62.5 78.75 99.21; do
+        la=$(echo "$a" | tr ' ' '\n' | awk -F: -v b=$band '$1 == b {print $2}')
+        lb=$(echo "$b" | tr ' ' '\n' | awk -F: -v b=$band '$1 == b {print $2}')
+        echo "| $band | $la | $lb |"
+    done
     echo
     echo "Parametric excitation of the static load on a smooth rail (moving formulation),"
     echo "wheel 1, line amplitude 2|F_n| (N):"
@@ -142,7 +166,7 @@ sum="$out/summary.md"
         awk -F, '{printf "| %.4g | %s | %.0f | %.1f | %.2f | %.2f |\n", $1, $2, $3, $4, $5, $6}'
     echo
     echo "Figures: receptance_isolating_layers.png, receptance_mid.png, slab_modes.png,"
-    echo "force_stationary.png, force_moving.png, modes_geotextile.png, modes_damping.png,"
+    echo "force_stationary.png, force_moving.png, force_moving_damping.png, modes_geotextile.png, modes_damping.png,"
     echo "power.png, power_vs_damping.png, coupling_map.png, sweep_isolating_layer.png."
 } > "$sum"
 echo "slabtrack: wrote $(ls "$out" | wc -l) files; summary in $sum"
