@@ -33,6 +33,22 @@ done
     -o "$out/force_moving_damping.csv" --plot "$out/force_moving_damping.png"
 "$exe" force cases/crts3_damping.ini --formulation moving \
     --set solver.doppler=quasi-static -o "$out/force_moving_damping_qs.csv"
+if command -v gnuplot >/dev/null 2>&1; then
+    gnuplot <<EOF
+set terminal pngcairo size 900,540 font ",11"
+set output "$out/doppler_damping.png"
+set datafile separator ","
+set logscale xy
+set xrange [5:300]
+set grid
+set key top left
+set xlabel "frequency (Hz)"
+set ylabel "contact-force PSD, wheel 1 (N^2/Hz)"
+set title "Damping mat 25 MPa/m, 300 km/h: moving formulation with and without the Doppler effect"
+plot "$out/force_moving_damping.csv" using 1:4 with lines lw 2 title "moving-load Green's function", \
+     "$out/force_moving_damping_qs.csv" using 1:4 with lines lw 1 dt 2 title "quasi-stationary receptance"
+EOF
+fi
 
 # Coupled modes of the wheel on the finite track, stiff and soft layer.
 "$exe" modes $ref -o "$out/modes_geotextile.csv" --plot "$out/modes_geotextile.png"
@@ -166,7 +182,7 @@ sum="$out/summary.md"
         awk -F, '{printf "| %.4g | %s | %.0f | %.1f | %.2f | %.2f |\n", $1, $2, $3, $4, $5, $6}'
     echo
     echo "Figures: receptance_isolating_layers.png, receptance_mid.png, slab_modes.png,"
-    echo "force_stationary.png, force_moving.png, force_moving_damping.png, modes_geotextile.png, modes_damping.png,"
+    echo "force_stationary.png, force_moving.png, force_moving_damping.png, doppler_damping.png, modes_geotextile.png, modes_damping.png,"
     echo "power.png, power_vs_damping.png, coupling_map.png, sweep_isolating_layer.png."
 } > "$sum"
 echo "slabtrack: wrote $(ls "$out" | wc -l) files; summary in $sum"
