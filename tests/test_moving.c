@@ -12,6 +12,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+
+#include <omp.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
@@ -373,11 +376,84 @@ static void test_doppler_exact(void)
     st_track_free(t);
 }
 
+/* The Doppler correction is summed chunk by chunk in a fixed order: one
+ * thread and two threads give the same bits.  And as v -> 0 it vanishes:
+ * the exact and quasi-stationary receptance harmonics coincide. */
+static void test_doppler_threads_and_low_speed(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_BEAM;
+    c.isolating_layer.k = 25e6;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    c.solver.fmax = 600.0;
+    st_track *t = track_of(&c);
+    if (!t)
+        return;
+    st_moving *m[2] = {NULL, NULL};
+    st_error e;
+    for (int nt = 1; nt <= 2; nt++) {
+        omp_set_num_threads(nt);
+        st_moving_opts o = {.harmonics = 4};
+        if (st_moving_solve(t, &o, 300.0, 1.0, &m[nt - 1], &e) != ST_OK) {
+            st_test_true(0, "moving formulation: %s", e.msg);
+            break;
+        }
+    }
+    omp_set_num_threads(2);
+    if (m[0] && m[1]) {
+        size_t diff = 0, n = 0;
+        for (size_t k = 0; k < st_moving_n_freq(m[0]); k++)
+            for (int mm = -8; mm <= 8; mm++, n++) {
+                double complex a = st_moving_receptance(m[0], k, mm, 0, 0);
+                double complex b = st_moving_receptance(m[1], k, mm, 0, 0);
+                diff += memcmp(&a, &b, sizeof a) != 0;
+            }
+        st_test_true(diff == 0, "Doppler correction, damping mat 300 km/h: 1 "
+                     "thread and 2 threads give identical receptance "
+                     "harmonics (%zu of %zu differ)", diff, n);
+    }
+    st_moving_free(m[0]), st_moving_free(m[1]);
+    /* low speed: relative size of the correction of B_0, 5-80 Hz (the slab
+     * bounce and P2 on the mat) */
+    static const double v[2] = {10.0, 5.0};
+    double worst[2] = {0, 0};
+    for (int iv = 0; iv < 2; iv++) {
+        st_case cv = c;
+        cv.vehicle.speed = v[iv];
+        st_track *tv = track_of(&cv);
+        st_moving *mq = NULL, *me = NULL;
+        st_moving_opts oq = {.harmonics = 4, .quasi_static = 1};
+        st_moving_opts oe = {.harmonics = 4};
+        if (!tv || st_moving_solve(tv, &oq, 300.0, 1.0, &mq, &e) != ST_OK ||
+            st_moving_solve(tv, &oe, 300.0, 1.0, &me, &e) != ST_OK) {
+            st_test_true(0, "moving formulation at %g m/s: %s", v[iv], e.msg);
+        } else {
+            for (size_t k = 0; k < st_moving_n_freq(me); k++) {
+                if (st_moving_freq(me, k) < 5.0)
+                    continue;
+                double complex a = st_moving_receptance(me, k, 0, 0, 0);
+                double complex b = st_moving_receptance(mq, k, 0, 0, 0);
+                worst[iv] = fmax(worst[iv], cabs(a - b) / cabs(b));
+            }
+        }
+        st_moving_free(mq), st_moving_free(me), st_track_free(tv);
+    }
+    st_test_note("damping mat, 5-80 Hz: max |B_0 - a_0|/|a_0| (Doppler "
+                 "correction) %.2e at 10 m/s, %.2e at 5 m/s", worst[0],
+                 worst[1]);
+    st_test_true(worst[1] <= 0.5 * worst[0], "v -> 0: the Doppler correction "
+                 "falls at least linearly with the speed (%.2e at 10 m/s, "
+                 "%.2e at 5 m/s)", worst[0], worst[1]);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     test_doppler();
     test_doppler_exact();
+    test_doppler_threads_and_low_speed();
     test_parametric_rigid();
     test_convergence();
     test_low_speed();
