@@ -21,7 +21,7 @@ static const char usage[] =
     "f_L = v/L_u, m = round(f_L/df), and the # lines give the parametric\n"
     "excitation of the static load on a smooth rail at n f_L.  The track's\n"
     "response is the moving-load Green's function (Doppler shift and the\n"
-    "track's memory of a passed load, |kappa| <= solver.kappa_max); \n"
+    "track's memory of a passed load, |kappa| <= solver.kappa_max);\n"
     "--set solver.doppler=quasi-static takes the receptance at the force's\n"
     "own frequency instead (faster; wrong on soft layers at speed).\n"
     "Columns: freq_hz, then w<j>_re, w<j>_im, w<j>_psd per wheel j = 1..N\n"
