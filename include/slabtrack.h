@@ -491,6 +491,14 @@ double complex st_moving_force(const st_moving *m, size_t k, int n, size_t j);
 /* Force PSD per wheel at the Ω_k (nk × nw), every sideband of every
  * roughness component summed, from the roughness PSD sr[k] at Ω_k. */
 void st_moving_psd(const st_moving *m, const double *sr, double *psd);
+/* Track-bed power under the moving formulation: one-sided PSD (W/Hz, one
+ * rail side, like st_track_power) at the Ω_k of the power flowing into
+ * the track bed + isolating layer over the whole infinite track, from the
+ * roughness PSD sr[k] at Ω_k; the moving-load Green's function over
+ * |κ| ≤ kappa_max (0: ST_DOPPLER_KAPPA_MAX).  docs/POWER.md. */
+int st_moving_bed_psd(const st_track *t, const st_moving *m,
+                      const double *sr, double kappa_max, double *psd,
+                      st_error *err);
 /* Parametric excitation on a smooth rail: the contact force of every wheel
  * is P_0 + Σ_{n≠0} F_n e^{i n 2π f_L t}; Fn[(n + N) n_w + j] for
  * n = −N..N (Fn at n = 0 is P_0).  The line at n f_L has the amplitude

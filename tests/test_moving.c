@@ -448,12 +448,101 @@ static void test_doppler_threads_and_low_speed(void)
     st_track_free(t);
 }
 
+/* Track-bed power under the moving formulation (st_moving_bed_psd) in the
+ * limit v -> 0: the power of a wheel crawling over the track equals the
+ * span average of the stationary bed power (st_track_power, validated
+ * against the long finite model in test_power_flow.c) of the stationary
+ * force at each position, band by band. */
+static void test_moving_bed_power_low_speed(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_BEAM;
+    c.isolating_layer.k = 25e6;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    c.vehicle.speed = 1.0;
+    double f_top = 60.0;
+    c.solver.fmax = f_top + 20.0;
+    st_track *t = track_of(&c);
+    if (!t)
+        return;
+    st_moving_opts o = {.harmonics = 6};
+    st_moving *m = NULL;
+    st_vehicle *veh = NULL;
+    st_error e;
+    if (st_moving_solve(t, &o, f_top, 1.0, &m, &e) != ST_OK ||
+        st_vehicle_alloc(&c, &veh, &e) != ST_OK) {
+        st_test_true(0, "moving bed power: %s", e.msg);
+        st_moving_free(m), st_track_free(t);
+        return;
+    }
+    size_t nk = st_moving_n_freq(m);
+    double *sr = malloc(nk * sizeof *sr), *ps = malloc(nk * sizeof *ps);
+    for (size_t k = 0; k < nk; k++)
+        sr[k] = 1e-12;
+    int rc = st_moving_bed_psd(t, m, sr, 0.0, ps, &e);
+    st_test_true(rc == ST_OK, "moving bed power computed (%s)",
+                 rc ? e.msg : "ok");
+    double kc = st_contact_stiffness(&c, st_vehicle_static_load(veh));
+    st_rec_ws *ws = st_rec_ws_alloc(t, 1);
+    const int NX = 54;
+    double L = st_case_period(&c), worst = 0.0;
+    /* bands clear of the top of the solved range (60 Hz), where the
+     * sidebands of components above it are missing */
+    static const double band[4][2] = {{10, 20}, {20, 30}, {30, 45}, {45, 55}};
+    for (int b = 0; rc == ST_OK && b < 4; b++) {
+        double pm = 0.0, pst = 0.0;
+        for (size_t k = 0; k < nk; k++) {
+            double f = st_moving_freq(m, k);
+            if (f < band[b][0] || f >= band[b][1])
+                continue;
+            pm += ps[k] * st_moving_df(m);
+            double mean = 0.0;
+            for (int q = 0; q < NX; q++) {
+                st_point p = {c.vehicle.wheel_x + L * q / NX, ST_RAIL_LEFT};
+                double complex a, aw;
+                st_power_parts pp;
+                if (st_receptance_eval(t, f, ST_LOAD_SYMMETRIC, &p, 1, &p, 1,
+                                       ws, &a, &e) ||
+                    st_vehicle_receptance(veh, f, &aw, &e)) {
+                    rc = 1;
+                    break;
+                }
+                double complex F = 1.0 / (aw + 1.0 / kc + a);
+                if (st_track_power(t, f, &p, &F, 1, 0.0, ws, &pp, &e)) {
+                    rc = 1;
+                    break;
+                }
+                mean += pp.bed / NX;
+            }
+            /* harmonic of mean square S_r df: |amplitude|² = 2 S_r df */
+            pst += 2.0 * sr[k] * mean * st_moving_df(m);
+        }
+        double rel = fabs(pm - pst) / pst;
+        st_test_note("bed power at 1 m/s, %g-%g Hz: moving %.5e W, span "
+                     "average of stationary %.5e W, rel. difference %.1e",
+                     band[b][0], band[b][1], pm, pst, rel);
+        worst = fmax(worst, rel);
+    }
+    /* what is left is the speed itself: at 1 m/s the Doppler correction of
+     * the receptance near the slab bounce is about 1e-3 */
+    st_test_le(worst, 3e-3, "v -> 0 (1 m/s, damping mat, 10-55 Hz): moving "
+               "track-bed power equals the span-averaged stationary bed "
+               "power, worst band");
+    st_rec_ws_free(ws);
+    free(sr), free(ps);
+    st_vehicle_free(veh);
+    st_moving_free(m);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     test_doppler();
     test_doppler_exact();
     test_doppler_threads_and_low_speed();
+    test_moving_bed_power_low_speed();
     test_parametric_rigid();
     test_convergence();
     test_low_speed();

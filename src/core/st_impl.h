@@ -39,4 +39,10 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                           size_t n_resp, st_rec_ws *ws, double complex *p,
                           double complex *scratch, st_error *err);
 
+/* src/receptance/power_flow.c: Re Σ f_s* iω u_s of a cell = Re(u_rᴴ M u_r)
+ * for the rail deflections u_r at its fasteners (rail-major, *n values;
+ * M is *n × *n, at most 2048 entries), symmetric loading, one rail side. */
+int st_track_bed_form(const st_track *t, double f_hz, st_rec_ws *ws,
+                      double complex *M, int *n, st_error *err);
+
 #endif /* ST_IMPL_H */

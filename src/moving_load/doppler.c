@@ -353,3 +353,162 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     }
     return ST_OK;
 }
+
+/* ---- Track-bed power under the moving formulation ----
+ *
+ * One roughness component Ω_k (unit complex amplitude) makes the wheels'
+ * forces F_{n,j} at Ω_k + nω_L; at frequency ω = Ω_k + vκ their field is
+ * the single Floquet wave of the load Σ_{n,j} F_{n,j} e^{iκ_n X_j}
+ * e^{−iκ_n x} / v, κ_n = κ − 2πn/L_u (all harmonics share λ = e^{−iκL_u}).
+ * Every cell sees the train pass once and takes in the energy
+ *     E = (1/4πv) ∫ dκ Π(κ),  Π = Re Σ_f f_s* iω u_s  (load without 1/v),
+ * so the mean bed power is (v/L_u) E times the roughness component's
+ * mean square 2 S_r δ: P = (S_r δ / 2π L_u) ∫ dκ Π, and the power lands at
+ * the bed's frequency ω.  The κ-integral is the same lattice as the
+ * Doppler correction (rows ω_i, columns κ_q), truncated at κ_max: the bed
+ * takes little from short waves.  A negative ω (rows mirrored through
+ * U(−κ, −ω) = conj U(κ, ω)) counts at |ω|. */
+int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
+                         size_t nw, int N, double delta, size_t nk_out,
+                         const double complex *F, const double *sr,
+                         double kappa_max, double *psd, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
+        ST_ERROR(err, ST_EINVAL, "moving bed power: need <= 64 wheels, speed "
+                 "> 0 and kappa_max > 0");
+    double L = st_case_period(c);
+    long ring = (long)floor(speed / (delta * L) + 0.5);
+    if (ring < 1)
+        ring = 1;
+    long r = 1;
+    while (r * ring < DOPPLER_RING_MIN)
+        r += 2;
+    long off = (r - 1) / 2, Mh = ring * r; /* harmonic spacing, in rows */
+    double dd = delta / (double)r, dk = 2.0 * M_PI * dd / speed;
+    int Q = (int)floor(kappa_max / dk);
+    if (Q < 1)
+        Q = 1;
+    size_t nk = (size_t)(2 * Q + 1), n_rows = (size_t)r * nk_out;
+    double flim = fmax(c->solver.fmax, 2500.0);
+    if ((double)n_rows * dd > flim)
+        ST_ERROR(err, ST_EINVAL, "moving bed power: %g Hz is above the band "
+                 "the track was built for", (double)n_rows * dd);
+    int nf = c->slab.fasteners;
+    size_t S = nw * (size_t)(2 * N + 1);
+    double *prow = calloc(n_rows, sizeof *prow);
+    if (!prow)
+        ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    int bad = 0;
+    st_error first = {0};
+    int blas_threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+#pragma omp parallel
+    {
+        st_error e;
+        int rc = ST_OK;
+        size_t np = 2 * (size_t)nf; /* both rails at most */
+        st_rec_ws *ws = st_rec_ws_alloc(t, np);
+        st_point *pts = malloc(np * sizeof *pts);
+        double complex *p = malloc(np * nk * sizeof *p);
+        double complex *ur = malloc(np * nk * sizeof *ur);
+        double complex *scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *scr);
+        double complex *M = malloc(2048 * sizeof *M), uc[128];
+        if (!ws || !pts || !p || !ur || !scr || !M)
+            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
+#pragma omp for schedule(dynamic, 4)
+        for (size_t i = 0; i < n_rows; i++) {
+            if (rc != ST_OK || bad)
+                continue;
+            double f = ((double)i + 0.5) * dd;
+            int n = 0;
+            rc = st_track_bed_form(t, f, ws, M, &n, &e);
+            if (rc != ST_OK)
+                continue;
+            int R = n / nf;
+            for (int rr = 0; rr < R; rr++)
+                for (int j = 0; j < nf; j++)
+                    pts[rr * nf + j] = (st_point){st_case_fastener_x(c, j), rr};
+            rc = st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, (size_t)n,
+                                       ws, p, scr, &e);
+            if (rc != ST_OK)
+                continue;
+            for (size_t q = 0; q < nk; q++)
+                for (int z = 0; z < n; z++)
+                    ur[q * (size_t)n + (size_t)z] =
+                        cexp(-I * (double)((long)q - Q) * dk * pts[z].x) *
+                        p[(size_t)z + q * (size_t)n];
+            double acc = 0.0;
+            for (int mirror = 0; mirror < 2; mirror++) {
+                /* components k = r k_out + off reaching row i */
+                long span = Q + (long)N * Mh;
+                long kmin = mirror ? 0 : (long)i - span;
+                long kmax = mirror ? span - (long)i - 1 : (long)i + span;
+                for (long ko = 0; ko < (long)nk_out; ko++) {
+                    long k = r * ko + off;
+                    if (k < kmin || k > kmax || sr[ko] == 0.0)
+                        continue;
+                    for (int z = 0; z < n; z++)
+                        uc[z] = 0.0;
+                    int any = 0;
+                    for (int h = -N; h <= N; h++) {
+                        /* κ_h in lattice steps: direct (ω_i − Ω_k)/v − hMh;
+                         * mirrored (−ω_i − Ω_k)/v − hMh, from conj of
+                         * column −that */
+                        long qh = mirror ? (long)i + k + 1 + h * Mh
+                                         : (long)i - k - h * Mh;
+                        if (qh < -Q || qh > Q)
+                            continue;
+                        double kap = (mirror ? -1.0 : 1.0) * (double)qh * dk;
+                        double complex cf = 0.0;
+                        const double complex *Fk = F + (size_t)ko * S +
+                                                   (size_t)(h + N) * nw;
+                        for (size_t j = 0; j < nw; j++)
+                            cf += Fk[j] * cexp(I * kap * x0[j]);
+                        const double complex *u = ur + (size_t)(qh + Q) * (size_t)n;
+                        for (int z = 0; z < n; z++)
+                            uc[z] += cf * (mirror ? conj(u[z]) : u[z]);
+                        any = 1;
+                    }
+                    if (!any)
+                        continue;
+                    double complex form = 0.0;
+                    for (int zq = 0; zq < n; zq++) {
+                        double complex s = 0.0;
+                        for (int zp = 0; zp < n; zp++) {
+                            double complex mv = M[zp + zq * n];
+                            s += conj(uc[zp]) * (mirror ? conj(mv) : mv);
+                        }
+                        form += s * uc[zq];
+                    }
+                    acc += sr[ko] * creal(form);
+                }
+            }
+            prow[i] = acc * delta * dd / (L * speed);
+        }
+        if (rc != ST_OK) {
+#pragma omp critical(slabtrack_doppler_err)
+            if (!bad) {
+                bad = 1;
+                first = e;
+            }
+        }
+        st_rec_ws_free(ws);
+        free(pts), free(p), free(ur), free(scr), free(M);
+    }
+    openblas_set_num_threads(blas_threads);
+    if (!bad)
+        for (size_t ko = 0; ko < nk_out; ko++) {
+            double s = 0.0;
+            for (long q = 0; q < r; q++)
+                s += prow[(size_t)(r * (long)ko + q)];
+            psd[ko] = s / delta;
+        }
+    free(prow);
+    if (bad) {
+        if (err)
+            *err = first;
+        return first.code ? first.code : ST_EINVAL;
+    }
+    return ST_OK;
+}
