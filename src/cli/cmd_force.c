@@ -25,7 +25,9 @@ static const char usage[] =
     "--set solver.doppler=quasi-static takes the receptance at the force's\n"
     "own frequency instead (faster; wrong on soft layers at speed).\n"
     "Columns: freq_hz, then w<j>_re, w<j>_im, w<j>_psd per wheel j = 1..N\n"
-    "(moving: w<j>_re/im is the force at the excitation frequency).  The #\n"
+    "(moving: w<j>_re/im is the force at the excitation frequency; then\n"
+    "p_bed_psd_w_hz, the power the whole train puts into the track bed,\n"
+    "one rail side, from the moving-load Green's function).  The #\n"
     "summary gives the RMS force per wheel and its one-third-octave band\n"
     "levels (dB re 1 N).\n"
     "--time-history writes a roughness realisation and the dynamic contact\n"
@@ -43,6 +45,7 @@ typedef struct {
     double fL;         /* slab-passing frequency (moving) */
     int moving, N;
     double complex *par; /* parametric excitation, (2N+1) × nw */
+    double *bed;         /* moving, exact: track-bed power PSD (W/Hz), nf */
 } force_result;
 
 static int compute(const st_track *t, const st_roughness *rough,
@@ -140,6 +143,20 @@ static int compute_moving(const st_track *t, const st_roughness *rough,
     }
     st_moving_psd(m, sr, psd);
     r->fL = st_moving_passing_hz(m);
+    double *bed = NULL;
+    if (c->solver.doppler) {
+        /* the power the train puts into the track bed, from the same
+         * moving-load Green's function (docs/POWER.md) */
+        bed = malloc(nk * sizeof *bed);
+        if (!bed || st_moving_bed_psd(t, m, sr, c->solver.kappa_max, bed,
+                                      &e) != ST_OK) {
+            int nomem = !bed;
+            free(sr), free(psd), free(f), free(F), free(bed);
+            st_moving_free(m);
+            return cli_fail("moving track-bed power: %s",
+                            nomem ? "out of memory" : e.msg);
+        }
+    }
     st_moving_free(m);
     size_t n = nk - k0;
     free(g->f);
@@ -153,6 +170,10 @@ static int compute_moving(const st_track *t, const st_roughness *rough,
     memmove(F, F + k0 * nw, n * nw * sizeof *F);
     memmove(psd, psd + k0 * nw, n * nw * sizeof *psd);
     memmove(sr, sr + k0, n * sizeof *sr);
+    if (bed)
+        memmove(bed, bed + k0, n * sizeof *bed);
+    free(r->bed);
+    r->bed = bed;
     r->nf = n;
     return 0;
 }
@@ -256,6 +277,8 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
     fprintf(o.fp, "freq_hz");
     for (size_t j = 0; j < r->nw; j++)
         fprintf(o.fp, ",w%zu_re,w%zu_im,w%zu_psd", j + 1, j + 1, j + 1);
+    if (r->bed)
+        fprintf(o.fp, ",p_bed_psd_w_hz");
     fputc('\n', o.fp);
     for (size_t i = 0; i < g->n; i++) {
         fprintf(o.fp, "%.6g", g->f[i]);
@@ -264,9 +287,29 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
             fprintf(o.fp, ",%.9e,%.9e,%.9e", creal(F), cimag(F),
                     r->psd[i * r->nw + j]);
         }
+        if (r->bed)
+            fprintf(o.fp, ",%.9e", r->bed[i]);
         fputc('\n', o.fp);
     }
     summary(o.fp, g, r);
+    if (r->bed) {
+        double p = st_band_integral(g->f, r->bed, g->n, g->f[0], g->f[g->n - 1]);
+        fprintf(o.fp, "# summary: track-bed power (moving, one rail side, "
+                      "whole train) %.5g W over %g-%g Hz, level %.2f dB re "
+                      "1e-12 W\n# third-octave track-bed power levels (centre "
+                      "Hz: dB re 1e-12 W):", p, g->f[0], g->f[g->n - 1],
+                p > 0 ? 10.0 * log10(p / 1e-12) : -INFINITY);
+        for (int k = -30; k <= 10; k++) {
+            double fc = st_third_octave_centre(k);
+            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+            if (lo < g->f[0] || hi > g->f[g->n - 1])
+                continue;
+            double b = st_band_integral(g->f, r->bed, g->n, lo, hi);
+            fprintf(o.fp, " %.4g:%.2f", fc,
+                    b > 0 ? 10.0 * log10(b / 1e-12) : -INFINITY);
+        }
+        fputc('\n', o.fp);
+    }
     if (r->moving && r->N > 0) {
         fprintf(o.fp, "# parametric excitation, smooth rail, static load: line "
                       "at n f_L (Hz): amplitude 2|F_n| of wheel 1 .. %zu (N)\n",
@@ -452,7 +495,7 @@ int cmd_force(int argc, char **argv)
         rc = write_csv(&a, &c, &g, &r, x);
     if (rc == 0 && cli_opt(&a, "--time-history"))
         rc = time_history(&a, t, rough, r.nw, r.p0);
-    free(x), free(r.F), free(r.psd), free(r.sr), free(r.par);
+    free(x), free(r.F), free(r.psd), free(r.sr), free(r.par), free(r.bed);
     cli_freqs_free(&g);
     st_track_free(t);
     st_roughness_free(rough);

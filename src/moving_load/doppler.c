@@ -397,8 +397,15 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     int nf = c->slab.fasteners;
     size_t S = nw * (size_t)(2 * N + 1);
     double *prow = calloc(n_rows, sizeof *prow);
-    if (!prow)
+    /* e^{iκ_q X_j} for every lattice column and wheel */
+    double complex *ex = malloc(nk * nw * sizeof *ex);
+    if (!prow || !ex) {
+        free(prow), free(ex);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    }
+    for (long q = -Q; q <= Q; q++)
+        for (size_t j = 0; j < nw; j++)
+            ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]);
     int bad = 0;
     st_error first = {0};
     int blas_threads = openblas_get_num_threads();
@@ -459,12 +466,13 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                                          : (long)i - k - h * Mh;
                         if (qh < -Q || qh > Q)
                             continue;
-                        double kap = (mirror ? -1.0 : 1.0) * (double)qh * dk;
+                        /* e^{iκX_j}, κ = ±q_h dk */
+                        const double complex *ej = ex + (size_t)(qh + Q) * nw;
                         double complex cf = 0.0;
                         const double complex *Fk = F + (size_t)ko * S +
                                                    (size_t)(h + N) * nw;
                         for (size_t j = 0; j < nw; j++)
-                            cf += Fk[j] * cexp(I * kap * x0[j]);
+                            cf += Fk[j] * (mirror ? conj(ej[j]) : ej[j]);
                         const double complex *u = ur + (size_t)(qh + Q) * (size_t)n;
                         for (int z = 0; z < n; z++)
                             uc[z] += cf * (mirror ? conj(u[z]) : u[z]);
@@ -504,7 +512,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 s += prow[(size_t)(r * (long)ko + q)];
             psd[ko] = s / delta;
         }
-    free(prow);
+    free(prow), free(ex);
     if (bad) {
         if (err)
             *err = first;
