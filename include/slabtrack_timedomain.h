@@ -55,6 +55,14 @@ typedef struct {
     size_t n_dof;    /* equations of the window */
     size_t kl;       /* their band half-width */
     double seconds;  /* wall time of the integration */
+    /* Power into the track bed (one rail side): one-sided PSD (W/Hz) at
+     * bed_f[k], k < n_bed, from the energy spectra of the fastener forces
+     * on the bed and the bed velocities under them, Σ_f 2 Re(F̂_s* V̂_s),
+     * of every slab unit whose whole passage through the window was
+     * recorded (bed_units of them), times the units passed per second
+     * v/L_u.  n_bed = 0 for a rigid bed or too short a record. */
+    size_t n_bed, bed_units;
+    double *bed_f, *bed_psd;
 } st_td_result;
 
 /* Run the case (vehicle.model must be wheel, fastener.baseplate_mass 0, a
@@ -78,6 +86,9 @@ void st_td_result_free(st_td_result *r);
 typedef struct {
     size_t n;
     double *f, *force_psd, *accel_psd;
+    double *bed_psd; /* track-bed power PSD (W/Hz, one rail side, all the
+                      * case's wheels; NULL for a rigid bed or the
+                      * quasi-stationary receptance), st_moving_bed_psd */
     size_t n_lines;
     double *line_f, *line_force, *line_accel;
     double p0, k_h, f_pass; /* N, N/m, slab-passing frequency f_L (Hz) */

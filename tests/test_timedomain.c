@@ -10,6 +10,9 @@
  *  - rough rail: Welch PSD of the time-domain contact force vs
  *    st_moving_psd with the same roughness PSD, one-third-octave bands
  *    20–1000 Hz, rigid case and vibration-damping case (beam bed, 25 MPa/m);
+ *  - rough rail, damping case at 300 km/h: also the track-bed power (the
+ *    energy spectra of the slab units passing through the window vs
+ *    st_moving_bed_psd);
  *  - smooth rail: the fastener-passing line v/d of the contact force
  *    (frequency and amplitude) vs st_moving_parametric, 72 and 300 km/h.
  * The frequency domain uses the moving-load Green's function (Doppler);
@@ -67,7 +70,7 @@ static double now(void)
  * − F_n/k_H, its acceleration PSD divided by ω⁴) under the roughness band
  * of o, on a grid of step df. */
 static int fd_spectrum(const st_case *c0, const st_td_opts *o, double df,
-                       spectrum *s, spectrum *su)
+                       spectrum *s, spectrum *su, spectrum *sb)
 {
     st_case c = *c0;
     double fL = c.vehicle.speed / st_case_period(&c);
@@ -95,6 +98,16 @@ static int fd_spectrum(const st_case *c0, const st_td_opts *o, double df,
         s->f[k] = su->f[k] = p->f[k];
         s->psd[k] = p->force_psd[k];
         su->psd[k] = p->accel_psd[k] / (w2 * w2);
+    }
+    sb->n = 0;
+    if (p->bed_psd) {
+        sb->n = p->n;
+        sb->f = malloc(p->n * sizeof *sb->f);
+        sb->psd = malloc(p->n * sizeof *sb->psd);
+        for (size_t k = 0; k < p->n; k++) {
+            sb->f[k] = p->f[k];
+            sb->psd[k] = p->bed_psd[k];
+        }
     }
     st_td_prediction_free(p);
     st_track_free(t);
@@ -165,19 +178,22 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
                  o->run_in + o->duration, res->seconds);
     if (csv && write_record(res, csv))
         st_test_true(0, "%s: cannot write %s", what, csv);
-    spectrum td = {0}, fd = {0}, tdu = {0}, fdu = {0};
+    spectrum td = {0}, fd = {0}, tdu = {0}, fdu = {0}, fdb = {0};
     size_t segs = 0;
     if (td_spectrum(res, res->force, seg, &td, &segs) ||
         td_spectrum(res, res->rail_u, seg, &tdu, &segs) ||
-        fd_spectrum(c, o, df, &fd, &fdu)) {
+        fd_spectrum(c, o, df, &fd, &fdu, &fdb)) {
         spectrum_free(&td), spectrum_free(&fd), st_td_result_free(res);
-        spectrum_free(&tdu), spectrum_free(&fdu);
+        spectrum_free(&tdu), spectrum_free(&fdu), spectrum_free(&fdb);
         return;
     }
-    static const char *qty[2] = {"contact-force", "rail-deflection (under "
-                                 "the contact)"};
-    for (int iq = 0; iq < 2; iq++) {
-        const spectrum *a = iq ? &tdu : &td, *b = iq ? &fdu : &fd;
+    spectrum tdb = {res->n_bed, res->bed_f, res->bed_psd};
+    static const char *qty[3] = {"contact-force", "rail-deflection (under "
+                                 "the contact)", "track-bed power"};
+    int nq = fdb.n > 0 && tdb.n > 0 ? 3 : 2;
+    for (int iq = 0; iq < nq; iq++) {
+        const spectrum *a = iq == 2 ? &tdb : iq ? &tdu : &td;
+        const spectrum *b = iq == 2 ? &fdb : iq ? &fdu : &fd;
         double worst = 0, worst_fc = 0, worst_sd = 0, sd_max = 0;
         for (int k = k_lo; k <= k_hi; k++) {
             double fc = st_third_octave_centre(k);
@@ -185,9 +201,15 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
             double bt = st_band_integral(a->f, a->psd, a->n, lo, hi);
             double bf = st_band_integral(b->f, b->psd, b->n, lo, hi);
             double d = 10 * log10(bt / bf);
-            /* relative std of a band of a Welch estimate ≈ 1/sqrt(K bins) */
+            /* relative std of a band of a Welch estimate ≈ 1/sqrt(K bins);
+             * bed power: K the units passed, a bin 1 / passage time */
             double bins = (hi - lo) * (double)seg * res->dt;
             double sd = 10 * log10(1 + 1 / sqrt((double)segs * bins));
+            if (iq == 2) {
+                double pass = o->n_units * st_case_period(c) / c->vehicle.speed;
+                sd = 10 * log10(1 + 1 / sqrt((double)res->bed_units *
+                                             fmax(1.0, (hi - lo) * pass)));
+            }
             sd_max = fmax(sd_max, sd);
             st_test_note("%s, %s: band %7.2f Hz: time %.4e, frequency %.4e, "
                          "diff %+.2f dB (stat. %.2f dB)", what, qty[iq], fc,
@@ -200,18 +222,19 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
         if (assert)
             st_test_le(fabs(worst), 1.0, "%s: worst 1/3-octave band %.0f-%.0f "
                        "Hz of the %s PSD, |time domain - moving formulation| "
-                       "(dB), at %.1f Hz (%zu Welch segments, stat. error "
-                       "there %.2f dB, at most %.2f dB)", what,
-                       st_third_octave_centre(k_lo),
-                       st_third_octave_centre(k_hi), qty[iq], worst_fc, segs,
-                       worst_sd, sd_max);
+                       "(dB), at %.1f Hz (%zu %s, stat. error there %.2f dB, "
+                       "at most %.2f dB)", what, st_third_octave_centre(k_lo),
+                       st_third_octave_centre(k_hi), qty[iq], worst_fc,
+                       iq == 2 ? res->bed_units : segs,
+                       iq == 2 ? "unit passages" : "Welch segments", worst_sd,
+                       sd_max);
         else
             st_test_note("%s: NOT ASSERTED: %s worst band %+.2f dB at %.1f Hz "
                          "(stat. %.2f dB)", what, qty[iq], worst, worst_fc,
                          worst_sd);
     }
     spectrum_free(&td), spectrum_free(&fd), st_td_result_free(res);
-    spectrum_free(&tdu), spectrum_free(&fdu);
+    spectrum_free(&tdu), spectrum_free(&fdu), spectrum_free(&fdb);
 }
 
 /* Windowed DFT amplitude of x at f (Hann: exact for a line far from the
@@ -411,11 +434,15 @@ int main(void)
     /* The same at 300 km/h, where the slab bounce rings longer than a
      * wheel takes to cross a slab: the moving formulation needs the
      * moving-load Green's function (the quasi-stationary receptance was
-     * 7.6 dB off at 25 Hz; docs/MOVING.md). */
+     * 7.6 dB off at 25 Hz; docs/MOVING.md).  The track-bed power of the
+     * time domain is the energy each slab unit takes in while it passes
+     * through the window: 17 units, so that the slab bounce has rung down
+     * (energy left at exit about 3 %) before a unit leaves; the 20 Hz band
+     * moves from +1.7 dB (9 units) to -1.0 (13) to -0.2 (17). */
     make_case(&c, 1);
     o = st_td_defaults();
     o.dynamic_only = 1;
-    o.n_el = 4, o.n_units = 9, o.end_units = 2, o.duration = 6.0;
+    o.n_el = 4, o.n_units = 17, o.end_units = 3, o.duration = 6.0;
     rough_agreement(&c, &o, 16384, 1.0, -17, 0, 1, "beam bed 25 MPa/m, 300 km/h", NULL);
     return st_test_summary();
 }

@@ -26,6 +26,7 @@
 #include <string.h>
 #include <time.h>
 
+#include <fftw3.h>
 #include <lapacke.h>
 
 #include "timedomain_impl.h"
@@ -43,6 +44,7 @@ void st_td_result_free(st_td_result *r)
     if (!r)
         return;
     free(r->force), free(r->rail_u), free(r->wheel_u), free(r->bed_u);
+    free(r->bed_f), free(r->bed_psd);
     free(r->roughness);
     free(r);
 }
@@ -225,9 +227,122 @@ static double bed_w(const td_model *m, const td_work *w, double x)
     return s;
 }
 
+/* The track-bed power recorder: each slab unit's fastener forces on its
+ * bed, f_s = k_p (u_r − u_s) + c_p (v_r − v_s), and bed velocities v_s
+ * under them, from the step it enters the window (at the front) to the
+ * step it leaves (at the back).  A unit's energy spectrum
+ * Σ_f 2 Re(F̂_s* V̂_s) (one-sided, F̂ = Δt Σ f e^{−iωt}) is the energy the
+ * bed took in at each frequency; the mean power is that per unit times
+ * the units passed per second.  Units already in the window at the start,
+ * or entering before the record starts, are not counted. */
+typedef struct {
+    size_t cap, nfft;
+    double *fs, *vs;  /* n_units slots × nf × cap */
+    size_t *len;      /* samples in each slot */
+    int *whole;       /* the slot's unit entered at the front after n0 */
+    double *acc;      /* nfft/2 + 1: summed energy spectra */
+    size_t units;
+    double *x;        /* nfft */
+    fftw_complex *X1, *X2;
+    fftw_plan plan;
+} bed_rec;
+
+static void bed_rec_free(bed_rec *b)
+{
+    free(b->fs), free(b->vs), free(b->len), free(b->whole), free(b->acc);
+    fftw_free(b->x), fftw_free(b->X1), fftw_free(b->X2);
+    if (b->plan)
+        fftw_destroy_plan(b->plan);
+}
+
+static int bed_rec_alloc(const td_model *m, double steps_per_unit, bed_rec *b)
+{
+    memset(b, 0, sizeof *b);
+    if (m->n_modes == 0)
+        return ST_OK;
+    b->cap = (size_t)ceil((double)m->n_units * steps_per_unit) + 4;
+    b->nfft = 1;
+    while (b->nfft < b->cap)
+        b->nfft *= 2;
+    size_t ns = (size_t)m->n_units * (size_t)m->nf * b->cap;
+    b->fs = calloc(ns, sizeof *b->fs);
+    b->vs = calloc(ns, sizeof *b->vs);
+    b->len = calloc((size_t)m->n_units, sizeof *b->len);
+    b->whole = calloc((size_t)m->n_units, sizeof *b->whole);
+    b->acc = calloc(b->nfft / 2 + 1, sizeof *b->acc);
+    b->x = fftw_malloc(b->nfft * sizeof *b->x);
+    b->X1 = fftw_malloc((b->nfft / 2 + 1) * sizeof *b->X1);
+    b->X2 = fftw_malloc((b->nfft / 2 + 1) * sizeof *b->X2);
+    if (!b->fs || !b->vs || !b->len || !b->whole || !b->acc || !b->x ||
+        !b->X1 || !b->X2)
+        return ST_ENOMEM;
+    b->plan = fftw_plan_dft_r2c_1d((int)b->nfft, b->x, b->X1, FFTW_ESTIMATE);
+    return b->plan ? ST_OK : ST_ENOMEM;
+}
+
+/* Append the current fastener forces and bed velocities of every block. */
+static void bed_rec_step(const td_model *m, const td_work *w, bed_rec *b)
+{
+    if (!b->fs)
+        return;
+    size_t B = m->block, nm = m->n_modes;
+    for (int u = 0; u < m->n_units; u++) {
+        if (b->len[u] >= b->cap)
+            continue;
+        size_t base = (size_t)u * B;
+        for (int j = 0; j < m->nf; j++) {
+            size_t dr = base + m->dof[m->fnode[j]];
+            double us = 0.0, vs = 0.0;
+            for (size_t i = 0; i < nm; i++) {
+                double ph = m->phi[(size_t)j * nm + i];
+                us += ph * w->u[base + m->q0 + i];
+                vs += ph * w->v[base + m->q0 + i];
+            }
+            size_t at = ((size_t)u * (size_t)m->nf + (size_t)j) * b->cap + b->len[u];
+            b->fs[at] = m->kp * (w->u[dr] - us) + m->cp * (w->v[dr] - vs);
+            b->vs[at] = vs;
+        }
+        b->len[u]++;
+    }
+}
+
+/* The unit in block 0 leaves: add its energy spectrum if whole, then move
+ * the slots back one block; the new last block is a unit entering. */
+static void bed_rec_shift(const td_model *m, bed_rec *b, double dt,
+                          int entering_whole)
+{
+    if (!b->fs)
+        return;
+    size_t nf = (size_t)m->nf, cap = b->cap, nh = b->nfft / 2 + 1;
+    if (b->whole[0]) {
+        for (size_t j = 0; j < nf; j++) {
+            const double *src[2] = {b->fs + j * cap, b->vs + j * cap};
+            fftw_complex *dst[2] = {b->X1, b->X2};
+            for (int s = 0; s < 2; s++) {
+                memset(b->x, 0, b->nfft * sizeof *b->x);
+                memcpy(b->x, src[s], b->len[0] * sizeof *b->x);
+                fftw_execute_dft_r2c(b->plan, b->x, dst[s]);
+            }
+            for (size_t k = 0; k < nh; k++) {
+                double re = b->X1[k][0] * b->X2[k][0] + b->X1[k][1] * b->X2[k][1];
+                b->acc[k] += (k == 0 ? 1.0 : 2.0) * dt * dt * re;
+            }
+        }
+        b->units++;
+    }
+    size_t slot = nf * cap;
+    size_t nu = (size_t)m->n_units;
+    memmove(b->fs, b->fs + slot, (nu - 1) * slot * sizeof *b->fs);
+    memmove(b->vs, b->vs + slot, (nu - 1) * slot * sizeof *b->vs);
+    memmove(b->len, b->len + 1, (nu - 1) * sizeof *b->len);
+    memmove(b->whole, b->whole + 1, (nu - 1) * sizeof *b->whole);
+    b->len[nu - 1] = 0;
+    b->whole[nu - 1] = entering_whole;
+}
+
 static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
                      td_work *w, size_t ns, size_t n0, st_td_result *res,
-                     st_error *err)
+                     bed_rec *br, st_error *err)
 {
     size_t n = m->n, k = 0, col[4];
     lapack_int N_ = (lapack_int)n, L = (lapack_int)m->kl;
@@ -256,6 +371,7 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
         x += vel * dt;
         if (x >= m->lu) {
             shift(m, w);
+            bed_rec_shift(m, br, dt, s >= n0);
             x -= m->lu;
             k = 0;
         }
@@ -294,6 +410,7 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
         if (!isfinite(P))
             ST_ERROR(err, ST_ENAN, "time domain: contact force not finite at "
                      "step %zu", s);
+        bed_rec_step(m, w, br);
         if (s >= n0) {
             size_t i = s - n0;
             res->force[i] = P;
@@ -354,8 +471,32 @@ int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
         st = factor(&m, o, &w, ns, err);
     if (st == ST_OK)
         st = roughness(c, o, res->p0, ns, w.r, err);
+    bed_rec br = {0};
+    if (st == ST_OK &&
+        bed_rec_alloc(&m, m.lu / (c->vehicle.speed * o->dt), &br) != ST_OK) {
+        ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory (bed power)");
+        st = ST_ENOMEM;
+    }
     if (st == ST_OK)
-        st = integrate(c, o, &m, &w, ns, n0, res, err);
+        st = integrate(c, o, &m, &w, ns, n0, res, &br, err);
+    if (st == ST_OK && br.units > 0) {
+        size_t nh = br.nfft / 2 + 1;
+        res->bed_f = malloc(nh * sizeof *res->bed_f);
+        res->bed_psd = malloc(nh * sizeof *res->bed_psd);
+        if (!res->bed_f || !res->bed_psd) {
+            ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory");
+            st = ST_ENOMEM;
+        } else {
+            double rate = c->vehicle.speed / m.lu; /* units per second */
+            for (size_t q = 0; q < nh; q++) {
+                res->bed_f[q] = (double)q / ((double)br.nfft * o->dt);
+                res->bed_psd[q] = rate * br.acc[q] / (double)br.units;
+            }
+            res->n_bed = nh;
+            res->bed_units = br.units;
+        }
+    }
+    bed_rec_free(&br);
     work_free(&w);
     td_model_free(&m);
     st_bed_modes_free(bed);
