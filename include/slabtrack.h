@@ -499,6 +499,12 @@ void st_moving_psd(const st_moving *m, const double *sr, double *psd);
 int st_moving_bed_psd(const st_track *t, const st_moving *m,
                       const double *sr, double kappa_max, double *psd,
                       st_error *err);
+/* The same and, into impact (nk × nw, may be NULL), the PSD of the power
+ * each wheel puts into the track, F ∂u/∂t at its moving contact (the
+ * impact power P_t of MODEL.md §7 under the moving formulation). */
+int st_moving_power_psd(const st_track *t, const st_moving *m,
+                        const double *sr, double kappa_max, double *bed,
+                        double *impact, st_error *err);
 /* Parametric excitation on a smooth rail: the contact force of every wheel
  * is P_0 + Σ_{n≠0} F_n e^{i n 2π f_L t}; Fn[(n + N) n_w + j] for
  * n = −N..N (Fn at n = 0 is P_0).  The line at n f_L has the amplitude

@@ -50,6 +50,7 @@ typedef struct {
     size_t n;
     double dt;
     double *force, *rail_u, *wheel_u, *bed_u, *roughness;
+    double *rail_v;  /* m/s, rail velocity ∂u/∂t under the contact */
     double p0;       /* N, static wheel load applied */
     double k_h;      /* N/m, contact stiffness */
     size_t n_dof;    /* equations of the window */
@@ -89,6 +90,8 @@ typedef struct {
     double *bed_psd; /* track-bed power PSD (W/Hz, one rail side, all the
                       * case's wheels; NULL for a rigid bed or the
                       * quasi-stationary receptance), st_moving_bed_psd */
+    double *impact_psd; /* the wheel's impact power PSD (W/Hz), F ∂u/∂t
+                         * at the contact (NULL with quasi-stationary) */
     size_t n_lines;
     double *line_f, *line_force, *line_accel;
     double p0, k_h, f_pass; /* N, N/m, slab-passing frequency f_L (Hz) */

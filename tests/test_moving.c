@@ -478,26 +478,28 @@ static void test_moving_bed_power_low_speed(void)
     }
     size_t nk = st_moving_n_freq(m);
     double *sr = malloc(nk * sizeof *sr), *ps = malloc(nk * sizeof *ps);
+    double *pi = malloc(nk * sizeof *pi);
     for (size_t k = 0; k < nk; k++)
         sr[k] = 1e-12;
-    int rc = st_moving_bed_psd(t, m, sr, 0.0, ps, &e);
+    int rc = st_moving_power_psd(t, m, sr, 0.0, ps, pi, &e);
     st_test_true(rc == ST_OK, "moving bed power computed (%s)",
                  rc ? e.msg : "ok");
     double kc = st_contact_stiffness(&c, st_vehicle_static_load(veh));
     st_rec_ws *ws = st_rec_ws_alloc(t, 1);
     const int NX = 54;
-    double L = st_case_period(&c), worst = 0.0;
+    double L = st_case_period(&c), worst = 0.0, worst_i = 0.0;
     /* bands clear of the top of the solved range (60 Hz), where the
      * sidebands of components above it are missing */
     static const double band[4][2] = {{10, 20}, {20, 30}, {30, 45}, {45, 55}};
     for (int b = 0; rc == ST_OK && b < 4; b++) {
-        double pm = 0.0, pst = 0.0;
+        double pm = 0.0, pst = 0.0, im = 0.0, ist = 0.0;
         for (size_t k = 0; k < nk; k++) {
             double f = st_moving_freq(m, k);
             if (f < band[b][0] || f >= band[b][1])
                 continue;
             pm += ps[k] * st_moving_df(m);
-            double mean = 0.0;
+            im += pi[k] * st_moving_df(m);
+            double mean = 0.0, mean_i = 0.0;
             for (int q = 0; q < NX; q++) {
                 st_point p = {c.vehicle.wheel_x + L * q / NX, ST_RAIL_LEFT};
                 double complex a, aw;
@@ -514,23 +516,30 @@ static void test_moving_bed_power_low_speed(void)
                     break;
                 }
                 mean += pp.bed / NX;
+                mean_i += pp.input / NX;
             }
             /* harmonic of mean square S_r df: |amplitude|² = 2 S_r df */
             pst += 2.0 * sr[k] * mean * st_moving_df(m);
+            ist += 2.0 * sr[k] * mean_i * st_moving_df(m);
         }
-        double rel = fabs(pm - pst) / pst;
-        st_test_note("bed power at 1 m/s, %g-%g Hz: moving %.5e W, span "
-                     "average of stationary %.5e W, rel. difference %.1e",
-                     band[b][0], band[b][1], pm, pst, rel);
+        double rel = fabs(pm - pst) / pst, rel_i = fabs(im - ist) / ist;
+        st_test_note("power at 1 m/s, %g-%g Hz: bed: moving %.5e W, span "
+                     "average of stationary %.5e W, rel. difference %.1e; "
+                     "impact: %.5e W vs %.5e W, %.1e", band[b][0], band[b][1],
+                     pm, pst, rel, im, ist, rel_i);
         worst = fmax(worst, rel);
+        worst_i = fmax(worst_i, rel_i);
     }
     /* what is left is the speed itself: at 1 m/s the Doppler correction of
      * the receptance near the slab bounce is about 1e-3 */
     st_test_le(worst, 3e-3, "v -> 0 (1 m/s, damping mat, 10-55 Hz): moving "
                "track-bed power equals the span-averaged stationary bed "
                "power, worst band");
+    st_test_le(worst_i, 3e-3, "v -> 0: the moving impact power (F du/dt at "
+               "the contact) equals the span-averaged stationary input power, "
+               "worst band");
     st_rec_ws_free(ws);
-    free(sr), free(ps);
+    free(sr), free(ps), free(pi);
     st_vehicle_free(veh);
     st_moving_free(m);
     st_track_free(t);

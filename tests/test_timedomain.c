@@ -70,7 +70,7 @@ static double now(void)
  * − F_n/k_H, its acceleration PSD divided by ω⁴) under the roughness band
  * of o, on a grid of step df. */
 static int fd_spectrum(const st_case *c0, const st_td_opts *o, double df,
-                       spectrum *s, spectrum *su, spectrum *sb)
+                       spectrum *s, spectrum *su, spectrum *sb, spectrum *si)
 {
     st_case c = *c0;
     double fL = c.vehicle.speed / st_case_period(&c);
@@ -98,6 +98,16 @@ static int fd_spectrum(const st_case *c0, const st_td_opts *o, double df,
         s->f[k] = su->f[k] = p->f[k];
         s->psd[k] = p->force_psd[k];
         su->psd[k] = p->accel_psd[k] / (w2 * w2);
+    }
+    si->n = 0;
+    if (p->impact_psd) {
+        si->n = p->n;
+        si->f = malloc(p->n * sizeof *si->f);
+        si->psd = malloc(p->n * sizeof *si->psd);
+        for (size_t k = 0; k < p->n; k++) {
+            si->f[k] = p->f[k];
+            si->psd[k] = p->impact_psd[k];
+        }
     }
     sb->n = 0;
     if (p->bed_psd) {
@@ -128,6 +138,37 @@ static int td_spectrum(const st_td_result *res, const double *x, size_t seg,
         s->f[k] = (double)k / ((double)seg * res->dt);
     *segs = (res->n - seg) / (seg / 2) + 1;
     return 0;
+}
+
+/* The impact power PSD of the record, Re S_{F v} of the contact force and
+ * the rail velocity under it, by polarisation of two Welch PSDs:
+ * Re S_xy = (S_{x+ay} − S_{x−ay}) / 4a (a scales v to the force). */
+static int td_impact(const st_td_result *res, size_t seg, spectrum *s,
+                     size_t *segs)
+{
+    double *x = malloc(res->n * sizeof *x), a = 0.0, fs = 0.0, vs = 0.0;
+    for (size_t i = 0; i < res->n; i++)
+        fs += res->force[i] * res->force[i], vs += res->rail_v[i] * res->rail_v[i];
+    a = vs > 0.0 ? sqrt(fs / vs) : 1.0;
+    spectrum sp = {0}, sm = {0};
+    st_td_result r = *res;
+    r.force = x;
+    int bad = !x;
+    for (int sg = 0; !bad && sg < 2; sg++) {
+        for (size_t i = 0; i < res->n; i++)
+            x[i] = res->force[i] + (sg ? -a : a) * res->rail_v[i];
+        bad = td_spectrum(&r, x, seg, sg ? &sm : &sp, segs);
+    }
+    if (!bad) {
+        s->n = sp.n;
+        s->f = sp.f;
+        s->psd = sp.psd;
+        for (size_t k = 0; k < sp.n; k++)
+            s->psd[k] = (sp.psd[k] - sm.psd[k]) / (4.0 * a);
+        sp.f = sp.psd = NULL;
+    }
+    free(x), free(sp.f), free(sp.psd), free(sm.f), free(sm.psd);
+    return bad;
 }
 
 static void spectrum_free(spectrum *s)
@@ -178,22 +219,28 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
                  o->run_in + o->duration, res->seconds);
     if (csv && write_record(res, csv))
         st_test_true(0, "%s: cannot write %s", what, csv);
-    spectrum td = {0}, fd = {0}, tdu = {0}, fdu = {0}, fdb = {0};
+    spectrum td = {0}, fd = {0}, tdu = {0}, fdu = {0}, fdb = {0}, tdi = {0},
+             fdi = {0};
     size_t segs = 0;
     if (td_spectrum(res, res->force, seg, &td, &segs) ||
         td_spectrum(res, res->rail_u, seg, &tdu, &segs) ||
-        fd_spectrum(c, o, df, &fd, &fdu, &fdb)) {
+        td_impact(res, seg, &tdi, &segs) ||
+        fd_spectrum(c, o, df, &fd, &fdu, &fdb, &fdi)) {
         spectrum_free(&td), spectrum_free(&fd), st_td_result_free(res);
         spectrum_free(&tdu), spectrum_free(&fdu), spectrum_free(&fdb);
+        spectrum_free(&tdi), spectrum_free(&fdi);
         return;
     }
     spectrum tdb = {res->n_bed, res->bed_f, res->bed_psd};
-    static const char *qty[3] = {"contact-force", "rail-deflection (under "
-                                 "the contact)", "track-bed power"};
-    int nq = fdb.n > 0 && tdb.n > 0 ? 3 : 2;
-    for (int iq = 0; iq < nq; iq++) {
-        const spectrum *a = iq == 2 ? &tdb : iq ? &tdu : &td;
-        const spectrum *b = iq == 2 ? &fdb : iq ? &fdu : &fd;
+    static const char *qty[4] = {"contact-force", "rail-deflection (under "
+                                 "the contact)", "impact power", "track-bed "
+                                 "power"};
+    for (int iq = 0; iq < 4; iq++) {
+        const spectrum *sa[4] = {&td, &tdu, &tdi, &tdb};
+        const spectrum *sb[4] = {&fd, &fdu, &fdi, &fdb};
+        const spectrum *a = sa[iq], *b = sb[iq];
+        if (a->n == 0 || b->n == 0)
+            continue;
         double worst = 0, worst_fc = 0, worst_sd = 0, sd_max = 0;
         for (int k = k_lo; k <= k_hi; k++) {
             double fc = st_third_octave_centre(k);
@@ -205,7 +252,7 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
              * bed power: K the units passed, a bin 1 / passage time */
             double bins = (hi - lo) * (double)seg * res->dt;
             double sd = 10 * log10(1 + 1 / sqrt((double)segs * bins));
-            if (iq == 2) {
+            if (iq == 3) {
                 double pass = o->n_units * st_case_period(c) / c->vehicle.speed;
                 sd = 10 * log10(1 + 1 / sqrt((double)res->bed_units *
                                              fmax(1.0, (hi - lo) * pass)));
@@ -225,8 +272,8 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
                        "(dB), at %.1f Hz (%zu %s, stat. error there %.2f dB, "
                        "at most %.2f dB)", what, st_third_octave_centre(k_lo),
                        st_third_octave_centre(k_hi), qty[iq], worst_fc,
-                       iq == 2 ? res->bed_units : segs,
-                       iq == 2 ? "unit passages" : "Welch segments", worst_sd,
+                       iq == 3 ? res->bed_units : segs,
+                       iq == 3 ? "unit passages" : "Welch segments", worst_sd,
                        sd_max);
         else
             st_test_note("%s: NOT ASSERTED: %s worst band %+.2f dB at %.1f Hz "
@@ -235,6 +282,7 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
     }
     spectrum_free(&td), spectrum_free(&fd), st_td_result_free(res);
     spectrum_free(&tdu), spectrum_free(&fdu), spectrum_free(&fdb);
+    spectrum_free(&tdi), spectrum_free(&fdi);
 }
 
 /* Windowed DFT amplitude of x at f (Hann: exact for a line far from the

@@ -26,8 +26,10 @@ static const char usage[] =
     "own frequency instead (faster; wrong on soft layers at speed).\n"
     "Columns: freq_hz, then w<j>_re, w<j>_im, w<j>_psd per wheel j = 1..N\n"
     "(moving: w<j>_re/im is the force at the excitation frequency; then\n"
-    "p_bed_psd_w_hz, the power the whole train puts into the track bed,\n"
-    "one rail side, from the moving-load Green's function).  The #\n"
+    "p_impact_psd_w_hz and p_bed_psd_w_hz, the power the whole train puts\n"
+    "into the track and into the track bed, one rail side, from the\n"
+    "moving-load Green's function, with their totals, per-wheel impact\n"
+    "power and transmission loss in the # summary).  The #\n"
     "summary gives the RMS force per wheel and its one-third-octave band\n"
     "levels (dB re 1 N).\n"
     "--time-history writes a roughness realisation and the dynamic contact\n"
@@ -46,6 +48,7 @@ typedef struct {
     int moving, N;
     double complex *par; /* parametric excitation, (2N+1) × nw */
     double *bed;         /* moving, exact: track-bed power PSD (W/Hz), nf */
+    double *imp;         /* moving, exact: impact power PSD per wheel, nf × nw */
 } force_result;
 
 static int compute(const st_track *t, const st_roughness *rough,
@@ -143,15 +146,16 @@ static int compute_moving(const st_track *t, const st_roughness *rough,
     }
     st_moving_psd(m, sr, psd);
     r->fL = st_moving_passing_hz(m);
-    double *bed = NULL;
+    double *bed = NULL, *imp = NULL;
     if (c->solver.doppler) {
         /* the power the train puts into the track bed, from the same
          * moving-load Green's function (docs/POWER.md) */
         bed = malloc(nk * sizeof *bed);
-        if (!bed || st_moving_bed_psd(t, m, sr, c->solver.kappa_max, bed,
-                                      &e) != ST_OK) {
-            int nomem = !bed;
-            free(sr), free(psd), free(f), free(F), free(bed);
+        imp = malloc(nk * nw * sizeof *imp);
+        if (!bed || !imp || st_moving_power_psd(t, m, sr, c->solver.kappa_max,
+                                                bed, imp, &e) != ST_OK) {
+            int nomem = !bed || !imp;
+            free(sr), free(psd), free(f), free(F), free(bed), free(imp);
             st_moving_free(m);
             return cli_fail("moving track-bed power: %s",
                             nomem ? "out of memory" : e.msg);
@@ -172,8 +176,11 @@ static int compute_moving(const st_track *t, const st_roughness *rough,
     memmove(sr, sr + k0, n * sizeof *sr);
     if (bed)
         memmove(bed, bed + k0, n * sizeof *bed);
-    free(r->bed);
+    if (imp)
+        memmove(imp, imp + k0 * nw, n * nw * sizeof *imp);
+    free(r->bed), free(r->imp);
     r->bed = bed;
+    r->imp = imp;
     r->nf = n;
     return 0;
 }
@@ -209,6 +216,54 @@ static void summary(FILE *fp, const cli_freqs *g, const force_result *r)
         fputc('\n', fp);
     }
     free(col);
+}
+
+/* Impact and track-bed power under the moving formulation (one rail side,
+ * whole train): totals, per wheel, transmission loss, one-third octaves. */
+static int power_summary(FILE *fp, const cli_freqs *g, const force_result *r)
+{
+    size_t n = g->n, nw = r->nw;
+    double *pt = malloc(n * sizeof *pt), *col = malloc(n * sizeof *col);
+    if (!pt || !col) {
+        free(pt), free(col);
+        return 1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        pt[i] = 0.0;
+        for (size_t j = 0; j < nw; j++)
+            pt[i] += r->imp[i * nw + j];
+    }
+    double f0 = g->f[0], f1 = g->f[n - 1];
+    double Pt = st_band_integral(g->f, pt, n, f0, f1);
+    double Ps = st_band_integral(g->f, r->bed, n, f0, f1);
+    fprintf(fp, "# summary: power (moving, one rail side, whole train) over "
+                "%g-%g Hz: P_t = %.5g W (%.2f dB re 1e-12 W), P_s = %.5g W "
+                "(%.2f dB), E_TL = %.3f dB\n", f0, f1, Pt,
+            10.0 * log10(Pt / 1e-12), Ps, 10.0 * log10(Ps / 1e-12),
+            10.0 * log10(Pt / Ps));
+    for (size_t j = 0; j < nw; j++) {
+        for (size_t i = 0; i < n; i++)
+            col[i] = r->imp[i * nw + j];
+        double pj = st_band_integral(g->f, col, n, f0, f1);
+        fprintf(fp, "# summary: wheel %zu: P_t = %.5g W (%.2f dB)\n", j + 1,
+                pj, 10.0 * log10(pj / 1e-12));
+    }
+    fprintf(fp, "# third-octave power levels (centre Hz: P_t dB, P_s dB, "
+                "E_TL dB):");
+    for (int k = -30; k <= 10; k++) {
+        double fc = st_third_octave_centre(k);
+        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        if (lo < f0 || hi > f1)
+            continue;
+        double bt = st_band_integral(g->f, pt, n, lo, hi);
+        double bs = st_band_integral(g->f, r->bed, n, lo, hi);
+        if (bt > 0.0 && bs > 0.0)
+            fprintf(fp, " %.4g:%.2f,%.2f,%.2f", fc, 10.0 * log10(bt / 1e-12),
+                    10.0 * log10(bs / 1e-12), 10.0 * log10(bt / bs));
+    }
+    fputc('\n', fp);
+    free(pt), free(col);
+    return 0;
 }
 
 static int plot(const cli_args *a, const st_case *c, const cli_freqs *g,
@@ -278,7 +333,7 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
     for (size_t j = 0; j < r->nw; j++)
         fprintf(o.fp, ",w%zu_re,w%zu_im,w%zu_psd", j + 1, j + 1, j + 1);
     if (r->bed)
-        fprintf(o.fp, ",p_bed_psd_w_hz");
+        fprintf(o.fp, ",p_impact_psd_w_hz,p_bed_psd_w_hz");
     fputc('\n', o.fp);
     for (size_t i = 0; i < g->n; i++) {
         fprintf(o.fp, "%.6g", g->f[i]);
@@ -287,28 +342,18 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
             fprintf(o.fp, ",%.9e,%.9e,%.9e", creal(F), cimag(F),
                     r->psd[i * r->nw + j]);
         }
-        if (r->bed)
-            fprintf(o.fp, ",%.9e", r->bed[i]);
+        if (r->bed) {
+            double pt = 0.0;
+            for (size_t j = 0; j < r->nw; j++)
+                pt += r->imp[i * r->nw + j];
+            fprintf(o.fp, ",%.9e,%.9e", pt, r->bed[i]);
+        }
         fputc('\n', o.fp);
     }
     summary(o.fp, g, r);
-    if (r->bed) {
-        double p = st_band_integral(g->f, r->bed, g->n, g->f[0], g->f[g->n - 1]);
-        fprintf(o.fp, "# summary: track-bed power (moving, one rail side, "
-                      "whole train) %.5g W over %g-%g Hz, level %.2f dB re "
-                      "1e-12 W\n# third-octave track-bed power levels (centre "
-                      "Hz: dB re 1e-12 W):", p, g->f[0], g->f[g->n - 1],
-                p > 0 ? 10.0 * log10(p / 1e-12) : -INFINITY);
-        for (int k = -30; k <= 10; k++) {
-            double fc = st_third_octave_centre(k);
-            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
-            if (lo < g->f[0] || hi > g->f[g->n - 1])
-                continue;
-            double b = st_band_integral(g->f, r->bed, g->n, lo, hi);
-            fprintf(o.fp, " %.4g:%.2f", fc,
-                    b > 0 ? 10.0 * log10(b / 1e-12) : -INFINITY);
-        }
-        fputc('\n', o.fp);
+    if (r->bed && power_summary(o.fp, g, r) != 0) {
+        cli_out_abort(&o);
+        return cli_fail("moving power: out of memory");
     }
     if (r->moving && r->N > 0) {
         fprintf(o.fp, "# parametric excitation, smooth rail, static load: line "
@@ -496,6 +541,7 @@ int cmd_force(int argc, char **argv)
     if (rc == 0 && cli_opt(&a, "--time-history"))
         rc = time_history(&a, t, rough, r.nw, r.p0);
     free(x), free(r.F), free(r.psd), free(r.sr), free(r.par), free(r.bed);
+    free(r.imp);
     cli_freqs_free(&g);
     st_track_free(t);
     st_roughness_free(rough);

@@ -369,9 +369,10 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
  * takes little from short waves.  A negative ω (rows mirrored through
  * U(−κ, −ω) = conj U(κ, ω)) counts at |ω|. */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
-                         size_t nw, int N, double delta, size_t nk_out,
-                         const double complex *F, const double *sr,
-                         double kappa_max, double *psd, st_error *err)
+                         size_t nw, int N, int n_xi, double delta,
+                         size_t nk_out, const double complex *F,
+                         const double *sr, double kappa_max, double *psd,
+                         double *in_psd, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
@@ -397,10 +398,14 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     int nf = c->slab.fasteners;
     size_t S = nw * (size_t)(2 * N + 1);
     double *prow = calloc(n_rows, sizeof *prow);
+    /* impact power by the force's own (wheel-frame) frequency Ω_k + h f_L:
+     * the frame the contact force and a time-domain F(t) v(t) are in */
+    double *pin = calloc(nk_out * nw, sizeof *pin);
+    size_t nm = (size_t)(4 * N + 1);
     /* e^{iκ_q X_j} for every lattice column and wheel */
     double complex *ex = malloc(nk * nw * sizeof *ex);
-    if (!prow || !ex) {
-        free(prow), free(ex);
+    if (!prow || !ex || !pin || n_xi < 4 * N + 1) {
+        free(prow), free(ex), free(pin);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
     }
     for (long q = -Q; q <= Q; q++)
@@ -414,17 +419,32 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     {
         st_error e;
         int rc = ST_OK;
-        size_t np = 2 * (size_t)nf; /* both rails at most */
+        /* the fasteners (both rails at most), then n_xi positions over the
+         * period for the Fourier coefficients p_m of the input power */
+        size_t np = 2 * (size_t)nf + (size_t)n_xi;
         st_rec_ws *ws = st_rec_ws_alloc(t, np);
         st_point *pts = malloc(np * sizeof *pts);
-        double complex *p = malloc(np * nk * sizeof *p);
+        double complex *p = fftw_malloc(np * nk * sizeof *p);
         double complex *ur = malloc(np * nk * sizeof *ur);
+        double complex *ft = fftw_malloc((size_t)n_xi * nk * sizeof *ft);
+        double complex *pm = malloc(nm * nk * sizeof *pm);
         double complex *scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *scr);
         double complex *M = malloc(2048 * sizeof *M), uc[128];
-        if (!ws || !pts || !p || !ur || !scr || !M)
+        double complex ch[128], chj[128 * 64], vh[128];
+        fftw_plan plan = NULL;
+        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M ||
+            2 * N + 1 > 128)
             rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
-#pragma omp for schedule(dynamic, 4)
-        for (size_t i = 0; i < n_rows; i++) {
+        double *cb = malloc(nk_out * nw * sizeof *cb);
+        if (!cb && rc == ST_OK)
+            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
+        size_t n_chunks = (n_rows + CHUNK - 1) / CHUNK;
+#pragma omp for ordered schedule(static, 1)
+        for (size_t chk = 0; chk < n_chunks; chk++) {
+          if (cb)
+              memset(cb, 0, nk_out * nw * sizeof *cb);
+          size_t i_end = (chk + 1) * CHUNK < n_rows ? (chk + 1) * CHUNK : n_rows;
+          for (size_t i = chk * CHUNK; i < i_end; i++) {
             if (rc != ST_OK || bad)
                 continue;
             double f = ((double)i + 0.5) * dd;
@@ -433,18 +453,41 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             if (rc != ST_OK)
                 continue;
             int R = n / nf;
+            size_t nr = (size_t)n + (size_t)n_xi; /* response points */
             for (int rr = 0; rr < R; rr++)
                 for (int j = 0; j < nf; j++)
                     pts[rr * nf + j] = (st_point){st_case_fastener_x(c, j), rr};
-            rc = st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, (size_t)n,
-                                       ws, p, scr, &e);
+            for (int z = 0; z < n_xi; z++)
+                pts[n + z] = (st_point){L * z / n_xi, ST_RAIL_LEFT};
+            rc = st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, nr, ws, p,
+                                       scr, &e);
             if (rc != ST_OK)
                 continue;
+            if (!plan) {
+                int len = n_xi;
+#pragma omp critical(st_fftw_planner)
+                plan = fftw_plan_many_dft(1, &len, (int)nk,
+                                          (fftw_complex *)(p + n), NULL, 1,
+                                          (int)nr, (fftw_complex *)ft, NULL, 1,
+                                          n_xi, FFTW_FORWARD,
+                                          FFTW_ESTIMATE | FFTW_UNALIGNED);
+                if (!plan) {
+                    rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: no "
+                                      "FFTW plan");
+                    continue;
+                }
+            }
+            fftw_execute_dft(plan, (fftw_complex *)(p + n), (fftw_complex *)ft);
+            for (size_t q = 0; q < nk; q++)
+                for (int mm = -2 * N; mm <= 2 * N; mm++)
+                    pm[q * nm + (size_t)(mm + 2 * N)] =
+                        ft[q * (size_t)n_xi +
+                           (size_t)(((mm % n_xi) + n_xi) % n_xi)] / n_xi;
             for (size_t q = 0; q < nk; q++)
                 for (int z = 0; z < n; z++)
                     ur[q * (size_t)n + (size_t)z] =
                         cexp(-I * (double)((long)q - Q) * dk * pts[z].x) *
-                        p[(size_t)z + q * (size_t)n];
+                        p[(size_t)z + q * nr];
             double acc = 0.0;
             for (int mirror = 0; mirror < 2; mirror++) {
                 /* components k = r k_out + off reaching row i */
@@ -459,6 +502,9 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                         uc[z] = 0.0;
                     int any = 0;
                     for (int h = -N; h <= N; h++) {
+                        ch[h + N] = 0.0;
+                        for (size_t j = 0; j < nw; j++)
+                            chj[(size_t)(h + N) * nw + j] = 0.0;
                         /* κ_h in lattice steps: direct (ω_i − Ω_k)/v − hMh;
                          * mirrored (−ω_i − Ω_k)/v − hMh, from conj of
                          * column −that */
@@ -471,8 +517,12 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                         double complex cf = 0.0;
                         const double complex *Fk = F + (size_t)ko * S +
                                                    (size_t)(h + N) * nw;
-                        for (size_t j = 0; j < nw; j++)
-                            cf += Fk[j] * (mirror ? conj(ej[j]) : ej[j]);
+                        for (size_t j = 0; j < nw; j++) {
+                            double complex cj = Fk[j] * (mirror ? conj(ej[j]) : ej[j]);
+                            chj[(size_t)(h + N) * nw + j] = cj;
+                            cf += cj;
+                        }
+                        ch[h + N] = cf;
                         const double complex *u = ur + (size_t)(qh + Q) * (size_t)n;
                         for (int z = 0; z < n; z++)
                             uc[z] += cf * (mirror ? conj(u[z]) : u[z]);
@@ -490,10 +540,51 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                         form += s * uc[zq];
                     }
                     acc += sr[ko] * creal(form);
+                    /* input power of each wheel's load over the cell:
+                     * Re iω L Σ_h c_hj* Σ_h' c_h' p_{h−h'}(κ_h'), the field
+                     * of a mirrored row at −ω: p_m(−κ, −ω) = conj p_{−m} */
+                    for (int h = -N; h <= N; h++) {
+                        double complex v = 0.0;
+                        for (int h2 = -N; h2 <= N; h2++) {
+                            long q2 = mirror ? (long)i + k + 1 + h2 * Mh
+                                             : (long)i - k - h2 * Mh;
+                            if (q2 < -Q || q2 > Q || ch[h2 + N] == 0.0)
+                                continue;
+                            int mm = h - h2;
+                            const double complex *pq = pm + (size_t)(q2 + Q) * nm;
+                            double complex pv = mirror ? conj(pq[(size_t)(-mm + 2 * N)])
+                                                       : pq[(size_t)(mm + 2 * N)];
+                            v += ch[h2 + N] * pv;
+                        }
+                        vh[h + N] = v;
+                    }
+                    double om = 2.0 * M_PI * f * (mirror ? -1.0 : 1.0);
+                    for (size_t j = 0; j < nw; j++) {
+                        for (int h = -N; h <= N; h++) {
+                            long b = ko + (long)h * ring; /* Ω_k + h f_L */
+                            if (b < 0)
+                                b = -b - 1; /* at |f| */
+                            if (b >= (long)nk_out)
+                                continue;
+                            double complex sj =
+                                conj(chj[(size_t)(h + N) * nw + j]) * vh[h + N];
+                            cb[(size_t)b * nw + j] +=
+                                sr[ko] * creal(I * om * L * sj) * delta * dd /
+                                (L * speed);
+                        }
+                    }
                 }
             }
             prow[i] = acc * delta * dd / (L * speed);
+          }
+#pragma omp ordered
+          {
+              if (rc == ST_OK && !bad && cb)
+                  for (size_t z = 0; z < nk_out * nw; z++)
+                      pin[z] += cb[z];
+          }
         }
+        free(cb);
         if (rc != ST_OK) {
 #pragma omp critical(slabtrack_doppler_err)
             if (!bad) {
@@ -502,7 +593,12 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             }
         }
         st_rec_ws_free(ws);
-        free(pts), free(p), free(ur), free(scr), free(M);
+        free(pts), fftw_free(p), free(ur), fftw_free(ft), free(pm), free(scr);
+        free(M);
+        if (plan) {
+#pragma omp critical(st_fftw_planner)
+            fftw_destroy_plan(plan);
+        }
     }
     openblas_set_num_threads(blas_threads);
     if (!bad)
@@ -511,8 +607,10 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             for (long q = 0; q < r; q++)
                 s += prow[(size_t)(r * (long)ko + q)];
             psd[ko] = s / delta;
+            for (size_t j = 0; in_psd && j < nw; j++)
+                in_psd[(size_t)ko * nw + j] = pin[(size_t)ko * nw + j] / delta;
         }
-    free(prow), free(ex);
+    free(prow), free(ex), free(pin);
     if (bad) {
         if (err)
             *err = first;

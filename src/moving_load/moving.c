@@ -386,22 +386,30 @@ double complex st_moving_force(const st_moving *m, size_t k, int n, size_t j)
     return m->F[k * S + (size_t)(n + m->N) * m->nw + j];
 }
 
-int st_moving_bed_psd(const st_track *t, const st_moving *m,
-                      const double *sr, double kappa_max, double *psd,
-                      st_error *err)
+int st_moving_power_psd(const st_track *t, const st_moving *m,
+                        const double *sr, double kappa_max, double *bed,
+                        double *impact, st_error *err)
 {
     double *x0 = malloc(m->nw * sizeof *x0);
     if (!x0)
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
     for (size_t j = 0; j < m->nw; j++)
         x0[j] = st_track_case(t)->vehicle.wheel_x - m->s[j];
-    int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N, m->delta,
-                                  m->nk, m->F, sr,
+    int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
+                                  auto_n_xi_doppler(t, m->N), m->delta, m->nk,
+                                  m->F, sr,
                                   kappa_max > 0.0 ? kappa_max
                                                   : ST_DOPPLER_KAPPA_MAX,
-                                  psd, err);
+                                  bed, impact, err);
     free(x0);
     return rc;
+}
+
+int st_moving_bed_psd(const st_track *t, const st_moving *m,
+                      const double *sr, double kappa_max, double *psd,
+                      st_error *err)
+{
+    return st_moving_power_psd(t, m, sr, kappa_max, psd, NULL, err);
 }
 
 void st_moving_psd(const st_moving *m, const double *sr, double *psd)

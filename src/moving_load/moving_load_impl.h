@@ -83,14 +83,17 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t ni, double kappa_max, double complex *coef,
                        st_error *err);
 
-/* doppler.c: the one-sided PSD of the track-bed power (W/Hz, one rail
- * side) at the moving formulation's frequencies (k + ½)δ, k < nk_out, from
- * its Hill forces F (nk_out × (2N+1) × nw, per unit roughness) and the
- * roughness PSD sr (m²/Hz at the same frequencies). */
+/* doppler.c: the one-sided PSDs (W/Hz, one rail side) at the moving
+ * formulation's frequencies (k + ½)δ, k < nk_out, of the track-bed power
+ * (psd) and of the power each wheel puts into the track (in_psd, nk_out ×
+ * nw, may be NULL), from its Hill forces F (nk_out × (2N+1) × nw, per unit
+ * roughness) and the roughness PSD sr (m²/Hz at the same frequencies);
+ * n_xi positions per period for the Fourier coefficients (≥ 4N + 1). */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
-                         size_t nw, int N, double delta, size_t nk_out,
-                         const double complex *F, const double *sr,
-                         double kappa_max, double *psd, st_error *err);
+                         size_t nw, int N, int n_xi, double delta,
+                         size_t nk_out, const double complex *F,
+                         const double *sr, double kappa_max, double *psd,
+                         double *in_psd, st_error *err);
 
 /* A static receptance is taken at this fraction of the grid step. */
 #define ST_FREQ_STATIC_REL 1e-6

@@ -24,6 +24,7 @@ void st_td_prediction_free(st_td_prediction *p)
     if (!p)
         return;
     free(p->f), free(p->force_psd), free(p->accel_psd), free(p->bed_psd);
+    free(p->impact_psd);
     free(p->line_f), free(p->line_force), free(p->line_accel);
     free(p);
 }
@@ -174,12 +175,22 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
             p->force_psd[k] = all[k * nw + wheel];
         st = accel_psd(&cn, m, veh, sr, wheel, p->k_h, p->accel_psd, A, F, err);
     }
-    if (st == ST_OK && c->solver.doppler && st_track_bed(t)) {
-        p->bed_psd = malloc(nk * sizeof *p->bed_psd);
-        st = p->bed_psd ? st_moving_bed_psd(t, m, sr, c->solver.kappa_max,
-                                            p->bed_psd, err)
-                        : ST_ERROR_SET(err, ST_ENOMEM, "prediction: out of "
-                                       "memory");
+    if (st == ST_OK && c->solver.doppler) {
+        double *bed = malloc(nk * sizeof *bed), *imp = malloc(nk * nw * sizeof *imp);
+        p->impact_psd = malloc(nk * sizeof *p->impact_psd);
+        st = bed && imp && p->impact_psd
+                 ? st_moving_power_psd(t, m, sr, c->solver.kappa_max, bed, imp,
+                                       err)
+                 : ST_ERROR_SET(err, ST_ENOMEM, "prediction: out of memory");
+        if (st == ST_OK) {
+            for (size_t k = 0; k < nk; k++)
+                p->impact_psd[k] = imp[k * nw + wheel];
+            if (st_track_bed(t)) {
+                p->bed_psd = bed;
+                bed = NULL;
+            }
+        }
+        free(bed), free(imp);
     }
     if (st == ST_OK)
         st = lines(t, veh, N, wheel, p->k_h, p->f_pass, p, A, err);

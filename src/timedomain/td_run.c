@@ -44,7 +44,7 @@ void st_td_result_free(st_td_result *r)
     if (!r)
         return;
     free(r->force), free(r->rail_u), free(r->wheel_u), free(r->bed_u);
-    free(r->bed_f), free(r->bed_psd);
+    free(r->bed_f), free(r->bed_psd), free(r->rail_v);
     free(r->roughness);
     free(r);
 }
@@ -415,6 +415,7 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
             size_t i = s - n0;
             res->force[i] = P;
             res->rail_u[i] = contact_w(m, w, w->u, Nf, col);
+            res->rail_v[i] = contact_w(m, w, w->v, Nf, col);
             res->wheel_u[i] = z;
             res->bed_u[i] = bed_w(m, w, x);
             res->roughness[i] = w->r[s];
@@ -460,8 +461,9 @@ int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
         res->wheel_u = malloc(nrec * sizeof(double));
         res->bed_u = malloc(nrec * sizeof(double));
         res->roughness = malloc(nrec * sizeof(double));
+        res->rail_v = malloc(nrec * sizeof(double));
         if (!res->force || !res->rail_u || !res->wheel_u || !res->bed_u ||
-            !res->roughness) {
+            !res->roughness || !res->rail_v) {
             ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory (%zu "
                          "samples)", nrec);
             st = ST_ENOMEM;
