@@ -171,6 +171,8 @@ sum="$out/summary.md"
     echo
     grep '^# total' "$out/power.csv" | sed 's/^# /- /'
     grep '^# bookkeeping' "$out/power.csv" | sed 's/^# /- /'
+    echo "- geotextile vs damping mat, stationary formulation: $(grep '^# compare' "$out/power_vs_damping.csv" | head -1 | sed 's/^# compare //')"
+    echo "- damping mat 25 MPa/m, moving formulation (moving-load Green's function): $(grep '^# summary: power' "$out/force_moving_damping.csv" | sed 's/^# summary: power (moving, one rail side, whole train) //')"
     echo
     echo "## Screening the isolating layer (10-1000 MPa/m)"
     echo
