@@ -161,6 +161,31 @@ static void check(const char *exe, const char *what, int line,
     remove(outpath);
 }
 
+/* An option that the moving power does not take: an error naming it, no
+ * output file (the case itself is good). */
+static void check_power_option(const char *exe, const char *what,
+                               const char *opt, const char *val,
+                               const char *problem)
+{
+    char casepath[512], outpath[512], errpath[512], err[4096];
+    snprintf(casepath, sizeof casepath, "%s/good_power.ini", tmpdir);
+    snprintf(outpath, sizeof outpath, "%s/out_power.csv", tmpdir);
+    snprintf(errpath, sizeof errpath, "%s/stderr_power.txt", tmpdir);
+    write_variant(casepath, -1, "");
+    remove(outpath);
+    char *argv[] = {(char *)"slabtrack", (char *)"power", casepath,
+                    (char *)"--formulation", (char *)"moving", (char *)opt,
+                    (char *)val, (char *)"-o", outpath, NULL};
+    int code = run_cli(exe, argv, errpath);
+    slurp(errpath, err, sizeof err);
+    st_test_true(code > 0 && strstr(err, problem), "cli power --formulation "
+                 "moving %s: non-zero exit (%d) and stderr \"%s\" has \"%s\"",
+                 what, code, err, problem);
+    st_test_true(access(outpath, F_OK) != 0, "cli power --formulation moving "
+                 "%s: no output file left behind", what);
+    remove(casepath), remove(errpath), remove(outpath);
+}
+
 int main(void)
 {
     const char *build = getenv("ST_TEST_BUILD");
@@ -188,6 +213,12 @@ int main(void)
           "is not a length");
     check(exe, "--set geometry", -1, "", "slab.length=5 m", -1,
           "fasteners outside the slab");
+    check_power_option(exe, "with --vs-set", "--vs-set",
+                       "isolating_layer.k=900MPa/m",
+                       "available with the stationary formulation only");
+    check_power_option(exe, "with quasi-static receptance", "--set",
+                       "solver.doppler=quasi-static",
+                       "needs the moving-load Green's function");
     rmdir(tmpdir);
     return st_test_summary();
 }

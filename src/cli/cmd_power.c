@@ -11,7 +11,7 @@
 #include "slabtrack_power.h"
 
 static const char usage[] =
-    "usage: slabtrack power CASE [--formulation stationary] [--near D]\n"
+    "usage: slabtrack power CASE [--formulation stationary|moving] [--near D]\n"
     "         [--bands LO-HI,LO-HI,...] [--vs OTHER.ini | --vs-set key=value ...]\n"
     "         [--set section.key=value]... [--fmin F] [--fmax F]\n"
     "         [--df F | --points N [--log]] [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
@@ -32,7 +32,11 @@ static const char usage[] =
     "(default: one slab period L_u).  --vs OTHER.ini: design B read with the\n"
     "same --set options; --vs-set key=value (repeatable): design B is CASE\n"
     "with these extra overrides.  Design B uses design A's frequencies.\n"
-    "A rigid base gives P_s = 0: vl_bed_db = -inf, tl_db = inf.\n";
+    "A rigid base gives P_s = 0: vl_bed_db = -inf, tl_db = inf.\n"
+    "--formulation moving: the wheels travel (the moving-load Green's\n"
+    "function): P_t of every wheel at its force's frequency, P_s at the\n"
+    "bed's; columns freq_hz .. tl_db and w<j>_p_impact_w; band totals,\n"
+    "peaks and RMS forces as above; no rail / fastener shares, no --vs.\n";
 
 #define MAX_BANDS 64
 #define MAX_PEAKS 8
@@ -341,9 +345,13 @@ int cmd_power(int argc, char **argv)
         return 0;
     }
     const char *form = cli_opt(&a, "--formulation");
-    if (form && strcmp(form, "stationary") != 0)
-        return cli_fail("--formulation %s: the power flow is available with "
-                        "the stationary formulation only in this version", form);
+    if (form && strcmp(form, "stationary") != 0 && strcmp(form, "moving") != 0)
+        return cli_fail("--formulation %s: stationary or moving", form);
+    int moving = form && strcmp(form, "moving") == 0;
+    if (moving && (cli_opt(&a, "--vs") || cli_opt(&a, "--vs-set") ||
+                   cli_opt(&a, "--near")))
+        return cli_fail("--formulation moving: --vs, --vs-set and --near are "
+                        "available with the stationary formulation only");
     if (cli_opt(&a, "--vs") && cli_opt(&a, "--vs-set"))
         return cli_fail("--vs and --vs-set: give one of them");
     double user[MAX_BANDS][2];
@@ -356,6 +364,8 @@ int cmd_power(int argc, char **argv)
     int compare = cli_opt(&a, "--vs") || cli_opt(&a, "--vs-set");
     if (cli_load_case(&a, &A.c) || (compare && load_b(&a, &B.c)))
         return 1;
+    if (moving)
+        return cmd_power_moving(&a, &A.c, (const double (*)[2])user, n_user);
     double near = st_case_period(&A.c);
     if (cli_opt_double(&a, "--near", &near, 0))
         return 1;
