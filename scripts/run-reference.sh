@@ -59,6 +59,8 @@ fi
 "$exe" power $ref -o "$out/power.csv" --plot "$out/power.png"
 "$exe" power $ref --vs cases/crts3_damping.ini -o "$out/power_vs_damping.csv" \
     --plot "$out/power_vs_damping.png"
+"$exe" power cases/crts3_damping.ini --formulation moving \
+    -o "$out/power_moving_damping.csv" --plot "$out/power_moving_damping.png"
 
 # Screening: the isolating-layer stiffness, coupling map and sweep.
 "$exe" coupling-map $ref --param isolating_layer.k --from 10MPa/m \
@@ -172,7 +174,7 @@ sum="$out/summary.md"
     grep '^# total' "$out/power.csv" | sed 's/^# /- /'
     grep '^# bookkeeping' "$out/power.csv" | sed 's/^# /- /'
     echo "- geotextile vs damping mat, stationary formulation: $(grep '^# compare' "$out/power_vs_damping.csv" | head -1 | sed 's/^# compare //')"
-    echo "- damping mat 25 MPa/m, moving formulation (moving-load Green's function): $(grep '^# summary: power' "$out/force_moving_damping.csv" | sed 's/^# summary: power (moving, one rail side, whole train) //')"
+    echo "- damping mat 25 MPa/m, moving formulation (moving-load Green's function): $(grep '^# total' "$out/power_moving_damping.csv" | sed 's/^# total //')"
     echo
     echo "## Screening the isolating layer (10-1000 MPa/m)"
     echo
@@ -185,6 +187,6 @@ sum="$out/summary.md"
     echo
     echo "Figures: receptance_isolating_layers.png, receptance_mid.png, slab_modes.png,"
     echo "force_stationary.png, force_moving.png, force_moving_damping.png, doppler_damping.png, modes_geotextile.png, modes_damping.png,"
-    echo "power.png, power_vs_damping.png, coupling_map.png, sweep_isolating_layer.png."
+    echo "power.png, power_vs_damping.png, power_moving_damping.png, coupling_map.png, sweep_isolating_layer.png."
 } > "$sum"
 echo "slabtrack: wrote $(ls "$out" | wc -l) files; summary in $sum"
