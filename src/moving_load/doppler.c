@@ -221,6 +221,23 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
     }
 }
 
+/* The lattice is a ring of v/δ (m_sub units, *ring); when the output grid
+ * is too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
+ * only every r-th Ω (offset *off) is kept: r odd keeps the (k + ½) grid
+ * (phi = ½) on the finer one. */
+static long lattice_refinement(double speed, double delta, double L,
+                               double phi, long *ring, long *off)
+{
+    *ring = (long)floor(speed / (delta * L) + 0.5);
+    if (*ring < 1)
+        *ring = 1;
+    long r = 1;
+    while (r * *ring < DOPPLER_RING_MIN)
+        r += phi != 0.0 ? 2 : 1;
+    *off = phi != 0.0 ? (r - 1) / 2 : 0;
+    return r;
+}
+
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t nw, int N, int n_xi, double delta, double phi,
                        size_t ni, double kappa_max, double complex *coef,
@@ -231,18 +248,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         (phi != 0.0 && phi != 0.5))
         ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
                  "speed > 0 and kappa_max > 0");
-    /* The lattice is a ring of v/δ (m_sub units); when the output grid is
-     * too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
-     * only every r-th Ω (offset off) is kept: r odd keeps the (k + ½) grid
-     * on the finer one. */
     double L = st_case_period(c);
-    long ring = (long)floor(speed / (delta * L) + 0.5);
-    if (ring < 1)
-        ring = 1;
-    long r = 1;
-    while (r * ring < DOPPLER_RING_MIN)
-        r += phi != 0.0 ? 2 : 1;
-    long off = phi != 0.0 ? (r - 1) / 2 : 0;
+    long ring, off, r = lattice_refinement(speed, delta, L, phi, &ring, &off);
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
     dop d = {t, speed, dd, 2.0 * M_PI * dd / speed, L, phi, x0, nw, ni_in,
@@ -379,13 +386,8 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_EINVAL, "moving bed power: need <= 64 wheels, speed "
                  "> 0 and kappa_max > 0");
     double L = st_case_period(c);
-    long ring = (long)floor(speed / (delta * L) + 0.5);
-    if (ring < 1)
-        ring = 1;
-    long r = 1;
-    while (r * ring < DOPPLER_RING_MIN)
-        r += 2;
-    long off = (r - 1) / 2, Mh = ring * r; /* harmonic spacing, in rows */
+    long ring, off, r = lattice_refinement(speed, delta, L, 0.5, &ring, &off);
+    long Mh = ring * r; /* harmonic spacing, in rows */
     double dd = delta / (double)r, dk = 2.0 * M_PI * dd / speed;
     int Q = (int)floor(kappa_max / dk);
     if (Q < 1)

@@ -69,6 +69,26 @@ static void segment_particular(const st_track *t, const wave_part *wp,
     fp[3] = ph * e * wp->M;
 }
 
+/* Add the equivalent nodal loads K d_p − F_p of base segment b to the cell
+ * load vector u (every rail of the line loaded alike). */
+static void segment_loads(const st_track *t, const st_rec_ws *ws,
+                          const wave_part *wp, double k, size_t b,
+                          const double complex *sp, int R, int nd,
+                          double complex *u)
+{
+    double complex dp[4], fp[4];
+    segment_particular(t, wp, k, b, sp, dp, fp);
+    const double complex *K = ws->kseg + 16 * b;
+    for (int i = 0; i < 4; i++) {
+        double complex v = -fp[i];
+        for (int j = 0; j < 4; j++)
+            v += K[i + 4 * j] * dp[j];
+        int node = (int)b + i / 2;
+        for (int r = 0; r < R; r++)
+            u[node * nd + 2 * r + i % 2] += v;
+    }
+}
+
 /* Displacements of the base cell (nt DOFs, into u) under e^{−iκx}. */
 static int cell_solve(const st_track *t, const st_rec_ws *ws,
                       const line_state *ls, const wave_part *wp, double k,
@@ -77,20 +97,9 @@ static int cell_solve(const st_track *t, const st_rec_ws *ws,
 {
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
     memset(u, 0, (size_t)nt * sizeof *u);
-    for (size_t b = 0; b + 1 < t->n_base; b++) {
-        double complex dp[4], fp[4];
-        segment_particular(t, wp, k, b, seg_phase ? seg_phase + 4 * b : NULL,
-                           dp, fp);
-        const double complex *K = ws->kseg + 16 * b;
-        for (int i = 0; i < 4; i++) {
-            double complex v = -fp[i];
-            for (int j = 0; j < 4; j++)
-                v += K[i + 4 * j] * dp[j];
-            int node = (int)b + i / 2;
-            for (int r = 0; r < R; r++)
-                u[node * nd + 2 * r + i % 2] += v;
-        }
-    }
+    for (size_t b = 0; b + 1 < t->n_base; b++)
+        segment_loads(t, ws, wp, k, b, seg_phase ? seg_phase + 4 * b : NULL,
+                      R, nd, u);
     /* condense on the boundaries and close the cell by periodicity */
     double complex g[8], M[16], rhs[4];
     for (int a = 0; a < nb; a++) {
@@ -255,22 +264,11 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
         WP[2 * q + 1] = wp.Psi;
         double complex *u = U + q * (size_t)nt;
         for (size_t b = 0; b < nseg; b++) {
-            double complex *z = zs + 4 * b, sp[2], dp[4], fp[4];
+            double complex *z = zs + 4 * b;
             phase_step(z, -(t->x0 + t->base_s[b]),
                        -(t->base_s[b + 1] - t->base_s[b]), k, dk,
                        q % PHASE_RESEED == 0);
-            sp[0] = z[0];
-            sp[1] = z[1];
-            segment_particular(t, &wp, k, b, sp, dp, fp);
-            const double complex *K = ws->kseg + 16 * b;
-            for (int i = 0; i < 4; i++) {
-                double complex v = -fp[i];
-                for (int j = 0; j < 4; j++)
-                    v += K[i + 4 * j] * dp[j];
-                int node = (int)b + i / 2;
-                for (int r = 0; r < R; r++)
-                    u[node * nd + 2 * r + i % 2] += v;
-            }
+            segment_loads(t, ws, &wp, k, b, z, R, nd, u);
         }
     }
     /* 2. condensed boundary loads g = f_B − Xᵀ f_I */
