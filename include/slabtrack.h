@@ -342,13 +342,15 @@ int st_receptance_eval_groups(const st_track *t, double f_hz,
                               double complex *alpha, st_error *err);
 
 /* Response of the infinite periodic track at f_hz to the travelling-wave
- * load e^{−iκx} (N/m, on each rail: symmetric loading) for each κ of
- * kappa[]: u[i + q n_resp] = deflection at resp[i] (m) for kappa[q] (rad/m).
- * The building block of the moving-load Green's function (docs/MOVING.md);
- * exact like st_receptance_eval.  Workspace: st_rec_ws_alloc(t, ≥ n_resp). */
-int st_wave_load_response(const st_track *t, double f_hz, const double *kappa,
-                          size_t n_kappa, const st_point *resp, size_t n_resp,
-                          st_rec_ws *ws, double complex *u, st_error *err);
+ * loads e^{−iκx} (N/m, on each rail: symmetric loading), κ_q = k0 + q dk
+ * for q < n_kappa: u[i + q n_resp] = deflection at resp[i] (m).  The
+ * building block of the moving-load Green's function (docs/MOVING.md),
+ * the same code the moving formulation runs; exact like st_receptance_eval.
+ * Workspace: st_rec_ws_alloc(t, ≥ n_resp). */
+int st_wave_load_response(const st_track *t, double f_hz, double k0,
+                          double dk, size_t n_kappa, const st_point *resp,
+                          size_t n_resp, st_rec_ws *ws, double complex *u,
+                          st_error *err);
 
 /* ------------------------------------------------------------- vehicle */
 

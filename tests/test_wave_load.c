@@ -7,7 +7,9 @@
  * left side by the trapezoidal rule in κ (its error: images of the load
  * 2π/Δκ away), right side by GSL adaptive quadrature of st_receptance_eval.
  * Rigid, beam and plate beds; response points in the loaded span, on a
- * fastener and 7 m away; 30-1900 Hz. */
+ * fastener and 7 m away; 30-1900 Hz.  st_wave_load_response runs the
+ * batched solver of the moving formulation's lattice (3 201 κ in one
+ * batch, phases advanced by recurrence), so this checks that code. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -73,7 +75,8 @@ static void test_gaussian(int model, double kg)
     double worst = 0.0;
     for (int fi = 0; fi < 5; fi++) {
         g.f = fs[fi];
-        if (st_wave_load_response(t, g.f, kap, nk, r, 4, ws, u, &e) != ST_OK) {
+        if (st_wave_load_response(t, g.f, kap[0], dk, nk, r, 4, ws, u, &e) !=
+            ST_OK) {
             st_test_true(0, "wave load at %g Hz: %s", g.f, e.msg);
             break;
         }
@@ -114,10 +117,9 @@ static void test_bad_kappa(void)
     if (st_track_alloc(&c, &t, &e) != ST_OK)
         return;
     st_rec_ws *ws = st_rec_ws_alloc(t, 1);
-    double k = NAN;
     st_point p = {1.0, ST_RAIL_LEFT};
     double complex u;
-    int rc = st_wave_load_response(t, 100.0, &k, 1, &p, 1, ws, &u, &e);
+    int rc = st_wave_load_response(t, 100.0, NAN, 0.1, 1, &p, 1, ws, &u, &e);
     st_test_true(rc == ST_EINVAL, "kappa = NaN is rejected (%s)", e.msg);
     st_rec_ws_free(ws);
     st_track_free(t);

@@ -76,6 +76,9 @@ int cmd_slab_modes(int argc, char **argv);
 int cmd_force(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_power(int argc, char **argv);
+/* cmd_power.c: the # peaks line of a power PSD. */
+void cli_power_peaks(FILE *fp, const char *what, const double *f,
+                     const double *y, size_t n);
 /* cmd_power_moving.c: `power --formulation moving` for the loaded case. */
 int cmd_power_moving(const cli_args *a, const st_case *c,
                      const double (*user)[2], size_t n_user);

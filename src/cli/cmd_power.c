@@ -87,16 +87,18 @@ static size_t band_list(const st_power_spectra *s, const double (*user)[2],
     return n;
 }
 
-static void print_peaks(FILE *fp, const char *what, const st_power_spectra *s,
-                        const double *y)
+/* The peaks of a power PSD y[0..n-1] at f, as the # peaks line of `power`
+ * (shared with the moving formulation's, cmd_power_moving.c). */
+void cli_power_peaks(FILE *fp, const char *what, const double *f,
+                     const double *y, size_t n)
 {
     size_t idx[MAX_PEAKS];
-    size_t np = st_power_peaks(y, s->nf, ST_POWER_PROMINENCE_DB, MAX_PEAKS, idx);
+    size_t np = st_power_peaks(y, n, ST_POWER_PROMINENCE_DB, MAX_PEAKS, idx);
     fprintf(fp, "# peaks of %s (local maxima, prominence >= %g dB, the %d "
                 "most prominent; Hz:dB):", what, ST_POWER_PROMINENCE_DB,
             MAX_PEAKS);
     for (size_t k = 0; k < np; k++)
-        fprintf(fp, " %.2f:%.2f", s->f[idx[k]], st_power_level_db(y[idx[k]]));
+        fprintf(fp, " %.2f:%.2f", f[idx[k]], st_power_level_db(y[idx[k]]));
     fprintf(fp, np ? "\n" : " none\n");
 }
 
@@ -127,8 +129,8 @@ static void summary(FILE *fp, const design *A, const design *B,
                 st_power_force_rms(s, j, f0, f1),
                 st_power_velocity_rms(s, j, f0, f1));
     free(ptw);
-    print_peaks(fp, "P_t", s, s->pt);
-    print_peaks(fp, "P_s", s, s->bed);
+    cli_power_peaks(fp, "P_t", s->f, s->pt, s->nf);
+    cli_power_peaks(fp, "P_s", s->f, s->bed, s->nf);
     double b[2 * MAX_BANDS][2];
     char kind[2 * MAX_BANDS];
     size_t nb = band_list(s, user, n_user, b, kind);

@@ -13,8 +13,6 @@
 #include "cli.h"
 #include "slabtrack_power.h"
 
-#define MAX_PEAKS 8
-
 typedef struct {
     size_t n, nw;
     double *f, *pt, *bed, *ptw, *fpsd; /* n; n; n; n × nw; n × nw */
@@ -114,19 +112,6 @@ static int compute(const st_case *c0, const cli_freqs *g, moving_power *p)
     return rc == ST_OK ? 0 : cli_fail("%s: %s", c0->name, e.msg);
 }
 
-static void peaks(FILE *fp, const char *what, const moving_power *p,
-                  const double *y)
-{
-    size_t idx[MAX_PEAKS];
-    size_t np = st_power_peaks(y, p->n, ST_POWER_PROMINENCE_DB, MAX_PEAKS, idx);
-    fprintf(fp, "# peaks of %s (local maxima, prominence >= %g dB, the %d "
-                "most prominent; Hz:dB):", what, ST_POWER_PROMINENCE_DB,
-            MAX_PEAKS);
-    for (size_t k = 0; k < np; k++)
-        fprintf(fp, " %.2f:%.2f", p->f[idx[k]], st_power_level_db(y[idx[k]]));
-    fprintf(fp, np ? "\n" : " none\n");
-}
-
 static void band_line(FILE *fp, const moving_power *p, const char *kind,
                       double lo, double hi)
 {
@@ -160,8 +145,8 @@ static void summary(FILE *fp, const moving_power *p, const double (*user)[2],
                 st_power_level_db(pj), fr);
     }
     free(col);
-    peaks(fp, "P_t", p, p->pt);
-    peaks(fp, "P_s", p, p->bed);
+    cli_power_peaks(fp, "P_t", p->f, p->pt, p->n);
+    cli_power_peaks(fp, "P_s", p->f, p->bed, p->n);
     fprintf(fp, "# bands: kind,lo_hz,hi_hz,p_impact_w,p_bed_w,vl_impact_db,"
                 "vl_bed_db,tl_db\n");
     for (int k = -30; k <= 10; k++) {

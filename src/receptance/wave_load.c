@@ -20,6 +20,7 @@
  * frequency's set-up (segment stiffnesses, condensed cell, shape functions)
  * across every κ. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cblas.h>
@@ -50,15 +51,12 @@ static wave_part particular(const st_rail_params *r, double omega, double k)
     return p;
 }
 
-/* Particular end values d_p and end forces F_p of base segment b; sp: its
- * phases e^{−iκ(x0 + s_b)}, e^{−iκh_b} if known, else NULL. */
-static void segment_particular(const st_track *t, const wave_part *wp,
-                               double k, size_t b, const double complex *sp,
+/* Particular end values d_p and end forces F_p of a base segment whose
+ * phases e^{−iκ(x0 + s_b)}, e^{−iκh_b} are sp[0], sp[1]. */
+static void segment_particular(const wave_part *wp, const double complex *sp,
                                double complex dp[4], double complex fp[4])
 {
-    double s0 = t->base_s[b], h = t->base_s[b + 1] - s0;
-    double complex ph = sp ? sp[0] : cexp(-I * k * (t->x0 + s0));
-    double complex e = sp ? sp[1] : cexp(-I * k * h);
+    double complex ph = sp[0], e = sp[1];
     dp[0] = ph * wp->W;
     dp[1] = ph * wp->Psi;
     dp[2] = ph * e * wp->W;
@@ -71,13 +69,12 @@ static void segment_particular(const st_track *t, const wave_part *wp,
 
 /* Add the equivalent nodal loads K d_p − F_p of base segment b to the cell
  * load vector u (every rail of the line loaded alike). */
-static void segment_loads(const st_track *t, const st_rec_ws *ws,
-                          const wave_part *wp, double k, size_t b,
+static void segment_loads(const st_rec_ws *ws, const wave_part *wp, size_t b,
                           const double complex *sp, int R, int nd,
                           double complex *u)
 {
     double complex dp[4], fp[4];
-    segment_particular(t, wp, k, b, sp, dp, fp);
+    segment_particular(wp, sp, dp, fp);
     const double complex *K = ws->kseg + 16 * b;
     for (int i = 0; i < 4; i++) {
         double complex v = -fp[i];
@@ -87,113 +84,6 @@ static void segment_loads(const st_track *t, const st_rec_ws *ws,
         for (int r = 0; r < R; r++)
             u[node * nd + 2 * r + i % 2] += v;
     }
-}
-
-/* Displacements of the base cell (nt DOFs, into u) under e^{−iκx}. */
-static int cell_solve(const st_track *t, const st_rec_ws *ws,
-                      const line_state *ls, const wave_part *wp, double k,
-                      const double complex *seg_phase, double complex *u,
-                      st_error *err)
-{
-    int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
-    memset(u, 0, (size_t)nt * sizeof *u);
-    for (size_t b = 0; b + 1 < t->n_base; b++)
-        segment_loads(t, ws, wp, k, b, seg_phase ? seg_phase + 4 * b : NULL,
-                      R, nd, u);
-    /* condense on the boundaries and close the cell by periodicity */
-    double complex g[8], M[16], rhs[4];
-    for (int a = 0; a < nb; a++) {
-        double complex v = a < nd ? u[a] : u[nt - nb + a];
-        for (int i = 0; i < ni; i++)
-            v -= ls->X[i + a * ni] * u[nd + i];
-        g[a] = v;
-    }
-    double complex lam = cexp(-I * k * t->period), il = 1.0 / lam;
-    for (int j = 0; j < nd; j++) {
-        for (int i = 0; i < nd; i++)
-            M[i + j * nd] = ls->A[i + j * nd] + ls->C[i + j * nd] +
-                            lam * ls->B[i + j * nd] + il * ls->B[j + i * nd];
-        rhs[j] = g[j] + il * g[nd + j];
-    }
-    lapack_int piv[4];
-    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, nd, 1, M, nd, piv, rhs, nd) != 0)
-        ST_ERROR(err, ST_ESING, "travelling-wave load: Floquet cell singular "
-                 "at kappa = %g rad/m", k);
-    double complex ub[8];
-    for (int j = 0; j < nd; j++) {
-        ub[j] = rhs[j];
-        ub[nd + j] = lam * rhs[j];
-    }
-    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ni, 1, ls->lu, ni, ls->piv,
-                            u + nd, nt) != 0)
-        ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve failed");
-    for (int i = 0; i < ni; i++) {
-        double complex v = 0.0;
-        for (int a = 0; a < nb; a++)
-            v += ls->X[i + a * ni] * ub[a];
-        u[nd + i] -= v;
-    }
-    for (int j = 0; j < nd; j++) {
-        u[j] = ub[j];
-        u[nt - nd + j] = ub[nd + j];
-    }
-    return ST_OK;
-}
-
-/* w at point q (its cell's Floquet factor applied) from the cell solution. */
-static double complex point_w(const st_track *t, const line_state *ls,
-                              const wave_part *wp, double k,
-                              const point_op *q, int r,
-                              const double complex *u)
-{
-    int nd = ls->nd;
-    double complex w;
-    if (q->node >= 0) {
-        w = u[q->node * nd + 2 * r];
-    } else {
-        double complex dp[4], fp[4];
-        segment_particular(t, wp, k, (size_t)q->seg, NULL, dp, fp);
-        int a = q->seg * nd + 2 * r, b = (q->seg + 1) * nd + 2 * r;
-        w = wp->W * cexp(-I * k * (t->x0 + q->s)) +
-            q->T[0] * (u[a] - dp[0]) + q->T[2] * (u[a + 1] - dp[1]) +
-            q->T[4] * (u[b] - dp[2]) + q->T[6] * (u[b + 1] - dp[3]);
-    }
-    return w * cexp(-I * k * t->period * (double)q->cell);
-}
-
-int st_wave_load_response(const st_track *t, double f_hz, const double *kappa,
-                          size_t n_kappa, const st_point *resp, size_t n_resp,
-                          st_rec_ws *ws, double complex *u, st_error *err)
-{
-    double omega = 2.0 * M_PI * f_hz;
-    int rc = st_rec_begin(t, f_hz, 0, n_resp, ws, err);
-    if (rc == ST_OK)
-        rc = st_rec_prepare_points(t, omega, NULL, 0, resp, n_resp, ws, err);
-    if (rc == ST_OK)
-        rc = st_rec_prepare_lines(t, omega, ST_LOAD_SYMMETRIC, ws, err);
-    if (rc != ST_OK)
-        return rc;
-    ws->n_last = 0; /* ws->u is overwritten below */
-    const line_state *ls = &ws->line[0];
-    const point_op *pr = ws->pts + ws->max_points;
-    double complex *cell = ws->u;
-    for (size_t q = 0; q < n_kappa; q++) {
-        if (!isfinite(kappa[q]))
-            ST_ERROR(err, ST_EINVAL, "travelling-wave load: kappa not finite");
-        wave_part wp = particular(&t->c.rail, omega, kappa[q]);
-        rc = cell_solve(t, ws, ls, &wp, kappa[q], NULL, cell, err);
-        if (rc != ST_OK)
-            return rc;
-        for (size_t i = 0; i < n_resp; i++) {
-            int r = ls->R == 2 ? pr[i].rail : 0;
-            double complex w = point_w(t, ls, &wp, kappa[q], &pr[i], r, cell);
-            if (!isfinite(creal(w)) || !isfinite(cimag(w)))
-                ST_ERROR(err, ST_ENAN, "travelling-wave load at %g Hz, kappa "
-                         "= %g rad/m: response not finite", f_hz, kappa[q]);
-            u[i + q * n_resp] = w;
-        }
-    }
-    return ST_OK;
 }
 
 /* The periodic part p(x) = e^{iκx} u(x) for the uniform wavenumbers
@@ -268,7 +158,7 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             phase_step(z, -(t->x0 + t->base_s[b]),
                        -(t->base_s[b + 1] - t->base_s[b]), k, dk,
                        q % PHASE_RESEED == 0);
-            segment_loads(t, ws, &wp, k, b, z, R, nd, u);
+            segment_loads(ws, &wp, b, z, R, nd, u);
         }
     }
     /* 2. condensed boundary loads g = f_B − Xᵀ f_I */
@@ -352,5 +242,25 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             p[i + q * n_resp] = v;
         }
     }
+    return ST_OK;
+}
+
+int st_wave_load_response(const st_track *t, double f_hz, double k0,
+                          double dk, size_t n_kappa, const st_point *resp,
+                          size_t n_resp, st_rec_ws *ws, double complex *u,
+                          st_error *err)
+{
+    double complex *scr =
+        malloc(st_wave_load_scratch(t, n_resp, n_kappa) * sizeof *scr);
+    if (!scr)
+        ST_ERROR(err, ST_ENOMEM, "travelling-wave load: out of memory");
+    int rc = st_wave_load_periodic(t, f_hz, k0, dk, n_kappa, resp, n_resp, ws,
+                                   u, scr, err);
+    free(scr);
+    if (rc != ST_OK)
+        return rc;
+    for (size_t q = 0; q < n_kappa; q++)
+        for (size_t i = 0; i < n_resp; i++)
+            u[i + q * n_resp] *= cexp(-I * (k0 + dk * (double)q) * resp[i].x);
     return ST_OK;
 }
