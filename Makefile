@@ -29,11 +29,15 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB := $(BUILD)/libslabtrack.a
 EXE := $(BUILD)/slabtrack
 
-.PHONY: all deps run test test-asan bench clean
+.PHONY: all deps check-build check-run check-test run test test-asan bench clean
 all: $(EXE) $(LIB)
 
+# `make deps` installs the Debian packages (root or sudo); every other
+# target only checks for them and says what is missing.
 deps:
 	@sh scripts/install-deps.sh
+check-build check-run check-test:
+	@sh scripts/check-deps.sh $(@:check-%=%)
 
 $(BUILD)/%.o: %.c Makefile
 	@mkdir -p $(dir $@)
@@ -62,21 +66,21 @@ $(BUILD)/tests/%.o: CFLAGS += -Itests/support
 $(BUILD)/tests/support/%.o: CFLAGS += -Itests/support
 $(BUILD)/bench/%.o: CFLAGS += -Itests/support
 
-run: deps
+run: check-run
 	$(MAKE) all
 	sh scripts/run-reference.sh $(EXE) out
 
-test: deps
+test: check-test
 	$(MAKE) all $(TEST_BIN)
 	sh tests/run_tests.sh $(BUILD)
 
-test-asan: deps
+test-asan: check-test
 	$(MAKE) BUILD=build-asan OPT=-O1 \
 	  SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	  build-asan/slabtrack $(TEST_SRC:tests/%.c=build-asan/tests/%)
 	ASAN_OPTIONS=detect_leaks=1 sh tests/run_tests.sh build-asan
 
-bench: deps
+bench: check-build
 	$(MAKE) all $(BENCH_BIN)
 	sh bench/run_bench.sh $(BUILD)
 

@@ -1,19 +1,16 @@
 #!/bin/sh
-# Install the Debian packages slabtrack needs, only when pkg-config (or the
-# command itself) does not find them.  Run as root (CI is) or with sudo.
+# scripts/install-deps.sh — install the Debian packages slabtrack needs to
+# build, test, run and install (`make deps`; CI's .ci/run calls it).  Only
+# what scripts/check-deps.sh reports missing is installed.  Run as root (CI
+# is) or with sudo.
 set -e
-need=""
-for pc in fftw3:libfftw3-dev lapacke:liblapacke-dev openblas:libopenblas-dev \
-          gsl:libgsl-dev inih:libinih-dev; do
-    mod=${pc%%:*}; pkg=${pc#*:}
-    pkg-config --exists "$mod" 2>/dev/null || need="$need $pkg"
-done
-command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
-command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
-[ -z "$need" ] && exit 0
-echo "install-deps: installing$need" >&2
+cd "$(dirname "$0")/.."
+need=$(sh scripts/check-deps.sh --packages all) || true
+[ -z "$need" ] && { echo "install-deps: everything is installed"; exit 0; }
+echo "install-deps: installing $need" >&2
 SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO=sudo
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
+# shellcheck disable=SC2086
 $SUDO apt-get install -y -qq --no-install-recommends $need
