@@ -1,6 +1,8 @@
-# slabtrack — plain Makefile.  `make` builds build/slabtrack and
-# build/libslabtrack.a; `make run` the reference analysis; `make test` every
-# test; `make test-asan` the tests under ASan+UBSan; `make bench` timings.
+# slabtrack — plain Makefile.  `make` builds build/slabtrack,
+# build/libslabtrack.a and build/libslabtrack.so (soname libslabtrack.so.MAJOR);
+# `make deps` installs the Debian packages; `make run` the reference analysis;
+# `make test` every test; `make test-asan` the tests under ASan+UBSan;
+# `make bench` timings; `make install PREFIX=... DESTDIR=...`, `make uninstall`.
 
 CC      ?= gcc
 BUILD   ?= build
@@ -26,11 +28,18 @@ TSUP_OBJ  := $(TSUP_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 
-LIB := $(BUILD)/libslabtrack.a
-EXE := $(BUILD)/slabtrack
+# The library's version: the numeric macros of include/slabtrack.h.
+ver_ = $(shell sed -n 's/^\#define ST_VERSION_$(1) *\([0-9][0-9]*\).*/\1/p' include/slabtrack.h)
+VERSION_MAJOR := $(call ver_,MAJOR)
+VERSION       := $(VERSION_MAJOR).$(call ver_,MINOR).$(call ver_,PATCH)
+SONAME        := libslabtrack.so.$(VERSION_MAJOR)
+
+LIB    := $(BUILD)/libslabtrack.a
+SOLIB  := $(BUILD)/libslabtrack.so.$(VERSION)
+EXE    := $(BUILD)/slabtrack
 
 .PHONY: all deps check-build check-run check-test run test test-asan bench clean
-all: $(EXE) $(LIB)
+all: $(EXE) $(LIB) $(SOLIB)
 
 # `make deps` installs the Debian packages (root or sudo); every other
 # target only checks for them and says what is missing.
@@ -47,6 +56,18 @@ $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@
 	ar rcs $@ $^
+
+# The library's objects are position-independent (one set for the .a and
+# the .so) and export only what the public headers declare: the headers
+# wrap their declarations in `#pragma GCC visibility push(default)`, every
+# other symbol is hidden.  The CLI, tests and benches link the .a.
+$(LIB_OBJ): CFLAGS += -fPIC -fvisibility=hidden
+
+$(SOLIB): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--no-undefined $^ $(LDLIBS) -o $@
+	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libslabtrack.so
 
 $(EXE): $(CLI_OBJ) $(LIB)
 	$(CC) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@

@@ -14,15 +14,57 @@
  *  - X_alloc is paired with X_free, X_free(NULL) is a no-op;
  *  - matrices are flat, column-major (LAPACK layout), element (i,j) of an
  *    m-row matrix is a[i + j*m];
- *  - const objects may be shared between threads; a workspace may not.
+ *  - const objects may be shared between threads; a workspace may not;
+ *  - complex values are C99 double complex (st_complex below).
+ *
+ * This is the umbrella header: it includes the other public headers
+ * (slabtrack_modal.h, slabtrack_power.h, slabtrack_timedomain.h), so
+ * `#include <slabtrack.h>` and `pkg-config --cflags --libs slabtrack` are
+ * all a C or C++ program needs.  Every function declared in include/ is
+ * exported from libslabtrack.so, nothing else (slabtrack_begin.h).
  */
 #ifndef SLABTRACK_H
 #define SLABTRACK_H
 
-#include <complex.h>
 #include <stddef.h>
+#ifndef __cplusplus
+#include <complex.h>
+#endif
 
+#include "slabtrack_begin.h"
+
+/* ---------------------------------------------------------------- version */
+
+/* The version of these headers; st_version() is that of the library linked
+ * (they differ if a program runs against another build).  The shared
+ * library's soname is libslabtrack.so.ST_VERSION_MAJOR. */
+#define ST_VERSION_MAJOR 0
+#define ST_VERSION_MINOR 1
+#define ST_VERSION_PATCH 0
 #define ST_VERSION "0.1.0"
+/* One comparable number: major·10000 + minor·100 + patch. */
+#define ST_VERSION_NUMBER                                                     \
+    (ST_VERSION_MAJOR * 10000 + ST_VERSION_MINOR * 100 + ST_VERSION_PATCH)
+
+/* "major.minor.patch" of the library (static storage). */
+const char *st_version(void);
+/* ST_VERSION_NUMBER of the library. */
+int st_version_number(void);
+
+/* ---------------------------------------------------------------- complex */
+
+/* The API's complex type: C99 double complex.  Its layout is two doubles
+ * (real, imaginary), that of FFTW's fftw_complex, C++'s std::complex<double>
+ * and numpy's complex128, so C++ passes std::complex<double> arrays with
+ * reinterpret_cast<st_complex *> and an FFI passes a buffer of interleaved
+ * (re, im) doubles.  Declarations in include/ may write either spelling. */
+typedef double complex st_complex;
+
+/* Accessors for callers without C99 complex arithmetic (C++, FFI): the
+ * parts of a value and a value from its parts. */
+double st_complex_real(st_complex z);
+double st_complex_imag(st_complex z);
+st_complex st_complex_make(double re, double im);
 
 /* ---------------------------------------------------------------- errors */
 
@@ -556,7 +598,13 @@ double st_band_integral(const double *f, const double *S, size_t n,
  * at centre·2^{±1/6}. */
 double st_third_octave_centre(int k);
 
-/* The coupled-mode eigen analysis (src/modal_coupling). */
+#include "slabtrack_end.h"
+
+/* The rest of the API (umbrella): coupled-mode eigen analysis
+ * (src/modal_coupling), power flow and sweeps (src/power), the time-domain
+ * reference solution (src/timedomain). */
 #include "slabtrack_modal.h"
+#include "slabtrack_power.h"
+#include "slabtrack_timedomain.h"
 
 #endif /* SLABTRACK_H */

@@ -12,10 +12,11 @@
 #ifndef SLABTRACK_MODAL_H
 #define SLABTRACK_MODAL_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "slabtrack.h"
+
+#include "slabtrack_begin.h"
 
 /* ------------------------------------------------------ the finite model */
 
@@ -165,5 +166,7 @@ void st_cmap_free(st_cmap *m);
  * 0 without such a mode; *arg = the mode that gives it (n_modes if none;
  * arg may be NULL). */
 double st_intermod_index(const st_modes *s, size_t *arg);
+
+#include "slabtrack_end.h"
 
 #endif /* SLABTRACK_MODAL_H */

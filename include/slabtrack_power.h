@@ -14,10 +14,11 @@
 #ifndef SLABTRACK_POWER_H
 #define SLABTRACK_POWER_H
 
-#include <complex.h>
 #include <stddef.h>
 
 #include "slabtrack.h"
+
+#include "slabtrack_begin.h"
 
 #define ST_POWER_E0 1e-12 /* W, reference of the vibration levels E_VL */
 
@@ -175,5 +176,7 @@ int st_power_case_row_bed(const st_case *c, const st_bed_modes *bed,
 int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
                    st_error *err);
 void st_sweep_free(st_sweep *s);
+
+#include "slabtrack_end.h"
 
 #endif /* SLABTRACK_POWER_H */

@@ -20,6 +20,8 @@
 
 #include "slabtrack.h"
 
+#include "slabtrack_begin.h"
+
 typedef struct {
     double dt;          /* s, time step (Newmark average acceleration) */
     int n_el;           /* rail elements per fastener span */
@@ -101,5 +103,7 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
                   double rough_fmin, size_t wheel, st_td_prediction **out,
                   st_error *err);
 void st_td_prediction_free(st_td_prediction *p);
+
+#include "slabtrack_end.h"
 
 #endif /* SLABTRACK_TIMEDOMAIN_H */
