@@ -38,7 +38,8 @@ LIB    := $(BUILD)/libslabtrack.a
 SOLIB  := $(BUILD)/libslabtrack.so.$(VERSION)
 EXE    := $(BUILD)/slabtrack
 
-.PHONY: all deps check-build check-run check-test run test test-asan bench clean
+.PHONY: all deps check-build check-run check-test run test test-asan bench \
+        install uninstall clean
 all: $(EXE) $(LIB) $(SOLIB)
 
 # `make deps` installs the Debian packages (root or sudo); every other
@@ -94,6 +95,7 @@ run: check-run
 test: check-test
 	$(MAKE) all $(TEST_BIN)
 	sh tests/run_tests.sh $(BUILD)
+	sh tests/lib/run.sh $(BUILD)
 
 test-asan: check-test
 	$(MAKE) BUILD=build-asan OPT=-O1 \
@@ -104,6 +106,37 @@ test-asan: check-test
 bench: check-build
 	$(MAKE) all $(BENCH_BIN)
 	sh bench/run_bench.sh $(BUILD)
+
+# Installation: `make install PREFIX=/usr/local DESTDIR=` (DESTDIR for
+# staging, e.g. a package build), `make uninstall` with the same values.
+PREFIX     ?= /usr/local
+BINDIR     ?= $(PREFIX)/bin
+LIBDIR     ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+MANDIR     ?= $(PREFIX)/share/man
+PCDIR      ?= $(LIBDIR)/pkgconfig
+HEADERS    := $(wildcard include/*.h)
+
+install: all
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PCDIR) \
+	    $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(MANDIR)/man1
+	install -m 755 $(EXE) $(DESTDIR)$(BINDIR)/slabtrack
+	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/libslabtrack.a
+	install -m 755 $(SOLIB) $(DESTDIR)$(LIBDIR)/
+	ln -sf $(notdir $(SOLIB)) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libslabtrack.so
+	install -m 644 $(HEADERS) $(DESTDIR)$(INCLUDEDIR)/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
+	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(VERSION)|' \
+	    slabtrack.pc.in > $(DESTDIR)$(PCDIR)/slabtrack.pc
+	install -m 644 man/slabtrack.1 $(DESTDIR)$(MANDIR)/man1/slabtrack.1
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/slabtrack $(DESTDIR)$(LIBDIR)/libslabtrack.a \
+	    $(DESTDIR)$(LIBDIR)/libslabtrack.so $(DESTDIR)$(LIBDIR)/$(SONAME) \
+	    $(DESTDIR)$(LIBDIR)/$(notdir $(SOLIB)) $(DESTDIR)$(PCDIR)/slabtrack.pc \
+	    $(DESTDIR)$(MANDIR)/man1/slabtrack.1 \
+	    $(addprefix $(DESTDIR)$(INCLUDEDIR)/,$(notdir $(HEADERS)))
 
 clean:
 	rm -rf build build-asan

@@ -25,6 +25,7 @@ case $what in run|test|all)
     command -v gnuplot >/dev/null 2>&1 || add gnuplot-nox ;;
 esac
 case $what in test|all)
+    command -v c++ >/dev/null 2>&1 || add g++ # the C++ header check
     # Debian's python3 (not a pyenv/conda one): the package must work with
     # the distribution's numpy, setuptools and pytest, offline.
     py=/usr/bin/python3
