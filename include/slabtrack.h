@@ -66,6 +66,11 @@ double st_complex_real(st_complex z);
 double st_complex_imag(st_complex z);
 st_complex st_complex_make(double re, double im);
 
+/* sizeof of the public struct named (e.g. "st_case"), 0 for an unknown
+ * name: for FFI layers that mirror or allocate the structs
+ * (src/api/struct_sizes.c). */
+size_t st_struct_size(const char *name);
+
 /* ---------------------------------------------------------------- errors */
 
 /* The one list of status codes: it generates the enum and st_strerror(). */
@@ -223,6 +228,16 @@ int st_case_validate(const st_case *c, st_error *err);
 /* Fill c with the reference case of docs/MODEL.md §9 (CRTS-III, plate bed,
  * k_g = 900 MPa/m).  For tests and programs that build cases by hand. */
 void st_case_reference(st_case *c);
+
+/* One key of a loaded case by its case-file name "section.key"
+ * (src/api/case_get.c): a number in SI units (int, bool and enum keys as
+ * their stored integer), or the text of any key (enum keys by name,
+ * numbers with %.17g).  ST_EINVAL for an unknown key, a text key asked as
+ * a number, or a buffer too small. */
+int st_case_get_number(const st_case *c, const char *key, double *value,
+                       st_error *err);
+int st_case_get_text(const st_case *c, const char *key, char *buf,
+                     size_t size, st_error *err);
 
 /* Period of the track L_u = slab.length + slab.gap (m). */
 double st_case_period(const st_case *c);

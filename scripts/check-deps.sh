@@ -35,6 +35,7 @@ case $what in test|all)
         $py -c 'import numpy' 2>/dev/null || add python3-numpy
         $py -c 'import pytest' 2>/dev/null || add python3-pytest
         $py -c 'import setuptools' 2>/dev/null || add python3-setuptools
+        $py -c 'import wheel' 2>/dev/null || add python3-wheel
         $py -c 'import ensurepip, venv' 2>/dev/null || add python3-venv
     fi ;;
 esac

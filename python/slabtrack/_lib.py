@@ -1,0 +1,179 @@
+"""ctypes declarations of libslabtrack.so: the library, the public structs
+the package reads (mirrors of include/*.h, checked against the library's
+st_struct_size at import) and the prototypes of the functions it calls."""
+import ctypes
+import ctypes.util
+import os
+
+c_double_p = ctypes.POINTER(ctypes.c_double)
+
+
+class Error(Exception):
+    """An error reported by libslabtrack: .code (st_status) and the
+    library's message (for input errors it starts with "file:line: ")."""
+
+    def __init__(self, code, message):
+        super().__init__(message)
+        self.code = code
+        self.message = message
+
+
+class StError(ctypes.Structure):
+    _fields_ = [("code", ctypes.c_int), ("msg", ctypes.c_char * 1024),
+                ("src_file", ctypes.c_char_p), ("src_line", ctypes.c_int)]
+
+
+class StPoint(ctypes.Structure):
+    _fields_ = [("x", ctypes.c_double), ("rail", ctypes.c_int)]
+
+
+class StWheelInput(ctypes.Structure):
+    _fields_ = [("rough", ctypes.c_void_p), ("speed", ctypes.c_double),
+                ("filtered", ctypes.c_int), ("half_length", ctypes.c_double)]
+
+
+class StPowerOpts(ctypes.Structure):
+    _fields_ = [("near_dist", ctypes.c_double), ("n_threads", ctypes.c_int)]
+
+
+class StPowerSpectra(ctypes.Structure):
+    _fields_ = [("nf", ctypes.c_size_t), ("nw", ctypes.c_size_t),
+                ("f", c_double_p), ("sr", c_double_p),
+                ("F", c_double_p), ("u", c_double_p),  # double complex *
+                ("pt_wheel", c_double_p), ("pt", c_double_p),
+                ("rail", c_double_p), ("fastener", c_double_p),
+                ("bed", c_double_p), ("bed_near", c_double_p),
+                ("wheel_x", c_double_p), ("near_dist", ctypes.c_double),
+                ("p0", ctypes.c_double), ("balance", ctypes.c_double),
+                ("wheel_sum", ctypes.c_double)]
+
+
+class StCmOpts(ctypes.Structure):
+    _fields_ = [("n_units", ctypes.c_int), ("elems_per_span", ctypes.c_int),
+                ("rail_clamped", ctypes.c_int), ("no_wheel", ctypes.c_int),
+                ("free_ends", ctypes.c_int)]
+
+
+class StModesOpts(ctypes.Structure):
+    _fields_ = [("f_max", ctypes.c_double), ("cut_factor", ctypes.c_double),
+                ("damped", ctypes.c_int)]
+
+
+class StModes(ctypes.Structure):
+    _fields_ = [("n_modes", ctypes.c_size_t), ("n_dof", ctypes.c_size_t),
+                ("freq_hz", c_double_p), ("damping_ratio", c_double_p),
+                ("e_wheel", c_double_p), ("e_rail", c_double_p),
+                ("e_bed", c_double_p), ("shape", c_double_p),
+                ("label", ctypes.POINTER(ctypes.c_char * 40)),
+                ("n_basis", ctypes.c_size_t),
+                ("n_overdamped", ctypes.c_size_t)]
+
+
+MIRRORS = {"st_error": StError, "st_point": StPoint,
+           "st_wheel_input": StWheelInput, "st_power_opts": StPowerOpts,
+           "st_power_spectra": StPowerSpectra, "st_cm_opts": StCmOpts,
+           "st_modes_opts": StModesOpts, "st_modes": StModes}
+
+ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
+ST_MODES_CUT_FACTOR = 1.5  # include/slabtrack_modal.h
+
+
+def _find():
+    env = os.environ.get("SLABTRACK_LIBRARY")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    tree = os.path.join(here, "..", "..", "build", "libslabtrack.so.0")
+    for name in ("libslabtrack.so.0", ctypes.util.find_library("slabtrack")):
+        if not name:
+            continue
+        try:
+            ctypes.CDLL(name)
+            return name
+        except OSError:
+            pass
+    if os.path.exists(tree):
+        return tree
+    raise OSError("slabtrack: libslabtrack.so.0 not found: install the "
+                  "library (make install) or set SLABTRACK_LIBRARY")
+
+
+def _declare(lib):
+    P, I, D, S = ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_size_t
+    E = ctypes.POINTER(StError)
+    pp = ctypes.POINTER(ctypes.c_void_p)
+    cs = ctypes.c_char_p
+    protos = {
+        "st_version": (cs, []),
+        "st_struct_size": (S, [cs]),
+        "st_case_load": (I, [cs, ctypes.POINTER(cs), S, P, E]),
+        "st_case_get_number": (I, [P, cs, c_double_p, E]),
+        "st_case_get_text": (I, [P, cs, ctypes.c_char_p, S, E]),
+        "st_case_period": (D, [P]),
+        "st_power_freq_grid": (I, [P, ctypes.POINTER(c_double_p),
+                                   ctypes.POINTER(S), E]),
+        "st_track_alloc": (I, [P, pp, E]),
+        "st_track_free": (None, [P]),
+        "st_rec_ws_alloc": (P, [P, S]),
+        "st_rec_ws_free": (None, [P]),
+        "st_receptance_eval": (I, [P, D, I, ctypes.POINTER(StPoint), S,
+                                   ctypes.POINTER(StPoint), S, P, c_double_p,
+                                   E]),
+        "st_roughness_alloc": (I, [P, pp, E]),
+        "st_roughness_free": (None, [P]),
+        "st_force_ws_alloc": (P, [P, E]),
+        "st_force_ws_free": (None, [P]),
+        "st_force_n_wheels": (S, [P]),
+        "st_force_static_load": (D, [P]),
+        "st_force_stationary": (I, [P, P, D, c_double_p, c_double_p, E]),
+        "st_wheel_input_init": (I, [P, P, D, ctypes.POINTER(StWheelInput), E]),
+        "st_wheel_input_psd": (D, [ctypes.POINTER(StWheelInput), D]),
+        "st_power_spectra_compute": (I, [P, P, c_double_p, S,
+                                         ctypes.POINTER(StPowerOpts),
+                                         ctypes.POINTER(
+                                             ctypes.POINTER(StPowerSpectra)),
+                                         E]),
+        "st_power_spectra_free": (None, [ctypes.POINTER(StPowerSpectra)]),
+        "st_power_level_db": (D, [D]),
+        "st_power_tl_db": (D, [D, D]),
+        "st_bed_modes_for_case": (I, [P, I, pp, E]),
+        "st_bed_modes_free": (None, [P]),
+        "st_cm_opts_default": (None, [P, ctypes.POINTER(StCmOpts)]),
+        "st_cmodel_alloc": (I, [P, P, ctypes.POINTER(StCmOpts), pp, E]),
+        "st_cmodel_free": (None, [P]),
+        "st_modes_solve": (I, [P, ctypes.POINTER(StModesOpts),
+                               ctypes.POINTER(ctypes.POINTER(StModes)), E]),
+        "st_modes_free": (None, [ctypes.POINTER(StModes)]),
+    }
+    for name, (res, args) in protos.items():
+        fn = getattr(lib, name)
+        fn.restype = res
+        fn.argtypes = args
+    for name, mirror in MIRRORS.items():
+        want = lib.st_struct_size(name.encode())
+        if want != ctypes.sizeof(mirror):
+            raise ImportError(
+                "slabtrack: the library's %s is %d bytes, the package's "
+                "mirror %d: rebuild the package against this library's "
+                "include/ (python/slabtrack/_lib.py)"
+                % (name, want, ctypes.sizeof(mirror)))
+
+
+def _quiet_gsl():
+    """GSL's default error handler aborts the process; the library checks
+    every GSL status itself (as the CLI does, src/cli/main.c), so the
+    handler is switched off for the process that loads the package."""
+    name = ctypes.util.find_library("gsl")
+    try:
+        gsl = ctypes.CDLL(name or "libgsl.so.27")
+        gsl.gsl_set_error_handler_off.restype = ctypes.c_void_p
+        gsl.gsl_set_error_handler_off()
+    except (OSError, AttributeError):
+        pass
+
+
+PATH = _find()
+lib = ctypes.CDLL(PATH)
+_declare(lib)
+_quiet_gsl()
+CASE_SIZE = lib.st_struct_size(b"st_case")

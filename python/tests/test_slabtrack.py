@@ -1,0 +1,129 @@
+"""slabtrack's Python package against the CLI's CSV for the same case, and
+against identities that do not need the CLI (reciprocity, passivity)."""
+import configparser
+
+import numpy as np
+import pytest
+
+import slabtrack
+from conftest import REF, cli_csv, close
+
+GRID = ["--fmin", 10, "--fmax", 500, "--df", 10]
+F = np.arange(10.0, 501.0, 10.0)
+# CSV precision: %.9e (relative 5e-10), levels %.4f, modes %.4f/%.5f.
+RT = 2e-9
+
+
+def test_version():
+    assert slabtrack.version() == "0.1.0"
+
+
+def test_receptance_symmetric_after_set(tmp_path):
+    c = slabtrack.load(REF)
+    c.set("isolating_layer.k", "60MPa/m")
+    a = c.receptance(F, force_at=3.115, response_at=3.115)
+    want = cli_csv(tmp_path, "receptance", REF, "--force-at", 3.115,
+                   "--set", "isolating_layer.k=60MPa/m", *GRID)
+    assert a.dtype == complex and a.shape == F.shape
+    close("receptance re (k=60MPa/m)", a.real, want["re"], RT)
+    close("receptance im (k=60MPa/m)", a.imag, want["im"], RT)
+
+
+def test_receptance_single_cross_rail(tmp_path):
+    c = slabtrack.load(REF)
+    a = c.receptance(F, force_at=2.80, response_at=2.80, loading="single",
+                     response_rail="right")
+    want = cli_csv(tmp_path, "receptance", REF, "--force-at", 2.80,
+                   "--response-at", 2.80, "--loading", "single",
+                   "--response-rail", "right", *GRID)
+    close("cross-rail receptance re", a.real, want["re"], RT)
+    close("cross-rail receptance im", a.imag, want["im"], RT)
+
+
+def test_receptance_reciprocity_and_passivity():
+    c = slabtrack.load(REF)
+    xy = c.receptance(F, force_at=1.0, response_at=3.115)
+    yx = c.receptance(F, force_at=3.115, response_at=1.0)
+    close("reciprocity a(x,y) - a(y,x)", xy - yx, np.zeros(F.size), 0,
+          1e-10 * np.abs(xy).max())
+    d = c.receptance(F, force_at=3.115)
+    print("max Im alpha at the driving point: %.3g m/N" % d.imag.max())
+    assert np.all(d.imag <= 0)
+
+
+def test_force(tmp_path):
+    c = slabtrack.load(REF)
+    got = c.force(F)
+    want = cli_csv(tmp_path, "force", REF, *GRID)
+    assert list(got) == list(want)
+    for k in want:
+        close("force " + k, got[k], want[k], RT)
+
+
+def test_force_default_grid_is_the_case_grid():
+    c = slabtrack.load(REF, sets=["solver.fmin=5", "solver.fmax=50",
+                                  "solver.df=5"])
+    np.testing.assert_array_equal(c.force()["freq_hz"],
+                                  np.arange(5.0, 51.0, 5.0))
+
+
+def test_power(tmp_path):
+    c = slabtrack.load(REF)
+    got = c.power(F)
+    want = cli_csv(tmp_path, "power", REF, *GRID)
+    assert list(got) == list(want)
+    for k in want:
+        if k.endswith("_db"):
+            close("power " + k, got[k], want[k], 0, 5.1e-5)
+        elif k == "balance_rel":
+            close("power " + k, got[k], want[k], 5e-3, 1e-300)
+        else:
+            close("power " + k, got[k], want[k], RT)
+
+
+def test_modes(tmp_path):
+    c = slabtrack.load(REF)
+    got = c.modes(fmax=300.0)
+    want = cli_csv(tmp_path, "modes", REF, "--fmax", 300)
+    assert list(got) == list(want)
+    assert got["label"].tolist() == want["label"].tolist()
+    close("modes freq_hz", got["freq_hz"], want["freq_hz"], 0, 5.1e-5)
+    for k in ("damping_ratio", "e_wheel", "e_rail", "e_bed"):
+        close("modes " + k, got[k], want[k], 0, 5.1e-6)
+
+
+def test_from_dict_overrides_equal_set():
+    a = slabtrack.from_dict({"isolating_layer": {"k": "60MPa/m"}}, base=REF)
+    b = slabtrack.load(REF).set("isolating_layer.k", "60MPa/m")
+    assert a.get("isolating_layer.k") == 60e6
+    np.testing.assert_array_equal(a.receptance(F[:5], force_at=3.115),
+                                  b.receptance(F[:5], force_at=3.115))
+
+
+def test_from_whole_dict_equals_file():
+    ini = configparser.ConfigParser(inline_comment_prefixes=(";",))
+    ini.read(REF)
+    d = {s: dict(ini[s]) for s in ini.sections()}
+    c = slabtrack.from_dict(d)
+    c.set("isolating_layer.k", "100MPa/m")   # re-read from the dict's text
+    want = slabtrack.load(REF, sets=["isolating_layer.k=100MPa/m"])
+    np.testing.assert_array_equal(c.receptance(F[:5], force_at=3.115),
+                                  want.receptance(F[:5], force_at=3.115))
+
+
+def test_errors_carry_the_library_message(tmp_path):
+    with pytest.raises(slabtrack.Error, match="nonexistent.ini: cannot open"):
+        slabtrack.load(tmp_path / "nonexistent.ini")
+    c = slabtrack.load(REF)
+    with pytest.raises(slabtrack.Error) as e:
+        c.set("isolating_layer.k", -3)
+    print("message:", e.value)
+    assert str(e.value) == ("--set isolating_layer.k=-3: value -3 is out of "
+                            "range: must be > 0 Pa/m (key isolating_layer.k)")
+    assert c.get("isolating_layer.k") == 900e6   # left as it was
+    with pytest.raises(slabtrack.Error, match="no such key"):
+        c.get("slab.no_such_key")
+    with pytest.raises(slabtrack.Error, match="<dict>:"):
+        slabtrack.from_dict({"rail": {"mass": "heavy"}})
+    with pytest.raises(slabtrack.Error):
+        c.receptance([-1.0], force_at=1.0)

@@ -1,0 +1,78 @@
+/* src/api/case_get.c — read one key of a loaded case by its case-file
+ * name, for callers that do not compile against st_case (FFI, scripts):
+ * the key tables of the case reader say where the value lives and what
+ * it is, so every key the reader knows can be read back. */
+#include <stdio.h>
+#include <string.h>
+
+#include "../case/case_impl.h"
+
+/* The key "section.key" of the tables, or an ST_EINVAL naming it. */
+static int find_key(const char *name, const st_case_key **key, st_error *err)
+{
+    const char *dot = name ? strchr(name, '.') : NULL;
+    char section[64];
+    if (!dot || (size_t)(dot - name) >= sizeof section)
+        ST_ERROR(err, ST_EINVAL, "%s: not a key (section.key)",
+                 name ? name : "(null)");
+    memcpy(section, name, (size_t)(dot - name));
+    section[dot - name] = '\0';
+    size_t s, k;
+    if (st_case_key_find(section, dot + 1, &s, &k))
+        ST_ERROR(err, ST_EINVAL, "%s: no such key (docs/CASE_FILES.md)", name);
+    *key = &st_case_sections[s].keys[k];
+    return ST_OK;
+}
+
+int st_case_get_number(const st_case *c, const char *name, double *value,
+                       st_error *err)
+{
+    const st_case_key *key;
+    int rc = find_key(name, &key, err);
+    if (rc != ST_OK)
+        return rc;
+    const char *p = (const char *)c + key->offset;
+    switch (key->kind) {
+    case ST_KIND_STRING:
+    case ST_KIND_PATH:
+        ST_ERROR(err, ST_EINVAL, "%s: a text key (st_case_get_text)", name);
+    case ST_KIND_INT:
+    case ST_KIND_BOOL:
+    case ST_KIND_ENUM: {
+        int v;
+        memcpy(&v, p, sizeof v);
+        *value = v;
+        return ST_OK;
+    }
+    default:
+        memcpy(value, p, sizeof *value);
+        return ST_OK;
+    }
+}
+
+int st_case_get_text(const st_case *c, const char *name, char *buf,
+                     size_t size, st_error *err)
+{
+    const st_case_key *key;
+    int rc = find_key(name, &key, err);
+    if (rc != ST_OK)
+        return rc;
+    const char *p = (const char *)c + key->offset;
+    int n;
+    if (key->kind == ST_KIND_STRING || key->kind == ST_KIND_PATH) {
+        n = snprintf(buf, size, "%s", p);
+    } else if (key->kind == ST_KIND_ENUM) {
+        int v;
+        memcpy(&v, p, sizeof v);
+        n = snprintf(buf, size, "%s", key->names[v]);
+    } else {
+        double v;
+        if ((rc = st_case_get_number(c, name, &v, err)) != ST_OK)
+            return rc;
+        n = snprintf(buf, size, "%.17g", v);
+    }
+    if (n < 0 || (size_t)n >= size)
+        ST_ERROR(err, ST_EINVAL, "%s: value longer than the %zu bytes given",
+                 name, size);
+    return ST_OK;
+}
