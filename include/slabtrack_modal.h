@@ -148,11 +148,11 @@ typedef struct {
 } st_cmap;
 
 /* The coupling map of case c over o->values (docs/MODES.md).  Results do
- * not depend on o->n_threads (each value is solved on its own with
- * single-threaded BLAS; the tracking is sequential).  OpenBLAS is set to
- * one thread for the duration of the call (openblas_set_num_threads, a
- * process-wide setting, restored on return): do not run other BLAS work
- * that relies on its thread count concurrently.  Errors: ST_EINVAL
+ * not depend on o->n_threads (each value is solved on its own; the
+ * tracking is sequential) when BLAS runs on one thread, which is the
+ * caller's setting (the library never changes it; the CLI, the tests and
+ * the Python package call openblas_set_num_threads(1), or set
+ * OPENBLAS_NUM_THREADS=1).  Errors: ST_EINVAL
  * (unknown key, value out of range, a key that changes the model layout,
  * a rigid bed swept in isolating_layer.k, no case path to re-read), those
  * of st_case_load, st_bed_support, st_cmodel_alloc and st_modes_solve; the

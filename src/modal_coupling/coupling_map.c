@@ -28,10 +28,10 @@
  *
  * Threads: OpenMP over the values of a block of ST_CMAP_CHUNK values (one
  * model per thread), then the tracking of the block, sequentially, against
- * the last value of the previous block.  BLAS runs single-threaded inside
- * (openblas_set_num_threads(1), restored at the end): the arithmetic of a
- * value is the same whatever thread solves it, so the map does not depend
- * on the number of threads. */
+ * the last value of the previous block.  BLAS threads are the caller's
+ * (the CLI and the tests run BLAS on one thread; the library does not set
+ * them): each value's arithmetic is then the same whatever thread solves
+ * it, so the map does not depend on the number of OpenMP threads. */
 #include <cblas.h>
 #include <math.h>
 #include <omp.h>
@@ -424,8 +424,6 @@ int st_cmap_solve(const st_case *c, const st_cmap_opts *o, st_cmap **out,
 {
     *out = NULL;
     shared sh;
-    int blas = openblas_get_num_threads();
-    openblas_set_num_threads(1); /* also for the free–free modes of setup */
     int rc = setup(c, o, &sh, err);
     st_cmap *m = rc ? NULL : map_alloc(o->n_values);
     if (!rc && !m)
@@ -436,7 +434,6 @@ int st_cmap_solve(const st_case *c, const st_cmap_opts *o, st_cmap **out,
         m->resupported = sh.fast;
         rc = run(&sh, m, nt, err);
     }
-    openblas_set_num_threads(blas);
     st_bed_modes_free(sh.free_modes);
     if (!rc)
         m->n_bands = st_cmap_bands(o->n_values, m->values, m->index,

@@ -298,10 +298,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     size_t span = CHUNK + 2 * (size_t)d.Q; /* Ω reached by a chunk */
     int bad = 0;
     st_error first = {0};
-    /* BLAS inside the parallel loop runs on its thread alone: OpenBLAS's own
-     * threads on top of OpenMP's would oversubscribe the cores */
-    int blas_threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
+    /* BLAS threads are the caller's (the CLI runs BLAS on one thread under
+     * these OpenMP loops, docs/LIBRARY.md): the library does not set them */
 #pragma omp parallel
     {
         dop_ws w;
@@ -351,7 +349,6 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         }
         ws_free(&w);
     }
-    openblas_set_num_threads(blas_threads);
     free(d.ph), free(d.eq), free(d.pair);
     if (bad) {
         if (err)
@@ -415,8 +412,6 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]);
     int bad = 0;
     st_error first = {0};
-    int blas_threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
 #pragma omp parallel
     {
         st_error e;
@@ -602,7 +597,6 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             fftw_destroy_plan(plan);
         }
     }
-    openblas_set_num_threads(blas_threads);
     if (!bad)
         for (size_t ko = 0; ko < nk_out; ko++) {
             double s = 0.0;

@@ -84,3 +84,12 @@ int st_test_summary(void)
     printf("%d passed, %d failed\n", n_pass, n_fail);
     return n_fail ? 1 : 0;
 }
+
+/* The test programs, like the CLI, run OpenBLAS on one thread under the
+ * library's OpenMP loops: a caller's setting (the library never changes
+ * it), made here once for every test program before main. */
+void openblas_set_num_threads(int num_threads);
+__attribute__((constructor)) static void st_test_blas_one_thread(void)
+{
+    openblas_set_num_threads(1);
+}
