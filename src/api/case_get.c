@@ -62,8 +62,13 @@ int st_case_get_text(const st_case *c, const char *name, char *buf,
     if (key->kind == ST_KIND_STRING || key->kind == ST_KIND_PATH) {
         n = snprintf(buf, size, "%s", p);
     } else if (key->kind == ST_KIND_ENUM) {
-        int v;
+        int v, count = 0;
         memcpy(&v, p, sizeof v);
+        while (key->names[count])
+            count++;
+        if (v < 0 || v >= count) /* a hand-built case: not a name */
+            ST_ERROR(err, ST_EINVAL, "%s = %d: not one of the key's %d choices",
+                     name, v, count);
         n = snprintf(buf, size, "%s", key->names[v]);
     } else {
         double v;

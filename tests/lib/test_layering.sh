@@ -27,7 +27,7 @@ with_object() { # with_object MODULE SOURCE-TEXT
 }
 expect_fail() { # expect_fail WHAT PATTERN TABLE
     sh $chk "$tmp/src" "$3" > "$tmp/log" 2>&1; rc=$?
-    grep -E "$2" "$tmp/log" | head -n 3 | sed 's/^/  /'
+    grep -E "$2" "$tmp/log" | head -n 3 | sed 's/^/  expected: /'
     check "$1: the check fails and names it" \
         sh -c "test $rc != 0 && grep -qE '$2' '$tmp/log'"
 }
