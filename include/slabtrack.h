@@ -281,6 +281,23 @@ int st_bed_support(const st_bed_modes *free_modes, double k_g, double eta_g,
 int st_bed_modes_for_case(const st_case *c, int supported, st_bed_modes **out,
                           st_error *err);
 
+/* 0 if (x, y) (m; x from the slab start, y across, left rail at +g/2) is a
+ * point of the unit where its track-bed model knows the shapes: on the
+ * slab for the plate and the beam, within the fastener lattice
+ * x_0..x_{N_f-1}, |y| <= g/2 for a modes file; else ST_EINVAL and the
+ * reason (without place) in why[0..n-1]. */
+int st_bed_point_check(const st_case *c, double x, double y, char *why,
+                       size_t n);
+/* st_bed_modes_for_case with the shapes at n_pts extra points
+ * (xy[2k], xy[2k+1]) appended to the sampling grid: grid rows
+ * n_grid − n_pts .. n_grid − 1 of grid_shape are the points, in order.
+ * Plate: its Ritz series; beam: w(x), y ignored (the beam has no torsion);
+ * file: bilinear between the fastener nodes.  Everything else (modes,
+ * nodes, peaks, labels) is as st_bed_modes_for_case gives it.  A free–free
+ * set from here keeps its points through st_bed_support. */
+int st_bed_modes_at(const st_case *c, int supported, const double *xy,
+                    size_t n_pts, st_bed_modes **out, st_error *err);
+
 /* --------------------------------------------------------------- track */
 
 typedef struct st_track st_track;

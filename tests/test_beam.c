@@ -25,6 +25,7 @@
 #include <gsl/gsl_roots.h>
 
 #include "../src/bed/bed_impl.h"
+#include "euler_beam.h"
 #include "st_test.h"
 
 static st_case beam_case(void)
@@ -36,29 +37,6 @@ static st_case beam_case(void)
 }
 
 /* ------------------------------------------------------ (a) Euler limit */
-
-static double euler_fn(double x, void *p)
-{
-    (void)p;
-    return cos(x) - 1.0 / cosh(x); /* cos x cosh x = 1, stable */
-}
-
-static double euler_root(double guess)
-{
-    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    gsl_function F = {euler_fn, NULL};
-    gsl_root_fsolver_set(s, &F, guess - 0.1, guess + 0.1);
-    for (int i = 0; i < 200; i++) {
-        gsl_root_fsolver_iterate(s);
-        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
-                                   gsl_root_fsolver_x_upper(s), 0.0,
-                                   1e-15) == GSL_SUCCESS)
-            break;
-    }
-    double r = gsl_root_fsolver_root(s);
-    gsl_root_fsolver_free(s);
-    return r;
-}
 
 static const double euler_published[5] = {4.7300408, 7.8532046, 10.9956078,
                                           14.1371655, 17.2787597};
@@ -81,12 +59,12 @@ static void test_euler_internal(void)
         double bl = sqrt(om[i] / scale);
         st_test_rel(bl, euler_published[i], 1e-6,
                     "Euler limit beta_%zu L vs published root", i + 1);
-        st_test_rel(bl, euler_root(euler_published[i]), 1e-9,
+        st_test_rel(bl, st_euler_root(euler_published[i]), 1e-9,
                     "Euler limit beta_%zu L vs cos(bL)cosh(bL)=1 solved here",
                     i + 1);
         st_test_true(fam[i] == (i % 2 ? ST_BEAM_ODD : ST_BEAM_EVEN),
                      "Euler limit mode %zu symmetry alternates", i + 1);
-        eps = fmax(eps, fabs(bl / euler_root(euler_published[i]) - 1.0));
+        eps = fmax(eps, fabs(bl / st_euler_root(euler_published[i]) - 1.0));
     }
     st_test_note("Euler limit: max relative error of beta_n L = %.2e", eps);
     free(om);

@@ -546,6 +546,30 @@ static int beam_fill(const st_case *c, const st_beam *b,
 
 int st_bed_beam_free(const st_case *c, st_bed_modes **out, st_error *err)
 {
+    return st_bed_beam_free_at(c, NULL, 0, out, err);
+}
+
+/* w of every mode at the n_pts points appended to m's grid (y ignored). */
+static int beam_points(const st_beam *b, const st_beam_mode *bm,
+                       const double *xy, size_t n_pts, st_bed_modes *m,
+                       st_error *err)
+{
+    int rc = st_bed_grid_extend(m, xy, n_pts, err);
+    if (rc)
+        return rc;
+    size_t g0 = m->n_grid - n_pts;
+    double w, psi;
+    for (size_t i = 0; i < m->n_modes; i++)
+        for (size_t k = 0; k < n_pts; k++) {
+            st_beam_mode_eval(b, &bm[i], xy[2 * k], &w, &psi);
+            m->grid_shape[g0 + k + i * m->n_grid] = w;
+        }
+    return ST_OK;
+}
+
+int st_bed_beam_free_at(const st_case *c, const double *xy, size_t n_pts,
+                        st_bed_modes **out, st_error *err)
+{
     st_beam b;
     st_beam_mode *bm = NULL;
     size_t n = 0;
@@ -591,6 +615,8 @@ int st_bed_beam_free(const st_case *c, st_bed_modes **out, st_error *err)
         rc = ST_ERROR_SET(err, ST_ENOMEM, "beam: out of memory");
         goto fail;
     }
+    if (n_pts && (rc = beam_points(&b, bm, xy, n_pts, m, err)))
+        goto fail;
     free(bm);
     beam_quad_free(&t);
     *out = m;

@@ -1,34 +1,60 @@
 /* src/bed/bed_build.c — the track-bed modes of a case, by model: solved
  * free–free once, then put on the isolating layer in their modal basis
  * (MODEL.md §3).  A file whose frequencies include the support is used as
- * it is. */
+ * it is.  Optional extra points ride at the end of the sampling grid
+ * (bed_points.c). */
+#include <math.h>
 #include <string.h>
 
-#include "st_impl.h"
+#include "bed_impl.h"
 
-int st_bed_modes_for_case(const st_case *c, int supported, st_bed_modes **out,
-                          st_error *err)
+/* The support recomputes each peak over the whole grid: keep it over the
+ * generator's own grid, so extra points do not change what a set reports. */
+static void peaks_without_points(st_bed_modes *m, size_t n_pts)
+{
+    size_t g0 = m->n_grid - n_pts;
+    if (!n_pts || !g0)
+        return;
+    for (size_t i = 0; i < m->n_modes; i++) {
+        double p = 0.0;
+        for (size_t k = 0; k < g0; k++)
+            p = fmax(p, fabs(m->grid_shape[k + i * m->n_grid]));
+        m->peak[i] = p;
+    }
+}
+
+int st_bed_modes_at(const st_case *c, int supported, const double *xy,
+                    size_t n_pts, st_bed_modes **out, st_error *err)
 {
     st_bed_modes *free_modes = NULL;
     int rc = ST_OK, included = 0;
     *out = NULL;
+    for (size_t k = 0; k < n_pts; k++) {
+        char why[256];
+        if (st_bed_point_check(c, xy[2 * k], xy[2 * k + 1], why, sizeof why))
+            ST_ERROR(err, ST_EINVAL, "point %zu: %s", k + 1, why);
+    }
     switch (c->slab.model) {
     case ST_BED_RIGID:
         return ST_OK;
     case ST_BED_BEAM:
-        rc = st_bed_beam_free(c, &free_modes, err);
+        rc = st_bed_beam_free_at(c, xy, n_pts, &free_modes, err);
         break;
     case ST_BED_PLATE:
-        rc = st_bed_plate_free(c, &free_modes, err);
+        rc = st_bed_plate_free_at(c, xy, n_pts, &free_modes, err);
         break;
     case ST_BED_FILE:
         rc = st_bed_file_read(c, &free_modes, &included, err);
+        if (rc == ST_OK && n_pts)
+            rc = st_bed_file_points(c, xy, n_pts, free_modes, err);
         break;
     default:
         ST_ERROR(err, ST_EINVAL, "slab model %d unknown", c->slab.model);
     }
-    if (rc != ST_OK)
+    if (rc != ST_OK) {
+        st_bed_modes_free(free_modes);
         return rc;
+    }
     if (included || !supported) {
         if (included && !supported) {
             st_bed_modes_free(free_modes);
@@ -49,6 +75,14 @@ int st_bed_modes_for_case(const st_case *c, int supported, st_bed_modes **out,
     if (rc == ST_OK && c->slab.model == ST_BED_FILE)
         memcpy((*out)->zeta, free_modes->zeta,
                free_modes->n_modes * sizeof *(*out)->zeta);
+    if (rc == ST_OK)
+        peaks_without_points(*out, n_pts);
     st_bed_modes_free(free_modes);
     return rc;
+}
+
+int st_bed_modes_for_case(const st_case *c, int supported, st_bed_modes **out,
+                          st_error *err)
+{
+    return st_bed_modes_at(c, supported, NULL, 0, out, err);
 }

@@ -116,4 +116,20 @@ int st_beam_modes(const st_beam *b, double omega_max, st_beam_mode **modes,
 void st_beam_mode_eval(const st_beam *b, const st_beam_mode *m, double x,
                        double *w, double *psi);
 
+/* ------------------------------------------ shapes at points (bed_points.c)
+ *
+ * Extra points (x from the slab start, y across) ride at the end of a
+ * set's sampling grid: st_bed_support carries them over exactly like the
+ * grid.  The generators below are st_bed_plate_free / st_bed_beam_free
+ * with n_pts points xy[2k], xy[2k+1] appended (the beam ignores y). */
+int st_bed_grid_extend(st_bed_modes *m, const double *xy, size_t n_pts,
+                       st_error *err);
+int st_bed_plate_free_at(const st_case *c, const double *xy, size_t n_pts,
+                         st_bed_modes **out, st_error *err);
+int st_bed_beam_free_at(const st_case *c, const double *xy, size_t n_pts,
+                        st_bed_modes **out, st_error *err);
+/* A modes file's shapes at the points: bilinear in the node lattice. */
+int st_bed_file_points(const st_case *c, const double *xy, size_t n_pts,
+                       st_bed_modes *m, st_error *err);
+
 #endif /* BED_IMPL_H */

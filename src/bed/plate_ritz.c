@@ -420,6 +420,28 @@ done:
 
 int st_bed_plate_free(const st_case *c, st_bed_modes **out, st_error *err)
 {
+    return st_bed_plate_free_at(c, NULL, 0, out, err);
+}
+
+/* w of every mode of r at the n_pts points appended to m's grid. */
+static int sample_points(const st_plate_ritz *r, const double *xy,
+                         size_t n_pts, st_bed_modes *m, st_error *err)
+{
+    int rc = st_bed_grid_extend(m, xy, n_pts, err);
+    if (rc)
+        return rc;
+    size_t g0 = m->n_grid - n_pts;
+    for (size_t i = 0; i < r->n_modes; i++)
+        for (size_t k = 0; k < n_pts; k++)
+            m->grid_shape[g0 + k + i * m->n_grid] =
+                st_plate_ritz_w(r, r->coef + i * r->n, xy[2 * k],
+                                xy[2 * k + 1]);
+    return ST_OK;
+}
+
+int st_bed_plate_free_at(const st_case *c, const double *xy, size_t n_pts,
+                         st_bed_modes **out, st_error *err)
+{
     *out = NULL;
     if (c->slab.fasteners < 1)
         ST_ERROR(err, ST_EINVAL, "plate: %d fasteners per unit",
@@ -446,6 +468,8 @@ int st_bed_plate_free(const st_case *c, st_bed_modes **out, st_error *err)
     }
     m->supported = 0;
     rc = st_plate_sample(c, r, m, err);
+    if (!rc && n_pts)
+        rc = sample_points(r, xy, n_pts, m, err);
     if (!rc)
         rc = project_mw(c, r, m->mw, err);
     st_plate_ritz_free(r);
