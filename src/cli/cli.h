@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "slabtrack.h"
+#include "slabtrack_calib.h"
 #include "../case/case_impl.h"
 
 #ifndef M_PI
@@ -71,6 +72,13 @@ int cli_key_value(const cli_args *a, const char *opt, const st_case_key *key,
                   double *v);
 int cli_int_opt(const cli_args *a, const char *name, int lo, int *v);
 
+/* cli_measured.c: sensors.csv (checked against the case) and modes.csv
+ * named by option opt; 0 or 1 after the message. */
+int cli_load_sensors(const char *opt, const char *path, const st_case *c,
+                     st_sensors **out);
+int cli_load_measured(const char *opt, const char *path, const st_sensors *s,
+                      st_measured **out);
+
 int cmd_receptance(int argc, char **argv);
 int cmd_slab_modes(int argc, char **argv);
 int cmd_force(int argc, char **argv);
@@ -85,5 +93,6 @@ int cmd_power_moving(const cli_args *a, const st_case *c,
 int cmd_sweep(int argc, char **argv);
 int cmd_coupling_map(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
+int cmd_calibrate(int argc, char **argv);
 
 #endif

@@ -8,13 +8,16 @@
 #include "cli.h"
 
 static const char usage[] =
-    "usage: slabtrack slab-modes CASE [--free] [--set section.key=value]...\n"
-    "         [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
+    "usage: slabtrack slab-modes CASE [--free] [--at SENSORS.csv]\n"
+    "         [--set section.key=value]... [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
     "The track-bed modes of one unit: natural frequency, modal mass (for the\n"
     "shape normalised to a peak deflection of 1 over the unit), label.\n"
     "Default: on the isolating layer; --free: free-free.  --plot draws the\n"
     "shapes of the first 8 modes at the left-rail fasteners.\n"
-    "Columns: mode, freq_hz, modal_mass_kg, label, damping_ratio, eta_layer.\n";
+    "Columns: mode, freq_hz, modal_mass_kg, label, damping_ratio, eta_layer;\n"
+    "with --at, then w at each sensor of SENSORS.csv (name,x_m,y_m; the\n"
+    "column is the sensor's name), same normalisation (peak 1).  The beam\n"
+    "ignores y; a modes file is interpolated between its fastener nodes.\n";
 
 static int plot(const cli_args *a, const st_case *c, const st_bed_modes *m)
 {
@@ -52,8 +55,9 @@ static int plot(const cli_args *a, const st_case *c, const st_bed_modes *m)
 int cmd_slab_modes(int argc, char **argv)
 {
     static const char *const flags[] = {"--free", NULL};
+    static const char *const opts[] = {"--at", NULL};
     cli_args a;
-    if (cli_parse(argc, argv, 2, NULL, flags, &a))
+    if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
     if (a.help) {
         fputs(usage, stdout);
@@ -65,8 +69,17 @@ int cmd_slab_modes(int argc, char **argv)
         return 1;
     st_bed_modes *m;
     st_error err;
-    if (st_bed_modes_for_case(&c, !free_ff, &m, &err) != ST_OK)
+    st_sensors *s = NULL;
+    const char *at = cli_opt(&a, "--at");
+    if (at && cli_load_sensors("--at", at, &c, &s))
+        return 1;
+    size_t ns = s ? s->n : 0;
+    if (st_bed_modes_at(&c, !free_ff, s ? s->xy : NULL, ns, &m, &err)) {
+        st_sensors_free(s);
         return cli_fail("%s", err.msg);
+    }
+    if (!m)
+        st_sensors_free(s);
     if (!m)
         return cli_fail("%s: slab.model = rigid has no track-bed modes",
                         c.path);
@@ -76,14 +89,21 @@ int cmd_slab_modes(int argc, char **argv)
         cli_csv_header(o.fp, &a, &c);
         fprintf(o.fp, "# %s modes, %zu below slab.f_max = %g Hz\n",
                 free_ff ? "free-free" : "supported", m->n_modes, c.slab.f_max);
-        fprintf(o.fp, "mode,freq_hz,modal_mass_kg,label,damping_ratio,eta_layer\n");
+        fprintf(o.fp, "mode,freq_hz,modal_mass_kg,label,damping_ratio,eta_layer");
+        for (size_t k = 0; k < ns; k++)
+            fprintf(o.fp, ",%s", s->name[k]);
+        fputc('\n', o.fp);
         for (size_t i = 0; i < m->n_modes; i++) {
             double pk = m->peak[i] > 0 ? m->peak[i] : 1.0;
             double w2 = m->omega2[i];
-            fprintf(o.fp, "%zu,%.6f,%.6g,%s,%.4g,%.4g\n", i + 1,
+            fprintf(o.fp, "%zu,%.6f,%.6g,%s,%.4g,%.4g", i + 1,
                     sqrt(w2 > 0 ? w2 : 0) / (2 * M_PI),
                     m->modal_mass[i] / (pk * pk), m->label[i], m->zeta[i],
                     w2 > 0 ? m->eta_omega2[i] / w2 : 0.0);
+            const double *w = m->grid_shape + i * m->n_grid + m->n_grid - ns;
+            for (size_t k = 0; k < ns; k++)
+                fprintf(o.fp, ",%.6g", w[k] / pk);
+            fputc('\n', o.fp);
         }
         if (a.plot && (rc = plot(&a, &c, m)) != 0)
             cli_out_abort(&o);
@@ -91,5 +111,6 @@ int cmd_slab_modes(int argc, char **argv)
             rc = cli_out_commit(&o);
     }
     st_bed_modes_free(m);
+    st_sensors_free(s);
     return rc;
 }

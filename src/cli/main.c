@@ -22,6 +22,7 @@ static const struct {
     {"power", cmd_power, "impact power, track-bed energy, levels, transmission loss"},
     {"sweep", cmd_sweep, "design screening: force, power and modes per key value"},
     {"coupling-map", cmd_coupling_map, "coupled modes tracked over a sweep of one key, band to avoid"},
+    {"calibrate", cmd_calibrate, "fit track-bed keys to measured modes (model updating)"},
     {"compare", cmd_compare, "a time-domain record beside the frequency-domain prediction"},
 };
 
