@@ -93,6 +93,29 @@ int st_modes_solve(const st_cmodel *m, const st_modes_opts *o,
                    st_modes **out, st_error *err);
 void st_modes_free(st_modes *s);
 
+/* --------------------------- track-bed modes in the coupled system */
+
+/* Each supported bed mode (one unit on its layer alone) up to f_max with
+ * the coupled mode whose track-bed motion in the wheel's unit (unit
+ * n_units/2) is most like it: mass-weighted MAC in that unit's modal
+ * coordinates (docs/MODES.md).  Only the bed modes in the model (with the
+ * symmetric folding: the symmetric ones). */
+typedef struct {
+    size_t n;            /* bed modes reported */
+    size_t *bed_mode;    /* index in the model's supported set */
+    double *f_layer;     /* Hz, on the layer alone */
+    double *f_coupled;   /* Hz, its coupled mode (NAN if the table is empty) */
+    size_t *coupled;     /* index of that mode in the table */
+    double *mac;         /* MAC of the pair, in [0, 1] */
+} st_bed_shift;
+
+/* s: the modes of m (undamped for real shapes; damped works, |q|²).  The
+ * table should reach above f_max (a shifted mode is found only if it is
+ * in it).  Errors: ST_EINVAL (no bed, f_max <= 0), ST_ENOMEM. */
+int st_bed_shift_solve(const st_cmodel *m, const st_modes *s, double f_max,
+                       st_bed_shift **out, st_error *err);
+void st_bed_shift_free(st_bed_shift *b);
+
 /* ------------------------------------------------------- the coupling map */
 
 /* A sweep of one case key.  For isolating_layer.k the free–free track-bed

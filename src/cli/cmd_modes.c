@@ -12,6 +12,7 @@ static const char usage[] =
     "usage: slabtrack modes CASE [--n N] [--fmax F] [--units U]\n"
     "         [--elements-per-span E] [--undamped] [--set section.key=value]...\n"
     "         [-o FILE.csv|-] [--plot FILE.png|.svg [--modes 1,2,...]]\n"
+    "         [--bed-shift F]\n"
     "Coupled modes of the finite model: U slab units (default solver.n_units),\n"
     "both rails as Timoshenko elements (<= d/E, E = 6), fasteners, the track\n"
     "bed's supported modes and one wheel at vehicle.wheel_x in the middle unit.\n"
@@ -19,7 +20,11 @@ static const char usage[] =
     "all); --undamped: the undamped modes.  --plot draws the shapes (wheel,\n"
     "rail, track bed under the fasteners) of the modes listed by --modes\n"
     "(default the first four).\n"
-    "Columns: mode, freq_hz, damping_ratio, e_wheel, e_rail, e_bed, label.\n";
+    "Columns: mode, freq_hz, damping_ratio, e_wheel, e_rail, e_bed, label.\n"
+    "--bed-shift F: instead, each track-bed mode below F Hz on the layer alone\n"
+    "and in the coupled system (undamped, paired by MAC in the wheel's unit):\n"
+    "bed_mode, label, f_layer_hz, f_coupled_hz, shift_pct, one_minus_mac,\n"
+    "coupled_mode, coupled_label.\n";
 
 #define PLOT_MAX 8
 
@@ -125,10 +130,44 @@ static void write_csv(FILE *fp, const cli_args *a, const st_case *c,
                     s->e_wheel[r], s->e_bed[r]);
 }
 
+/* --bed-shift: the bed modes with and without the wheel–rail system. */
+static int write_shift(FILE *fp, const cli_args *a, const st_case *c,
+                       const st_cmodel *cm, const st_modes *s, double f_bed)
+{
+    st_bed_shift *b = NULL;
+    st_error err;
+    if (st_bed_shift_solve(cm, s, f_bed, &b, &err))
+        return cli_fail("%s", err.msg);
+    cli_csv_header(fp, a, c);
+    fprintf(fp, "# track-bed modes up to %g Hz: on the layer alone (one unit) "
+                "and in the coupled model (%d units, %s, undamped modes up to "
+                "%g Hz), paired by the mass-weighted MAC of the bed motion in "
+                "the wheel's unit %d\n",
+            f_bed, cm->n_units, cm->R == 1 ? "symmetric loading folded: "
+            "antisymmetric bed modes not excited, not listed" : "both rails",
+            1.5 * f_bed, cm->n_units / 2 + 1);
+    fprintf(fp, "bed_mode,label,f_layer_hz,f_coupled_hz,shift_pct,"
+                "one_minus_mac,coupled_mode,coupled_label\n");
+    for (size_t k = 0; k < b->n; k++) {
+        size_t r = b->coupled[k];
+        if (r >= s->n_modes) {
+            fprintf(fp, "%zu,%s,%.4f,,,,,none\n", b->bed_mode[k] + 1,
+                    cm->bed->label[b->bed_mode[k]], b->f_layer[k]);
+            continue;
+        }
+        fprintf(fp, "%zu,%s,%.4f,%.4f,%.3f,%.4g,%zu,%s\n", b->bed_mode[k] + 1,
+                cm->bed->label[b->bed_mode[k]], b->f_layer[k], b->f_coupled[k],
+                100.0 * (b->f_coupled[k] / b->f_layer[k] - 1.0),
+                1.0 - b->mac[k], r + 1, s->label[r]);
+    }
+    st_bed_shift_free(b);
+    return 0;
+}
+
 int cmd_modes(int argc, char **argv)
 {
     static const char *const opts[] = {"--n", "--units", "--elements-per-span",
-                                       "--modes", NULL};
+                                       "--modes", "--bed-shift", NULL};
     static const char *const flags[] = {"--undamped", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))
@@ -151,6 +190,20 @@ int cmd_modes(int argc, char **argv)
         return 1;
     st_modes_opts mo = {c.solver.fmax, ST_MODES_CUT_FACTOR,
                         cli_opt(&a, "--undamped") == NULL};
+    double f_bed = 0.0;
+    if (cli_opt(&a, "--bed-shift")) {
+        if (cli_opt_double(&a, "--bed-shift", &f_bed, 1))
+            return 1;
+        if (!(f_bed > 0.0) || !isfinite(f_bed))
+            return cli_fail("--bed-shift %g: a frequency > 0 Hz", f_bed);
+        if (a.plot)
+            return cli_fail("--plot: not with --bed-shift");
+        if (c.slab.model == ST_BED_RIGID)
+            return cli_fail("--bed-shift: slab.model = rigid has no track-bed "
+                            "modes");
+        mo.f_max = 1.5 * f_bed; /* room for modes shifted upwards */
+        mo.damped = 0;
+    }
     st_error err;
     st_bed_modes *bed = NULL;
     st_cmodel *cm = NULL;
@@ -173,8 +226,13 @@ int cmd_modes(int argc, char **argv)
         np = s->n_modes;
     cli_out o;
     if (rc == 0 && (rc = cli_out_open(&o, a.out)) == 0) {
-        write_csv(o.fp, &a, &c, cm, s, npr, mo.damped);
-        if (a.plot && np && (rc = plot(&a, &c, cm, s, pidx, np)) != 0)
+        if (f_bed > 0.0)
+            rc = write_shift(o.fp, &a, &c, cm, s, f_bed);
+        else
+            write_csv(o.fp, &a, &c, cm, s, npr, mo.damped);
+        if (rc)
+            cli_out_abort(&o);
+        else if (a.plot && np && (rc = plot(&a, &c, cm, s, pidx, np)) != 0)
             cli_out_abort(&o);
         else
             rc = cli_out_commit(&o);
