@@ -74,6 +74,16 @@ fi
 "$exe" slab-modes $ref --free -o "$out/slab_modes_free.csv"
 "$exe" slab-modes $ref -o "$out/slab_modes.csv" --plot "$out/slab_modes.png"
 
+# Calibration from the example hammer-test record, and the bed modes with
+# and without the wheel-rail system (docs/CALIBRATION.md, docs/MODES.md).
+"$exe" slab-modes $ref --at cases/sensors_example.csv \
+    -o "$out/slab_modes_at_sensors.csv"
+"$exe" calibrate $ref --sensors cases/sensors_example.csv \
+    --modes cases/modes_example.csv \
+    --fit slab.slab_youngs_modulus,isolating_layer.k \
+    -o "$out/calibrated.ini" --plot "$out/calibration.png" > "$out/calibration.csv"
+"$exe" modes $ref --bed-shift 300 -o "$out/bed_shift.csv"
+
 # The worked-example figure: one point receptance, four track beds.
 if command -v gnuplot >/dev/null 2>&1; then
 gnuplot <<GP
