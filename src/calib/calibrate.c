@@ -421,28 +421,43 @@ static int statistics(calib_ctx *x, const st_calib_key *keys, gsl_matrix *J,
                                     "any paired frequency: it cannot be "
                                     "identified from these data", len ? "; " : "",
                                     keys[k].key);
+    double cmax = 0.0; /* the most correlated pair */
+    size_t ck = 0, cl = 0;
     for (size_t k = 0; k < nk && !rank_def; k++)
-        for (size_t l = k + 1; l < nk; l++) {
-            double c = res->corr[k + l * nk];
-            if (fabs(c) >= ST_CALIB_CORR_LIMIT && len < wn)
-                len += (size_t)snprintf(
-                    w + len, wn - len,
-                    "%s%s and %s are not separately identifiable from these "
-                    "data (correlation %+.4f): the data fix only a "
-                    "combination of them; fix one of them or add data that "
-                    "tells them apart", len ? "; " : "", keys[k].key,
-                    keys[l].key, c);
+        for (size_t l = k + 1; l < nk; l++)
+            if (fabs(res->corr[k + l * nk]) > fabs(cmax)) {
+                cmax = res->corr[k + l * nk];
+                ck = k;
+                cl = l;
+            }
+    int flagged = rank_def || fabs(cmax) >= ST_CALIB_CORR_LIMIT ||
+                  !(res->cond < ST_CALIB_COND_LIMIT);
+    if (flagged && len < wn) {
+        if (nk == 2 && !rank_def) {
+            len += (size_t)snprintf(
+                w + len, wn - len,
+                "%s%s and %s are not separately identifiable from these data "
+                "(correlation %+.4f, condition number %.3g): the data fix "
+                "only a combination of them; fix one of them or add data "
+                "that tells them apart", len ? "; " : "", keys[0].key,
+                keys[1].key, cmax, res->cond);
+        } else {
+            char comb[512] = "", pair[256] = "";
+            if (!st) {
+                gsl_vector_view v = gsl_matrix_column(V, nk - 1);
+                key_name_list(x, keys, &v.vector, comb, sizeof comb);
+            }
+            if (!rank_def)
+                snprintf(pair, sizeof pair, "largest correlation %+.4f, "
+                         "between %s and %s; ", cmax, keys[ck].key,
+                         keys[cl].key);
+            len += (size_t)snprintf(
+                w + len, wn - len,
+                "%sthe keys are not separately identifiable from these data "
+                "(%scondition number %.3g): the data hardly constrain the "
+                "combination%s of ln(key); fix one of them or add data that "
+                "tells them apart", len ? "; " : "", pair, res->cond, comb);
         }
-    if (!len && (rank_def || !(res->cond < ST_CALIB_COND_LIMIT))) {
-        char keysbuf[512] = "";
-        if (!st) {
-            gsl_vector_view v = gsl_matrix_column(V, nk - 1);
-            key_name_list(x, keys, &v.vector, keysbuf, sizeof keysbuf);
-        }
-        snprintf(w, wn, "the fit is ill-conditioned (condition number %.3g): "
-                 "the data hardly constrain the combination%s of the keys",
-                 res->cond, keysbuf);
-        len = 1;
     }
     res->identifiable = len == 0;
     free(coln);

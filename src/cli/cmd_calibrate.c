@@ -82,10 +82,26 @@ static void unpaired_model(FILE *fp, const char *when, const st_calib_state *s,
     fprintf(fp, "%s\n", any ? "" : " none");
 }
 
-static void report(FILE *fp, const st_calib_key *keys,
+/* The free–free basis is truncated at slab.f_max: supported modes near
+ * the top are not converged (docs/TRACK_BED.md). */
+static int above_basis(const st_case *c, const st_measured *m, double *fhi)
+{
+    *fhi = 0.0;
+    for (size_t j = 0; j < m->n_modes; j++)
+        *fhi = fmax(*fhi, m->freq_hz[j]);
+    return c->slab.model != ST_BED_FILE && *fhi > 0.8 * c->slab.f_max;
+}
+
+static void report(FILE *fp, const st_case *c, const st_calib_key *keys,
                    const st_calib_result *r, const st_measured *m,
                    const st_calib_opts *o)
 {
+    double fhi;
+    if (above_basis(c, m, &fhi))
+        fprintf(fp, "# WARNING: measured modes up to %g Hz reach 0.8 "
+                    "slab.f_max = %g Hz, where the free-free basis is "
+                    "truncated: raise slab.f_max (--set slab.f_max=...)\n",
+                fhi, c->slab.f_max);
     fprintf(fp, "# pairing: MAC >= %g at %zu sensors, ties within %g by "
                 "frequency; paired %zu of %zu measured modes before, %zu "
                 "after\n", o->mac_min, m->n_sensors, ST_CALIB_TIE_MAC,
@@ -302,7 +318,7 @@ int cmd_calibrate(int argc, char **argv)
         rc = write_case(a.out, &c, keys, r);
     if (!rc) {
         cli_csv_header(stdout, &a, &c);
-        report(stdout, keys, r, m, &o);
+        report(stdout, &c, keys, r, m, &o);
         if (!r->identifiable)
             fprintf(stderr, "calibrate: warning: %s\n", r->warning);
         rc = fflush(stdout) == 0 ? 0 : cli_fail("stdout: write error");
