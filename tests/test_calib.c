@@ -52,6 +52,21 @@ static st_case beam_case(void)
     return c;
 }
 
+/* The same slab as a Mindlin plate with ν = 0: its modes uniform across
+ * the width are then exactly the beam's (cylindrical bending), so the
+ * Euler closed form is the thin limit of those; the plate's other modes
+ * (roll, torsion, transverse) are not measured. */
+static st_case plate_case(void)
+{
+    st_case c = beam_case();
+    c.slab.model = ST_BED_PLATE;
+    c.slab.slab.poisson_ratio = 0.0;
+    c.slab.filling.poisson_ratio = 0.0;
+    c.slab.basis_order = 14;
+    c.slab.f_max = 150.0;
+    return c;
+}
+
 static st_sensors *make_sensors(void)
 {
     char text[512];
@@ -172,18 +187,19 @@ static double model_difference(const st_case *c, const st_sensors *s,
     return worst;
 }
 
-static void recovery(double noise)
+static void recovery(double noise, int plate)
 {
-    st_case c = beam_case(), t = c;
+    st_case c = plate ? plate_case() : beam_case(), t = c;
+    const char *what = plate ? "plate" : "beam";
     t.slab.slab.youngs_modulus *= 0.9;
     t.isolating_layer.k *= 0.7;
     st_sensors *s = make_sensors();
     double f[16], shape[16 * N_SENS], J[24], delta[16], e2 = 0.0;
     size_t n = euler_modes(&t, 1, f, shape, J);
     double dmax = model_difference(&t, s, f, shape, n, delta);
-    st_test_note("noise %.0f %%: Timoshenko (code) vs Euler at the true "
-                 "values: max |delta| %.2e over %zu modes", 100 * noise, dmax,
-                 n);
+    st_test_note("%s, noise %.0f %%: the code's model vs Euler at the true "
+                 "values: max |delta| %.2e over %zu modes",
+                 plate ? "plate (nu = 0)" : "beam", 100 * noise, dmax, n);
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, 12);
     for (size_t j = 0; j < n; j++) {
@@ -209,8 +225,8 @@ static void recovery(double noise)
     st_calib_result *r = NULL;
     if (!rc)
         rc = st_calibrate(&c, s, m, keys, 2, &o, &r, &err);
-    st_test_true(rc == 0 && r && r->converged, "noise %.0f %%: calibrate "
-                 "converged (%s)", 100 * noise, rc ? err.msg : "ok");
+    st_test_true(rc == 0 && r && r->converged, "%s, noise %.0f %%: calibrate "
+                 "converged (%s)", what, 100 * noise, rc ? err.msg : "ok");
     if (rc || !r)
         goto done;
     st_test_note("  %d iterations, %d evaluations, %d free-free solves, "
@@ -219,30 +235,30 @@ static void recovery(double noise)
                  r->full_solves, r->before.n_paired, n, r->after.n_paired,
                  sigma_min_2(J, n), tol);
     st_test_true(r->before.n_paired == n && r->after.n_paired == n,
-                 "noise %.0f %%: all %zu measured modes paired before and "
-                 "after", 100 * noise, n);
+                 "%s, noise %.0f %%: all %zu measured modes paired before and "
+                 "after", what, 100 * noise, n);
     st_test_abs(log(r->value[0] / t.slab.slab.youngs_modulus), 0.0, tol,
-                "noise %.0f %%: ln(E_fit / E_true), E moved -10 %%",
-                100 * noise);
+                "%s, noise %.0f %%: ln(E_fit / E_true), E moved -10 %%",
+                what, 100 * noise);
     st_test_abs(log(r->value[1] / t.isolating_layer.k), 0.0, tol,
-                "noise %.0f %%: ln(k_fit / k_true), k moved -30 %%",
-                100 * noise);
-    st_test_le(r->before.max_abs_err, 1.0, "noise %.0f %%: before, max "
-               "|error| (the start is off)", 100 * noise);
+                "%s, noise %.0f %%: ln(k_fit / k_true), k moved -30 %%",
+                what, 100 * noise);
+    st_test_le(r->before.max_abs_err, 1.0, "%s, noise %.0f %%: before, max "
+               "|error| (the start is off)", what, 100 * noise);
     st_test_le(r->after.max_abs_err, noise > 0 ? noise + dmax : 0.01,
-               "noise %.0f %%: after, max |error| of the paired modes "
-               "(limit: %s)", 100 * noise,
+               "%s, noise %.0f %%: after, max |error| of the paired modes "
+               "(limit: %s)", what, 100 * noise,
                noise > 0 ? "noise + model difference" : "1 %");
-    st_test_true(r->identifiable && r->cond < 100.0, "noise %.0f %%: E and "
-                 "k identifiable, condition %.3g", 100 * noise, r->cond);
+    st_test_true(r->identifiable && r->cond < 100.0, "%s, noise %.0f %%: E and "
+                 "k identifiable, condition %.3g", what, 100 * noise, r->cond);
     if (noise > 0)
         st_test_true(isfinite(r->std_err[0]) && isfinite(r->std_err[1]) &&
                      fabs(r->value[0] - t.slab.slab.youngs_modulus) <
                          4 * r->std_err[0] + tol * r->value[0] &&
                      fabs(r->value[1] - t.isolating_layer.k) <
                          4 * r->std_err[1] + tol * r->value[1],
-                     "noise 1 %%: standard errors %.3g %%, %.3g %% consistent "
-                     "with the actual errors %.3g %%, %.3g %%",
+                     "%s, noise 1 %%: standard errors %.3g %%, %.3g %% consistent "
+                     "with the actual errors %.3g %%, %.3g %%", what,
                      100 * r->std_err[0] / r->value[0],
                      100 * r->std_err[1] / r->value[1],
                      100 * (r->value[0] / t.slab.slab.youngs_modulus - 1),
@@ -368,8 +384,10 @@ int main(void)
 {
     gsl_set_error_handler_off();
     pairing_rules();
-    recovery(0.0);
-    recovery(0.01);
+    recovery(0.0, 0);
+    recovery(0.01, 0);
+    recovery(0.0, 1);
+    recovery(0.01, 1);
     non_identifiable();
     close_modes();
     return st_test_summary();
