@@ -433,7 +433,7 @@ static int statistics(calib_ctx *x, const st_calib_key *keys, gsl_matrix *J,
     int flagged = rank_def || fabs(cmax) >= ST_CALIB_CORR_LIMIT ||
                   !(res->cond < ST_CALIB_COND_LIMIT);
     if (flagged && len < wn) {
-        if (nk == 2 && !rank_def) {
+        if (nk == 2 && !rank_def && fabs(cmax) >= ST_CALIB_CORR_LIMIT) {
             len += (size_t)snprintf(
                 w + len, wn - len,
                 "%s%s and %s are not separately identifiable from these data "
@@ -455,8 +455,8 @@ static int statistics(calib_ctx *x, const st_calib_key *keys, gsl_matrix *J,
                 w + len, wn - len,
                 "%sthe keys are not separately identifiable from these data "
                 "(%scondition number %.3g): the data hardly constrain the "
-                "combination%s of ln(key); fix one of them or add data that "
-                "tells them apart", len ? "; " : "", pair, res->cond, comb);
+                "direction%s in ln(key); fix a key of that direction or add "
+                "data that moves it", len ? "; " : "", pair, res->cond, comb);
         }
     }
     res->identifiable = len == 0;
@@ -528,10 +528,13 @@ static int fit_pass(calib_ctx *x, gsl_vector *u, st_calib_result *res)
                              * to the noise of the finite differences) */
     else if (st == GSL_EMAXITER)
         res->converged = 0;
-    else
+    else {
+        char why[sizeof x->err->msg]; /* the refused case's own message */
+        snprintf(why, sizeof why, "%s", st == GSL_EDOM ? x->err->msg : "");
         rc = ST_ERROR_SET(x->err, ST_ENOCONV, "calibrate: the trust region "
-                          "stopped: %s (%s)", gsl_strerror(st),
-                          st == GSL_EDOM ? x->err->msg : "");
+                          "stopped: %s%s%s%s", gsl_strerror(st),
+                          *why ? " (" : "", why, *why ? ")" : "");
+    }
     if (!rc)
         gsl_vector_memcpy(u, gsl_multifit_nlinear_position(w));
     gsl_multifit_nlinear_free(w);
