@@ -306,6 +306,35 @@ static void non_identifiable(void)
     st_sensors_free(s);
 }
 
+/* A key that moves no frequency (the layer's loss factor: undamped
+ * frequencies) is named as such. */
+static void no_effect(void)
+{
+    st_case c = beam_case();
+    st_sensors *s = make_sensors();
+    double f[16], shape[16 * N_SENS], J[24];
+    size_t n = euler_modes(&c, 1, f, shape, J);
+    st_measured *m = make_measured(f, shape, n);
+    st_calib_key keys[2];
+    st_error err;
+    int rc = st_calib_key_parse("slab.slab_youngs_modulus", &c, &keys[0], &err);
+    if (!rc)
+        rc = st_calib_key_parse("isolating_layer.loss_factor", &c, &keys[1],
+                                &err);
+    st_calib_opts o;
+    st_calib_opts_default(&o);
+    st_calib_result *r = NULL;
+    if (!rc)
+        rc = st_calibrate(&c, s, m, keys, 2, &o, &r, &err);
+    st_test_true(rc == 0 && r && !r->identifiable &&
+                 strstr(r->warning, "loss_factor does not change") &&
+                 isinf(r->std_err[1]),
+                 "a key without effect: %s", rc ? err.msg : r->warning);
+    st_calib_result_free(r);
+    st_measured_free(m);
+    st_sensors_free(s);
+}
+
 /* Plate on 900 MPa/m: roll < pitch < bounce within 0.8 %; measured
  * rigid-body shapes in the opposite order, pitch 0.5 % above bounce. */
 static void close_modes(void)
@@ -389,6 +418,7 @@ int main(void)
     recovery(0.0, 1);
     recovery(0.01, 1);
     non_identifiable();
+    no_effect();
     close_modes();
     return st_test_summary();
 }

@@ -387,30 +387,39 @@ static int statistics(calib_ctx *x, const st_calib_key *keys, gsl_matrix *J,
     res->sv_max = s0;
     int rank_def = st || !(smin > RANK_TOL * s0);
     double s2 = n > nk ? ssr / (double)(n - nk) : NAN;
-    /* (JᵀJ)⁻¹ = V Σ⁻² Vᵀ */
-    for (size_t k = 0; k < nk; k++)
-        for (size_t l = 0; l < nk; l++) {
-            double c = 0.0;
-            for (size_t i = 0; i < nk && !rank_def; i++) {
-                double si = gsl_vector_get(S, i);
-                c += gsl_matrix_get(V, k, i) * gsl_matrix_get(V, l, i) /
-                     (si * si);
-            }
-            res->corr[k + l * nk] = rank_def ? NAN : c;
+    /* (JᵀJ)⁺ = V Σ⁻² Vᵀ over the singular values that are not zero; a key
+     * with a share of the null directions is not identifiable (INFINITY),
+     * the others keep their errors */
+    double *null_share = calloc(nk, sizeof *null_share);
+    if (!null_share)
+        st = GSL_ENOMEM;
+    for (size_t i = 0; i < nk && !st; i++) {
+        double si = gsl_vector_get(S, i);
+        for (size_t k = 0; k < nk; k++) {
+            double vk = gsl_matrix_get(V, k, i);
+            if (!(si > RANK_TOL * s0))
+                null_share[k] += vk * vk;
+            for (size_t l = 0; l < nk && si > RANK_TOL * s0; l++)
+                res->corr[k + l * nk] += vk * gsl_matrix_get(V, l, i) / (si * si);
         }
-    for (size_t k = 0; k < nk; k++) {
-        double ckk = res->corr[k + k * nk];
-        res->std_err[k] = rank_def ? INFINITY
-                          : isnan(s2) ? NAN
-                                      : res->value[k] * sqrt(s2 * ckk);
     }
-    for (size_t k = 0; k < nk && !rank_def; k++)
+    for (size_t k = 0; k < nk; k++) {
+        int lost = st || null_share[k] > 1e-2;
+        double ckk = res->corr[k + k * nk];
+        res->std_err[k] = lost ? INFINITY : isnan(s2) ? NAN
+                                          : res->value[k] * sqrt(s2 * ckk);
+    }
+    for (size_t k = 0; k < nk; k++)
         for (size_t l = 0; l < nk; l++)
             if (l != k)
-                res->corr[k + l * nk] /= sqrt(res->corr[k + k * nk] *
-                                              res->corr[l + l * nk]);
-    for (size_t k = 0; k < nk && !rank_def; k++)
-        res->corr[k + k * nk] = 1.0;
+                res->corr[k + l * nk] =
+                    isinf(res->std_err[k]) || isinf(res->std_err[l])
+                        ? NAN
+                        : res->corr[k + l * nk] /
+                              sqrt(res->corr[k + k * nk] * res->corr[l + l * nk]);
+    for (size_t k = 0; k < nk; k++)
+        res->corr[k + k * nk] = isinf(res->std_err[k]) ? NAN : 1.0;
+    free(null_share);
     /* the verdict, in plain words */
     char *w = res->warning;
     size_t wn = sizeof res->warning, len = 0;
@@ -432,7 +441,7 @@ static int statistics(calib_ctx *x, const st_calib_key *keys, gsl_matrix *J,
             }
     int flagged = rank_def || fabs(cmax) >= ST_CALIB_CORR_LIMIT ||
                   !(res->cond < ST_CALIB_COND_LIMIT);
-    if (flagged && len < wn) {
+    if (flagged && len == 0) { /* a key without effect explains it */
         if (nk == 2 && !rank_def && fabs(cmax) >= ST_CALIB_CORR_LIMIT) {
             len += (size_t)snprintf(
                 w + len, wn - len,

@@ -138,8 +138,13 @@ static void report(FILE *fp, const st_case *c, const st_calib_key *keys,
     fprintf(fp, "# correlation matrix of the fitted ln(key):\n");
     for (size_t k = 0; k < r->n_keys; k++) {
         fprintf(fp, "#  ");
-        for (size_t l = 0; l < r->n_keys; l++)
-            fprintf(fp, " %+.4f", r->corr[k + l * r->n_keys]);
+        for (size_t l = 0; l < r->n_keys; l++) {
+            double ckl = r->corr[k + l * r->n_keys];
+            if (isnan(ckl))
+                fprintf(fp, "       -"); /* not identifiable */
+            else
+                fprintf(fp, " %+.4f", ckl);
+        }
         fputc('\n', fp);
     }
     fprintf(fp, "# condition number of the Jacobian (ln key): %.4g\n", r->cond);
