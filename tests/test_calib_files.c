@@ -17,6 +17,12 @@
 static const char good_sensors[] =
     "# test sensors\nname,x_m,y_m\nA,0.3,0.9\nB,2.8,0\n\nC,5.3,-0.9\n";
 
+typedef struct {
+    const char *text;
+    int code;
+    const char *where, *what;
+} bad_text;
+
 static void sensors_bad(const char *text, int code, const char *where,
                         const char *what)
 {
@@ -42,19 +48,18 @@ static void test_sensors(void)
     st_test_true(rc == 0 && st_sensors_check(s, &c, &err) == 0,
                  "good sensors on the reference slab");
     st_sensors_free(s);
-    sensors_bad("A,1,2\nB,2,3\n", ST_EPARSE, "sensors.csv:1:", "header");
-    sensors_bad("name,x_m,y_m\nA,1,0\nA,2,0\n", ST_EPARSE, "sensors.csv:3:",
-                "again");
-    sensors_bad("name,x_m,y_m\nA,1,0\nB,nan,0\n", ST_EINVAL, "sensors.csv:3:",
-                "not finite");
-    sensors_bad("name,x_m,y_m\nA,1,0\nB,1.0.2,0\n", ST_EPARSE, "sensors.csv:3:",
-                "not a number");
-    sensors_bad("name,x_m,y_m\nA,1,0\nB,1\n", ST_EPARSE, "sensors.csv:3:",
-                "expected 3");
-    sensors_bad("name,x_m,y_m\nA b,1,0\nB,1,0\n", ST_EPARSE, "sensors.csv:2:",
-                "letters");
-    sensors_bad("name,x_m,y_m\nA,1,0\n", ST_EPARSE, "sensors.csv:2:",
-                "at least 2");
+    static const bad_text bad_sensors[] = {
+        {"A,1,2\nB,2,3\n", ST_EPARSE, "sensors.csv:1:", "header"},
+        {"name,x_m,y_m\nA,1,0\nA,2,0\n", ST_EPARSE, "sensors.csv:3:", "again"},
+        {"name,x_m,y_m\nA,1,0\nB,nan,0\n", ST_EINVAL, "sensors.csv:3:", "not finite"},
+        {"name,x_m,y_m\nA,1,0\nB,1.0.2,0\n", ST_EPARSE, "sensors.csv:3:", "not a number"},
+        {"name,x_m,y_m\nA,1,0\nB,1\n", ST_EPARSE, "sensors.csv:3:", "expected 3"},
+        {"name,x_m,y_m\nA b,1,0\nB,1,0\n", ST_EPARSE, "sensors.csv:2:", "letters"},
+        {"name,x_m,y_m\nA,1,0\n", ST_EPARSE, "sensors.csv:2:", "at least 2"},
+    };
+    for (size_t i = 0; i < sizeof bad_sensors / sizeof *bad_sensors; i++)
+        sensors_bad(bad_sensors[i].text, bad_sensors[i].code,
+                    bad_sensors[i].where, bad_sensors[i].what);
     const char nul[] = "name,x_m,y_m\nA,1\0,0\nB,1,0\n";
     s = NULL;
     rc = st_sensors_parse(nul, sizeof nul - 1, "sensors.csv", &s, &err);
@@ -112,29 +117,24 @@ static void test_modes(void)
                  "slab-modes --at output reads as a modes file");
     st_measured_free(m);
     st_sensors_free(s);
-    modes_bad("freq_hz,A,B,Z\n1,1,1,1\n", ST_EPARSE, "modes.csv:1:",
-              "unknown sensor 'Z'");
-    modes_bad("freq_hz,A,B,C\n10,1,1,1\n20,1,nan,1\n", ST_EINVAL,
-              "modes.csv:3:", "not finite");
-    modes_bad("freq_hz,A,B,C\n10,1,1,1\n20,1,x,1\n", ST_EPARSE, "modes.csv:3:",
-              "not a number");
-    modes_bad("freq_hz,A,B,C\n10,1,,1\n", ST_EPARSE, "modes.csv:2:",
-              "not a number");
-    modes_bad("freq_hz,A,B,C\n0,1,1,1\n", ST_EINVAL, "modes.csv:2:", "> 0");
-    modes_bad("freq_hz,A,B,C\n10,0,0,0\n", ST_EINVAL, "modes.csv:2:", "zero");
-    modes_bad("freq_hz,A,B,C\n10,1,1\n", ST_EPARSE, "modes.csv:2:",
-              "the header has 4");
-    modes_bad("freq_hz,A,B\n10,1,1\n", ST_EPARSE, "modes.csv:1:",
-              "no column for sensor 'C'");
-    modes_bad("freq_hz,A,B,C,A\n10,1,1,1,1\n", ST_EPARSE, "modes.csv:1:",
-              "again");
-    modes_bad("A,B,C\n1,1,1\n", ST_EPARSE, "modes.csv:1:", "no freq_hz");
-    modes_bad("freq_hz,A,B,C,damping_ratio\n10,1,1,1,1.5\n", ST_EINVAL,
-              "modes.csv:2:", "damping ratio");
-    modes_bad("freq_hz,A,B,C,weight\n10,1,1,1,0\n", ST_EINVAL, "modes.csv:2:",
-              "weight");
-    modes_bad("# nothing\nfreq_hz,A,B,C\n", ST_EPARSE, "modes.csv:2:",
-              "no modes");
+    static const bad_text bad_modes[] = {
+        {"freq_hz,A,B,Z\n1,1,1,1\n", ST_EPARSE, "modes.csv:1:", "unknown sensor 'Z'"},
+        {"freq_hz,A,B,C\n10,1,1,1\n20,1,nan,1\n", ST_EINVAL, "modes.csv:3:", "not finite"},
+        {"freq_hz,A,B,C\n10,1,1,1\n20,1,x,1\n", ST_EPARSE, "modes.csv:3:", "not a number"},
+        {"freq_hz,A,B,C\n10,1,,1\n", ST_EPARSE, "modes.csv:2:", "not a number"},
+        {"freq_hz,A,B,C\n0,1,1,1\n", ST_EINVAL, "modes.csv:2:", "> 0"},
+        {"freq_hz,A,B,C\n10,0,0,0\n", ST_EINVAL, "modes.csv:2:", "zero"},
+        {"freq_hz,A,B,C\n10,1,1\n", ST_EPARSE, "modes.csv:2:", "the header has 4"},
+        {"freq_hz,A,B\n10,1,1\n", ST_EPARSE, "modes.csv:1:", "no column for sensor 'C'"},
+        {"freq_hz,A,B,C,A\n10,1,1,1,1\n", ST_EPARSE, "modes.csv:1:", "again"},
+        {"A,B,C\n1,1,1\n", ST_EPARSE, "modes.csv:1:", "no freq_hz"},
+        {"freq_hz,A,B,C,damping_ratio\n10,1,1,1,1.5\n", ST_EINVAL, "modes.csv:2:", "damping ratio"},
+        {"freq_hz,A,B,C,weight\n10,1,1,1,0\n", ST_EINVAL, "modes.csv:2:", "weight"},
+        {"# nothing\nfreq_hz,A,B,C\n", ST_EPARSE, "modes.csv:2:", "no modes"},
+    };
+    for (size_t i = 0; i < sizeof bad_modes / sizeof *bad_modes; i++)
+        modes_bad(bad_modes[i].text, bad_modes[i].code, bad_modes[i].where,
+                  bad_modes[i].what);
     /* too few modes for the keys */
     s = sensors3();
     const char *one = "freq_hz,A,B,C\n150,1,1,1\n";
