@@ -111,6 +111,59 @@ size_t st_power_peaks(const double *y, size_t n, double prominence_db,
 int st_power_parse_bands(const char *spec, double (*band)[2], size_t max_bands,
                          size_t *n, st_error *err);
 
+/* ------------------------------------------- force spectrum, moving */
+
+/* The stationary contact force of every wheel at f[0..nf-1] (Hz):
+ * F[i nw + j] per unit roughness (N/m), and if not NULL the temporal
+ * roughness PSD after the contact filter sr[i] (m²/Hz) and the force PSD
+ * psd[i nw + j] = |F|² S_r (N²/Hz); nw = the train's wheels.  OpenMP over
+ * the frequencies (n_threads, 0 = default); the numbers do not depend on
+ * it.  Errors: those of st_force_stationary at the lowest failing
+ * frequency ("force at F Hz: ..."). */
+int st_force_spectrum(const st_track *t, const st_roughness *rough,
+                      const double *f, size_t nf, int n_threads,
+                      double complex *F, double *sr, double *psd,
+                      st_error *err);
+
+typedef struct {
+    int power;       /* 1: impact and track-bed power (needs
+                      * solver.doppler = exact; skipped otherwise) */
+    int parametric;  /* 1: the parametric excitation (harmonics > 0) */
+    const st_roughness *rough; /* the case's roughness, or NULL: built */
+    const st_bed_modes *bed;   /* supported track-bed modes to use, or NULL:
+                                * built from the case */
+} st_moving_spectra_opts;
+
+/* One design under the moving formulation, per rail side.  Rows at the
+ * moving grid's frequencies Ω_k ≥ f[0] (docs/MOVING.md). */
+typedef struct {
+    size_t nf, nw;
+    double *f;           /* Hz, Ω_k */
+    double *sr;          /* m²/Hz, roughness PSD at Ω_k (contact filter) */
+    double complex *F;   /* nf × nw, force at Ω_k per unit roughness (N/m) */
+    double *fpsd;        /* nf × nw, force PSD, every sideband (N²/Hz) */
+    double *pt;          /* nf, impact power of the train (W/Hz) or NULL */
+    double *pt_wheel;    /* nf × nw, per wheel (W/Hz) or NULL */
+    double *bed;         /* nf, track-bed power of the train (W/Hz) or NULL */
+    double *wheel_x;     /* nw wheel positions (m) */
+    double p0;           /* N, static wheel load */
+    double fL;           /* Hz, slab-passing frequency v / L_u */
+    int harmonics;       /* N */
+    double complex *par; /* (2N + 1) × nw parametric excitation or NULL */
+} st_moving_spectra;
+
+/* The moving formulation of case c on the grid f[0..nf-1] (its first,
+ * last and mean spacing give fmin, fmax, df of st_moving_solve); the
+ * track is built for st_moving_track_fmax(c, f[nf-1]).  o may be NULL
+ * (forces only).  Errors: those of the track, st_moving_solve,
+ * st_moving_power_psd; ST_EINVAL if no Ω_k lies in the band. */
+int st_moving_spectra_compute(const st_case *c, const double *f, size_t nf,
+                              const st_moving_spectra_opts *o,
+                              st_moving_spectra **out, st_error *err);
+void st_moving_spectra_free(st_moving_spectra *s);
+/* Highest frequency the track must reach: fmax + (N + 1) v / L_u. */
+double st_moving_track_fmax(const st_case *c, double fmax);
+
 /* -------------------------------------------------------------- sweep */
 
 #define ST_SWEEP_MAX_P2 8

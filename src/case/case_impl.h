@@ -111,4 +111,13 @@ int st_case_check_range(const st_case_key *key, double v, char *why,
  * messages start with the case's path or name). */
 int st_case_check(const st_case *c, const st_case_origin *o, st_error *err);
 
+/* case_set.c: overrides in memory.  The numeric key "section.key" (not a
+ * string, path, enum or bool); set one to an SI value, range-checked as
+ * the parser checks it (the caller runs st_case_validate for the cross-key
+ * checks after the last one); read one back. */
+int st_case_numeric_key(const char *name, const st_case_key **key,
+                        st_error *err);
+int st_case_set_number(st_case *c, const char *name, double v, st_error *err);
+double st_case_get_number(const st_case *c, const st_case_key *key);
+
 #endif /* CASE_IMPL_H */

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "slabtrack_power.h"
 
 static const char usage[] =
     "usage: slabtrack force CASE [--formulation stationary|moving]\n"
@@ -49,139 +50,45 @@ typedef struct {
     double complex *par; /* parametric excitation, (2N+1) × nw */
     double *bed;         /* moving, exact: track-bed power PSD (W/Hz), nf */
     double *imp;         /* moving, exact: impact power PSD per wheel, nf × nw */
+    double *x;           /* wheel positions, nw */
 } force_result;
 
 static int compute(const st_track *t, const st_roughness *rough,
                    const cli_freqs *g, force_result *r)
 {
-    const st_case *c = st_track_case(t);
-    int bad = 0;
-    size_t bad_i = 0;
-    st_error first = {0};
-#pragma omp parallel
-    {
-        st_error e;
-        st_force_ws *ws = st_force_ws_alloc(t, &e);
-        st_wheel_input wi;
-        if (ws && st_wheel_input_init(c, rough, st_force_static_load(ws), &wi,
-                                      &e) != ST_OK) {
-            st_force_ws_free(ws);
-            ws = NULL;
-        }
-        if (!ws) {
-#pragma omp critical
-            {
-                bad = 1;
-                first = e;
-            }
-        }
-#pragma omp for schedule(static)
-        for (size_t i = 0; i < g->n; i++) {
-            if (!ws)
-                continue;
-            double complex *F = r->F + i * r->nw;
-            int rc = st_force_stationary(t, ws, g->f[i], F, NULL, &e);
-            if (rc != ST_OK) {
-#pragma omp critical
-                if (!bad || i < bad_i) {
-                    bad = 1;
-                    bad_i = i;
-                    first = e;
-                }
-                continue;
-            }
-            double sr = st_wheel_input_psd(&wi, g->f[i]);
-            r->sr[i] = sr;
-            for (size_t j = 0; j < r->nw; j++)
-                r->psd[i * r->nw + j] = creal(F[j] * conj(F[j])) * sr;
-        }
-        st_force_ws_free(ws);
-    }
-    if (bad)
-        return cli_fail("force at %g Hz: %s", g->f[bad_i], first.msg);
+    st_error e;
+    if (st_force_spectrum(t, rough, g->f, g->n, 0, r->F, r->sr, r->psd, &e))
+        return cli_fail("%s", e.msg);
     return 0;
 }
 
-/* Moving formulation: solve on its own grid, replace g by it. */
-static int compute_moving(const st_track *t, const st_roughness *rough,
-                          cli_freqs *g, force_result *r, double complex *par,
-                          int N)
+/* Moving formulation (st_moving_spectra_compute): its own grid replaces g;
+ * the arrays are taken over from the library's result. */
+static int compute_moving(const st_case *c, cli_freqs *g, force_result *r)
 {
-    const st_case *c = st_track_case(t);
-    double fmin = g->f[0], fmax = g->f[g->n - 1];
-    double df = g->n > 1 ? (fmax - fmin) / (double)(g->n - 1) : 1.0;
-    st_moving_opts o = {.harmonics = N, .quasi_static = !c->solver.doppler,
-                        .kappa_max = c->solver.kappa_max};
-    st_moving *m;
+    st_moving_spectra_opts o = {.power = 1, .parametric = 1};
+    st_moving_spectra *s;
     st_error e;
-    if (st_moving_solve(t, &o, fmax, df, &m, &e) != ST_OK)
+    if (st_moving_spectra_compute(c, g->f, g->n, &o, &s, &e) != ST_OK)
         return cli_fail("moving formulation: %s", e.msg);
-    if (N > 0 && st_moving_parametric(t, &o, par, &e) != ST_OK) {
-        st_moving_free(m);
-        return cli_fail("parametric excitation: %s", e.msg);
-    }
-    size_t nk = st_moving_n_freq(m), nw = r->nw, k0 = 0;
-    while (k0 < nk && st_moving_freq(m, k0) < fmin)
-        k0++;
-    double *sr = malloc(nk * sizeof *sr), *psd = malloc(nk * nw * sizeof *psd);
-    double *f = malloc(nk * sizeof *f);
-    double complex *F = malloc(nk * nw * sizeof *F);
-    if (!sr || !psd || !f || !F || k0 >= nk) {
-        free(sr), free(psd), free(f), free(F);
-        st_moving_free(m);
-        return cli_fail("moving formulation: %s",
-                        k0 >= nk ? "no frequency in the band" : "out of memory");
-    }
-    st_wheel_input wi;
-    if (st_wheel_input_init(c, rough, r->p0, &wi, &e) != ST_OK) {
-        free(sr), free(psd), free(f), free(F);
-        st_moving_free(m);
-        return cli_fail("%s", e.msg);
-    }
-    for (size_t k = 0; k < nk; k++) {
-        f[k] = st_moving_freq(m, k);
-        sr[k] = st_wheel_input_psd(&wi, f[k]);
-        for (size_t j = 0; j < nw; j++)
-            F[k * nw + j] = st_moving_force(m, k, 0, j);
-    }
-    st_moving_psd(m, sr, psd);
-    r->fL = st_moving_passing_hz(m);
-    double *bed = NULL, *imp = NULL;
-    if (c->solver.doppler) {
-        /* the power the train puts into the track bed, from the same
-         * moving-load Green's function (docs/POWER.md) */
-        bed = malloc(nk * sizeof *bed);
-        imp = malloc(nk * nw * sizeof *imp);
-        if (!bed || !imp || st_moving_power_psd(t, m, sr, c->solver.kappa_max,
-                                                bed, imp, &e) != ST_OK) {
-            int nomem = !bed || !imp;
-            free(sr), free(psd), free(f), free(F), free(bed), free(imp);
-            st_moving_free(m);
-            return cli_fail("moving track-bed power: %s",
-                            nomem ? "out of memory" : e.msg);
-        }
-    }
-    st_moving_free(m);
-    size_t n = nk - k0;
     free(g->f);
-    g->f = f;
-    g->n = n;
-    memmove(f, f + k0, n * sizeof *f);
-    free(r->F), free(r->psd), free(r->sr);
-    r->F = F;
-    r->psd = psd;
-    r->sr = sr;
-    memmove(F, F + k0 * nw, n * nw * sizeof *F);
-    memmove(psd, psd + k0 * nw, n * nw * sizeof *psd);
-    memmove(sr, sr + k0, n * sizeof *sr);
-    if (bed)
-        memmove(bed, bed + k0, n * sizeof *bed);
-    if (imp)
-        memmove(imp, imp + k0 * nw, n * nw * sizeof *imp);
-    free(r->bed), free(r->imp);
-    r->bed = bed;
-    r->imp = imp;
-    r->nf = n;
+    g->f = s->f;
+    g->n = s->nf;
+    r->nw = s->nw;
+    r->nf = s->nf;
+    r->p0 = s->p0;
+    r->kc = st_contact_stiffness(c, s->p0);
+    r->fL = s->fL;
+    r->N = s->harmonics;
+    r->F = s->F;
+    r->psd = s->fpsd;
+    r->sr = s->sr;
+    r->par = s->par;
+    r->bed = s->bed;
+    r->imp = s->pt_wheel;
+    r->x = s->wheel_x;
+    free(s->pt);
+    free(s);
     return 0;
 }
 
@@ -306,7 +213,7 @@ static int plot(const cli_args *a, const st_case *c, const cli_freqs *g,
 }
 
 static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
-                     const force_result *r, const double *x)
+                     const force_result *r)
 {
     cli_out o;
     int rc = cli_out_open(&o, a->out);
@@ -326,7 +233,7 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
     fprintf(o.fp, "# roughness: %s; speed %.4g m/s; wheels at x =",
             c->roughness.type, c->vehicle.speed);
     for (size_t j = 0; j < r->nw; j++)
-        fprintf(o.fp, " %.4g", x[j]);
+        fprintf(o.fp, " %.4g", r->x[j]);
     fprintf(o.fp, " m\n# static wheel load P_0 = %.5g N, contact stiffness %.5g N/m\n",
             r->p0, r->kc);
     fprintf(o.fp, "freq_hz");
@@ -403,46 +310,18 @@ static int time_history(const cli_args *a, const st_track *t,
         free(sr), free(r), free(F), free(H);
         return cli_fail("--time-history: out of memory for %zu samples", nt);
     }
-    st_wheel_input wi;
-    st_error ew;
-    if (st_wheel_input_init(c, rough, p0, &wi, &ew) != ST_OK) {
-        free(sr), free(r), free(F), free(H);
-        return cli_fail("--time-history: %s", ew.msg);
-    }
-    int bad = 0;
-    st_error first = {0};
-#pragma omp parallel
-    {
-        st_error e;
-        st_force_ws *ws = st_force_ws_alloc(t, &e);
-        if (!ws) {
-#pragma omp critical
-            {
-                bad = 1;
-                first = e;
-            }
-        }
-#pragma omp for schedule(static)
-        for (size_t k = 0; k < nk; k++) {
-            if (!ws)
-                continue;
-            double f = (double)(k0 + k) / T;
-            sr[k] = st_wheel_input_psd(&wi, f);
-            if (st_force_stationary(t, ws, f, H + k * nw, NULL, &e) != ST_OK) {
-#pragma omp critical
-                {
-                    bad = 1;
-                    first = e;
-                }
-            }
-        }
-        st_force_ws_free(ws);
-    }
+    double *fk = malloc(nk * sizeof *fk);
     st_error e;
-    int rc = bad ? cli_fail("--time-history: %s", first.msg)
-                 : st_time_history(T, k0, nk, sr, H, nw,
-                                   (unsigned long)seed_d, nt, r, F, &e);
-    if (!bad && rc != ST_OK)
+    int rc = 0;
+    if (!fk)
+        rc = cli_fail("--time-history: out of memory for %zu bins", nk);
+    for (size_t k = 0; fk && k < nk; k++)
+        fk[k] = (double)(k0 + k) / T;
+    if (rc == 0 && st_force_spectrum(t, rough, fk, nk, 0, H, sr, NULL, &e))
+        rc = cli_fail("--time-history: %s", e.msg);
+    free(fk);
+    if (rc == 0 && st_time_history(T, k0, nk, sr, H, nw, (unsigned long)seed_d,
+                                   nt, r, F, &e) != ST_OK)
         rc = cli_fail("--time-history: %s", e.msg);
     cli_out o;
     if (rc == 0 && (rc = cli_out_open(&o, cli_opt(a, "--time-history"))) == 0) {
@@ -494,53 +373,44 @@ int cmd_force(int argc, char **argv)
     cli_freqs g;
     if (cli_freq_grid(&c, &g))
         return 1;
-    if (moving) {
-        /* the track must reach the highest sideband */
-        double fL = c.vehicle.speed / st_case_period(&c);
-        c.solver.fmax = g.f[g.n - 1] + (c.solver.harmonics + 1) * fL;
-    }
+    force_result r = {0};
+    r.moving = moving;
     st_error err;
     st_roughness *rough = NULL;
     st_track *t = NULL;
-    if (st_roughness_alloc(&c, &rough, &err) != ST_OK ||
-        st_track_alloc(&c, &t, &err) != ST_OK) {
-        st_roughness_free(rough);
-        cli_freqs_free(&g);
-        return cli_fail("%s", err.msg);
-    }
-    force_result r = {0};
-    st_force_ws *probe = st_force_ws_alloc(t, &err);
     int rc = 0;
-    double *x = NULL;
-    if (!probe) {
+    if (moving) {
+        rc = compute_moving(&c, &g, &r);
+    } else if (st_roughness_alloc(&c, &rough, &err) != ST_OK ||
+               st_track_alloc(&c, &t, &err) != ST_OK) {
         rc = cli_fail("%s", err.msg);
     } else {
-        r.nw = st_force_n_wheels(probe);
-        r.p0 = st_force_static_load(probe);
-        r.kc = st_contact_stiffness(&c, r.p0);
-        r.nf = g.n;
-        x = malloc(r.nw * sizeof *x);
-        if (x)
-            memcpy(x, st_force_wheel_x(probe), r.nw * sizeof *x);
-        r.F = malloc(g.n * r.nw * sizeof *r.F);
-        r.psd = malloc(g.n * r.nw * sizeof *r.psd);
-        r.sr = malloc(g.n * sizeof *r.sr);
-        r.moving = moving;
-        r.N = c.solver.harmonics;
-        r.par = malloc((size_t)(2 * r.N + 1) * r.nw * sizeof *r.par);
-        if (!x || !r.F || !r.psd || !r.sr || !r.par)
-            rc = cli_fail("out of memory");
-        else if (moving)
-            rc = compute_moving(t, rough, &g, &r, r.par, r.N);
-        else
-            rc = compute(t, rough, &g, &r);
+        st_force_ws *probe = st_force_ws_alloc(t, &err);
+        if (!probe) {
+            rc = cli_fail("%s", err.msg);
+        } else {
+            r.nw = st_force_n_wheels(probe);
+            r.p0 = st_force_static_load(probe);
+            r.kc = st_contact_stiffness(&c, r.p0);
+            r.nf = g.n;
+            r.x = malloc(r.nw * sizeof *r.x);
+            if (r.x)
+                memcpy(r.x, st_force_wheel_x(probe), r.nw * sizeof *r.x);
+            r.F = malloc(g.n * r.nw * sizeof *r.F);
+            r.psd = malloc(g.n * r.nw * sizeof *r.psd);
+            r.sr = malloc(g.n * sizeof *r.sr);
+            if (!r.x || !r.F || !r.psd || !r.sr)
+                rc = cli_fail("out of memory");
+            else
+                rc = compute(t, rough, &g, &r);
+        }
+        st_force_ws_free(probe);
     }
-    st_force_ws_free(probe);
     if (rc == 0)
-        rc = write_csv(&a, &c, &g, &r, x);
+        rc = write_csv(&a, &c, &g, &r);
     if (rc == 0 && cli_opt(&a, "--time-history"))
         rc = time_history(&a, t, rough, r.nw, r.p0);
-    free(x), free(r.F), free(r.psd), free(r.sr), free(r.par), free(r.bed);
+    free(r.x), free(r.F), free(r.psd), free(r.sr), free(r.par), free(r.bed);
     free(r.imp);
     cli_freqs_free(&g);
     st_track_free(t);

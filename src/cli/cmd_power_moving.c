@@ -13,103 +13,39 @@
 #include "cli.h"
 #include "slabtrack_power.h"
 
+/* The library's result under the names this file prints. */
 typedef struct {
     size_t n, nw;
     double *f, *pt, *bed, *ptw, *fpsd; /* n; n; n; n × nw; n × nw */
     double *x;                         /* nw wheel positions */
     double fL;
     int N;
+    st_moving_spectra *s;
 } moving_power;
 
 static void mp_free(moving_power *p)
 {
-    free(p->f), free(p->pt), free(p->bed), free(p->ptw), free(p->fpsd);
-    free(p->x);
+    st_moving_spectra_free(p->s);
 }
 
-static int compute(const st_case *c0, const cli_freqs *g, moving_power *p)
+static int compute(const st_case *c, const cli_freqs *g, moving_power *p)
 {
-    st_case c = *c0;
-    double fL = c.vehicle.speed / st_case_period(&c);
-    double fmin = g->f[0], fmax = g->f[g->n - 1];
-    double df = g->n > 1 ? (fmax - fmin) / (double)(g->n - 1) : 1.0;
-    c.solver.fmax = fmax + (c.solver.harmonics + 1) * fL; /* the sidebands */
+    st_moving_spectra_opts o = {.power = 1};
     st_error e;
-    st_roughness *rough = NULL;
-    st_track *t = NULL;
-    st_vehicle *veh = NULL;
-    st_moving *m = NULL;
-    st_moving_opts o = {.harmonics = c.solver.harmonics,
-                        .kappa_max = c.solver.kappa_max};
-    int rc = st_roughness_alloc(&c, &rough, &e);
-    if (rc == ST_OK)
-        rc = st_track_alloc(&c, &t, &e);
-    if (rc == ST_OK)
-        rc = st_vehicle_alloc(&c, &veh, &e);
-    if (rc == ST_OK)
-        rc = st_moving_solve(t, &o, fmax, df, &m, &e);
-    st_wheel_input wi;
-    if (rc == ST_OK)
-        rc = st_wheel_input_init(&c, rough, st_vehicle_static_load(veh), &wi, &e);
-    size_t nk = m ? st_moving_n_freq(m) : 0, nw = m ? st_moving_n_wheels(m) : 0;
-    double *sr = NULL, *bed = NULL, *imp = NULL, *fp = NULL;
-    if (rc == ST_OK) {
-        sr = malloc(nk * sizeof *sr);
-        bed = malloc(nk * sizeof *bed);
-        imp = malloc(nk * nw * sizeof *imp);
-        fp = malloc(nk * nw * sizeof *fp);
-        if (!sr || !bed || !imp || !fp)
-            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving power: out of memory");
-    }
-    if (rc == ST_OK) {
-        for (size_t k = 0; k < nk; k++)
-            sr[k] = st_wheel_input_psd(&wi, st_moving_freq(m, k));
-        st_moving_psd(m, sr, fp);
-        rc = st_moving_power_psd(t, m, sr, c.solver.kappa_max, bed, imp, &e);
-    }
-    size_t k0 = 0;
-    while (rc == ST_OK && k0 < nk && st_moving_freq(m, k0) < fmin)
-        k0++;
-    if (rc == ST_OK && k0 >= nk)
-        rc = ST_ERROR_SET(&e, ST_EINVAL, "moving power: no frequency in the "
-                          "band");
-    if (rc == ST_OK) {
-        memset(p, 0, sizeof *p);
-        p->n = nk - k0;
-        p->nw = nw;
-        p->fL = st_moving_passing_hz(m);
-        p->N = c.solver.harmonics;
-        p->f = malloc(p->n * sizeof *p->f);
-        p->pt = malloc(p->n * sizeof *p->pt);
-        p->bed = malloc(p->n * sizeof *p->bed);
-        p->ptw = malloc(p->n * nw * sizeof *p->ptw);
-        p->fpsd = malloc(p->n * nw * sizeof *p->fpsd);
-        p->x = malloc(nw * sizeof *p->x);
-        if (!p->f || !p->pt || !p->bed || !p->ptw || !p->fpsd || !p->x) {
-            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving power: out of memory");
-        } else {
-            const double *s = st_vehicle_wheel_offsets(veh);
-            for (size_t j = 0; j < nw; j++)
-                p->x[j] = c.vehicle.wheel_x - s[j];
-            for (size_t i = 0; i < p->n; i++) {
-                size_t k = k0 + i;
-                p->f[i] = st_moving_freq(m, k);
-                p->bed[i] = bed[k];
-                p->pt[i] = 0.0;
-                for (size_t j = 0; j < nw; j++) {
-                    p->ptw[i * nw + j] = imp[k * nw + j];
-                    p->fpsd[i * nw + j] = fp[k * nw + j];
-                    p->pt[i] += imp[k * nw + j];
-                }
-            }
-        }
-    }
-    free(sr), free(bed), free(imp), free(fp);
-    st_moving_free(m);
-    st_vehicle_free(veh);
-    st_track_free(t);
-    st_roughness_free(rough);
-    return rc == ST_OK ? 0 : cli_fail("%s: %s", c0->name, e.msg);
+    if (st_moving_spectra_compute(c, g->f, g->n, &o, &p->s, &e) != ST_OK)
+        return cli_fail("%s: %s", c->name, e.msg);
+    const st_moving_spectra *s = p->s;
+    p->n = s->nf;
+    p->nw = s->nw;
+    p->f = s->f;
+    p->pt = s->pt;
+    p->bed = s->bed;
+    p->ptw = s->pt_wheel;
+    p->fpsd = s->fpsd;
+    p->x = s->wheel_x;
+    p->fL = s->fL;
+    p->N = s->harmonics;
+    return 0;
 }
 
 static void band_line(FILE *fp, const moving_power *p, const char *kind,

@@ -1,0 +1,108 @@
+/* include/slabtrack_study.h — design studies (docs/STUDY.md): one loaded
+ * case and many designs, each a set of numeric case keys given other
+ * values, solved under the stationary or the moving formulation, with the
+ * summary metrics of force, power and modes per design.
+ *
+ * A study is set up once over a case in memory (st_study_alloc: the
+ * frequency grid, the roughness and, when no [slab] key is varied, the
+ * free–free track-bed modes, which are re-supported per design); a design
+ * is a copy of the case with its keys set (no file is read) and validated
+ * as the case reader validates.  st_study_run spreads the designs over
+ * OpenMP threads; each design is computed serially on one thread, so a
+ * design's numbers do not depend on the thread count, on the other
+ * designs or on the order they are computed in (MPI ranks, resumed runs).
+ *
+ * Conventions: those of slabtrack.h; powers per rail side (MODEL.md §6). */
+#ifndef SLABTRACK_STUDY_H
+#define SLABTRACK_STUDY_H
+
+#include <stddef.h>
+
+#include "slabtrack_power.h"
+
+enum { ST_STUDY_STATIONARY = 0, ST_STUDY_MOVING = 1 };
+
+#define ST_STUDY_MAX_KEYS 16
+#define ST_STUDY_MAX_BANDS 32  /* user bands */
+#define ST_STUDY_MAX_THIRDS 48 /* one-third octaves inside the grid */
+
+typedef struct {
+    int formulation;    /* ST_STUDY_STATIONARY or ST_STUDY_MOVING (the
+                         * moving-load Green's function: solver.doppler
+                         * must be exact) */
+    double near_dist;   /* stationary: P_s within this distance of a wheel
+                         * (m; <= 0: none) */
+    int modes;          /* 1: P2 family and intermodulation index from the
+                         * undamped coupled modes of each design */
+    double modes_fmax;  /* Hz, top of those modes (0: 200 Hz) */
+    const double (*bands)[2]; /* user bands [lo, hi] Hz */
+    size_t n_bands;
+    int n_threads;      /* st_study_run: designs in parallel, 0 = default */
+} st_study_opts;
+
+/* The metrics of one design: totals over the grid's band (W, N, m), band
+ * totals, modes.  NAN where the formulation does not give a value. */
+typedef struct {
+    double force_rms, force_rms_max;     /* N: wheel 1, the largest wheel */
+    double pt, bed, bed_near, rail, fastener; /* W (moving: pt, bed only) */
+    double tl_db;                        /* 10 lg(pt / bed) */
+    double peak_pt_hz, peak_bed_hz;      /* highest prominent PSD peak */
+    double fpeak_hz;                     /* |F/r| peak, wheel 1, 20-200 Hz */
+    double balance;                      /* energy-balance error (stat.) */
+    double defl_rms_max;                 /* m, largest RMS rail deflection
+                                          * at a contact (stationary) */
+    size_t n_p2;
+    double p2_hz[ST_SWEEP_MAX_P2];       /* P2-family modes (Hz) */
+    double p2_index;                     /* intermodulation index [0, 1] */
+    double third_force[ST_STUDY_MAX_THIRDS]; /* N², wheel 1, per band */
+    double third_pt[ST_STUDY_MAX_THIRDS];    /* W */
+    double third_bed[ST_STUDY_MAX_THIRDS];   /* W */
+    double user_pt[ST_STUDY_MAX_BANDS], user_bed[ST_STUDY_MAX_BANDS]; /* W */
+} st_design_metrics;
+
+typedef struct st_study st_study;
+
+/* Set a study up over case c (copied) and the keys keys[0..n_keys-1]
+ * ("section.key", numeric; not the [solver] grid keys fmin, fmax, df,
+ * points, log: the grid is the study's).  Errors: ST_EINVAL (unknown or
+ * non-numeric key, repeated key, a grid key, moving without
+ * solver.doppler = exact, bad bands), those of the grid, roughness and
+ * track-bed modes. */
+int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
+                   const st_study_opts *o, st_study **out, st_error *err);
+void st_study_free(st_study *s);
+
+/* The case of design values[0..n_keys-1] (SI): a copy of the study's case
+ * with its keys set, range- and cross-checked.  Errors: ST_EINVAL with the
+ * key and the reason. */
+int st_study_design_case(const st_study *s, const double *values,
+                         st_case *out, st_error *err);
+
+/* Metrics of one design (serial; several threads may call it at once).
+ * OpenBLAS should run on one thread meanwhile (st_study_run sets it). */
+int st_study_design(const st_study *s, const double *values,
+                    st_design_metrics *m, st_error *err);
+
+/* Called as each design finishes, from one thread at a time, in any order
+ * (design index i); a non-zero return stops the study (ST_EINVAL). */
+typedef int (*st_study_cb)(size_t i, const st_design_metrics *m, void *ctx);
+
+/* Designs values[i n_keys ..] for i < n_designs whose skip[i] is 0 (skip
+ * may be NULL): every design is checked first (nothing is computed if one
+ * is bad: ST_EINVAL naming design i), then computed on o->n_threads
+ * threads, cb called for each.  The error returned is that of the lowest
+ * failing design. */
+int st_study_run(const st_study *s, const double *values, size_t n_designs,
+                 const unsigned char *skip, st_study_cb cb, void *ctx,
+                 st_error *err);
+
+/* The one-third-octave bands of the metrics: every base-two band
+ * 1000·2^{k/3} Hz (edges ·2^{±1/6}) inside the study's grid. */
+size_t st_study_n_thirds(const st_study *s);
+/* Exact centre of band b (Hz) and its index k. */
+double st_study_third_centre(const st_study *s, size_t b, int *k);
+/* The study's frequency grid (the case's [solver] grid). */
+const double *st_study_freqs(const st_study *s, size_t *nf);
+const st_case *st_study_case(const st_study *s);
+
+#endif /* SLABTRACK_STUDY_H */

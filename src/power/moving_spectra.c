@@ -1,0 +1,162 @@
+/* src/power/moving_spectra.c — the spectra of one design under the moving
+ * formulation (docs/POWER.md, docs/MOVING.md): the contact forces of the
+ * travelling train (st_moving_solve), their PSDs under the case's
+ * roughness, and with the moving-load Green's function the impact power of
+ * every wheel and the track-bed power of the whole train
+ * (st_moving_power_psd).  `force --formulation moving`, `power
+ * --formulation moving` and the study call this; the CLI only prints.
+ *
+ * The track is built for the highest sideband, f[nf-1] + (N + 1) f_L
+ * (solver.fmax of a copy of the case), and the moving grid
+ * Ω_k = (k + ½) δ is cut to Ω_k ≥ f[0]. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "power_impl.h"
+
+void st_moving_spectra_free(st_moving_spectra *s)
+{
+    if (!s)
+        return;
+    free(s->f), free(s->sr), free(s->F), free(s->fpsd), free(s->pt);
+    free(s->pt_wheel), free(s->bed), free(s->wheel_x), free(s->par);
+    free(s);
+}
+
+double st_moving_track_fmax(const st_case *c, double fmax)
+{
+    double fL = c->vehicle.speed / st_case_period(c);
+    return fmax + (c->solver.harmonics + 1) * fL;
+}
+
+/* Cut the first k0 of nk rows of width w off a malloc'ed array. */
+static void drop_rows(void *a, size_t k0, size_t nk, size_t w, size_t size)
+{
+    if (a && k0)
+        memmove(a, (char *)a + k0 * w * size, (nk - k0) * w * size);
+}
+
+static int compute(const st_track *t, const st_roughness *rough,
+                   const st_vehicle *veh, const st_moving_spectra_opts *o,
+                   double fmin, double fmax, double df, st_moving_spectra *s,
+                   st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    st_moving_opts mo = {.harmonics = c->solver.harmonics,
+                         .quasi_static = !c->solver.doppler,
+                         .kappa_max = c->solver.kappa_max};
+    st_moving *m = NULL;
+    int rc = st_moving_solve(t, &mo, fmax, df, &m, err);
+    if (rc != ST_OK)
+        return rc;
+    size_t nk = st_moving_n_freq(m), nw = st_moving_n_wheels(m), k0 = 0;
+    s->nw = nw;
+    s->harmonics = c->solver.harmonics;
+    s->fL = st_moving_passing_hz(m);
+    s->p0 = st_vehicle_static_load(veh);
+    if (o->parametric && s->harmonics > 0) {
+        s->par = malloc((size_t)(2 * s->harmonics + 1) * nw * sizeof *s->par);
+        rc = s->par ? st_moving_parametric(t, &mo, s->par, err)
+                    : ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: "
+                                   "out of memory");
+    }
+    while (k0 < nk && st_moving_freq(m, k0) < fmin)
+        k0++;
+    if (rc == ST_OK && k0 >= nk)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "moving formulation: no frequency "
+                          "in the band");
+    int power = o->power && c->solver.doppler;
+    if (rc == ST_OK) {
+        s->f = malloc(nk * sizeof *s->f);
+        s->sr = malloc(nk * sizeof *s->sr);
+        s->F = malloc(nk * nw * sizeof *s->F);
+        s->fpsd = malloc(nk * nw * sizeof *s->fpsd);
+        s->wheel_x = malloc(nw * sizeof *s->wheel_x);
+        if (power) {
+            s->pt = malloc(nk * sizeof *s->pt);
+            s->pt_wheel = malloc(nk * nw * sizeof *s->pt_wheel);
+            s->bed = malloc(nk * sizeof *s->bed);
+        }
+        if (!s->f || !s->sr || !s->F || !s->fpsd || !s->wheel_x ||
+            (power && (!s->pt || !s->pt_wheel || !s->bed)))
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of "
+                              "memory (%zu frequencies)", nk);
+    }
+    st_wheel_input wi;
+    if (rc == ST_OK)
+        rc = st_wheel_input_init(c, rough, s->p0, &wi, err);
+    if (rc == ST_OK) {
+        const double *off = st_vehicle_wheel_offsets(veh);
+        for (size_t j = 0; j < nw; j++)
+            s->wheel_x[j] = c->vehicle.wheel_x - off[j];
+        for (size_t k = 0; k < nk; k++) {
+            s->f[k] = st_moving_freq(m, k);
+            s->sr[k] = st_wheel_input_psd(&wi, s->f[k]);
+            for (size_t j = 0; j < nw; j++)
+                s->F[k * nw + j] = st_moving_force(m, k, 0, j);
+        }
+        st_moving_psd(m, s->sr, s->fpsd);
+        if (power)
+            rc = st_moving_power_psd(t, m, s->sr, c->solver.kappa_max, s->bed,
+                                     s->pt_wheel, err);
+    }
+    st_moving_free(m);
+    if (rc != ST_OK)
+        return rc;
+    for (size_t k = 0; power && k < nk; k++) {
+        s->pt[k] = 0.0;
+        for (size_t j = 0; j < nw; j++)
+            s->pt[k] += s->pt_wheel[k * nw + j];
+    }
+    drop_rows(s->f, k0, nk, 1, sizeof *s->f);
+    drop_rows(s->sr, k0, nk, 1, sizeof *s->sr);
+    drop_rows(s->F, k0, nk, nw, sizeof *s->F);
+    drop_rows(s->fpsd, k0, nk, nw, sizeof *s->fpsd);
+    drop_rows(s->pt, k0, nk, 1, sizeof *s->pt);
+    drop_rows(s->pt_wheel, k0, nk, nw, sizeof *s->pt_wheel);
+    drop_rows(s->bed, k0, nk, 1, sizeof *s->bed);
+    s->nf = nk - k0;
+    return ST_OK;
+}
+
+int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
+                              const st_moving_spectra_opts *o,
+                              st_moving_spectra **out, st_error *err)
+{
+    *out = NULL;
+    if (nf == 0 || !(f[0] > 0.0) || !(f[nf - 1] >= f[0]))
+        ST_ERROR(err, ST_EINVAL, "moving formulation: need ascending "
+                 "frequencies > 0");
+    st_moving_spectra_opts def = {0};
+    if (!o)
+        o = &def;
+    st_case c = *c0;
+    double fmin = f[0], fmax = f[nf - 1];
+    double df = nf > 1 ? (fmax - fmin) / (double)(nf - 1) : 1.0;
+    c.solver.fmax = st_moving_track_fmax(&c, fmax); /* the sidebands */
+    st_roughness *rough = NULL;
+    st_track *t = NULL;
+    st_vehicle *veh = NULL;
+    int rc = o->rough ? ST_OK : st_roughness_alloc(&c, &rough, err);
+    if (rc == ST_OK)
+        rc = o->bed ? st_track_alloc_with_bed(&c, o->bed, &t, err)
+                    : st_track_alloc(&c, &t, err);
+    if (rc == ST_OK)
+        rc = st_vehicle_alloc(&c, &veh, err);
+    st_moving_spectra *s = NULL;
+    if (rc == ST_OK && !(s = calloc(1, sizeof *s)))
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of memory");
+    if (rc == ST_OK)
+        rc = compute(t, o->rough ? o->rough : rough, veh, o, fmin, fmax, df, s,
+                     err);
+    st_vehicle_free(veh);
+    st_track_free(t);
+    st_roughness_free(rough);
+    if (rc != ST_OK) {
+        st_moving_spectra_free(s);
+        return rc;
+    }
+    *out = s;
+    return ST_OK;
+}

@@ -1,0 +1,459 @@
+/* src/study/study.c — design studies (include/slabtrack_study.h,
+ * docs/STUDY.md).
+ *
+ * Set-up, once: the case's frequency grid, its roughness (unless a
+ * [roughness] key is varied) and, for a plate or beam bed when no [slab]
+ * key is varied, the free–free track-bed modes.  Per design: a copy of
+ * the case with the design's keys set (st_case_set_number, the parser's
+ * range checks, then st_case_validate), the supported bed modes
+ * (re-supported from the free–free set, st_bed_support — what
+ * st_bed_modes_for_case computes, without the plate solve), then
+ *  - stationary: st_power_spectra_compute on one thread (force, powers,
+ *    energy balance), the sweep's totals;
+ *  - moving: st_moving_spectra_compute (the moving-load Green's function);
+ * and the undamped coupled modes of the finite model for the P2 family and
+ * the intermodulation index (docs/MODES.md).  Every design runs serially
+ * on one thread: its numbers do not depend on where or when it runs. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <omp.h>
+
+#include "slabtrack_study.h"
+#include "../case/case_impl.h"
+#include "../power/power_impl.h"
+
+void openblas_set_num_threads(int num_threads);
+int openblas_get_num_threads(void);
+
+struct st_study {
+    st_case c;
+    st_study_opts o;
+    double bands[ST_STUDY_MAX_BANDS][2];
+    size_t n_keys;
+    const st_case_key *key[ST_STUDY_MAX_KEYS];
+    char name[ST_STUDY_MAX_KEYS][160];
+    double *f;
+    size_t nf;
+    size_t n_thirds;
+    int third_k[ST_STUDY_MAX_THIRDS];
+    st_roughness *rough;      /* NULL: built per design */
+    st_bed_modes *free_modes; /* NULL: bed built per design */
+};
+
+static const char *const grid_keys[] = {"solver.fmin", "solver.fmax",
+                                        "solver.df", "solver.points",
+                                        "solver.log", NULL};
+
+void st_study_free(st_study *s)
+{
+    if (!s)
+        return;
+    free(s->f);
+    st_roughness_free(s->rough);
+    st_bed_modes_free(s->free_modes);
+    free(s);
+}
+
+static int varies_section(const st_study *s, const char *sec)
+{
+    size_t n = strlen(sec);
+    for (size_t i = 0; i < s->n_keys; i++)
+        if (strncmp(s->name[i], sec, n) == 0 && s->name[i][n] == '.')
+            return 1;
+    return 0;
+}
+
+static int check_keys(st_study *s, const char *const *keys, size_t n,
+                      st_error *err)
+{
+    if (n > ST_STUDY_MAX_KEYS)
+        ST_ERROR(err, ST_EINVAL, "study: %zu keys, at most %d", n,
+                 ST_STUDY_MAX_KEYS);
+    for (size_t i = 0; i < n; i++) {
+        int rc = st_case_numeric_key(keys[i], &s->key[i], err);
+        if (rc != ST_OK)
+            return rc;
+        for (size_t g = 0; grid_keys[g]; g++)
+            if (strcmp(keys[i], grid_keys[g]) == 0)
+                ST_ERROR(err, ST_EINVAL, "%s: the frequency grid is the "
+                         "study's own (--fmin/--fmax/--df/--points), not a "
+                         "design key", keys[i]);
+        for (size_t j = 0; j < i; j++)
+            if (s->key[j] == s->key[i])
+                ST_ERROR(err, ST_EINVAL, "%s: key given twice", keys[i]);
+        snprintf(s->name[i], sizeof s->name[i], "%s", keys[i]);
+    }
+    s->n_keys = n;
+    return ST_OK;
+}
+
+static void thirds(st_study *s)
+{
+    double f0 = s->f[0], f1 = s->f[s->nf - 1];
+    s->n_thirds = 0;
+    for (int k = -30; k <= 13 && s->n_thirds < ST_STUDY_MAX_THIRDS; k++) {
+        double fc = st_third_octave_centre(k);
+        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        if (lo >= f0 && hi <= f1)
+            s->third_k[s->n_thirds++] = k;
+    }
+}
+
+int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
+                   const st_study_opts *o, st_study **out, st_error *err)
+{
+    *out = NULL;
+    st_study *s = calloc(1, sizeof *s);
+    if (!s)
+        ST_ERROR(err, ST_ENOMEM, "study: out of memory");
+    s->c = *c;
+    if (o)
+        s->o = *o;
+    if (!(s->o.modes_fmax > 0.0))
+        s->o.modes_fmax = 200.0; /* the coupling map's default */
+    int rc = check_keys(s, keys, n_keys, err);
+    if (rc == ST_OK && s->o.formulation != ST_STUDY_STATIONARY &&
+        s->o.formulation != ST_STUDY_MOVING)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "study: formulation %d unknown",
+                          s->o.formulation);
+    if (rc == ST_OK && s->o.formulation == ST_STUDY_MOVING &&
+        !c->solver.doppler)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "study: the moving formulation's "
+                          "power needs the moving-load Green's function "
+                          "(solver.doppler = exact)");
+    if (rc == ST_OK && s->o.n_bands > ST_STUDY_MAX_BANDS)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "study: %zu bands, at most %d",
+                          s->o.n_bands, ST_STUDY_MAX_BANDS);
+    for (size_t b = 0; rc == ST_OK && b < s->o.n_bands; b++) {
+        s->bands[b][0] = s->o.bands[b][0];
+        s->bands[b][1] = s->o.bands[b][1];
+        if (!(s->bands[b][0] > 0.0 && s->bands[b][1] > s->bands[b][0]))
+            rc = ST_ERROR_SET(err, ST_EINVAL, "study: band %g-%g Hz: need 0 "
+                              "< lo < hi", s->bands[b][0], s->bands[b][1]);
+    }
+    s->o.bands = NULL; /* the copy above is used */
+    if (rc == ST_OK)
+        rc = st_power_freq_grid(c, &s->f, &s->nf, err);
+    if (rc == ST_OK)
+        thirds(s);
+    if (rc == ST_OK && !varies_section(s, "roughness"))
+        rc = st_roughness_alloc(c, &s->rough, err);
+    if (rc == ST_OK && !varies_section(s, "slab") &&
+        (c->slab.model == ST_BED_PLATE || c->slab.model == ST_BED_BEAM))
+        rc = st_bed_modes_for_case(c, 0, &s->free_modes, err);
+    if (rc != ST_OK) {
+        st_study_free(s);
+        return rc;
+    }
+    *out = s;
+    return ST_OK;
+}
+
+int st_study_design_case(const st_study *s, const double *values,
+                         st_case *out, st_error *err)
+{
+    *out = s->c;
+    for (size_t i = 0; i < s->n_keys; i++) {
+        int rc = st_case_set_number(out, s->name[i], values[i], err);
+        if (rc != ST_OK)
+            return rc;
+    }
+    st_error e;
+    if (st_case_validate(out, &e) != ST_OK)
+        ST_ERROR(err, e.code ? e.code : ST_EINVAL, "%s", e.msg);
+    return ST_OK;
+}
+
+/* The supported bed modes of design case c (NULL for the rigid model). */
+static int design_bed(const st_study *s, const st_case *c, st_bed_modes **bed,
+                      st_error *err)
+{
+    *bed = NULL;
+    if (!s->free_modes)
+        return st_bed_modes_for_case(c, 1, bed, err);
+    st_section sec;
+    int rc = st_section_eval(&c->slab, &sec, err);
+    if (rc != ST_OK)
+        return rc;
+    return st_bed_support(s->free_modes, c->isolating_layer.k,
+                          c->isolating_layer.loss_factor, sec.mu,
+                          c->slab.damping_ratio, bed, err);
+}
+
+/* Peak of |F/r| of wheel 1 in the P2 band (Hz), NAN if the grid misses it. */
+static double force_peak(const double *f, const double complex *F, size_t nf,
+                         size_t nw)
+{
+    double best = -1.0, fpk = NAN;
+    for (size_t i = 0; i < nf; i++) {
+        if (f[i] < ST_P2_LO_HZ || f[i] > ST_P2_HI_HZ)
+            continue;
+        double a = cabs(F[i * nw]);
+        if (a > best) {
+            best = a;
+            fpk = f[i];
+        }
+    }
+    return fpk;
+}
+
+/* sqrt ∫ of column j of an n × nw PSD over [lo, hi], with scratch col. */
+static double column_rms(const double *f, const double *psd, size_t n,
+                         size_t nw, size_t j, double *col)
+{
+    for (size_t i = 0; i < n; i++)
+        col[i] = psd[i * nw + j];
+    return sqrt(st_band_integral(f, col, n, f[0], f[n - 1]));
+}
+
+/* The band totals of the metrics, from the PSDs f, force (wheel 1), pt,
+ * bed over n samples. */
+static void band_totals(const st_study *s, const double *f, size_t n,
+                        const double *force1, const double *pt,
+                        const double *bed, st_design_metrics *m)
+{
+    for (size_t b = 0; b < s->n_thirds; b++) {
+        double fc = st_third_octave_centre(s->third_k[b]);
+        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        m->third_force[b] = st_band_integral(f, force1, n, lo, hi);
+        m->third_pt[b] = st_band_integral(f, pt, n, lo, hi);
+        m->third_bed[b] = st_band_integral(f, bed, n, lo, hi);
+    }
+    for (size_t b = 0; b < s->o.n_bands; b++) {
+        m->user_pt[b] = st_band_integral(f, pt, n, s->bands[b][0],
+                                         s->bands[b][1]);
+        m->user_bed[b] = st_band_integral(f, bed, n, s->bands[b][0],
+                                          s->bands[b][1]);
+    }
+}
+
+/* Totals under the stationary formulation: the sweep's row (sweep.c) and
+ * the bands, the RMS rail deflection at the contacts. */
+static int stationary(const st_study *s, const st_case *c,
+                      const st_bed_modes *bed, const st_roughness *rough,
+                      st_design_metrics *m, st_error *err)
+{
+    st_track *t = NULL;
+    st_power_spectra *p = NULL;
+    st_power_opts po = {s->o.near_dist, 1};
+    int rc = bed ? st_track_alloc_with_bed(c, bed, &t, err)
+                 : st_track_alloc(c, &t, err);
+    if (rc == ST_OK)
+        rc = st_power_spectra_compute(t, rough, s->f, s->nf, &po, &p, err);
+    st_track_free(t);
+    if (rc != ST_OK)
+        return rc;
+    size_t n = p->nf, nw = p->nw;
+    double lo = p->f[0], hi = p->f[n - 1];
+    double *col = malloc(2 * n * sizeof *col), *f1 = col + n;
+    if (!col) {
+        st_power_spectra_free(p);
+        ST_ERROR(err, ST_ENOMEM, "study: out of memory");
+    }
+    st_power_band b;
+    st_power_band_total(p, lo, hi, &b, NULL);
+    m->pt = b.pt;
+    m->rail = b.rail;
+    m->fastener = b.fastener;
+    m->bed = b.bed;
+    m->bed_near = b.bed_near;
+    m->tl_db = st_power_tl_db(b.pt, b.bed);
+    m->force_rms = st_power_force_rms(p, 0, lo, hi);
+    m->force_rms_max = 0.0;
+    m->defl_rms_max = 0.0;
+    for (size_t j = 0; j < nw; j++) {
+        m->force_rms_max = fmax(m->force_rms_max,
+                                st_power_force_rms(p, j, lo, hi));
+        for (size_t i = 0; i < n; i++) {
+            double complex u = p->u[i * nw + j];
+            col[i] = creal(u * conj(u)) * p->sr[i];
+        }
+        m->defl_rms_max = fmax(m->defl_rms_max,
+                               sqrt(st_band_integral(p->f, col, n, lo, hi)));
+    }
+    size_t k = st_power_top_peak(p->pt, n);
+    m->peak_pt_hz = k < n ? p->f[k] : NAN;
+    k = st_power_top_peak(p->bed, n);
+    m->peak_bed_hz = k < n ? p->f[k] : NAN;
+    m->fpeak_hz = force_peak(p->f, p->F, n, nw);
+    m->balance = p->balance;
+    for (size_t i = 0; i < n; i++) {
+        double complex F = p->F[i * nw];
+        f1[i] = creal(F * conj(F)) * p->sr[i];
+    }
+    band_totals(s, p->f, n, f1, p->pt, p->bed, m);
+    free(col);
+    st_power_spectra_free(p);
+    return ST_OK;
+}
+
+/* Totals under the moving formulation (as `power --formulation moving`):
+ * no rail / fastener shares, no energy balance, no near-field P_s. */
+static int moving(const st_study *s, const st_case *c, const st_bed_modes *bed,
+                  const st_roughness *rough, st_design_metrics *m,
+                  st_error *err)
+{
+    st_moving_spectra_opts mo = {.power = 1, .rough = rough, .bed = bed};
+    st_moving_spectra *p = NULL;
+    int rc = st_moving_spectra_compute(c, s->f, s->nf, &mo, &p, err);
+    if (rc != ST_OK)
+        return rc;
+    size_t n = p->nf, nw = p->nw;
+    double lo = p->f[0], hi = p->f[n - 1];
+    double *col = malloc(n * sizeof *col);
+    if (!col) {
+        st_moving_spectra_free(p);
+        ST_ERROR(err, ST_ENOMEM, "study: out of memory");
+    }
+    m->pt = st_band_integral(p->f, p->pt, n, lo, hi);
+    m->bed = st_band_integral(p->f, p->bed, n, lo, hi);
+    m->tl_db = st_power_tl_db(m->pt, m->bed);
+    m->rail = m->fastener = m->bed_near = m->balance = NAN;
+    m->defl_rms_max = NAN;
+    m->force_rms_max = 0.0;
+    for (size_t j = 0; j < nw; j++) {
+        double r = column_rms(p->f, p->fpsd, n, nw, j, col);
+        if (j == 0)
+            m->force_rms = r;
+        m->force_rms_max = fmax(m->force_rms_max, r);
+    }
+    size_t k = st_power_top_peak(p->pt, n);
+    m->peak_pt_hz = k < n ? p->f[k] : NAN;
+    k = st_power_top_peak(p->bed, n);
+    m->peak_bed_hz = k < n ? p->f[k] : NAN;
+    m->fpeak_hz = force_peak(p->f, p->F, n, nw);
+    for (size_t i = 0; i < n; i++)
+        col[i] = p->fpsd[i * nw];
+    band_totals(s, p->f, n, col, p->pt, p->bed, m);
+    free(col);
+    st_moving_spectra_free(p);
+    return ST_OK;
+}
+
+/* The P2 family (labels P2*) and the intermodulation index of the design's
+ * undamped coupled modes (docs/MODES.md). */
+static int modes(const st_study *s, const st_case *c, const st_bed_modes *bed,
+                 st_design_metrics *m, st_error *err)
+{
+    st_cm_opts co;
+    st_cm_opts_default(c, &co);
+    st_modes_opts mo = {s->o.modes_fmax, ST_MODES_CUT_FACTOR, 0};
+    st_cmodel *cm = NULL;
+    st_modes *md = NULL;
+    int rc = st_cmodel_alloc(c, bed, &co, &cm, err);
+    if (rc == ST_OK)
+        rc = st_modes_solve(cm, &mo, &md, err);
+    if (rc == ST_OK) {
+        m->n_p2 = 0;
+        for (size_t i = 0; i < md->n_modes; i++)
+            if (strncmp(md->label[i], "P2", 2) == 0 && m->n_p2 < ST_SWEEP_MAX_P2)
+                m->p2_hz[m->n_p2++] = md->freq_hz[i];
+        m->p2_index = st_intermod_index(md, NULL);
+    }
+    st_modes_free(md);
+    st_cmodel_free(cm);
+    return rc;
+}
+
+int st_study_design(const st_study *s, const double *values,
+                    st_design_metrics *m, st_error *err)
+{
+    memset(m, 0, sizeof *m);
+    m->p2_index = NAN;
+    st_case c;
+    int rc = st_study_design_case(s, values, &c, err);
+    if (rc != ST_OK)
+        return rc;
+    st_bed_modes *bed = NULL;
+    st_roughness *rough = s->rough;
+    rc = design_bed(s, &c, &bed, err);
+    if (rc == ST_OK && !rough)
+        rc = st_roughness_alloc(&c, &rough, err);
+    if (rc == ST_OK)
+        rc = s->o.formulation == ST_STUDY_MOVING
+                 ? moving(s, &c, bed, rough, m, err)
+                 : stationary(s, &c, bed, rough, m, err);
+    if (rc == ST_OK && s->o.modes)
+        rc = modes(s, &c, bed, m, err);
+    if (rc == ST_OK && !s->o.modes) {
+        m->n_p2 = 1;
+        m->p2_hz[0] = m->fpeak_hz;
+    }
+    if (rough != s->rough)
+        st_roughness_free(rough);
+    st_bed_modes_free(bed);
+    return rc;
+}
+
+int st_study_run(const st_study *s, const double *values, size_t n_designs,
+                 const unsigned char *skip, st_study_cb cb, void *ctx,
+                 st_error *err)
+{
+    for (size_t i = 0; i < n_designs; i++) {
+        st_case c;
+        st_error e;
+        if (!(skip && skip[i]) &&
+            st_study_design_case(s, values + i * s->n_keys, &c, &e) != ST_OK)
+            ST_ERROR(err, ST_EINVAL, "design %zu: %s", i + 1, e.msg);
+    }
+    int nt = s->o.n_threads > 0 ? s->o.n_threads : omp_get_max_threads();
+    int blas = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+    int bad = 0, stop = 0;
+    size_t bad_i = n_designs;
+    st_error first = {0};
+#pragma omp parallel num_threads(nt) if (nt > 1)
+    {
+        st_error e = {0};
+        st_design_metrics m;
+#pragma omp for schedule(dynamic, 1)
+        for (size_t i = 0; i < n_designs; i++) {
+            if ((skip && skip[i]) || stop)
+                continue;
+            int rc = st_study_design(s, values + i * s->n_keys, &m, &e);
+#pragma omp critical(st_study_done)
+            {
+                if (rc != ST_OK && (!bad || i < bad_i)) {
+                    bad = 1;
+                    bad_i = i;
+                    first = e;
+                } else if (rc == ST_OK && cb && !stop && cb(i, &m, ctx)) {
+                    stop = 1;
+                }
+            }
+        }
+    }
+    openblas_set_num_threads(blas);
+    if (bad)
+        ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",
+                 bad_i + 1, first.msg);
+    if (stop)
+        ST_ERROR(err, ST_EINVAL, "study stopped by the caller");
+    return ST_OK;
+}
+
+size_t st_study_n_thirds(const st_study *s)
+{
+    return s->n_thirds;
+}
+
+double st_study_third_centre(const st_study *s, size_t b, int *k)
+{
+    if (k)
+        *k = s->third_k[b];
+    return st_third_octave_centre(s->third_k[b]);
+}
+
+const double *st_study_freqs(const st_study *s, size_t *nf)
+{
+    *nf = s->nf;
+    return s->f;
+}
+
+const st_case *st_study_case(const st_study *s)
+{
+    return &s->c;
+}
