@@ -105,4 +105,36 @@ double st_study_third_centre(const st_study *s, size_t b, int *k);
 const double *st_study_freqs(const st_study *s, size_t *nf);
 const st_case *st_study_case(const st_study *s);
 
+/* ------------------------------------------------------------ designs */
+
+/* One varied key of a generated design set: values from lo to hi (SI),
+ * log-spaced (lo, hi > 0) or not; n values for a grid. */
+typedef struct {
+    double lo, hi;
+    int log_spacing;
+    size_t n;         /* grid only */
+} st_design_axis;
+
+/* The full-factorial grid over axes[0..n_keys-1]: every combination, the
+ * first key varying slowest (nested loops in the given order); the ends
+ * are exactly lo and hi.  *values is malloc'ed, n_designs × n_keys.
+ * Errors: ST_EINVAL (n = 0, log spacing with lo or hi <= 0, more than
+ * 10^7 designs), ST_ENOMEM. */
+int st_design_grid(const st_design_axis *axes, size_t n_keys, double **values,
+                   size_t *n_designs, st_error *err);
+
+enum { ST_SAMPLE_SOBOL = 0, ST_SAMPLE_LHS = 1 };
+
+/* n designs filling the box of axes[0..n_keys-1] (their n is ignored):
+ * ST_SAMPLE_SOBOL, GSL's Sobol sequence (gsl_qrng_sobol, at most 40 keys)
+ * with a random digital shift from seed (seed 0: none), so that the first
+ * 2^m points fall one in each 1/2^m-bin of every key; ST_SAMPLE_LHS, a
+ * Latin hypercube: each of the n equal bins of every key holds exactly one
+ * design, uniform inside it, the bins paired by random permutations.
+ * Random numbers: GSL mt19937 seeded with seed — the same seed, the same
+ * designs.  Log axes are filled in log(value).  *values is malloc'ed. */
+int st_design_sample(int method, const st_design_axis *axes, size_t n_keys,
+                     size_t n, unsigned long seed, double **values,
+                     st_error *err);
+
 #endif /* SLABTRACK_STUDY_H */

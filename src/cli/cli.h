@@ -83,6 +83,7 @@ void cli_power_peaks(FILE *fp, const char *what, const double *f,
 int cmd_power_moving(const cli_args *a, const st_case *c,
                      const double (*user)[2], size_t n_user);
 int cmd_sweep(int argc, char **argv);
+int cmd_study(int argc, char **argv);
 int cmd_coupling_map(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 

@@ -21,6 +21,7 @@ static const struct {
     {"modes", cmd_modes, "coupled modes of the finite wheel-rail-track-bed model"},
     {"power", cmd_power, "impact power, track-bed energy, levels, transmission loss"},
     {"sweep", cmd_sweep, "design screening: force, power and modes per key value"},
+    {"study", cmd_study, "design study over several keys: grid, sample or table; resumable, MPI"},
     {"coupling-map", cmd_coupling_map, "coupled modes tracked over a sweep of one key, band to avoid"},
     {"compare", cmd_compare, "a time-domain record beside the frequency-domain prediction"},
 };
