@@ -81,7 +81,8 @@ int st_design_grid(const st_design_axis *axes, size_t n_keys, double **values,
 }
 
 /* Sobol points with a digital shift: the 32-bit fixed-point form of each
- * coordinate XOR a random mask (an XOR keeps every dyadic bin's count). */
+ * coordinate XOR a random mask (an XOR keeps every dyadic bin's count).
+ * Point 0 is the origin (GSL leaves it out). */
 static int sobol(const st_design_axis *axes, size_t n_keys, size_t n,
                  unsigned long seed, double *v, st_error *err)
 {
@@ -99,9 +100,12 @@ static int sobol(const st_design_axis *axes, size_t n_keys, size_t n,
     uint32_t mask[40] = {0};
     for (size_t k = 0; seed && k < n_keys; k++)
         mask[k] = (uint32_t)gsl_rng_get(r); /* mt19937: 32 random bits */
-    double x[40];
+    double x[40] = {0};
     for (size_t i = 0; i < n; i++) {
-        gsl_qrng_get(q, x);
+        /* GSL starts at the sequence's second point: the first is 0, and
+         * only with it do the first 2^m points form the net */
+        if (i > 0)
+            gsl_qrng_get(q, x);
         for (size_t k = 0; k < n_keys; k++) {
             uint32_t b = (uint32_t)ldexp(x[k], 32) ^ mask[k];
             /* centre of the 2^-32 cell: never exactly 0 or 1 */
