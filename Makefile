@@ -32,6 +32,20 @@ EXE := $(BUILD)/slabtrack
 .PHONY: all deps run test test-asan bench clean
 all: $(EXE) $(LIB)
 
+# With mpicc: build/slabtrack-mpi, the same CLI with `study` dealing its
+# designs to MPI ranks (src/cli/study_mpi.c, -DST_MPI).
+MPICC   ?= $(shell command -v mpicc 2>/dev/null)
+MPI_EXE := $(BUILD)/slabtrack-mpi
+MPI_OBJ := $(CLI_SRC:%.c=$(BUILD)/mpi/%.o)
+ifneq ($(MPICC),)
+all: $(MPI_EXE)
+endif
+$(BUILD)/mpi/%.o: %.c Makefile
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CFLAGS) $(PKG_CFLAGS) -DST_MPI -c $< -o $@
+$(MPI_EXE): $(MPI_OBJ) $(LIB)
+	$(MPICC) $(MPI_OBJ) $(LIB) $(LDLIBS) -o $@
+
 deps:
 	@sh scripts/install-deps.sh
 

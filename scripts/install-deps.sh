@@ -10,6 +10,8 @@ for pc in fftw3:libfftw3-dev lapacke:liblapacke-dev openblas:libopenblas-dev \
 done
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
+# Open MPI: build/slabtrack-mpi (study across ranks); optional for the rest
+command -v mpicc >/dev/null 2>&1 || need="$need openmpi-bin libopenmpi-dev"
 [ -z "$need" ] && exit 0
 echo "install-deps: installing$need" >&2
 SUDO=""

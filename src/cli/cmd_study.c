@@ -534,7 +534,7 @@ static int on_design(size_t i, const st_design_metrics *m, void *ctx)
 static void header(study_run *r, int argc, char **argv)
 {
     static const char *const skip1[] = {"--resume", NULL};
-    static const char *const skip2[] = {"--threads", "--rank", "--where",
+    static const char *const skip2[] = {"-o", "--threads", "--rank", "--where",
                                         "--pareto", "--summary", "--plot",
                                         "--plot-metric", NULL};
     char opts[2048];

@@ -30,7 +30,8 @@ static const char usage[] =
     "terminal.  --plot: impact and track-bed energy against the key, the band\n"
     "to avoid from the coupling analysis shaded.\n"
     "Note: --log spaces the values; with --points it also log-spaces the\n"
-    "frequencies.\n";
+    "frequencies.  One key only (a second --param is refused): `slabtrack\n"
+    "study --grid KEY=A:B:N[:log]` varies several, under either formulation.\n";
 
 /* cli_parse turns --log into solver.log=1: as given here it spaces the
  * values; keep the override only if --points asks for a log grid too. */
@@ -178,6 +179,13 @@ int cmd_sweep(int argc, char **argv)
         fputs(usage, stdout);
         return 0;
     }
+    int n_param = 0;
+    for (int i = 0; i < a.n_opt; i++)
+        n_param += strcmp(a.opt_name[i], "--param") == 0;
+    if (n_param > 1)
+        return cli_fail("--param given %d times: sweep varies one key; for "
+                        "several use slabtrack study --grid KEY=FROM:TO:N ...",
+                        n_param);
     int lg = take_log(argc, argv, &a);
     st_case c;
     if (cli_load_case(&a, &c))
