@@ -614,6 +614,10 @@ static int compute(study_run *r, int size)
     }
     if (rc != ST_OK)
         return cli_fail("study: %s", e.msg);
+    if (r->rank == 0)
+        fprintf(stderr, "study: %zu designs: %zu computed in this run, %zu "
+                        "from the journal\n", r->n, r->n_run,
+                r->n - r->n_todo);
     return 0;
 }
 
