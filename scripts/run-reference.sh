@@ -70,6 +70,17 @@ fi
     --n 20 --log --points 400 -o "$out/sweep_isolating_layer.csv" \
     --plot "$out/sweep_isolating_layer.png"
 
+# A two-key design study under the moving formulation: isolating-layer
+# stiffness x loss factor, 3 x 3 designs on a coarse grid (5-200 Hz every
+# 4 Hz) to keep make run fast (docs/STUDY.md).  A journal left by an
+# interrupted make run is of this script's own study: start afresh.
+rm -f "$out/study_isolating_layer.csv.journal"
+"$exe" study $ref --grid isolating_layer.k=10MPa/m:1000MPa/m:3:log \
+    --grid isolating_layer.loss_factor=0.05:0.4:3 --formulation moving \
+    --fmin 5 --fmax 200 --df 4 --rank p_bed_w --where 'p2_index<0.5' \
+    -o "$out/study_isolating_layer.csv" --plot "$out/study_isolating_layer.png" \
+    --summary "$out/study_isolating_layer.md" > /dev/null
+
 # Track-bed modes.
 "$exe" slab-modes $ref --free -o "$out/slab_modes_free.csv"
 "$exe" slab-modes $ref -o "$out/slab_modes.csv" --plot "$out/slab_modes.png"
@@ -185,8 +196,18 @@ sum="$out/summary.md"
     grep '^[0-9]' "$out/sweep_isolating_layer.csv" | \
         awk -F, '{printf "| %.4g | %s | %.0f | %.1f | %.2f | %.2f |\n", $1, $2, $3, $4, $5, $6}'
     echo
+    echo "## Design study: isolating-layer stiffness x loss factor (moving formulation)"
+    echo
+    best=$(grep -m1 '^| 1 |' "$out/study_isolating_layer.md")
+    echo "3 x 3 designs, 5-200 Hz every 4 Hz (a coarse grid, for speed); the"
+    echo "lowest track-bed power outside the band to avoid (p2_index < 0.5):"
+    echo "design $(echo "$best" | awk -F'|' '{gsub(/ /,""); printf "%s: k_g = %s Pa/m, loss factor %s, P_s = %s W", $3, $4, $5, $6}')."
+    grep '^[0-9]* of [0-9]* designs lie' "$out/study_isolating_layer.md" | sed 's/^/Band to avoid: /'
+    echo "Map: study_isolating_layer.png; table: study_isolating_layer.md."
+    echo
     echo "Figures: receptance_isolating_layers.png, receptance_mid.png, slab_modes.png,"
     echo "force_stationary.png, force_moving.png, force_moving_damping.png, doppler_damping.png, modes_geotextile.png, modes_damping.png,"
-    echo "power.png, power_vs_damping.png, power_moving_damping.png, coupling_map.png, sweep_isolating_layer.png."
+    echo "power.png, power_vs_damping.png, power_moving_damping.png, coupling_map.png, sweep_isolating_layer.png,"
+    echo "study_isolating_layer.png."
 } > "$sum"
 echo "slabtrack: wrote $(ls "$out" | wc -l) files; summary in $sum"
