@@ -298,22 +298,73 @@ static void test_table(const char *ref)
                  "are the grid's rows to the last digit", rc);
 }
 
-static void test_seed(void)
+/* Column k of the data rows of a CSV, parsed. */
+static size_t column(const char *path, const char *name, double *v, size_t max)
 {
-    char o1[300], o2[300], err[300];
+    static char rows[16][4096];
+    size_t n = data_rows(path, rows, 16), k = 0;
+    FILE *f = fopen(path, "r");
+    char line[8192];
+    while (f && fgets(line, sizeof line, f) && line[0] == '#')
+        ;
+    if (f)
+        fclose(f);
+    int found = 0;
+    for (char *t = strtok(line, ",\n"); t; t = strtok(NULL, ",\n"), k++)
+        if (strcmp(t, name) == 0) {
+            found = 1;
+            break;
+        }
+    for (size_t i = 0; found && i < n && i < max; i++) {
+        const char *p = rows[i];
+        for (size_t j = 0; j < k; j++)
+            p = strchr(p, ',') + 1;
+        v[i] = strtod(p, NULL);
+    }
+    return found ? n : 0;
+}
+
+/* The same sample twice, the second time with the report options: the
+ * same CSV; the ranking is the CSV's order of the metric. */
+static void test_seed_and_report(void)
+{
+    char o1[300], o2[300], err[300], md[300], png[300];
     snprintf(o1, sizeof o1, "%s/s1.csv", tmp);
     snprintf(o2, sizeof o2, "%s/s2.csv", tmp);
     snprintf(err, sizeof err, "%s/seed.err", tmp);
+    snprintf(md, sizeof md, "%s/s2.md", tmp);
+    snprintf(png, sizeof png, "%s/s2.png", tmp);
     const char *ex[] = {"--sample", "3", "--method", "lhs", "--range",
                         "isolating_layer.k=20MPa/m:900MPa/m:log", "--seed",
                         "5", "--no-modes", NULL};
+    const char *ex2[] = {ex[0], ex[1], ex[2], ex[3], ex[4], ex[5], ex[6],
+                         ex[7], ex[8], "--rank", "p_bed_w:max", "--where",
+                         "tl_db>=-100", "--pareto", "p_bed_w,force_rms_n",
+                         "--summary", md, "--plot", png, NULL};
     const char *argv[64];
     build_argv(argv, exe, ex, o1);
     int r1 = run(argv, err);
-    build_argv(argv, exe, ex, o2);
+    build_argv(argv, exe, ex2, o2);
     int r2 = run(argv, err);
     st_test_true(r1 == 0 && r2 == 0 && same_file(o1, o2), "--sample 3 --method "
-                 "lhs --seed 5 twice: the same file");
+                 "lhs --seed 5 twice, the second with --rank, --where, "
+                 "--pareto, --summary, --plot: the same CSV");
+    double pb[16], k[16];
+    size_t n = column(o1, "p_bed_w", pb, 16);
+    column(o1, "isolating_layer.k", k, 16);
+    size_t best = 0;
+    for (size_t i = 1; i < n; i++)
+        if (pb[i] > pb[best])
+            best = i;
+    char *s = slurp(md, NULL), want[64];
+    snprintf(want, sizeof want, "| 1 | %zu | %.4g |", best + 1, k[best]);
+    st_test_true(n == 3 && s && strstr(s, want) && strstr(s, "## Pareto front"),
+                 "--summary: the first of --rank p_bed_w:max is the CSV's "
+                 "largest p_bed_w (\"%s\"), a Pareto front is listed", want);
+    free(s);
+    int gp = system("command -v gnuplot >/dev/null 2>&1") == 0;
+    st_test_true(!gp || exists(png), "--plot: the figure is written%s",
+                 gp ? "" : " (no gnuplot: not checked)");
 }
 
 static void test_mpi(const char *ref)
@@ -436,7 +487,7 @@ int main(void)
                  "grid study: exit %d, CSV written, journal removed", rc);
     test_refused();
     test_table(ref);
-    test_seed();
+    test_seed_and_report();
     test_resume(ref);
     test_mpi(ref);
     char cmd[400];

@@ -15,4 +15,13 @@
  * default prominence, or n if there is none. */
 size_t st_power_top_peak(const double *y, size_t n);
 
+/* Frequency of the largest |F/r| of wheel 1 (F: nf × nw, row f) in the P2
+ * band, NAN if the grid misses the band. */
+double st_power_force_peak(const double *f, const double complex *F,
+                           size_t nf, size_t nw);
+
+/* The sweep's summary row of a design's spectra (totals over the whole
+ * grid, peaks, balance; P2 = the |F/r| peak).  row->value is left alone. */
+void st_power_row_fill(const st_power_spectra *s, st_sweep_row *row);
+
 #endif /* ST_POWER_IMPL_H */

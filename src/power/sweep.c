@@ -19,23 +19,23 @@
 #include "power_impl.h"
 #include "slabtrack_modal.h"
 
-/* Peak of |F/r| of wheel 1 in the P2 band (Hz), NAN if the grid misses it. */
-static double force_peak(const st_power_spectra *s)
+double st_power_force_peak(const double *f, const double complex *F,
+                           size_t nf, size_t nw)
 {
     double best = -1.0, fpk = NAN;
-    for (size_t i = 0; i < s->nf; i++) {
-        if (s->f[i] < ST_P2_LO_HZ || s->f[i] > ST_P2_HI_HZ)
+    for (size_t i = 0; i < nf; i++) {
+        if (f[i] < ST_P2_LO_HZ || f[i] > ST_P2_HI_HZ)
             continue;
-        double a = cabs(s->F[i * s->nw]);
+        double a = cabs(F[i * nw]);
         if (a > best) {
             best = a;
-            fpk = s->f[i];
+            fpk = f[i];
         }
     }
     return fpk;
 }
 
-static void fill_row(const st_power_spectra *s, st_sweep_row *row)
+void st_power_row_fill(const st_power_spectra *s, st_sweep_row *row)
 {
     double lo = s->f[0], hi = s->f[s->nf - 1];
     st_power_band b;
@@ -55,7 +55,7 @@ static void fill_row(const st_power_spectra *s, st_sweep_row *row)
     row->peak_pt_hz = k < s->nf ? s->f[k] : NAN;
     k = st_power_top_peak(s->bed, s->nf);
     row->peak_bed_hz = k < s->nf ? s->f[k] : NAN;
-    row->fpeak_hz = force_peak(s);
+    row->fpeak_hz = st_power_force_peak(s->f, s->F, s->nf, s->nw);
     row->balance = s->balance;
     row->n_p2 = 1;
     row->p2_hz[0] = row->fpeak_hz;
@@ -85,7 +85,7 @@ int st_power_case_row_bed(const st_case *c, const st_bed_modes *bed,
     if (rc == ST_OK)
         rc = st_power_spectra_compute(t, rough, f, nf, &o, &s, err);
     if (rc == ST_OK)
-        fill_row(s, row);
+        st_power_row_fill(s, row);
     st_power_spectra_free(s);
     st_track_free(t);
     st_roughness_free(rough);

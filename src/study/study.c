@@ -183,23 +183,6 @@ static int design_bed(const st_study *s, const st_case *c, st_bed_modes **bed,
                           c->slab.damping_ratio, bed, err);
 }
 
-/* Peak of |F/r| of wheel 1 in the P2 band (Hz), NAN if the grid misses it. */
-static double force_peak(const double *f, const double complex *F, size_t nf,
-                         size_t nw)
-{
-    double best = -1.0, fpk = NAN;
-    for (size_t i = 0; i < nf; i++) {
-        if (f[i] < ST_P2_LO_HZ || f[i] > ST_P2_HI_HZ)
-            continue;
-        double a = cabs(F[i * nw]);
-        if (a > best) {
-            best = a;
-            fpk = f[i];
-        }
-    }
-    return fpk;
-}
-
 /* sqrt ∫ of column j of an n × nw PSD over [lo, hi], with scratch col. */
 static double column_rms(const double *f, const double *psd, size_t n,
                          size_t nw, size_t j, double *col)
@@ -253,20 +236,22 @@ static int stationary(const st_study *s, const st_case *c,
         st_power_spectra_free(p);
         ST_ERROR(err, ST_ENOMEM, "study: out of memory");
     }
-    st_power_band b;
-    st_power_band_total(p, lo, hi, &b, NULL);
-    m->pt = b.pt;
-    m->rail = b.rail;
-    m->fastener = b.fastener;
-    m->bed = b.bed;
-    m->bed_near = b.bed_near;
-    m->tl_db = st_power_tl_db(b.pt, b.bed);
-    m->force_rms = st_power_force_rms(p, 0, lo, hi);
-    m->force_rms_max = 0.0;
+    st_sweep_row row;
+    st_power_row_fill(p, &row); /* the sweep's totals, the same code */
+    m->pt = row.pt;
+    m->rail = row.rail;
+    m->fastener = row.fastener;
+    m->bed = row.bed;
+    m->bed_near = row.bed_near;
+    m->tl_db = row.tl_db;
+    m->force_rms = row.force_rms;
+    m->force_rms_max = row.force_rms_max;
+    m->peak_pt_hz = row.peak_pt_hz;
+    m->peak_bed_hz = row.peak_bed_hz;
+    m->fpeak_hz = row.fpeak_hz;
+    m->balance = row.balance;
     m->defl_rms_max = 0.0;
     for (size_t j = 0; j < nw; j++) {
-        m->force_rms_max = fmax(m->force_rms_max,
-                                st_power_force_rms(p, j, lo, hi));
         for (size_t i = 0; i < n; i++) {
             double complex u = p->u[i * nw + j];
             col[i] = creal(u * conj(u)) * p->sr[i];
@@ -274,12 +259,6 @@ static int stationary(const st_study *s, const st_case *c,
         m->defl_rms_max = fmax(m->defl_rms_max,
                                sqrt(st_band_integral(p->f, col, n, lo, hi)));
     }
-    size_t k = st_power_top_peak(p->pt, n);
-    m->peak_pt_hz = k < n ? p->f[k] : NAN;
-    k = st_power_top_peak(p->bed, n);
-    m->peak_bed_hz = k < n ? p->f[k] : NAN;
-    m->fpeak_hz = force_peak(p->f, p->F, n, nw);
-    m->balance = p->balance;
     for (size_t i = 0; i < n; i++) {
         double complex F = p->F[i * nw];
         f1[i] = creal(F * conj(F)) * p->sr[i];
@@ -324,7 +303,7 @@ static int moving(const st_study *s, const st_case *c, const st_bed_modes *bed,
     m->peak_pt_hz = k < n ? p->f[k] : NAN;
     k = st_power_top_peak(p->bed, n);
     m->peak_bed_hz = k < n ? p->f[k] : NAN;
-    m->fpeak_hz = force_peak(p->f, p->F, n, nw);
+    m->fpeak_hz = st_power_force_peak(p->f, p->F, n, nw);
     for (size_t i = 0; i < n; i++)
         col[i] = p->fpsd[i * nw];
     band_totals(s, p->f, n, col, p->pt, p->bed, m);
