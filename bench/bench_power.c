@@ -58,9 +58,9 @@ static int bench_power(void)
     st_power_band_total(s, f[0], f[nf - 1], &b, NULL);
     for (int k = -30; k <= 10; k++) {
         st_power_band tb;
-        double fc = st_third_octave_centre(k);
-        st_power_band_total(s, fc * pow(2, -1.0 / 6), fc * pow(2, 1.0 / 6), &tb,
-                            NULL);
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
+        st_power_band_total(s, lo, hi, &tb, NULL);
     }
     double t2 = now();
     printf("power, reference case (%zu frequencies, %zu wheels), 1 core: "

@@ -552,9 +552,16 @@ int st_track_power(const st_track *t, double f_hz, const st_point *pts,
  * part of the band outside the samples counts as zero). */
 double st_band_integral(const double *f, const double *S, size_t n,
                         double f_lo, double f_hi);
-/* Exact one-third-octave band centre k (base two): 1000·2^{k/3} Hz; edges
- * at centre·2^{±1/6}. */
+/* One-third-octave band k of IEC 61260-1 (base ten): exact centre
+ * 1000·10^{k/10} Hz, edges centre·10^{±1/20} (adjacent bands share their
+ * edges); st_third_octave_nominal gives the label to print (IEC 61260-1
+ * nominal mid-band frequency: ..., 20, 25, 31.5, 40, 50, 63, 80, 100,
+ * 125, ...); st_third_octave_index the band whose exact centre is nearest
+ * to f_hz > 0. */
 double st_third_octave_centre(int k);
+void st_third_octave_edges(int k, double *lo, double *hi);
+double st_third_octave_nominal(int k);
+int st_third_octave_index(double f_hz);
 
 /* The coupled-mode eigen analysis (src/modal_coupling). */
 #include "slabtrack_modal.h"

@@ -148,7 +148,7 @@ sum="$out/summary.md"
     echo "|---|---|---|"
     a=$(grep '^# third-octave force levels, wheel 1' "$out/force_moving_damping.csv" | sed 's/.*): //')
     b=$(grep '^# third-octave force levels, wheel 1' "$out/force_moving_damping_qs.csv" | sed 's/.*): //')
-    for band in 19.69 24.8 31.25 39.37 49.61 62.5 78.75 99.21; do
+    for band in 20 25 31.5 40 50 63 80 100; do
         la=$(echo "$a" | tr ' ' '\n' | awk -F: -v b=$band '$1 == b {print $2}')
         lb=$(echo "$b" | tr ' ' '\n' | awk -F: -v b=$band '$1 == b {print $2}')
         echo "| $band | $la | $lb |"

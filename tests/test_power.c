@@ -198,12 +198,12 @@ static void test_parseval(void)
         st_test_rel(b.bed, ref, 1e-12, "P_s over %g-%g Hz vs GSL integral of "
                     "the linear interpolant (W)", lo, hi);
         /* contiguous one-third octaves add up to the total */
-        double sum = 0, e0 = st_third_octave_centre(-22) * pow(2, -1.0 / 6);
-        double e1 = st_third_octave_centre(-7) * pow(2, 1.0 / 6);
+        double sum = 0, e0, e1, lo_k, hi_k;
+        st_third_octave_edges(-22, &e0, &hi_k);
+        st_third_octave_edges(-7, &lo_k, &e1);
         for (int k = -22; k <= -7; k++) {
-            double fc = st_third_octave_centre(k);
-            st_power_band_total(s, fc * pow(2, -1.0 / 6), fc * pow(2, 1.0 / 6),
-                                &b, NULL);
+            st_third_octave_edges(k, &lo_k, &hi_k);
+            st_power_band_total(s, lo_k, hi_k, &b, NULL);
             sum += b.pt;
         }
         st_power_band_total(s, e0, e1, &b, NULL);

@@ -69,9 +69,9 @@ int main(void)
     double *fw = malloc(nout * sizeof *fw);
     for (size_t i = 0; i < nout; i++)
         fw[i] = (double)i * df;
-    for (int k = -16; k <= -1; k++) { /* 31.5 Hz .. 794 Hz */
-        double fc = st_third_octave_centre(k);
-        double lo = fc * pow(2, -1.0 / 6), hi = fc * pow(2, 1.0 / 6);
+    for (int k = -16; k <= -1; k++) { /* 25 Hz .. 800 Hz */
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
         double est = st_band_integral(fw, psd, nout, lo, hi), ref = 0;
         for (size_t q = 0; q < nk; q++) {
             double f = (double)(k0 + q) / T;

@@ -243,8 +243,8 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
             continue;
         double worst = 0, worst_fc = 0, worst_sd = 0, sd_max = 0;
         for (int k = k_lo; k <= k_hi; k++) {
-            double fc = st_third_octave_centre(k);
-            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+            double fc = st_third_octave_centre(k), lo, hi;
+            st_third_octave_edges(k, &lo, &hi);
             double bt = st_band_integral(a->f, a->psd, a->n, lo, hi);
             double bf = st_band_integral(b->f, b->psd, b->n, lo, hi);
             double d = 10 * log10(bt / bf);

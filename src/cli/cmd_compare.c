@@ -31,11 +31,13 @@ static const char usage[] =
     "the dynamic part only (no static load), so the parametric lines of the\n"
     "static load at n v/L_u are not added to the prediction.  Spectra: Welch,\n"
     "Hann segments of N samples (default: the power of two >= 0.8 s),\n"
-    "50 % overlap.  Bands: the one-third octaves (exact centres 1000 2^(k/3))\n"
+    "50 % overlap.  Bands: the one-third octaves of IEC 61260-1 (exact\n"
+    "centres 1000 10^(k/10) Hz, labelled with the nominal 20, 25, 31.5, ...)\n"
     "from the one nearest --band-lo to the one nearest --band-hi (default 20\n"
     "and 1000 Hz).  Output: freq_hz, then <q>_time_psd,\n"
     "<q>_freq_psd per quantity q (force: N^2/Hz, rail_accel: (m/s^2)^2/Hz);\n"
-    "'# band,' lines: quantity, centre Hz, time dB, frequency dB, difference\n"
+    "'# band,' lines: quantity, nominal centre Hz, exact centre Hz, time dB,\n"
+    "frequency dB, difference\n"
     "dB (force re 1 N, acceleration re 1e-6 m/s^2), statistical error dB.\n";
 
 enum { Q_FORCE, Q_ACCEL, N_Q };
@@ -265,14 +267,15 @@ static int plan(const char *path, const record *r, const cli_args *a,
     if (seg > r->n)
         return cli_fail("%s: %zu rows, segments of %zu", path, r->n, seg);
     double df = 1.0 / ((double)seg * r->dt), fs = 1.0 / r->dt;
-    double T = (double)r->n * r->dt, r6 = pow(2.0, 1.0 / 6.0);
+    double T = (double)r->n * r->dt, r20 = pow(10.0, 1.0 / 20.0);
     /* the bands whose exact centres are nearest to lo and hi */
-    int k_lo = (int)lround(3.0 * log2(lo / 1000.0));
-    int k_hi = (int)lround(3.0 * log2(hi / 1000.0)), k0 = k_lo, k1 = k_hi;
+    int k_lo = st_third_octave_index(lo);
+    int k_hi = st_third_octave_index(hi), k0 = k_lo, k1 = k_hi;
     /* a band needs two Welch bins; and its top edge below fs/2.5 */
-    while (k_lo <= k_hi && st_third_octave_centre(k_lo) * (r6 - 1 / r6) < 2 * df)
+    while (k_lo <= k_hi &&
+           st_third_octave_centre(k_lo) * (r20 - 1 / r20) < 2 * df)
         k_lo++;
-    while (k_hi >= k_lo && st_third_octave_centre(k_hi) * r6 > fs / 2.5)
+    while (k_hi >= k_lo && st_third_octave_centre(k_hi) * r20 > fs / 2.5)
         k_hi--;
     if (k_lo > k0)
         fprintf(stderr, "slabtrack compare: warning: %s: %.3g s sampled in "
@@ -280,13 +283,13 @@ static int plan(const char *path, const record *r, const cli_args *a,
                 "below %.4g Hz: they are left out (a band needs two bins: the "
                 "%.4g Hz band needs segments of %.3g s and a record of "
                 "several)\n", path, T, (double)seg * r->dt, df,
-                st_third_octave_centre(k_lo), st_third_octave_centre(k0),
-                2.0 / (st_third_octave_centre(k0) * (r6 - 1 / r6)));
+                st_third_octave_nominal(k_lo), st_third_octave_nominal(k0),
+                2.0 / (st_third_octave_centre(k0) * (r20 - 1 / r20)));
     if (k_hi < k1)
         fprintf(stderr, "slabtrack compare: warning: %s: sampling frequency "
                 "%.5g Hz is below 2.5 times the top edge of the %.4g Hz band "
                 "(aliasing risk): bands above %.4g Hz are left out\n", path,
-                fs, st_third_octave_centre(k1), st_third_octave_centre(k_hi));
+                fs, st_third_octave_nominal(k1), st_third_octave_nominal(k_hi));
     if (k_lo > k_hi)
         return cli_fail("%s: no one-third-octave band of %g-%g Hz can be "
                         "estimated from %.3g s sampled at %.5g Hz", path, lo, hi,
@@ -434,21 +437,23 @@ static int write_out(const cli_args *a, const st_case *c, const char *path,
             }
         fputc('\n', o.fp);
     }
-    double r6 = pow(2.0, 1.0 / 6.0);
-    fprintf(o.fp, "# band,quantity,centre_hz,time_db,freq_db,diff_db,stat_db\n");
+    fprintf(o.fp, "# band,quantity,nominal_hz,centre_hz,time_db,freq_db,"
+                  "diff_db,stat_db\n");
     for (int q = 0; q < N_Q; q++) {
         if (!r->x[q])
             continue;
         double worst = 0, wfc = 0;
         for (int k = e->k_lo; k <= e->k_hi; k++) {
-            double fc = st_third_octave_centre(k), lo = fc / r6, hi = fc * r6;
+            double fc = st_third_octave_nominal(k), lo, hi;
+            st_third_octave_edges(k, &lo, &hi);
             double bt = st_band_integral(e->f, e->psd[q], e->nb, lo, hi);
             double bf = fd_band(p, q, with_lines, lo, hi);
             double lt = 10 * log10(bt / q_ref2[q]), lf = 10 * log10(bf / q_ref2[q]);
             double bins = (hi - lo) / e->f[1];
             double sd = 10 * log10(1 + 1 / sqrt((double)e->segs * bins));
-            fprintf(o.fp, "# band,%s,%.5g,%.3f,%.3f,%+.3f,%.3f\n", q_name[q], fc,
-                    lt, lf, lt - lf, sd);
+            fprintf(o.fp, "# band,%s,%g,%.5g,%.3f,%.3f,%+.3f,%.3f\n",
+                    q_name[q], fc, st_third_octave_centre(k), lt, lf, lt - lf,
+                    sd);
             if (fabs(lt - lf) > fabs(worst))
                 worst = lt - lf, wfc = fc;
         }
@@ -473,7 +478,9 @@ static int predict(const cli_args *a, st_case *c, const estimate *e,
     int N = c->solver.harmonics;
     double fL = c->vehicle.speed / st_case_period(c);
     /* roughness up to N f_L above the top band reaches it as a sideband */
-    double top = st_third_octave_centre(e->k_hi) * pow(2.0, 1.0 / 6.0) + N * fL;
+    double top_edge, bottom_edge;
+    st_third_octave_edges(e->k_hi, &bottom_edge, &top_edge);
+    double top = top_edge + N * fL;
     double df = c->solver.df > 0 ? c->solver.df : 1.0;
     c->solver.fmax = top + (N + 1) * fL;
     st_track *t = NULL;

@@ -204,14 +204,16 @@ static void summary(FILE *fp, const cli_freqs *g, const force_result *r)
                 cabs(r->F[ipk * r->nw + j]), g->f[ipk]);
         if (j > 0)
             continue;
-        fprintf(fp, "# third-octave force levels, wheel 1 (centre Hz: dB re 1 N):");
+        fprintf(fp, "# third-octave force levels, wheel 1 (nominal centre Hz: "
+                    "dB re 1 N):");
         for (int k = -30; k <= 10; k++) {
-            double fc = st_third_octave_centre(k);
-            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+            double lo, hi;
+            st_third_octave_edges(k, &lo, &hi);
             if (lo < g->f[0] || hi > g->f[g->n - 1])
                 continue;
             double b = st_band_integral(g->f, col, g->n, lo, hi);
-            fprintf(fp, " %.4g:%.2f", fc, b > 0 ? 10.0 * log10(b) : -INFINITY);
+            fprintf(fp, " %g:%.2f", st_third_octave_nominal(k),
+                    b > 0 ? 10.0 * log10(b) : -INFINITY);
         }
         fputc('\n', fp);
     }
@@ -248,17 +250,18 @@ static int power_summary(FILE *fp, const cli_freqs *g, const force_result *r)
         fprintf(fp, "# summary: wheel %zu: P_t = %.5g W (%.2f dB)\n", j + 1,
                 pj, 10.0 * log10(pj / 1e-12));
     }
-    fprintf(fp, "# third-octave power levels (centre Hz: P_t dB, P_s dB, "
-                "E_TL dB):");
+    fprintf(fp, "# third-octave power levels (nominal centre Hz: P_t dB, "
+                "P_s dB, E_TL dB):");
     for (int k = -30; k <= 10; k++) {
-        double fc = st_third_octave_centre(k);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
         if (lo < f0 || hi > f1)
             continue;
         double bt = st_band_integral(g->f, pt, n, lo, hi);
         double bs = st_band_integral(g->f, r->bed, n, lo, hi);
         if (bt > 0.0 && bs > 0.0)
-            fprintf(fp, " %.4g:%.2f,%.2f,%.2f", fc, 10.0 * log10(bt / 1e-12),
+            fprintf(fp, " %g:%.2f,%.2f,%.2f", st_third_octave_nominal(k),
+                    10.0 * log10(bt / 1e-12),
                     10.0 * log10(bs / 1e-12), 10.0 * log10(bt / bs));
     }
     fputc('\n', fp);

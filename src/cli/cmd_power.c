@@ -71,8 +71,8 @@ static size_t band_list(const st_power_spectra *s, const double (*user)[2],
     size_t n = 0;
     double f0 = s->f[0], f1 = s->f[s->nf - 1];
     for (int k = -30; k <= 13 && n < MAX_BANDS; k++) {
-        double fc = st_third_octave_centre(k);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
         if (lo < f0 || hi > f1)
             continue;
         b[n][0] = lo;
@@ -212,8 +212,9 @@ static int plot(const cli_args *a, const design *A, const design *B)
             vt = st_power_level_db(wb.pt) - vt;
             vs = st_power_level_db(wb.bed) - vs;
         }
-        fprintf(fq, "%zu %.4g %.6g %.6g\n", k, sqrt(b[k][0] * b[k][1]), fin(vt),
-                fin(vs));
+        fprintf(fq, "%zu %g %.6g %.6g\n", k,
+                st_third_octave_nominal(st_third_octave_index(
+                    sqrt(b[k][0] * b[k][1]))), fin(vt), fin(vs));
     }
     fclose(fp);
     fclose(fq);
@@ -241,7 +242,7 @@ static int plot(const cli_args *a, const design *A, const design *B)
              "unset logscale x\nset autoscale x\nset style data histograms\nset style fill solid 0.7\n"
              "set boxwidth 0.8\nset xtics rotate by -60 font ',8'\n"
              "set ylabel '%s'\nset xlabel 'one-third-octave band centre (Hz)'\n"
-             "plot '%s' u 3:xtic(sprintf('%%.3g',$2)) t 'P_t', '' u 4 t 'P_s'\n"
+             "plot '%s' u 3:xtic(sprintf('%%g',$2)) t 'P_t', '' u 4 t 'P_s'\n"
              "unset multiplot\n",
              B ? "band level B - A (dB)" : "band level (dB re 1e-12 W)", bars);
     int rc = cli_gnuplot(a->plot, script);

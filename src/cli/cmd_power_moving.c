@@ -150,8 +150,8 @@ static void summary(FILE *fp, const moving_power *p, const double (*user)[2],
     fprintf(fp, "# bands: kind,lo_hz,hi_hz,p_impact_w,p_bed_w,vl_impact_db,"
                 "vl_bed_db,tl_db\n");
     for (int k = -30; k <= 10; k++) {
-        double fc = st_third_octave_centre(k);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
         if (lo >= f0 && hi <= f1)
             band_line(fp, p, "third", lo, hi);
     }

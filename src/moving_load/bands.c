@@ -1,5 +1,7 @@
 /* src/moving_load/bands.c — integrals of sampled spectra over bands
- * (one-third octaves, user bands).  The trapezoidal rule with linear
+ * (one-third octaves, user bands) and the one-third-octave bands of
+ * IEC 61260-1 (base ten: exact centres 1000·10^{k/10} Hz, edges at
+ * centre·10^{±1/20}, labelled with their nominal centres).  The trapezoidal rule with linear
  * interpolation at the edges makes band totals add up exactly to the
  * total over the whole grid (tested). */
 #include <math.h>
@@ -26,7 +28,38 @@ double st_band_integral(const double *f, const double *S, size_t n,
     return sum;
 }
 
+/* IEC 61260-1 base-ten bands: ten a decade, so band k + 10 is band k times
+ * ten and a nominal label is the mantissa of its decade. */
 double st_third_octave_centre(int k)
 {
-    return 1000.0 * pow(2.0, k / 3.0);
+    return 1000.0 * pow(10.0, k / 10.0);
+}
+
+void st_third_octave_edges(int k, double *lo, double *hi)
+{
+    /* from the edge index, so that band k's top is band k + 1's bottom bit
+     * for bit */
+    *lo = 1000.0 * pow(10.0, (2 * k - 1) / 20.0);
+    *hi = 1000.0 * pow(10.0, (2 * k + 1) / 20.0);
+}
+
+double st_third_octave_nominal(int k)
+{
+    /* IEC 61260-1 Annex E nominal mid-band frequencies of one decade */
+    static const double mantissa[10] = {1.0, 1.25, 1.6, 2.0, 2.5,
+                                        3.15, 4.0, 5.0, 6.3, 8.0};
+    int q = k >= 0 ? k / 10 : -((-k + 9) / 10), m = k - 10 * q;
+    /* multiply by a power of ten exactly representable when possible, so
+     * that 31.5 and 1250 print as such */
+    double scale = 1000.0;
+    for (int i = 0; i < q; i++)
+        scale *= 10.0;
+    for (int i = 0; i > q; i--)
+        scale /= 10.0;
+    return mantissa[m] * scale;
+}
+
+int st_third_octave_index(double f_hz)
+{
+    return (int)lround(10.0 * log10(f_hz / 1000.0));
 }

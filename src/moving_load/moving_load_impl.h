@@ -35,8 +35,8 @@ struct st_roughness {
     gsl_integration_glfixed_table *gl; /* read-only once built */
 };
 
-/* Standard one-third-octave wavelength bands (base two, like
- * st_third_octave_centre): centre λ_k = 2^{k/3} m, edges λ_k·2^{±1/6}, so
+/* Standard one-third-octave wavelength bands (base two; the frequency
+ * bands of st_third_octave_centre are base ten): centre λ_k = 2^{k/3} m, edges λ_k·2^{±1/6}, so
  * adjacent bands tile exactly.  The nominal centres (0.1, 0.08, 0.063 m …)
  * are within 2 % of λ_k over the bands in use. */
 double st_rough_band_centre(int k);
