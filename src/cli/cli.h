@@ -41,27 +41,42 @@ int cli_parse(int argc, char **argv, int first, const char *const *cmd_opts,
 const char *cli_opt(const cli_args *a, const char *name);
 int cli_opt_double(const cli_args *a, const char *name, double *v, int required);
 int cli_load_case(const cli_args *a, st_case *c);
+/* The case file and the files it names, as inputs (cli_input_add). */
+void cli_case_inputs(const char *path, const st_case *c);
 int cli_freq_grid(const st_case *c, cli_freqs *g);
 void cli_freqs_free(cli_freqs *g);
 int cli_fail(const char *fmt, ...);
 
-/* CSV output written to a temporary file, renamed on success. */
+/* Every output file (cli_output.c): regular files written to a temporary
+ * name and renamed on success, devices and FIFOs in place, symbolic links
+ * followed, read-only targets and input files refused, temporaries removed
+ * on SIGINT/SIGTERM/SIGHUP.  opt names the option in messages. */
+#define CLI_PATH_MAX 4096
 typedef struct {
     FILE *fp;
-    char path[1024];
-    char tmp[1100];
-    int to_stdout;
+    const char *opt;
+    char path[CLI_PATH_MAX];     /* the file written (links followed) */
+    char tmp[CLI_PATH_MAX + 16]; /* its temporary name */
+    int to_stdout, in_place, slot;
 } cli_out;
 
-int cli_out_open(cli_out *o, const char *path);
+int cli_out_open(cli_out *o, const char *path); /* -o */
+int cli_out_open_as(cli_out *o, const char *opt, const char *path);
 int cli_out_commit(cli_out *o);
 void cli_out_abort(cli_out *o);
+/* An input file of the command (outputs may not overwrite it). */
+void cli_input_add(const char *path);
+/* A temporary file or folder to remove if the process is interrupted;
+ * returns its slot for cli_tmp_forget. */
+int cli_tmp_register(const char *name);
+void cli_tmp_forget(int slot);
 void cli_csv_header(FILE *fp, const cli_args *a, const st_case *c);
 
 /* Run gnuplot with a script; the data files are the script's business.
- * The figure is written to a temporary name and renamed on success. */
+ * The figure is written through cli_out (as -o). */
 int cli_gnuplot(const char *plot_path, const char *script_body);
-/* A name made safe for gnuplot's enhanced text (static buffer). */
+/* A user's text made safe inside a single-quoted gnuplot string with
+ * enhanced text (static buffer). */
 const char *cli_plot_text(const char *s);
 
 /* cli_keys.c: a case key named by --param, a value with its unit suffix,

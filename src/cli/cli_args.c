@@ -161,11 +161,23 @@ int cli_opt_double(const cli_args *a, const char *name, double *v, int required)
     return 0;
 }
 
+void cli_case_inputs(const char *path, const st_case *c)
+{
+    cli_input_add(path);
+    for (size_t s = 0; s < st_case_n_sections; s++)
+        for (size_t k = 0; k < st_case_sections[s].n_keys; k++) {
+            const st_case_key *key = &st_case_sections[s].keys[k];
+            if (key->kind == ST_KIND_PATH)
+                cli_input_add((const char *)c + key->offset);
+        }
+}
+
 int cli_load_case(const cli_args *a, st_case *c)
 {
     st_error err;
     if (st_case_load(a->case_path, a->sets, a->n_sets, c, &err) != ST_OK)
         return cli_fail("%s", err.msg);
+    cli_case_inputs(a->case_path, c);
     return 0;
 }
 

@@ -519,6 +519,7 @@ int cmd_compare(int argc, char **argv)
     st_case c;
     if (cli_load_case(&a, &c))
         return 1;
+    cli_input_add(path);
     if (!explicit_cols) {
         /* the defaults, each where the header has it */
         if (header_has(path, "force_n"))

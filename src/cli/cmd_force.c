@@ -448,7 +448,8 @@ static int time_history(const cli_args *a, const st_track *t,
     if (!bad && rc != ST_OK)
         rc = cli_fail("--time-history: %s", e.msg);
     cli_out o;
-    if (rc == 0 && (rc = cli_out_open(&o, cli_opt(a, "--time-history"))) == 0) {
+    if (rc == 0 && (rc = cli_out_open_as(&o, "--time-history",
+                                                 cli_opt(a, "--time-history"))) == 0) {
         cli_csv_header(o.fp, a, c);
         fprintf(o.fp, "# time history (stationary formulation): T = %g s, dt = "
                       "%.6g s, bins %g..%g Hz every %g Hz, seed %.0f\n",

@@ -327,6 +327,7 @@ static int load_b(const cli_args *a, st_case *cb)
     st_error e;
     if (st_case_load(vs ? vs : a->case_path, sets, n, cb, &e) != ST_OK)
         return cli_fail("%s%s", vs ? "--vs: " : "", e.msg);
+    cli_case_inputs(vs ? vs : a->case_path, cb);
     if (!vs) { /* a name that tells the two apart in the table and figure */
         char nm[sizeof cb->name];
         snprintf(nm, sizeof nm, "%.60s + %.60s%s", cb->name, sets[a->n_sets],
