@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "../src/case/case_impl.h"
@@ -482,6 +483,88 @@ static void test_ranges(void)
          ST_EINVAL, (int)N_BASE + 2, "(key vehicle.speed)");
     bad1("negative k_g", "isolating_layer.k", "k = -5 MPa/m", ST_EINVAL, -1,
          "(key isolating_layer.k)");
+    /* values that parse but cannot be physical (issue 15): the bound of
+     * the unit kind applies to keys without an upper bound of their own */
+    bad1("modulus 1e308", "rail.youngs_modulus", "youngs_modulus = 1e308",
+         ST_EINVAL, -1, "must be in (0, 1e+13] Pa (key rail.youngs_modulus)");
+    bad1("fastener stiffness 1e308", "fastener.stiffness",
+         "stiffness = 1e308", ST_EINVAL, -1,
+         "must be in (0, 1e+13] N/m (key fastener.stiffness)");
+    bad1("slab f_max 1e9", "[slab]", "f_max = 1e9", ST_EINVAL, -1,
+         "must be in (0, 100000] Hz (key slab.f_max)");
+    bad1("first fastener -1e308", "slab.first_fastener",
+         "first_fastener = -1e308", ST_EINVAL, -1,
+         "must be in [-10000, 10000] m (key slab.first_fastener)");
+    bad1("hexadecimal float", "fastener.stiffness", "stiffness = 0x1p25",
+         ST_EPARSE, -1, "hexadecimal numbers are not accepted");
+    bad1("hexadecimal with a unit", "fastener.stiffness",
+         "stiffness = 0x10 MN/m", ST_EPARSE, -1,
+         "hexadecimal numbers are not accepted");
+    const char *sets[] = {"fastener.stiffness=1e308"};
+    char path[512];
+    int at;
+    write_case(path, sizeof path, NULL, 0, &at);
+    expect("--set fastener.stiffness=1e308", path, sets, 1, ST_EINVAL, 0,
+           "--set fastener.stiffness=1e308: ", "out of range");
+}
+
+/* Bytes a text reader must not take at face value: a NUL inside a line,
+ * a line far over the limit (reported without holding it in memory), a
+ * read error (a folder), each an error with its place. */
+static void test_hostile_bytes(void)
+{
+    char path[512], bad[600];
+    int at;
+    write_case(path, sizeof path, NULL, 0, &at);
+    snprintf(bad, sizeof bad, "%s/nul.ini", tmpdir);
+    FILE *in = fopen(path, "r"), *out = fopen(bad, "w");
+    int line = 0, ch, nul_line = base_line("rail.mass");
+    if (!in || !out) {
+        st_test_true(0, "cannot write %s", bad);
+        if (in)
+            fclose(in);
+        if (out)
+            fclose(out);
+        return;
+    }
+    /* "mass = 60\0.64 kg/m": without the check the value would read 60 */
+    while ((ch = getc(in)) != EOF) {
+        putc(ch, out);
+        if (ch == '\n' && ++line == nul_line - 1) {
+            fputs("mass = 60", out);
+            putc('\0', out);
+            while ((ch = getc(in)) != EOF && ch != '\n')
+                ;
+            fputs(".64 kg/m\n", out);
+            line++;
+        }
+    }
+    fclose(in);
+    fclose(out);
+    expect("NUL byte inside a line", bad, NULL, 0, ST_EPARSE, nul_line, NULL,
+           "NUL byte in the line");
+    remove(bad);
+    /* a 20 MB line: refused at its line, the process grows by far less */
+    snprintf(bad, sizeof bad, "%s/long.ini", tmpdir);
+    out = fopen(bad, "w");
+    if (out) {
+        fputs("; a long line\n", out);
+        for (int i = 0; i < 20 * 1024 * 1024; i++)
+            putc('a', out);
+        fputs("\n[rail]\n", out);
+        fclose(out);
+        struct rusage ru0, ru1;
+        getrusage(RUSAGE_SELF, &ru0);
+        expect("20 MB line", bad, NULL, 0, ST_EPARSE, 2, NULL,
+               "line longer than");
+        getrusage(RUSAGE_SELF, &ru1);
+        st_test_le((double)(ru1.ru_maxrss - ru0.ru_maxrss), 4096.0,
+                   "growth of the peak resident size reading the 20 MB line "
+                   "(KB)");
+        remove(bad);
+    }
+    expect("a folder as the case", tmpdir, NULL, 0, ST_EIO, 1, NULL,
+           "cannot read: Is a directory");
 }
 
 static void test_cross_keys(void)
@@ -611,6 +694,7 @@ int main(void)
     test_ranges();
     test_cross_keys();
     test_sets();
+    test_hostile_bytes();
     char path[600];
     for (int i = 1; i <= n_files; i++) {
         snprintf(path, sizeof path, "%s/case%02d.ini", tmpdir, i);

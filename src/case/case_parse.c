@@ -327,8 +327,7 @@ typedef struct {
     st_case_origin *o;
     st_error *err;
     FILE *fp;
-    char *buf;
-    size_t cap;
+    int read_errno;  /* errno of a failed read, 0 if none */
     int line;       /* lines read so far = line of the current one */
     int indented;   /* the current line starts with a blank */
     int status;     /* first error found by us, and its line */
@@ -380,23 +379,44 @@ static void header(st_parser *p, const char *s)
         p->o->section_line[sec] = p->line;
 }
 
-/* The fgets-like reader given to inih. */
+/* The fgets-like reader given to inih.  It reads one character at a time
+ * into inih's buffer, so a line longer than the limit is reported without
+ * ever being held whole (a 1 GB line costs no memory); a NUL byte is an
+ * error (the text after it would be silently dropped), and a read error
+ * is remembered (read_file reports it) instead of passing for the end. */
 static char *reader(char *str, int num, void *stream)
 {
     st_parser *p = stream;
-    ssize_t n = getline(&p->buf, &p->cap, p->fp);
-    if (n < 0 || num < 2)
+    if (num < 2)
         return NULL;
-    p->line++;
-    size_t len = (size_t)n;
-    if (len > (size_t)num - 1) {
-        fail(p, ST_EPARSE, "line longer than %d characters", num - 3);
-        len = (size_t)num - 1;
+    size_t len = 0, max = (size_t)num - 1;
+    int ch, nul = 0, too_long = 0;
+    while ((ch = getc(p->fp)) != EOF) {
+        if (ch == '\0')
+            nul = 1;
+        else if (len < max)
+            str[len++] = (char)ch;
+        else
+            too_long = 1;
+        if (ch == '\n')
+            break;
     }
-    memcpy(str, p->buf, len);
+    if (ch == EOF) {
+        if (ferror(p->fp)) {
+            p->read_errno = errno;
+            return NULL;
+        }
+        if (len == 0 && !nul && !too_long)
+            return NULL;
+    }
     str[len] = '\0';
+    p->line++;
+    if (too_long)
+        fail(p, ST_EPARSE, "line longer than %d characters", num - 3);
+    else if (nul)
+        fail(p, ST_EPARSE, "NUL byte in the line (is this a text file?)");
     p->indented = str[0] == ' ' || str[0] == '\t';
-    header(p, p->buf);
+    header(p, str);
     return str;
 }
 
@@ -452,15 +472,14 @@ static int read_file(st_parser *p)
     if (!p->fp)
         ST_ERROR(p->err, ST_EIO, "%s: cannot open: %s", p->o->path,
                  strerror(errno));
+    p->read_errno = 0;
     int r = ini_parse_stream(reader, p, handler, p);
     int bad_read = ferror(p->fp);
-    int read_errno = errno;
+    int read_errno = p->read_errno ? p->read_errno : errno;
     fclose(p->fp);
-    free(p->buf);
-    p->buf = NULL;
     if (bad_read)
-        ST_ERROR(p->err, ST_EIO, "%s: cannot read: %s", p->o->path,
-                 strerror(read_errno));
+        ST_ERROR(p->err, ST_EIO, "%s:%d: cannot read: %s", p->o->path,
+                 p->line + 1, strerror(read_errno));
     if (r == -2)
         ST_ERROR(p->err, ST_ENOMEM, "%s: out of memory", p->o->path);
     if (r > 0 && (!p->status || r < p->err_line))

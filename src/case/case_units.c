@@ -108,13 +108,13 @@ static const st_unit *find_unit(const char *sym, size_t len)
 }
 
 /* The number text s[0..len-1] times 10^p, converted once by strtod (see
- * the file comment).  Hexadecimal text is simply multiplied. */
+ * the file comment); hexadecimal text is refused before. */
 static double shift_decimal(const char *s, size_t len, int p)
 {
     char buf[160];
     if (p == 0)
         return strtod(s, NULL);
-    if (len > 100 || memchr(s, 'x', len) || memchr(s, 'X', len))
+    if (len > 100)
         return strtod(s, NULL) * pow(10.0, p);
     size_t mlen = len;
     long e = 0;
@@ -141,6 +141,14 @@ int st_case_parse_number(const char *text, st_kind kind, double *out,
         snprintf(why, n, "'%s' is not a number", text);
         return ST_EPARSE;
     }
+    /* strtod also reads C99 hexadecimal floats ("0x1p3"): not a way to
+     * write a track parameter, and "0x10" would silently mean 16 */
+    for (const char *q = s; q < end; q++)
+        if (*q == 'x' || *q == 'X') {
+            snprintf(why, n, "'%.*s': hexadecimal numbers are not accepted "
+                     "(write the value in decimal)", (int)(end - s), s);
+            return ST_EPARSE;
+        }
     if (errno == ERANGE || !isfinite(v)) {
         snprintf(why, n, "'%.*s' is not a finite number in the range of a "
                  "double", (int)(end - s), s);
@@ -189,6 +197,31 @@ int st_case_parse_number(const char *text, st_kind kind, double *out,
     return ST_OK;
 }
 
+/* The largest magnitude a value of each unit kind may have when its key
+ * declares no bound of its own: generous for any track (a diamond's
+ * modulus is 1.2e12 Pa, a rigid fastener 1e10 N/m, osmium 22600 kg/m^3),
+ * so that 1e308 for a modulus is an input error with its file:line and
+ * not an overflow deep in the numerics. */
+static double kind_bound(st_kind kind)
+{
+    switch (kind) {
+    case ST_KIND_STIFFNESS: return 1e13;       /* N/m */
+    case ST_KIND_DAMPING: return 1e10;         /* N s/m */
+    case ST_KIND_AREA_STIFFNESS: return 1e14;  /* Pa/m */
+    case ST_KIND_MODULUS: return 1e13;         /* Pa */
+    case ST_KIND_SPEED: return 1e3;            /* m/s */
+    case ST_KIND_LENGTH: return 1e4;           /* m */
+    case ST_KIND_FREQUENCY: return 1e5;        /* Hz */
+    case ST_KIND_MASS: return 1e8;             /* kg */
+    case ST_KIND_MASS_LENGTH: return 1e5;      /* kg/m */
+    case ST_KIND_DENSITY: return 1e5;          /* kg/m^3 */
+    case ST_KIND_MOMENT2: return 1e2;          /* m^4 */
+    case ST_KIND_INERTIA: return 1e10;         /* kg m^2 */
+    case ST_KIND_NONE: return 1e6;             /* dimensionless */
+    default: return HUGE_VAL;
+    }
+}
+
 int st_case_check_range(const st_case_key *key, double v, char *why,
                         size_t n)
 {
@@ -196,26 +229,38 @@ int st_case_check_range(const st_case_key *key, double v, char *why,
         return ST_OK;
     int lo_open = (key->flags & ST_KEY_MIN_OPEN) != 0;
     int hi_open = (key->flags & ST_KEY_MAX_OPEN) != 0;
-    int has_lo = isfinite(key->min), has_hi = isfinite(key->max);
+    double lo = key->min, hi = key->max;
+    int in_key = isfinite(v) &&
+                 (!isfinite(lo) || (lo_open ? v > lo : v >= lo)) &&
+                 (!isfinite(hi) || (hi_open ? v < hi : v <= hi));
+    if (in_key) {
+        /* within the key's own range: the kind's bound, closed, applies
+         * where the key has none (the message then gives both) */
+        double bound = kind_bound(key->kind);
+        if (!isfinite(lo))
+            lo = -bound, lo_open = 0;
+        if (!isfinite(hi))
+            hi = bound, hi_open = 0;
+    }
+    int has_lo = isfinite(lo), has_hi = isfinite(hi);
     int ok = isfinite(v);
     if (has_lo)
-        ok = ok && (lo_open ? v > key->min : v >= key->min);
+        ok = ok && (lo_open ? v > lo : v >= lo);
     if (has_hi)
-        ok = ok && (hi_open ? v < key->max : v <= key->max);
+        ok = ok && (hi_open ? v < hi : v <= hi);
     if (ok)
         return ST_OK;
     const char *si = st_case_kind_si(key->kind);
     const char *sp = *si ? " " : "";
     if (has_lo && has_hi)
         snprintf(why, n, "out of range: must be in %c%g, %g%c%s%s",
-                 lo_open ? '(' : '[', key->min, key->max,
-                 hi_open ? ')' : ']', sp, si);
+                 lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']', sp, si);
     else if (has_lo)
         snprintf(why, n, "out of range: must be %s %g%s%s",
-                 lo_open ? ">" : ">=", key->min, sp, si);
+                 lo_open ? ">" : ">=", lo, sp, si);
     else if (has_hi)
         snprintf(why, n, "out of range: must be %s %g%s%s",
-                 hi_open ? "<" : "<=", key->max, sp, si);
+                 hi_open ? "<" : "<=", hi, sp, si);
     else
         snprintf(why, n, "not a finite number");
     return ST_EINVAL;
