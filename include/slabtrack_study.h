@@ -96,10 +96,11 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
                  const unsigned char *skip, st_study_cb cb, void *ctx,
                  st_error *err);
 
-/* The one-third-octave bands of the metrics: every base-two band
- * 1000·2^{k/3} Hz (edges ·2^{±1/6}) inside the study's grid. */
+/* The one-third-octave bands of the metrics: every IEC 61260-1 band k
+ * (st_third_octave_edges) whose edges lie inside the study's grid. */
 size_t st_study_n_thirds(const st_study *s);
-/* Exact centre of band b (Hz) and its index k. */
+/* Exact centre of band b (Hz) and its index k (st_third_octave_nominal(k)
+ * is its label). */
 double st_study_third_centre(const st_study *s, size_t b, int *k);
 /* The study's frequency grid (the case's [solver] grid). */
 const double *st_study_freqs(const st_study *s, size_t *nf);

@@ -193,9 +193,12 @@ static void test_thirds_add_up(void)
     if (!s0)
         return;
     size_t nt = st_study_n_thirds(s0);
-    double span[1][2] = {{st_study_third_centre(s0, 0, NULL) * pow(2, -1.0 / 6),
-                          st_study_third_centre(s0, nt - 1, NULL) *
-                              pow(2, 1.0 / 6)}};
+    int k0, k1;
+    double span[1][2], dummy;
+    st_study_third_centre(s0, 0, &k0);
+    st_study_third_centre(s0, nt - 1, &k1);
+    st_third_octave_edges(k0, &span[0][0], &dummy);
+    st_third_octave_edges(k1, &dummy, &span[0][1]);
     st_study_free(s0);
     st_study *s = study(&c, keys, 1, ST_STUDY_STATIONARY, 0, 1,
                         (const double (*)[2])span, 1);

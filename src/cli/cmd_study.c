@@ -297,6 +297,7 @@ static int make_designs(study_run *r, char (*names)[160])
     if (count_opt(&r->a, "--table") > 1 || count_opt(&r->a, "--sample") > 1)
         return cli_fail("--table/--sample: give it once");
     if (table) {
+        cli_input_add(table); /* no output may overwrite it */
         FILE *fp = fopen(table, "r");
         if (!fp)
             return cli_fail("--table %s: cannot open: %s", table,
@@ -372,15 +373,6 @@ static int make_designs(study_run *r, char (*names)[160])
 
 /* ------------------------------------------------------------- the rows */
 
-/* IEC 61260 nominal mid-band frequency of base-two band k (1000·2^{k/3}):
- * the R10 series, 1 1.25 1.6 2 2.5 3.15 4 5 6.3 8 per decade. */
-static double nominal_third(int k)
-{
-    static const double r10[10] = {1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8};
-    int d = k >= 0 ? k / 10 : -((-k + 9) / 10);
-    return r10[k - 10 * d] * pow(10.0, 3 + d);
-}
-
 static int columns(study_run *r)
 {
     size_t cap = 256 + r->n_keys * 64 + 64 * 96 + r->n_bands * 96, l = 0;
@@ -397,7 +389,7 @@ static int columns(study_run *r)
     for (size_t b = 0; b < st_study_n_thirds(r->st); b++) {
         int k;
         st_study_third_centre(r->st, b, &k);
-        double c = nominal_third(k);
+        double c = st_third_octave_nominal(k);
         l += (size_t)snprintf(s + l, cap - l, ",force_db_%g,vl_impact_db_%g,"
                               "vl_bed_db_%g", c, c, c);
     }

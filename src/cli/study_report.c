@@ -421,6 +421,7 @@ static int figure(const table *t, const char *path, const char *what)
         return cli_fail("--plot: cannot create a temporary file");
     }
     close(fc);
+    int slot_d = cli_tmp_register(datp), slot_c = cli_tmp_register(contp);
     FILE *dat = fdopen(fd, "w");
     size_t cap = 65536;
     char *s = malloc(cap);
@@ -440,6 +441,8 @@ static int figure(const table *t, const char *path, const char *what)
     free(s);
     unlink(datp);
     unlink(contp);
+    cli_tmp_forget(slot_d);
+    cli_tmp_forget(slot_c);
     return rc;
 }
 

@@ -95,8 +95,8 @@ static void thirds(st_study *s)
     double f0 = s->f[0], f1 = s->f[s->nf - 1];
     s->n_thirds = 0;
     for (int k = -30; k <= 13 && s->n_thirds < ST_STUDY_MAX_THIRDS; k++) {
-        double fc = st_third_octave_centre(k);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
         if (lo >= f0 && hi <= f1)
             s->third_k[s->n_thirds++] = k;
     }
@@ -199,8 +199,8 @@ static void band_totals(const st_study *s, const double *f, size_t n,
                         const double *bed, st_design_metrics *m)
 {
     for (size_t b = 0; b < s->n_thirds; b++) {
-        double fc = st_third_octave_centre(s->third_k[b]);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+        double lo, hi;
+        st_third_octave_edges(s->third_k[b], &lo, &hi);
         m->third_force[b] = st_band_integral(f, force1, n, lo, hi);
         m->third_pt[b] = st_band_integral(f, pt, n, lo, hi);
         m->third_bed[b] = st_band_integral(f, bed, n, lo, hi);
