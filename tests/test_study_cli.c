@@ -1,7 +1,8 @@
 /* tests/test_study_cli.c — `slabtrack study` through the executable
  * ($ST_TEST_BUILD/slabtrack, default build/slabtrack):
  *  - resume: a study killed with SIGKILL after 0, 3 and 6 finished designs
- *    (and once with a journal line cut short) and restarted with --resume
+ *    (and once with a journal line cut short), and with SIGTERM after 2,
+ *    and restarted with --resume
  *    computes only the missing designs and writes the same bytes as an
  *    uninterrupted run; an existing output file is untouched until the
  *    study completes; a journal of another study is refused;
@@ -160,8 +161,9 @@ static long find_num(const char *errpath, const char *key)
 
 static void test_resume(const char *ref)
 {
-    const int kill_at[3] = {0, 3, 6};
-    for (int t = 0; t < 3; t++) {
+    const int kill_at[4] = {0, 3, 6, 2};
+    for (int t = 0; t < 4; t++) {
+        int sig = t == 3 ? SIGTERM : SIGKILL;
         char out[300], jr[320], err[320], err2[320];
         snprintf(out, sizeof out, "%s/resume%d.csv", tmp, kill_at[t]);
         snprintf(jr, sizeof jr, "%s.journal", out);
@@ -182,16 +184,17 @@ static void test_resume(const char *ref)
                 break;
             sleep_ms(2);
         }
-        kill(pid, SIGKILL);
+        kill(pid, sig);
         int st = 0;
         waitpid(pid, &st, 0);
-        int killed = WIFSIGNALED(st);
+        int killed = WIFSIGNALED(st) || (WIFEXITED(st) && WEXITSTATUS(st));
         lines = journal_lines(jr);
         char *old = slurp(out, NULL);
         st_test_true(killed && old && strcmp(old, "an older file of this "
-                     "name\n") == 0, "SIGKILL after %d designs (journal: %d "
-                     "complete lines): killed %d, the existing %s untouched",
-                     kill_at[t], lines, killed, out);
+                     "name\n") == 0, "%s after %d designs (journal: %d "
+                     "complete lines): stopped %d, the existing %s untouched",
+                     sig == SIGTERM ? "SIGTERM" : "SIGKILL", kill_at[t], lines,
+                     killed, out);
         free(old);
         if (t == 1 && (f = fopen(jr, "a"))) { /* a line cut by the kill */
             fputs("7\t20000000,0.3,cut short", f);

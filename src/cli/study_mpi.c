@@ -244,9 +244,9 @@ static int master(study_run *r, int size, st_error *err)
 {
     dealer d = {0};
     d.r = r;
-    d.chunk = r->st ? (size_t)1 : 1;
-    int nt = 0;
-    cli_int_opt(&r->a, "--threads", 1, &nt);
+    int nt = 0; /* --threads was checked when the study was set up */
+    if (cli_int_opt(&r->a, "--threads", 1, &nt))
+        nt = 1;
     d.chunk = nt > 1 ? (size_t)nt : 1;
     d.todo = malloc((r->n + 1) * sizeof *d.todo);
     d.out = calloc((size_t)size, sizeof *d.out);
