@@ -396,7 +396,8 @@ static void test_file_bands(void)
     for (int i = ISO_N - 1; i >= 0; i--)
         fprintf(fp, "%g, %g\n", iso_lam[i], iso_db[i]);
     fclose(fp);
-    st_roughness *f = make("file", p, 0, 0, 0);
+    /* a band the file covers: 100-2000 Hz at 50 m/s is 0.025-0.5 m */
+    st_roughness *f = make("file", p, 50.0, 100.0, 2000.0);
     st_roughness *iso = make("iso3095", NULL, 0, 0, 0);
     if (f && iso) {
         double worst = 0;
@@ -535,6 +536,9 @@ static void test_bad_files(void)
         {"backwards", backwards, ST_EINVAL, 43, 0},
         {"big_r", big_r, ST_EINVAL, 80, 0},
         {"band", fine, ST_EINVAL, 302, 1},
+        /* one-third octaves covering 0.063-0.1 m of the 0.042-83 m asked */
+        {"bands_short", "wavelength_m, level_db\n0.1, 3\n0.08, 2\n0.063, 1\n",
+         ST_EINVAL, 4, 1},
     };
     for (size_t i = 0; i < sizeof cs / sizeof cs[0]; i++) {
         char name[64];
@@ -563,6 +567,14 @@ static void test_bad_files(void)
         st_roughness_free(r);
         unlink(p);
     }
+    /* the same partial bands with a second source covering the rest */
+    const char *pp = tmp_path("partial.csv");
+    write_text(pp, "wavelength_m, level_db\n0.1, 3\n0.08, 2\n0.063, 1\n");
+    st_roughness *pr = make("china_hsr+file", pp, 0, 0, 0);
+    st_test_true(pr != NULL, "partial one-third-octave file accepted beside "
+                 "china_hsr, which covers the rest of the band");
+    st_roughness_free(pr);
+    unlink(pp);
     st_case c;
     st_case_reference(&c);
     strcpy(c.roughness.type, "sato+rough");

@@ -2,6 +2,7 @@
  * key (sweep, coupling-map) and take integer options (modes). */
 #include <math.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -35,6 +36,24 @@ int cli_find_key(const char *param, const st_case_key **key)
     if ((*key)->kind == ST_KIND_STRING || (*key)->kind == ST_KIND_PATH ||
         (*key)->kind == ST_KIND_ENUM || (*key)->kind == ST_KIND_BOOL)
         return cli_fail("--param %s: not a numeric key", param);
+    return 0;
+}
+
+int cli_threads_opt(const cli_args *a, int *v)
+{
+    /* each thread holds its own workspace and the OpenMP runtime its own
+     * stack: a thread count far above the processors only costs memory
+     * (100000 threads crashed in GOMP_parallel) */
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    int hi = (int)(cpus > 0 ? (cpus < 64 ? 4 * cpus : 256) : 8);
+    int n = *v;
+    if (cli_int_opt(a, "--threads", 1, &n))
+        return 1;
+    if (n > hi)
+        return cli_fail("--threads %d: at most %d (4 per processor: this "
+                        "machine has %ld); more threads only cost memory",
+                        n, hi, cpus);
+    *v = n;
     return 0;
 }
 

@@ -220,6 +220,11 @@ static int read_record(const char *path, const char *tcol, const char *qcol[N_Q]
         /* uniform sampling: every time within 1 % of a step of the grid */
         r->t0 = t[0];
         r->dt = (t[r->n - 1] - t[0]) / (double)(r->n - 1);
+        if (!(r->dt >= 1e-9 && r->dt <= 1.0))
+            rc = cli_fail("%s: time step %.3g s (from %zu rows over %.3g s): "
+                          "the record must be sampled at 1 Hz-1 GHz (is the "
+                          "time column in seconds?)", path, r->dt, r->n,
+                          t[r->n - 1] - t[0]);
         for (size_t i = 1; i < r->n && rc == 0; i++) {
             double off = (t[i] - t[0] - (double)i * r->dt) / r->dt;
             if (fabs(off) > 0.01)
@@ -259,7 +264,9 @@ static int plan(const char *path, const record *r, const cli_args *a,
                             sd, r->n);
         seg = (size_t)sd;
     } else {
-        while ((double)seg * r->dt < 0.8)
+        /* bounded: with a step below ~1e-20 s the doubling would wrap
+         * to 0 and never end */
+        while ((double)seg * r->dt < 0.8 && seg < ((size_t)1 << 40))
             seg *= 2;
         while (seg > 64 && r->n < 2 * seg)
             seg /= 2;

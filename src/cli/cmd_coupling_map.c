@@ -196,10 +196,13 @@ static int options(int argc, char **argv, const cli_args *a, const st_case *c,
         return cli_fail("--n: option required (number of values >= 2)");
     if (cli_int_opt(a, "--n", 2, n) || cli_int_opt(a, "--units", 1, &o->n_units) ||
         cli_int_opt(a, "--elements-per-span", 1, &o->elems_per_span) ||
-        cli_int_opt(a, "--threads", 1, &nt) ||
+        cli_threads_opt(a, &nt) ||
         cli_opt_double(a, "--threshold", &o->threshold, 0) ||
         cli_opt_double(a, "--mac-min", &o->mac_min, 0))
         return 1;
+    if (*n > 10000)
+        return cli_fail("--n %d: at most 10000 values (each is a full "
+                        "coupled-mode eigen analysis)", *n);
     scan_args(argc, argv, a, &lg, &fmax_given);
     if (lg && !(*from > 0.0 && *to > 0.0))
         return cli_fail("--log: --from and --to must be > 0 (%g, %g)", *from,

@@ -212,8 +212,9 @@ static void summary(FILE *fp, const cli_freqs *g, const force_result *r)
             if (lo < g->f[0] || hi > g->f[g->n - 1])
                 continue;
             double b = st_band_integral(g->f, col, g->n, lo, hi);
-            fprintf(fp, " %g:%.2f", st_third_octave_nominal(k),
-                    b > 0 ? 10.0 * log10(b) : -INFINITY);
+            if (b > 0) /* a band without roughness has no level */
+                fprintf(fp, " %g:%.2f", st_third_octave_nominal(k),
+                        10.0 * log10(b));
         }
         fputc('\n', fp);
     }

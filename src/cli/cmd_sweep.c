@@ -190,9 +190,12 @@ int cmd_sweep(int argc, char **argv)
         return 1;
     if (!cli_opt(&a, "--n"))
         return cli_fail("--n: option required (number of values >= 1)");
-    if (cli_int_opt(&a, "--n", 1, &n) || cli_int_opt(&a, "--threads", 1, &nt) ||
+    if (cli_int_opt(&a, "--n", 1, &n) || cli_threads_opt(&a, &nt) ||
         cli_opt_double(&a, "--near", &near, 0))
         return 1;
+    if (n > 10000)
+        return cli_fail("--n %d: at most 10000 values (each is a full force, "
+                        "power and modes computation: seconds each)", n);
     if (lg && !(from > 0.0 && to > 0.0))
         return cli_fail("--log: --from and --to must be > 0 (%g, %g)", from, to);
     if (!(near >= 0.0))

@@ -144,8 +144,10 @@ static int read_rows(reader *rd, table *t, st_error *err)
 
 /* ------------------------------------------------- one-third octaves */
 
-static int load_bands(const reader *rd, const table *t, st_rough_source *s,
-                      st_error *err)
+static int case_band(const st_case *c, double *lo, double *hi);
+
+static int load_bands(const reader *rd, const table *t, const st_case *c,
+                      int alone, st_rough_source *s, st_error *err)
 {
     int *k = malloc(t->n * sizeof *k);
     if (!k)
@@ -181,6 +183,24 @@ static int load_bands(const reader *rd, const table *t, st_rough_source *s,
     if (!st)
         st = st_rough_bands_source(k, t->b, t->n, s, err);
     free(k);
+    /* as for a profile: bands outside the file would be silently zero
+     * (-inf dB, and an RMS force printed as if complete) */
+    double b_lo, b_hi;
+    if (!st && case_band(c, &b_lo, &b_hi) &&
+        (alone ? (s->n_lo > b_lo * (1 + 1e-9) || s->n_hi < b_hi * (1 - 1e-9))
+               : (s->n_lo >= b_hi || s->n_hi <= b_lo))) {
+        st = ST_ERROR_SET(err, ST_EINVAL,
+                          "%s:%d: the one-third-octave levels cover "
+                          "wavelengths %.4g-%.4g m only, %s the %.4g-%.4g m "
+                          "that solver.fmin-fmax at vehicle.speed ask for: "
+                          "add the missing bands, narrow the band%s",
+                          rd->path, t->line[t->n - 1], 1.0 / s->n_hi,
+                          1.0 / s->n_lo, alone ? "short of" : "none of",
+                          1.0 / b_hi, 1.0 / b_lo,
+                          alone ? ", or add a second source that covers the "
+                                  "rest (type = china_hsr+file)" : "");
+        st_rough_source_clear(s);
+    }
     return st;
 }
 
@@ -323,7 +343,7 @@ int st_rough_file_load(const st_case *c, int alone, st_rough_source *s,
     if (!st)
         st = read_rows(&rd, &t, err);
     if (!st)
-        st = kind == 1 ? load_bands(&rd, &t, s, err)
+        st = kind == 1 ? load_bands(&rd, &t, c, alone, s, err)
                        : load_profile(&rd, &t, c, alone, s, err);
     fclose(rd.fp);
     free(rd.buf);

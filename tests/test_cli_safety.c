@@ -1,4 +1,4 @@
-/* tests/test_outputs.c — what slabtrack writes, and what it must never do
+/* tests/test_cli_safety.c — what slabtrack writes, and what it must never do
  * to a user's files or machine (docs/SAFETY.md):
  *
  * - user text (the --plot path, the case file's name) never reaches
@@ -12,7 +12,10 @@
  * - a write error (full device, file-size limit as a full disk) names the
  *   file, exits non-zero and leaves the earlier file intact, no temporary;
  * - SIGTERM and SIGINT while the output is written leave no temporary
- *   file, and the earlier file intact.
+ *   file, and the earlier file intact;
+ * - sizes that would exhaust the machine are refused up front (--threads,
+ *   sweep --n), and a record with a step of 1e-21 s ends (`compare` looped
+ *   forever).
  *
  * Each probe runs the CLI ($ST_TEST_BUILD/slabtrack) through /bin/sh in a
  * private folder, under `timeout` so that a hang fails instead of
@@ -219,6 +222,32 @@ static void test_signal(const char *sig)
                  "intact (first line \"%s\")", sig, first_line("th.csv"));
 }
 
+/* Options and records that asked for the impossible: refused at once. */
+static void test_limits(void)
+{
+    int rc = sh(RUN "--set solver.fmax=5 -o a.csv >/dev/null 2>&1; timeout "
+                "60 \"$S\" sweep case.ini --param fastener.stiffness --from "
+                "1e7 --to 1e8 --n 2 --threads 100000 -o s.csv 2>err; s=$?; "
+                "grep -q 'threads 100000: at most' err || s=100; exit $s");
+    st_test_true(rc > 0 && rc < 100 && !exists("s.csv"),
+                 "sweep --threads 100000: refused with the limit (status %d)",
+                 rc);
+    rc = sh("timeout 60 \"$S\" sweep case.ini --param fastener.stiffness "
+            "--from 1e7 --to 1e8 --n 1e6 -o s.csv 2>err; s=$?; grep -q "
+            "'n 1000000: at most 10000' err || s=100; exit $s");
+    st_test_true(rc > 0 && rc < 100 && !exists("s.csv"),
+                 "sweep --n 1e6: refused with the limit (status %d)", rc);
+    /* 100 rows 1e-21 s apart: the Welch segment doubled until it wrapped */
+    rc = sh("awk 'BEGIN { print \"time_s,force_n\"; for (i = 0; i < 100; "
+            "i++) printf \"%%.17g,%%g\\n\", i * 1e-21, sin(i) }' > tiny.csv && "
+            "timeout 20 \"$S\" compare case.ini --time-domain tiny.csv -o "
+            "c.csv 2>err; s=$?; grep -q 'time step 1e-21 s' err || s=100; "
+            "exit $s");
+    st_test_true(rc > 0 && rc < 100 && !exists("c.csv"),
+                 "compare on a record with a 1e-21 s step: ends with a "
+                 "message on the step (status %d; 124 = hung)", rc);
+}
+
 int main(void)
 {
     const char *build = getenv("ST_TEST_BUILD");
@@ -236,7 +265,7 @@ int main(void)
                      exe, strerror(errno));
         return st_test_summary();
     }
-    snprintf(dir, sizeof dir, "/tmp/st_test_outputs_XXXXXX");
+    snprintf(dir, sizeof dir, "/tmp/st_test_cli_safety_XXXXXX");
     if (!mkdtemp(dir)) {
         st_test_true(0, "mkdtemp: %s", strerror(errno));
         return st_test_summary();
@@ -254,6 +283,7 @@ int main(void)
     test_write_errors();
     test_signal("TERM");
     test_signal("INT");
+    test_limits();
     sh("cd / && rm -rf '%s'", dir);
     return st_test_summary();
 }
