@@ -29,7 +29,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB := $(BUILD)/libslabtrack.a
 EXE := $(BUILD)/slabtrack
 
-.PHONY: all deps run test test-asan bench clean
+.PHONY: all deps run test test-asan bench clean fuzz fuzz-build
 all: $(EXE) $(LIB)
 
 deps:
@@ -57,7 +57,8 @@ $(BUILD)/bench/%: $(BUILD)/bench/%.o $(TSUP_OBJ) $(LIB)
 # The moving-load lattice's inner loops: plain complex products (no C99
 # Annex G inf/NaN recovery, which costs a branch per product); both files
 # check their results for non-finite values.
-$(BUILD)/src/receptance/wave_load.o $(BUILD)/src/moving_load/doppler.o: CFLAGS += -fcx-limited-range
+CX_LIMITED ?= -fcx-limited-range
+$(BUILD)/src/receptance/wave_load.o $(BUILD)/src/moving_load/doppler.o: CFLAGS += $(CX_LIMITED)
 $(BUILD)/tests/%.o: CFLAGS += -Itests/support
 $(BUILD)/tests/support/%.o: CFLAGS += -Itests/support
 $(BUILD)/bench/%.o: CFLAGS += -Itests/support
@@ -69,6 +70,7 @@ run: deps
 test: deps
 	$(MAKE) all $(TEST_BIN)
 	sh tests/run_tests.sh $(BUILD)
+	sh tests/fuzz/run.sh 3
 
 test-asan: deps
 	$(MAKE) BUILD=build-asan OPT=-O1 \
@@ -80,7 +82,26 @@ bench: deps
 	$(MAKE) all $(BENCH_BIN)
 	sh bench/run_bench.sh $(BUILD)
 
+# libFuzzer harnesses of the readers (tests/fuzz/): the library built by
+# clang with coverage, ASan and UBSan; `make fuzz FUZZ_TIME=s` runs each.
+FUZZ_TIME ?= 60
+FUZZ_SAN  := -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+FUZZ_CLI  := $(filter-out build-fuzz/src/cli/main.o build-fuzz/src/cli/cmd_compare.o,$(CLI_SRC:%.c=build-fuzz/%.o))
+fuzz-build:
+	$(MAKE) BUILD=build-fuzz CC=clang OPT=-O1 SAN="$(FUZZ_SAN)" CX_LIMITED= \
+	  build-fuzz/libslabtrack.a $(FUZZ_CLI)
+	for r in case roughness modes compare; do \
+	  clang -std=c11 -O1 -g -D_POSIX_C_SOURCE=200809L -fopenmp -Iinclude \
+	    -Isrc/core $(PKG_CFLAGS) -fsanitize=fuzzer,address,undefined \
+	    tests/fuzz/fuzz_$$r.c $(FUZZ_CLI) build-fuzz/libslabtrack.a \
+	    $(shell pkg-config --libs fftw3 lapacke inih 2>/dev/null) -lgsl \
+	    -lopenblas -lm -o build-fuzz/fuzz_$$r || exit 1; \
+	done
+
+fuzz: deps
+	sh tests/fuzz/run.sh $(FUZZ_TIME)
+
 clean:
-	rm -rf build build-asan
+	rm -rf build build-asan build-fuzz
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

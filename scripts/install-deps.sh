@@ -10,6 +10,9 @@ for pc in fftw3:libfftw3-dev lapacke:liblapacke-dev openblas:libopenblas-dev \
 done
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
+# clang (libFuzzer, `make fuzz`) and its OpenMP runtime
+command -v clang >/dev/null 2>&1 || need="$need clang"
+ls /usr/lib/llvm-*/lib/libomp.so >/dev/null 2>&1 || need="$need libomp-dev"
 [ -z "$need" ] && exit 0
 echo "install-deps: installing$need" >&2
 SUDO=""

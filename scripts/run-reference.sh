@@ -8,8 +8,13 @@ out=${2:-out}
 mkdir -p "$out"
 ref=cases/crts3_geotextile.ini
 echo "slabtrack: reference analysis -> $out/"
+# Which step is running, and the time since the start (the moving
+# formulation and the coupling map take tens of seconds each).
+start=$(date +%s)
+step() { echo "slabtrack: [$1/8, $(( $(date +%s) - start )) s] $2"; }
 
 # Receptances: mid-span and above a fastener, symmetric loading.
+step 1 "receptances of four track beds"
 for c in crts3_geotextile crts3_cushion crts3_damping rigid_support; do
     "$exe" receptance cases/$c.ini --force-at 3.115 --response-at 3.115 \
         -o "$out/receptance_mid_$c.csv"
@@ -22,6 +27,7 @@ done
     --response-rail right -o "$out/receptance_cross_rail.csv"
 
 # Wheel-rail force spectra, stationary and moving.
+step 2 "wheel-rail force, stationary and moving formulations"
 "$exe" force $ref -o "$out/force_stationary.csv" --plot "$out/force_stationary.png" \
     --time-history "$out/force_time_history.csv" --duration 2 --seed 1
 "$exe" force $ref --formulation moving -o "$out/force_moving.csv" \
@@ -51,11 +57,13 @@ EOF
 fi
 
 # Coupled modes of the wheel on the finite track, stiff and soft layer.
+step 3 "coupled modes"
 "$exe" modes $ref -o "$out/modes_geotextile.csv" --plot "$out/modes_geotextile.png"
 "$exe" modes cases/crts3_damping.ini -o "$out/modes_damping.csv" \
     --plot "$out/modes_damping.png"
 
 # Power flow, and the designer's question: geotextile vs damping mat.
+step 4 "power flow"
 "$exe" power $ref -o "$out/power.csv" --plot "$out/power.png"
 "$exe" power $ref --vs cases/crts3_damping.ini -o "$out/power_vs_damping.csv" \
     --plot "$out/power_vs_damping.png"
@@ -63,6 +71,7 @@ fi
     -o "$out/power_moving_damping.csv" --plot "$out/power_moving_damping.png"
 
 # Screening: the isolating-layer stiffness, coupling map and sweep.
+step 5 "coupling map and sweep of the isolating-layer stiffness"
 "$exe" coupling-map $ref --param isolating_layer.k --from 10MPa/m \
     --to 1000MPa/m --n 40 --log -o "$out/coupling_map.csv" \
     --plot "$out/coupling_map.png"
@@ -71,10 +80,12 @@ fi
     --plot "$out/sweep_isolating_layer.png"
 
 # Track-bed modes.
+step 6 "track-bed modes"
 "$exe" slab-modes $ref --free -o "$out/slab_modes_free.csv"
 "$exe" slab-modes $ref -o "$out/slab_modes.csv" --plot "$out/slab_modes.png"
 
 # The worked-example figure: one point receptance, four track beds.
+step 7 "worked-example figure"
 if command -v gnuplot >/dev/null 2>&1; then
 gnuplot <<GP
 set terminal pngcairo size 1200,750 font 'Helvetica,12'
@@ -94,6 +105,7 @@ GP
 fi
 
 # One-page summary.
+step 8 "summary"
 sum="$out/summary.md"
 {
     echo "# slabtrack — reference analysis"
@@ -130,13 +142,13 @@ sum="$out/summary.md"
     echo "| formulation | wheel 1 RMS force | peak of F/r |"
     echo "|---|---|---|"
     for f in stationary moving; do
-        l=$(grep '^# summary: wheel 1:' "$out/force_$f.csv" | sed 's/# summary: wheel 1: //')
+        l=$(grep -m 1 '^# summary: wheel 1: rms force' "$out/force_$f.csv" | sed 's/# summary: wheel 1: //')
         echo "| $f | $(echo "$l" | sed 's/ over.*//; s/rms force //') | $(echo "$l" | sed 's/.*peak |F\/r| = //') |"
     done
     for f in stationary_damping:"stationary, damping mat 25 MPa/m" \
              moving_damping:"moving, damping mat 25 MPa/m" \
              moving_damping_qs:"moving, damping mat, quasi-stationary receptance (no Doppler)"; do
-        l=$(grep '^# summary: wheel 1:' "$out/force_${f%%:*}.csv" | sed 's/# summary: wheel 1: //')
+        l=$(grep -m 1 '^# summary: wheel 1: rms force' "$out/force_${f%%:*}.csv" | sed 's/# summary: wheel 1: //')
         echo "| ${f#*:} | $(echo "$l" | sed 's/ over.*//; s/rms force //') | $(echo "$l" | sed 's/.*peak |F\/r| = //') |"
     done
     echo
@@ -189,4 +201,4 @@ sum="$out/summary.md"
     echo "force_stationary.png, force_moving.png, force_moving_damping.png, doppler_damping.png, modes_geotextile.png, modes_damping.png,"
     echo "power.png, power_vs_damping.png, power_moving_damping.png, coupling_map.png, sweep_isolating_layer.png."
 } > "$sum"
-echo "slabtrack: wrote $(ls "$out" | wc -l) files; summary in $sum"
+echo "slabtrack: wrote $(ls "$out" | wc -l) files in $(( $(date +%s) - start )) s; summary in $sum"

@@ -248,6 +248,29 @@ static void test_limits(void)
                  "message on the step (status %d; 124 = hung)", rc);
 }
 
+/* `slabtrack help COMMAND` and the project's own records in compare. */
+static void test_reading_right(void)
+{
+    static const char *const cmds[] = {"receptance", "slab-modes", "force",
+                                       "modes", "power", "sweep",
+                                       "coupling-map", "compare"};
+    int bad = 0;
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        if (sh("\"$S\" help %s > h.txt && grep -q '^Example:' h.txt && grep "
+               "-q '^  slabtrack %s ' h.txt && grep -q 'docs/CASE_FILES.md' "
+               "h.txt", cmds[i], cmds[i]) != 0)
+            bad++;
+    st_test_true(bad == 0, "slabtrack help COMMAND: usage, a worked example "
+                 "and the pointer to the case keys, for all 8 commands (%d "
+                 "missing)", bad);
+    int rc = sh("timeout 120 \"$S\" force case.ini --time-history own.csv "
+                "--duration 20 -o f.csv 2>err && timeout 300 \"$S\" compare "
+                "case.ini --time-domain own.csv -o cmp.csv 2>err && grep -q "
+                "'^# summary: force: worst band' cmp.csv");
+    st_test_true(rc == 0, "compare reads `force --time-history` output "
+                 "without column options (status %d)", rc);
+}
+
 int main(void)
 {
     const char *build = getenv("ST_TEST_BUILD");
@@ -284,6 +307,7 @@ int main(void)
     test_signal("TERM");
     test_signal("INT");
     test_limits();
+    test_reading_right();
     sh("cd / && rm -rf '%s'", dir);
     return st_test_summary();
 }

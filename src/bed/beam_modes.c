@@ -189,6 +189,11 @@ static int beam_refine(gsl_root_fsolver *s, beam_fn_ctx *q, double lo,
 {
     gsl_function F = {beam_fn, q};
     q->sign = 1.0;
+    /* GSL's preconditions checked here: its error handler aborts unless
+     * the calling program turned it off */
+    double flo = beam_fn(lo, q), fhi = beam_fn(hi, q);
+    if (!isfinite(flo) || !isfinite(fhi) || flo * fhi > 0.0)
+        return ST_ENOCONV;
     if (gsl_root_fsolver_set(s, &F, lo, hi) != GSL_SUCCESS)
         return ST_ENOCONV;
     for (int it = 0; it < ST_BEAM_MAX_ITER; it++) {
@@ -212,6 +217,10 @@ static int beam_split(gsl_min_fminimizer *mz, beam_fn_ctx *q, double lo,
 {
     gsl_function F = {beam_fn, q};
     q->sign = fm > 0.0 ? 1.0 : -1.0;
+    /* gsl_min_fminimizer_set's precondition (see beam_refine) */
+    double fl = beam_fn(lo, q), fx = beam_fn(m, q), fh = beam_fn(hi, q);
+    if (!(isfinite(fl) && isfinite(fx) && isfinite(fh) && fx < fl && fx < fh))
+        return 0;
     if (gsl_min_fminimizer_set(mz, &F, m, lo, hi) != GSL_SUCCESS)
         return 0;
     for (int it = 0; it < ST_BEAM_MAX_ITER; it++) {

@@ -29,7 +29,9 @@ static const char usage[] =
     "acceleration under the moving contact in m/s^2 (rail_accel_ms2; d2/dt2\n"
     "of the rail deflection under the wheel).  --dynamic: the record holds\n"
     "the dynamic part only (no static load), so the parametric lines of the\n"
-    "static load at n v/L_u are not added to the prediction.  Spectra: Welch,\n"
+    "static load at n v/L_u are not added to the prediction.  A record of\n"
+    "`slabtrack force --time-history` is read as it is (column w<J>_n, the\n"
+    "dynamic part) without column options.  Spectra: Welch,\n"
     "Hann segments of N samples (default: the power of two >= 0.8 s),\n"
     "50 % overlap.  Bands: the one-third octaves of IEC 61260-1 (exact\n"
     "centres 1000 10^(k/10) Hz, labelled with the nominal 20, 25, 31.5, ...)\n"
@@ -522,7 +524,8 @@ int cmd_compare(int argc, char **argv)
                         "this version (force and rail acceleration only)");
     const char *tcol = cli_opt(&a, "--time-col") ? cli_opt(&a, "--time-col") : "time_s";
     const char *qcol[N_Q] = {cli_opt(&a, "--force-col"), cli_opt(&a, "--accel-col")};
-    int explicit_cols = qcol[0] || qcol[1];
+    int explicit_cols = qcol[0] || qcol[1], own_history = 0;
+    char wcol[32];
     st_case c;
     if (cli_load_case(&a, &c))
         return 1;
@@ -533,6 +536,17 @@ int cmd_compare(int argc, char **argv)
             qcol[Q_FORCE] = "force_n";
         if (header_has(path, "rail_accel_ms2"))
             qcol[Q_ACCEL] = "rail_accel_ms2";
+        /* slabtrack force --time-history: wheel J's force in w<J>_n, the
+         * dynamic part only (its header says so) */
+        double wd = 1.0;
+        if (cli_opt_double(&a, "--wheel", &wd, 0))
+            return 1;
+        snprintf(wcol, sizeof wcol, "w%.0f_n", wd);
+        if (!qcol[0] && !qcol[1] && header_has(path, "roughness_m") &&
+            header_has(path, wcol)) {
+            qcol[Q_FORCE] = wcol;
+            own_history = 1;
+        }
         if (!qcol[0] && !qcol[1] && access(path, R_OK) == 0)
             return cli_fail("%s: no column force_n or rail_accel_ms2 in the "
                             "header: name the columns with --force-col / "
@@ -549,7 +563,8 @@ int cmd_compare(int argc, char **argv)
     if (rc == 0)
         rc = predict(&a, &c, &e, &p);
     if (rc == 0)
-        rc = write_out(&a, &c, path, &r, &e, p, !cli_opt(&a, "--dynamic"));
+        rc = write_out(&a, &c, path, &r, &e, p,
+                       !cli_opt(&a, "--dynamic") && !own_history);
     st_td_prediction_free(p);
     estimate_free(&e);
     record_free(&r);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "first_error.h"
 
 static const char usage[] =
     "usage: slabtrack receptance CASE --force-at X [--response-at Y]\n"
@@ -35,31 +36,27 @@ static int rail_side(const char *opt, const char *v, int *out)
 static int compute(const st_track *t, const cli_freqs *g, st_loading lo,
                    st_point fp, st_point rp, double complex *a)
 {
-    int bad = 0;
-    size_t bad_i = 0;
-    st_error first = {0};
+    st_first_error fe;
+    st_first_error_init(&fe);
 #pragma omp parallel
     {
         st_rec_ws *ws = st_rec_ws_alloc(t, 1);
-        st_error e;
+        st_error e = {0};
 #pragma omp for schedule(static)
         for (size_t i = 0; i < g->n; i++) {
+            if (st_first_error_skip(&fe, i))
+                continue;
             int rc = ws ? st_receptance_eval(t, g->f[i], lo, &fp, 1, &rp, 1, ws,
                                              &a[i], &e)
-                        : (snprintf(e.msg, sizeof e.msg, "out of memory"), ST_ENOMEM);
-            if (rc != ST_OK) {
-#pragma omp critical
-                if (!bad || i < bad_i) {
-                    bad = 1;
-                    bad_i = i;
-                    first = e;
-                }
-            }
+                        : ST_ERROR_SET(&e, ST_ENOMEM, "out of memory");
+            if (rc != ST_OK)
+                st_first_error_set(&fe, i, &e);
         }
         st_rec_ws_free(ws);
     }
-    if (bad)
-        return cli_fail("receptance at %g Hz: %s", g->f[bad_i], first.msg);
+    if (st_first_error_failed(&fe))
+        return cli_fail("receptance at %g Hz: %s",
+                        g->f[st_first_error_index(&fe)], fe.err.msg);
     return 0;
 }
 

@@ -14,15 +14,26 @@ static const struct {
     const char *name;
     int (*run)(int, char **);
     const char *what;
+    const char *example; /* one worked example, printed after --help */
 } commands[] = {
-    {"receptance", cmd_receptance, "rail receptance of the periodic track"},
-    {"slab-modes", cmd_slab_modes, "the track-bed modes (frequencies, masses, labels)"},
-    {"force", cmd_force, "wheel-rail force spectrum of every wheel"},
-    {"modes", cmd_modes, "coupled modes of the finite wheel-rail-track-bed model"},
-    {"power", cmd_power, "impact power, track-bed energy, levels, transmission loss"},
-    {"sweep", cmd_sweep, "design screening: force, power and modes per key value"},
-    {"coupling-map", cmd_coupling_map, "coupled modes tracked over a sweep of one key, band to avoid"},
-    {"compare", cmd_compare, "a time-domain record beside the frequency-domain prediction"},
+    {"receptance", cmd_receptance, "rail receptance of the periodic track",
+     "receptance cases/crts3_geotextile.ini --force-at 3.115 -o r.csv --plot r.png"},
+    {"slab-modes", cmd_slab_modes, "the track-bed modes (frequencies, masses, labels)",
+     "slab-modes cases/crts3_geotextile.ini -o modes.csv"},
+    {"force", cmd_force, "wheel-rail force spectrum of every wheel",
+     "force cases/crts3_geotextile.ini --formulation moving -o f.csv --plot f.png"},
+    {"modes", cmd_modes, "coupled modes of the finite wheel-rail-track-bed model",
+     "modes cases/crts3_geotextile.ini -o m.csv --plot m.png"},
+    {"power", cmd_power, "impact power, track-bed energy, levels, transmission loss",
+     "power cases/crts3_geotextile.ini --vs cases/crts3_damping.ini -o p.csv"},
+    {"sweep", cmd_sweep, "design screening: force, power and modes per key value",
+     "sweep cases/crts3_geotextile.ini --param isolating_layer.k --from 10MPa/m "
+     "--to 1000MPa/m --n 9 --log --threads 2 -o s.csv"},
+    {"coupling-map", cmd_coupling_map, "coupled modes tracked over a sweep of one key, band to avoid",
+     "coupling-map cases/crts3_geotextile.ini --param isolating_layer.k --from "
+     "10MPa/m --to 1000MPa/m --n 9 --log --threads 2 -o map.csv"},
+    {"compare", cmd_compare, "a time-domain record beside the frequency-domain prediction",
+     "compare cases/crts3_geotextile.ini --time-domain record.csv -o cmp.csv"},
 };
 
 static int usage(FILE *fp)
@@ -32,7 +43,30 @@ static int usage(FILE *fp)
             ST_VERSION);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-12s %s\n", commands[i].name, commands[i].what);
+    fprintf(fp, "slabtrack help COMMAND: the options of one command, with an "
+                "example.\nCase files: every key, its unit and range in "
+                "docs/CASE_FILES.md.\n");
     return fp == stdout ? 0 : 2;
+}
+
+static int asks_help(int argc, char **argv)
+{
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+            return 1;
+    return 0;
+}
+
+/* `slabtrack COMMAND --help`, then the worked example and where the case
+ * keys are listed. */
+static int run(size_t i, int argc, char **argv)
+{
+    int rc = commands[i].run(argc, argv);
+    if (rc == 0 && asks_help(argc, argv))
+        printf("\nExample:\n  slabtrack %s\nCase keys, units and ranges: "
+               "docs/CASE_FILES.md.\n",
+               commands[i].example);
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -47,9 +81,20 @@ int main(int argc, char **argv)
         printf("slabtrack %s\n", ST_VERSION);
         return 0;
     }
+    if (strcmp(argv[1], "help") == 0) {
+        if (argc < 3)
+            return usage(stdout);
+        for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+            if (strcmp(argv[2], commands[i].name) == 0) {
+                char *av[] = {argv[0], argv[2], (char *)"--help", NULL};
+                return run(i, 3, av);
+            }
+        fprintf(stderr, "slabtrack help: unknown command '%s'\n", argv[2]);
+        return usage(stderr);
+    }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)
-            return commands[i].run(argc, argv);
+            return run(i, argc, argv);
     fprintf(stderr, "slabtrack: unknown command '%s'\n", argv[1]);
     return usage(stderr);
 }

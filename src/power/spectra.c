@@ -15,6 +15,7 @@
 
 #include <omp.h>
 
+#include "first_error.h"
 #include "power_impl.h"
 
 void st_power_spectra_free(st_power_spectra *s)
@@ -173,36 +174,24 @@ int st_power_spectra_compute(const st_track *t, const st_roughness *rough,
     }
 
     int nt = o && o->n_threads > 0 ? o->n_threads : omp_get_max_threads();
-    int bad = 0;
-    size_t bad_i = nf;
+    st_first_error fe;
+    st_first_error_init(&fe);
     double bal = 0.0, wsum = 0.0;
-    st_error first = {0};
 #pragma omp parallel num_threads(nt) if (nt > 1)
     {
         st_error e = {0};
         worker w;
         double b_loc = 0.0, w_loc = 0.0;
         int ok = worker_alloc(t, s, &w, &e) == ST_OK;
-        if (!ok) {
-#pragma omp critical(st_power_err)
-            if (!bad) {
-                bad = 1;
-                bad_i = 0;
-                first = e;
-            }
-        }
+        if (!ok)
+            st_first_error_set(&fe, 0, &e);
 #pragma omp for schedule(static)
         for (size_t i = 0; i < nf; i++) {
             double b1, w1;
-            if (!ok)
+            if (!ok || st_first_error_skip(&fe, i))
                 continue;
             if (one_freq(t, &wi, s, i, &w, &b1, &w1, &e) != ST_OK) {
-#pragma omp critical(st_power_err)
-                if (!bad || i < bad_i) {
-                    bad = 1;
-                    bad_i = i;
-                    first = e;
-                }
+                st_first_error_set(&fe, i, &e);
                 continue;
             }
             b_loc = fmax(b_loc, b1);
@@ -217,10 +206,9 @@ int st_power_spectra_compute(const st_track *t, const st_roughness *rough,
         if (ok)
             worker_free(&w);
     }
-    if (bad) {
+    if (st_first_error_failed(&fe)) {
         st_power_spectra_free(s);
-        *err = first;
-        return first.code ? first.code : ST_ENOMEM;
+        return st_first_error_raise(&fe, err);
     }
     s->balance = bal;
     s->wheel_sum = wsum;

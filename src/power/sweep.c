@@ -16,6 +16,7 @@
 
 #include <omp.h>
 
+#include "first_error.h"
 #include "power_impl.h"
 #include "slabtrack_modal.h"
 
@@ -208,9 +209,9 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
     s->n = o->n_values;
     st_bed_modes *free_modes = reusable_bed(path, o);
     int nt = o->n_threads > 0 ? o->n_threads : omp_get_max_threads();
-    int bad = 0;
-    size_t bad_i = s->n, done = 0;
-    st_error first = {0};
+    size_t done = 0;
+    st_first_error fe;
+    st_first_error_init(&fe);
 #pragma omp parallel num_threads(nt) if (nt > 1)
     {
         const char **sets = malloc((o->n_sets + 1) * sizeof *sets);
@@ -220,16 +221,14 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
             memcpy(sets, o->sets, o->n_sets * sizeof *sets);
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < s->n; i++) {
-            int rc = sets ? one_value(path, o, i, sets, kv, sizeof kv,
-                                      free_modes, &s->row[i], &e)
-                          : ST_ERROR_SET(&e, ST_ENOMEM, "sweep: out of memory");
+            int rc = st_first_error_skip(&fe, i) ? ST_OK
+                     : sets ? one_value(path, o, i, sets, kv, sizeof kv,
+                                        free_modes, &s->row[i], &e)
+                            : ST_ERROR_SET(&e, ST_ENOMEM, "sweep: out of memory");
+            if (rc != ST_OK)
+                st_first_error_set(&fe, i, &e);
 #pragma omp critical(st_sweep_done)
             {
-                if (rc != ST_OK && (!bad || i < bad_i)) {
-                    bad = 1;
-                    bad_i = i;
-                    first = e;
-                }
                 done++;
                 if (o->progress)
                     o->progress(done, s->n, o->ctx);
@@ -238,10 +237,9 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
         free(sets);
     }
     st_bed_modes_free(free_modes);
-    if (bad) {
+    if (st_first_error_failed(&fe)) {
         st_sweep_free(s);
-        *err = first;
-        return first.code ? first.code : ST_EINVAL;
+        return st_first_error_raise(&fe, err);
     }
     if (o->modes)
         modes(path, o, s);
