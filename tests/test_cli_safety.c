@@ -96,7 +96,8 @@ static int no_temporaries(void)
     return sh("! ls -a | grep -q 'tmp'") == 0;
 }
 
-#define RUN "timeout 60 \"$S\" receptance case.ini --force-at 3 "
+#define RUN_ARGS "receptance case.ini --force-at 3 "
+#define RUN "timeout 60 \"$S\" " RUN_ARGS
 
 static void test_plot_injection(void)
 {
@@ -248,6 +249,28 @@ static void test_limits(void)
                  "message on the step (status %d; 124 = hung)", rc);
 }
 
+/* Under an address-space limit OpenBLAS retried its 128 MB buffer forever
+ * (100 % CPU, never ending): now too small a limit is "out of memory" at
+ * once, and a limit that fits fewer threads runs on fewer. */
+static void test_memory_limit(void)
+{
+    if (sh("(ulimit -v 1048576 && \"$S\" --version) >/dev/null 2>&1") != 0) {
+        st_test_note("the binary does not start under ulimit -v 1 GB "
+                     "(AddressSanitizer's shadow memory): limit probes skipped");
+        return;
+    }
+    int rc = sh("(ulimit -v 131072 && OMP_NUM_THREADS=2 timeout 60 \"$S\" "
+                RUN_ARGS "-o lim.csv 2>err); s=$?; grep -q 'out of memory' "
+                "err || s=100; exit $s");
+    st_test_true(rc > 0 && rc < 100 && !exists("lim.csv"),
+                 "receptance under ulimit -v 128 MB, 2 threads: \"out of "
+                 "memory\" at once (status %d; 124 = hung)", rc);
+    rc = sh("(ulimit -v 393216 && OMP_NUM_THREADS=2 timeout 120 \"$S\" "
+            RUN_ARGS "-o lim.csv 2>err)");
+    st_test_true(rc == 0 && exists("lim.csv"), "receptance under ulimit -v "
+                 "384 MB, 2 threads: runs (status %d; 124 = hung)", rc);
+}
+
 /* `slabtrack help COMMAND` and the project's own records in compare. */
 static void test_reading_right(void)
 {
@@ -308,6 +331,7 @@ int main(void)
     test_signal("INT");
     test_limits();
     test_reading_right();
+    test_memory_limit();
     sh("cd / && rm -rf '%s'", dir);
     return st_test_summary();
 }

@@ -85,8 +85,10 @@ int cli_find_key(const char *param, const st_case_key **key);
 int cli_key_value(const cli_args *a, const char *opt, const st_case_key *key,
                   double *v);
 int cli_int_opt(const cli_args *a, const char *name, int lo, int *v);
-/* --threads P: 1 .. 4 per processor of the machine. */
+/* --threads P: 1 .. 4 per processor of the machine, and at most
+ * cli_thread_cap (> 0: what the address-space limit allows, main.c). */
 int cli_threads_opt(const cli_args *a, int *v);
+extern int cli_thread_cap;
 
 int cmd_receptance(int argc, char **argv);
 int cmd_slab_modes(int argc, char **argv);

@@ -39,6 +39,8 @@ int cli_find_key(const char *param, const st_case_key **key)
     return 0;
 }
 
+int cli_thread_cap;
+
 int cli_threads_opt(const cli_args *a, int *v)
 {
     /* each thread holds its own workspace and the OpenMP runtime its own
@@ -53,6 +55,9 @@ int cli_threads_opt(const cli_args *a, int *v)
         return cli_fail("--threads %d: at most %d (4 per processor: this "
                         "machine has %ld); more threads only cost memory",
                         n, hi, cpus);
+    if (cli_thread_cap > 0 && n > cli_thread_cap)
+        return cli_fail("--threads %d: out of memory: the address-space "
+                        "limit (ulimit -v) allows %d", n, cli_thread_cap);
     *v = n;
     return 0;
 }

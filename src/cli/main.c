@@ -1,6 +1,12 @@
 /* src/cli/main.c — `slabtrack`: one executable, one subcommand per task. */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <omp.h>
 
 #include <gsl/gsl_errno.h>
 
@@ -35,6 +41,50 @@ static const struct {
     {"compare", cmd_compare, "a time-domain record beside the frequency-domain prediction",
      "compare cases/crts3_geotextile.ini --time-domain record.csv -o cmp.csv"},
 };
+
+/* The address space already taken (MB): VmSize of /proc/self/status. */
+static double vm_size_mb(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    char line[256];
+    double kb = 0.0;
+    while (f && fgets(line, sizeof line, f))
+        if (sscanf(line, "VmSize: %lf kB", &kb) == 1)
+            break;
+    if (f)
+        fclose(f);
+    return kb / 1024.0;
+}
+
+/* OpenBLAS takes a 128 MB buffer for every thread that calls it and, when
+ * the address-space limit (ulimit -v) refuses it, retries forever: fit the
+ * OpenMP threads to the limit, or stop with "out of memory" if even one
+ * does not fit.  Measured: 224 MB runs a receptance on one thread, 192 MB
+ * hangs. */
+static int fit_memory_limit(void)
+{
+    struct rlimit rl;
+    if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY)
+        return 0;
+    const double per_thread = 136.0, work = 48.0; /* MB */
+    double limit = (double)rl.rlim_cur / 1048576.0, base = vm_size_mb();
+    int fit = (int)floor((limit - base - work) / per_thread);
+    if (fit < 1) {
+        fprintf(stderr, "slabtrack: out of memory: the address-space limit "
+                "(ulimit -v) of %.0f MB is below the %.0f MB one thread "
+                "needs (OpenBLAS takes a 128 MB buffer per thread); raise "
+                "the limit\n", limit, base + work + per_thread);
+        return 1;
+    }
+    if (fit < omp_get_max_threads()) {
+        fprintf(stderr, "slabtrack: note: the address-space limit (ulimit -v) "
+                "of %.0f MB allows %d thread%s (OpenBLAS takes a 128 MB "
+                "buffer per thread)\n", limit, fit, fit > 1 ? "s" : "");
+        omp_set_num_threads(fit);
+        cli_thread_cap = fit;
+    }
+    return 0;
+}
 
 static int usage(FILE *fp)
 {
@@ -71,8 +121,18 @@ static int run(size_t i, int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* OpenBLAS sizes its buffers for its own thread count when it is
+     * loaded, before main, reading the count from the environment only
+     * then; under a memory limit (ulimit -v, a cgroup) a buffer it cannot
+     * get is retried forever, at 100 % CPU.  One BLAS thread is all we use
+     * (below): say so in the environment and start again. */
+    if (!getenv("OPENBLAS_NUM_THREADS") &&
+        setenv("OPENBLAS_NUM_THREADS", "1", 1) == 0)
+        execv("/proc/self/exe", argv); /* on failure: go on as we are */
     gsl_set_error_handler_off(); /* the library checks every GSL status */
     openblas_set_num_threads(1);
+    if (fit_memory_limit())
+        return 1;
     if (argc < 2)
         return usage(stderr);
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)
