@@ -12,6 +12,9 @@ command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
 # Open MPI: build/slabtrack-mpi (study across ranks); optional for the rest
 command -v mpicc >/dev/null 2>&1 || need="$need openmpi-bin libopenmpi-dev"
+# clang (libFuzzer, `make fuzz`) and its OpenMP runtime
+command -v clang >/dev/null 2>&1 || need="$need clang"
+ls /usr/lib/llvm-*/lib/libomp.so >/dev/null 2>&1 || need="$need libomp-dev"
 [ -z "$need" ] && exit 0
 echo "install-deps: installing$need" >&2
 SUDO=""
