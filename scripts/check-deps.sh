@@ -37,7 +37,13 @@ case $what in test|all)
         $py -c 'import setuptools' 2>/dev/null || add python3-setuptools
         $py -c 'import wheel' 2>/dev/null || add python3-wheel
         $py -c 'import ensurepip, venv' 2>/dev/null || add python3-venv
-    fi ;;
+    fi
+    # Open MPI: build/slabtrack-mpi and the study's mpirun tests
+    command -v mpicc >/dev/null 2>&1 || add "openmpi-bin libopenmpi-dev"
+    # clang (libFuzzer: the fuzz smoke run of make test; make test-tsan) and
+    # its OpenMP runtime
+    command -v clang >/dev/null 2>&1 || add clang
+    ls /usr/lib/llvm-*/lib/libomp.so >/dev/null 2>&1 || add libomp-dev ;;
 esac
 missing=$(echo $missing)
 [ -z "$missing" ] && exit 0

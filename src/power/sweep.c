@@ -16,26 +16,27 @@
 
 #include <omp.h>
 
+#include "first_error.h"
 #include "power_impl.h"
 #include "slabtrack_modal.h"
 
-/* Peak of |F/r| of wheel 1 in the P2 band (Hz), NAN if the grid misses it. */
-static double force_peak(const st_power_spectra *s)
+double st_power_force_peak(const double *f, const double complex *F,
+                           size_t nf, size_t nw)
 {
     double best = -1.0, fpk = NAN;
-    for (size_t i = 0; i < s->nf; i++) {
-        if (s->f[i] < ST_P2_LO_HZ || s->f[i] > ST_P2_HI_HZ)
+    for (size_t i = 0; i < nf; i++) {
+        if (f[i] < ST_P2_LO_HZ || f[i] > ST_P2_HI_HZ)
             continue;
-        double a = cabs(s->F[i * s->nw]);
+        double a = cabs(F[i * nw]);
         if (a > best) {
             best = a;
-            fpk = s->f[i];
+            fpk = f[i];
         }
     }
     return fpk;
 }
 
-static void fill_row(const st_power_spectra *s, st_sweep_row *row)
+void st_power_row_fill(const st_power_spectra *s, st_sweep_row *row)
 {
     double lo = s->f[0], hi = s->f[s->nf - 1];
     st_power_band b;
@@ -55,7 +56,7 @@ static void fill_row(const st_power_spectra *s, st_sweep_row *row)
     row->peak_pt_hz = k < s->nf ? s->f[k] : NAN;
     k = st_power_top_peak(s->bed, s->nf);
     row->peak_bed_hz = k < s->nf ? s->f[k] : NAN;
-    row->fpeak_hz = force_peak(s);
+    row->fpeak_hz = st_power_force_peak(s->f, s->F, s->nf, s->nw);
     row->balance = s->balance;
     row->n_p2 = 1;
     row->p2_hz[0] = row->fpeak_hz;
@@ -85,7 +86,7 @@ int st_power_case_row_bed(const st_case *c, const st_bed_modes *bed,
     if (rc == ST_OK)
         rc = st_power_spectra_compute(t, rough, f, nf, &o, &s, err);
     if (rc == ST_OK)
-        fill_row(s, row);
+        st_power_row_fill(s, row);
     st_power_spectra_free(s);
     st_track_free(t);
     st_roughness_free(rough);
@@ -208,9 +209,9 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
     s->n = o->n_values;
     st_bed_modes *free_modes = reusable_bed(path, o);
     int nt = o->n_threads > 0 ? o->n_threads : omp_get_max_threads();
-    int bad = 0;
-    size_t bad_i = s->n, done = 0;
-    st_error first = {0};
+    size_t done = 0;
+    st_first_error fe;
+    st_first_error_init(&fe);
 #pragma omp parallel num_threads(nt) if (nt > 1)
     {
         const char **sets = malloc((o->n_sets + 1) * sizeof *sets);
@@ -220,16 +221,14 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
             memcpy(sets, o->sets, o->n_sets * sizeof *sets);
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < s->n; i++) {
-            int rc = sets ? one_value(path, o, i, sets, kv, sizeof kv,
-                                      free_modes, &s->row[i], &e)
-                          : ST_ERROR_SET(&e, ST_ENOMEM, "sweep: out of memory");
+            int rc = st_first_error_skip(&fe, i) ? ST_OK
+                     : sets ? one_value(path, o, i, sets, kv, sizeof kv,
+                                        free_modes, &s->row[i], &e)
+                            : ST_ERROR_SET(&e, ST_ENOMEM, "sweep: out of memory");
+            if (rc != ST_OK)
+                st_first_error_set(&fe, i, &e);
 #pragma omp critical(st_sweep_done)
             {
-                if (rc != ST_OK && (!bad || i < bad_i)) {
-                    bad = 1;
-                    bad_i = i;
-                    first = e;
-                }
                 done++;
                 if (o->progress)
                     o->progress(done, s->n, o->ctx);
@@ -238,10 +237,9 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
         free(sets);
     }
     st_bed_modes_free(free_modes);
-    if (bad) {
+    if (st_first_error_failed(&fe)) {
         st_sweep_free(s);
-        *err = first;
-        return first.code ? first.code : ST_EINVAL;
+        return st_first_error_raise(&fe, err);
     }
     if (o->modes)
         modes(path, o, s);
