@@ -29,7 +29,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB := $(BUILD)/libslabtrack.a
 EXE := $(BUILD)/slabtrack
 
-.PHONY: all deps run test test-asan bench clean fuzz fuzz-build
+.PHONY: all deps run test test-asan test-tsan bench clean fuzz fuzz-build
 all: $(EXE) $(LIB)
 
 deps:
@@ -82,6 +82,13 @@ bench: deps
 	$(MAKE) all $(BENCH_BIN)
 	sh bench/run_bench.sh $(BUILD)
 
+# ThreadSanitizer with LLVM's OpenMP runtime and its Archer tool on the
+# moving formulation, the sweep and the coupling map (tests/tsan/run.sh).
+test-tsan: deps
+	$(MAKE) BUILD=build-tsan CC=clang OPT=-O1 CX_LIMITED= \
+	  SAN="-fsanitize=thread -fno-omit-frame-pointer" build-tsan/slabtrack
+	sh tests/tsan/run.sh
+
 # libFuzzer harnesses of the readers (tests/fuzz/): the library built by
 # clang with coverage, ASan and UBSan; `make fuzz FUZZ_TIME=s` runs each.
 FUZZ_TIME ?= 60
@@ -102,6 +109,6 @@ fuzz: deps
 	sh tests/fuzz/run.sh $(FUZZ_TIME)
 
 clean:
-	rm -rf build build-asan build-fuzz
+	rm -rf build build-asan build-fuzz build-tsan
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -345,7 +345,11 @@ int cli_gnuplot(const char *plot_path, const char *script_body)
             fprintf(gp, "set terminal svg size 1000,700 dynamic font 'Helvetica,13'\n");
         else
             fprintf(gp, "set terminal pngcairo size 1200,800 font 'Helvetica,12'\n");
-        fprintf(gp, "set output '%s'\n%s\nunset output\n", fig, script_body);
+        /* x axes end at the data (autoscale would round a log axis up to
+         * the next decade: 10 kHz for data to 2 kHz); a script's own
+         * xrange still rules */
+        fprintf(gp, "set output '%s'\nset autoscale xfix\n%s\nunset output\n",
+                fig, script_body);
         if (pclose(gp) != 0)
             rc = cli_fail("--plot %s: gnuplot failed (is gnuplot installed? "
                           "`make deps` installs it)", plot_path);
