@@ -39,7 +39,7 @@ SOLIB  := $(BUILD)/libslabtrack.so.$(VERSION)
 EXE    := $(BUILD)/slabtrack
 
 .PHONY: all deps check-build check-run check-test run test test-asan bench \
-        install uninstall clean fuzz fuzz-build
+        test-tsan install uninstall clean fuzz fuzz-build
 all: $(EXE) $(LIB) $(SOLIB)
 
 # With mpicc: build/slabtrack-mpi, the same CLI with `study` dealing its
@@ -154,6 +154,13 @@ uninstall:
 	    $(DESTDIR)$(MANDIR)/man1/slabtrack.1 \
 	    $(addprefix $(DESTDIR)$(INCLUDEDIR)/,$(notdir $(HEADERS)))
 
+# ThreadSanitizer with LLVM's OpenMP runtime and its Archer tool on the
+# moving formulation, the sweep and the coupling map (tests/tsan/run.sh).
+test-tsan: check-test
+	$(MAKE) BUILD=build-tsan CC=clang OPT=-O1 CX_LIMITED= \
+	  SAN="-fsanitize=thread -fno-omit-frame-pointer" build-tsan/slabtrack
+	sh tests/tsan/run.sh
+
 # libFuzzer harnesses of the readers (tests/fuzz/): the library built by
 # clang with coverage, ASan and UBSan; `make fuzz FUZZ_TIME=s` runs each.
 FUZZ_TIME ?= 60
@@ -174,6 +181,6 @@ fuzz:
 	sh tests/fuzz/run.sh $(FUZZ_TIME)
 
 clean:
-	rm -rf build build-asan build-fuzz
+	rm -rf build build-asan build-fuzz build-tsan
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
