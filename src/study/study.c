@@ -25,8 +25,6 @@
 #include "../case/case_impl.h"
 #include "../power/power_impl.h"
 
-void openblas_set_num_threads(int num_threads);
-int openblas_get_num_threads(void);
 
 struct st_study {
     st_case c;
@@ -379,8 +377,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
             ST_ERROR(err, ST_EINVAL, "design %zu: %s", i + 1, e.msg);
     }
     int nt = s->o.n_threads > 0 ? s->o.n_threads : omp_get_max_threads();
-    int blas = openblas_get_num_threads();
-    openblas_set_num_threads(1);
+    /* BLAS threads are the caller's (docs/LIBRARY.md) */
     int bad = 0, stop = 0;
     size_t bad_i = n_designs;
     st_error first = {0};
@@ -405,7 +402,6 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
             }
         }
     }
-    openblas_set_num_threads(blas);
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",
                  bad_i + 1, first.msg);
