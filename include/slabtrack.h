@@ -466,6 +466,9 @@ typedef struct {
                         * moving-load Green's function); 0: exact */
     double kappa_max;  /* Doppler integral over |κ| ≤ kappa_max (rad/m);
                         * 0: ST_DOPPLER_KAPPA_MAX */
+    int reference;     /* 1: the slower path of before issue 10 (square
+                        * groups of point receptances, the full κ lattice),
+                        * kept as the regression guard's reference */
 } st_moving_opts;
 
 #define ST_DOPPLER_KAPPA_MAX 12.0

@@ -39,6 +39,19 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                           size_t n_resp, st_rec_ws *ws, double complex *p,
                           double complex *scratch, st_error *err);
 
+/* src/receptance/receptance_eval.c: n_fans fans, each one force force[g]
+ * and its n_resp responses resp[g n_resp + i]: alpha[g n_resp + i] is the
+ * deflection at resp[g n_resp + i] per unit force at force[g] (loading as
+ * st_receptance_eval).  Workspace: st_rec_ws_alloc_groups(t, n_resp,
+ * n_fans) or larger.  The moving formulation's receptance harmonics need
+ * one fan per position over the period (one force, the wheel
+ * separations), where square groups would repeat every pair. */
+int st_receptance_eval_fans(const st_track *t, double f_hz,
+                            st_loading loading, const st_point *force,
+                            const st_point *resp, size_t n_resp,
+                            size_t n_fans, st_rec_ws *ws,
+                            double complex *alpha, st_error *err);
+
 /* src/receptance/power_flow.c: Re Σ f_s* iω u_s of a cell = Re(u_rᴴ M u_r)
  * for the rail deflections u_r at its fasteners (rail-major, *n values;
  * M is *n × *n, at most 2048 entries), symmetric loading, one rail side. */

@@ -37,6 +37,16 @@ struct st_moving {
     double complex *aw;   /* ni × nw², A_W at +(i+½)δ */
     double complex *F;    /* nk × (2N+1) × nw */
     double *s;            /* wheel offsets behind the leading wheel */
+    /* the receptance between wheels i, j depends on x_lo = min(x_i, x_j)
+     * and the separation |x_i − x_j| only (reciprocity), so the sweep
+     * samples one force and the nu distinct separations per position */
+    size_t nu;            /* distinct separations ≥ 0 */
+    double *sep;          /* nu of them */
+    int *pair;            /* nw²: separation of pair (i, j) */
+    double complex *ph;   /* (4N+1) × nw²: e^{i2πm(x_lo − η0)/L} */
+    double eta0;          /* the sample grid η0 + qL/n_xi */
+    int reference;        /* opts.reference: square groups of every pair */
+    double *x0;           /* the wheels at t = 0 */
 };
 
 static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
@@ -64,30 +74,124 @@ static void aw_at(const st_moving *m, long i, double complex *out)
         out[q] = i >= 0 ? src[q] : conj(src[q]);
 }
 
+/* The wheels' separations: m->sep, m->pair and the phases m->ph of the
+ * shift from the sample grid η0 + qL/n_xi to each pair's lower wheel:
+ *     a^{ij}_m = e^{i2πm(x_lo − η0)/L} ĝ_m(|x_i − x_j|),
+ * ĝ_m the coefficients of g(η, s) = α(η + s, η) sampled on the grid (a
+ * shift of the samples, so the two differ by the aliasing of both). */
+static int separations(st_moving *m, const double *x0, double L,
+                       st_error *err)
+{
+    size_t nw = m->nw, n2 = nw * nw, nmm = nm(m);
+    m->sep = malloc(n2 * sizeof *m->sep);
+    m->pair = malloc(n2 * sizeof *m->pair);
+    m->ph = malloc(nmm * n2 * sizeof *m->ph);
+    if (!m->sep || !m->pair || !m->ph)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    m->eta0 = x0[0];
+    m->x0 = malloc(nw * sizeof *m->x0);
+    if (!m->x0)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    memcpy(m->x0, x0, nw * sizeof *x0);
+    m->nu = 0;
+    for (size_t j = 0; j < nw; j++)
+        for (size_t i = 0; i < nw; i++) {
+            double sv = fabs(x0[i] - x0[j]), lo = fmin(x0[i], x0[j]);
+            size_t u = 0;
+            while (u < m->nu && fabs(m->sep[u] - sv) > 1e-9 * L)
+                u++;
+            if (u == m->nu)
+                m->sep[m->nu++] = sv;
+            m->pair[i + j * nw] = (int)u;
+            for (int mm = -2 * m->N; mm <= 2 * m->N; mm++)
+                m->ph[(size_t)(mm + 2 * m->N) * n2 + i + j * nw] =
+                    cexp(I * 2.0 * M_PI * mm * (lo - m->eta0) / L);
+        }
+    return ST_OK;
+}
+
+/* The reference path (opts.reference): the receptance matrix between the
+ * wheels x0[j] + Lq/n_xi as square groups, every pair sampled. */
+static int coefficients_groups(const st_track *t, const st_moving *m,
+                               double f_hz, st_rec_ws *ws, st_point *pts,
+                               double complex *al, double complex *ft,
+                               double complex *coef, st_error *err)
+{
+    size_t nw = m->nw, n2 = nw * nw, nx = (size_t)m->n_xi;
+    double L = st_case_period(st_track_case(t));
+    for (size_t q = 0; q < nx; q++)
+        for (size_t j = 0; j < nw; j++)
+            pts[q * nw + j] =
+                (st_point){m->x0[j] + L * (double)q / (double)nx, ST_RAIL_LEFT};
+    int rc = st_receptance_eval_groups(t, f_hz, ST_LOAD_SYMMETRIC, pts, nw, nx,
+                                       ws, al, err);
+    if (rc != ST_OK)
+        return rc;
+    fftw_complex *in = fftw_alloc_complex(nx), *out = fftw_alloc_complex(nx);
+    fftw_plan p = NULL;
+    if (in && out) {
+        int n = (int)nx;
+#pragma omp critical(st_fftw_planner)
+        p = fftw_plan_dft_1d(n, in, out, FFTW_FORWARD, FFTW_ESTIMATE);
+    }
+    if (!p) {
+        fftw_free(in), fftw_free(out);
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    }
+    for (size_t z = 0; z < n2; z++) {
+        for (size_t q = 0; q < nx; q++)
+            memcpy(&in[q], &al[q * n2 + z], sizeof in[q]);
+        fftw_execute(p);
+        for (int mm = -2 * m->N; mm <= 2 * m->N; mm++) {
+            size_t row = (size_t)(((mm % m->n_xi) + m->n_xi) % m->n_xi);
+            memcpy(&coef[(size_t)(mm + 2 * m->N) * n2 + z], &out[row],
+                   sizeof out[row]);
+            coef[(size_t)(mm + 2 * m->N) * n2 + z] /= (double)nx;
+        }
+    }
+#pragma omp critical(st_fftw_planner)
+    fftw_destroy_plan(p);
+    fftw_free(in), fftw_free(out);
+    (void)ft;
+    return ST_OK;
+}
+
 /* Fourier coefficients over ξ of the receptance matrix between the wheels
- * at f_hz, into coef (nm × nw²), and the vehicle receptance into aw. */
+ * at f_hz, into coef (nm × nw²), and the vehicle receptance into aw: one
+ * fan (a force at η_q, responses at η_q + s_u) per position. */
 static int coefficients(const st_track *t, const st_moving *m, double f_hz,
-                        const double *x0, st_rec_ws *ws, st_vehicle *veh,
-                        st_point *pts, double complex *al, double complex *ft,
+                        st_rec_ws *ws, st_vehicle *veh, st_point *pts,
+                        double complex *al, double complex *ft,
                         const fftw_plan plan, double complex *coef,
                         double complex *aw, st_error *err)
 {
-    size_t nw = m->nw, n2 = nw * nw;
+    size_t n2 = m->nw * m->nw, nu = m->nu, nx = (size_t)m->n_xi;
     double L = st_case_period(st_track_case(t));
-    for (int q = 0; q < m->n_xi; q++)
-        for (size_t j = 0; j < nw; j++)
-            pts[(size_t)q * nw + j] =
-                (st_point){x0[j] + L * q / m->n_xi, ST_RAIL_LEFT};
-    int rc = st_receptance_eval_groups(t, f_hz, ST_LOAD_SYMMETRIC, pts, nw,
-                                       (size_t)m->n_xi, ws, al, err);
+    if (m->reference) {
+        int rc = coefficients_groups(t, m, f_hz, ws, pts, al, ft, coef, err);
+        if (rc != ST_OK)
+            return rc;
+        return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
+    }
+    st_point *force = pts, *resp = pts + nx;
+    for (size_t q = 0; q < nx; q++) {
+        double eta = m->eta0 + L * (double)q / (double)nx;
+        force[q] = (st_point){eta, ST_RAIL_LEFT};
+        for (size_t u = 0; u < nu; u++)
+            resp[q * nu + u] = (st_point){eta + m->sep[u], ST_RAIL_LEFT};
+    }
+    int rc = st_receptance_eval_fans(t, f_hz, ST_LOAD_SYMMETRIC, force, resp,
+                                     nu, nx, ws, al, err);
     if (rc != ST_OK)
         return rc;
     fftw_execute_dft(plan, (fftw_complex *)al, (fftw_complex *)ft);
     for (int mm = -2 * m->N; mm <= 2 * m->N; mm++) {
-        int row = ((mm % m->n_xi) + m->n_xi) % m->n_xi;
+        size_t row = (size_t)(((mm % m->n_xi) + m->n_xi) % m->n_xi);
+        const double complex *g = ft + row * nu;
+        const double complex *ph = m->ph + (size_t)(mm + 2 * m->N) * n2;
+        double complex *dst = coef + (size_t)(mm + 2 * m->N) * n2;
         for (size_t q = 0; q < n2; q++)
-            coef[(size_t)(mm + 2 * m->N) * n2 + q] =
-                ft[(size_t)row * n2 + q] / m->n_xi;
+            dst[q] = ph[q] * g[m->pair[q]] / (double)nx;
     }
     return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
 }
@@ -171,10 +275,12 @@ static void sweep_free(sweep_ws *w)
 static int sweep_alloc(const st_track *t, const st_moving *m, sweep_ws *w,
                        int with_vehicle, st_error *err)
 {
-    size_t nw = m->nw, n = (size_t)m->n_xi * nw * nw;
+    size_t nx = (size_t)m->n_xi, nw = m->nw;
+    size_t n = m->reference ? nx * nw * nw : nx * m->nu;
     memset(w, 0, sizeof *w);
-    w->ws = st_rec_ws_alloc_groups(t, nw, (size_t)m->n_xi);
-    w->pts = malloc((size_t)m->n_xi * nw * sizeof *w->pts);
+    w->ws = m->reference ? st_rec_ws_alloc_groups(t, nw, nx)
+                         : st_rec_ws_alloc_groups(t, m->nu, nx);
+    w->pts = malloc(nx * (m->reference ? nw : 1 + m->nu) * sizeof *w->pts);
     w->al = fftw_malloc(n * sizeof *w->al);
     w->ft = fftw_malloc(n * sizeof *w->ft);
     int rc = (w->ws && w->pts && w->al && w->ft) ? ST_OK
@@ -187,18 +293,17 @@ static int sweep_alloc(const st_track *t, const st_moving *m, sweep_ws *w,
 static fftw_plan make_plan(const st_moving *m, double complex *in,
                            double complex *out)
 {
-    int n = m->n_xi, n2 = (int)(m->nw * m->nw);
+    int n = m->n_xi, nu = (int)m->nu;
     fftw_plan p;
 #pragma omp critical(st_fftw_planner)
-    p = fftw_plan_many_dft(1, &n, n2, (fftw_complex *)in, NULL, n2, 1,
-                           (fftw_complex *)out, NULL, n2, 1, FFTW_FORWARD,
+    p = fftw_plan_many_dft(1, &n, nu, (fftw_complex *)in, NULL, nu, 1,
+                           (fftw_complex *)out, NULL, nu, 1, FFTW_FORWARD,
                            FFTW_ESTIMATE);
     return p;
 }
 
 /* Fill m->coef and m->aw at (i + ½) δ, i < m->ni, in parallel. */
-static int sweep(const st_track *t, st_moving *m, const double *x0,
-                 st_error *err)
+static int sweep(const st_track *t, st_moving *m, st_error *err)
 {
     int bad = 0;
     st_error first = {0};
@@ -216,7 +321,7 @@ static int sweep(const st_track *t, st_moving *m, const double *x0,
             if (rc != ST_OK || bad)
                 continue;
             double f = ((double)i + 0.5) * m->delta;
-            rc = coefficients(t, m, f, x0, w.ws, w.veh, w.pts, w.al, w.ft, plan,
+            rc = coefficients(t, m, f, w.ws, w.veh, w.pts, w.al, w.ft, plan,
                               m->coef + i * nm(m) * n2, m->aw + i * n2, &e);
         }
         if (rc != ST_OK) {
@@ -305,6 +410,7 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
     }
     m->nw = st_vehicle_n_wheels(veh);
     m->N = o->harmonics;
+    m->reference = o->reference;
     m->n_xi = n_xi;
     m->speed = c->vehicle.speed;
     m->fL = m->speed / st_case_period(c);
@@ -333,7 +439,9 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
     for (size_t j = 0; j < m->nw; j++)
         x0[j] = c->vehicle.wheel_x - m->s[j];
     st_vehicle_free(veh);
-    rc = sweep(t, m, x0, err);
+    rc = separations(m, x0, st_case_period(c), err);
+    if (rc == ST_OK)
+        rc = sweep(t, m, err);
     if (rc == ST_OK && !o->quasi_static)
         rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N,
                                 o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
@@ -356,6 +464,7 @@ void st_moving_free(st_moving *m)
     if (!m)
         return;
     free(m->coef), free(m->aw), free(m->F), free(m->s);
+    free(m->sep), free(m->pair), free(m->ph), free(m->x0);
     free(m);
 }
 
@@ -454,6 +563,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
         return rc;
     m.nw = st_vehicle_n_wheels(veh);
     m.N = o->harmonics;
+    m.reference = o->reference;
     m.n_xi = n_xi;
     m.speed = c->vehicle.speed;
     m.fL = m.speed / st_case_period(c);
@@ -467,17 +577,23 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
     double complex *H = malloc(S * S * sizeof *H);
     double complex *blk = malloc(n2 * sizeof *blk);
     int *piv = malloc(S * sizeof *piv);
-    sweep_ws w;
-    rc = sweep_alloc(t, &m, &w, 0, err);
-    fftw_plan plan = rc == ST_OK ? make_plan(&m, w.al, w.ft) : NULL;
-    if (rc == ST_OK && (!x0 || !coef || !aw || !H || !blk || !piv || !plan))
-        rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of memory");
+    sweep_ws w = {0};
     const double *s = st_vehicle_wheel_offsets(veh);
+    if (!x0 || !coef || !aw || !H || !blk || !piv)
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of memory");
     for (size_t j = 0; rc == ST_OK && j < nw; j++)
         x0[j] = c->vehicle.wheel_x - s[j];
+    if (rc == ST_OK)
+        rc = separations(&m, x0, st_case_period(c), err);
+    if (rc == ST_OK)
+        rc = sweep_alloc(t, &m, &w, 0, err);
+    fftw_plan plan = rc == ST_OK ? make_plan(&m, w.al, w.ft) : NULL;
+    if (rc == ST_OK && !plan)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "parametric excitation: FFTW could "
+                          "not plan a transform of %d points", m.n_xi);
     for (size_t q = 0; rc == ST_OK && q < ncf; q++) {
         double f = q == 0 ? FREQ_STATIC_REL * m.fL : (double)q * m.fL;
-        rc = coefficients(t, &m, f, x0, w.ws, NULL, w.pts, w.al, w.ft, plan,
+        rc = coefficients(t, &m, f, w.ws, NULL, w.pts, w.al, w.ft, plan,
                           coef + q * nm(&m) * n2, NULL, err);
         if (rc == ST_OK && q > 0)
             rc = st_vehicle_receptance(veh, f, aw + q * n2, err);
@@ -563,6 +679,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
     }
     sweep_free(&w);
     free(x0), free(coef), free(aw), free(H), free(blk), free(piv), free(rhs);
+    free(m.sep), free(m.pair), free(m.ph), free(m.x0);
     st_vehicle_free(veh);
     return rc;
 }

@@ -496,3 +496,22 @@ int st_receptance_eval_groups(const st_track *t, double f_hz,
         rc = responses(t, omega, loading, pts, pts, nt, n, n, ws, alpha, err);
     return rc;
 }
+
+int st_receptance_eval_fans(const st_track *t, double f_hz,
+                            st_loading loading, const st_point *force,
+                            const st_point *resp, size_t n_resp,
+                            size_t n_fans, st_rec_ws *ws,
+                            double complex *alpha, st_error *err)
+{
+    double omega = 2.0 * M_PI * f_hz;
+    size_t nr = n_resp * n_fans;
+    int rc = st_rec_begin(t, f_hz, n_fans, nr, ws, err);
+    if (rc == ST_OK)
+        rc = st_rec_prepare_points(t, omega, force, n_fans, resp, nr, ws, err);
+    if (rc == ST_OK)
+        rc = st_rec_prepare_lines(t, omega, loading, ws, err);
+    if (rc == ST_OK)
+        rc = responses(t, omega, loading, force, resp, n_fans, 1, n_resp, ws,
+                       alpha, err);
+    return rc;
+}

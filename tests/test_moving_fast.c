@@ -1,0 +1,98 @@
+/* tests/test_moving_fast.c — regression guard of the moving formulation's
+ * fast path (issue 10): the receptance harmonics from one force per
+ * position and the wheels' separations, the κ lattice thinned to its
+ * ring, against the path before (square groups of every wheel pair, the
+ * full lattice; st_moving_opts.reference), on the rigid, beam and plate
+ * beds at 300 and 100 km/h: the force PSD of every wheel within 0.01 dB in
+ * every one-third octave 20–200 Hz.  A guard only: the independent checks
+ * of the formulation (the smeared track's closed form, the time domain)
+ * are in test_moving.c and test_timedomain.c. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "slabtrack.h"
+#include "st_test.h"
+
+#define FMAX 250.0
+#define DF 2.0
+
+/* The largest |ΔL| (dB) over bands and wheels, fast against reference. */
+static double worst_db(const st_moving *a, const st_moving *b, double *at)
+{
+    size_t nk = st_moving_n_freq(a), nw = st_moving_n_wheels(a);
+    double *sr = malloc(nk * sizeof *sr), *f = malloc(nk * sizeof *f);
+    double *pa = malloc(nk * nw * sizeof *pa), *pb = malloc(nk * nw * sizeof *pb);
+    double *ca = malloc(nk * sizeof *ca), *cb = malloc(nk * sizeof *cb);
+    double worst = 0.0;
+    for (size_t k = 0; k < nk; k++) {
+        f[k] = st_moving_freq(a, k);
+        sr[k] = 1.0;
+    }
+    st_moving_psd(a, sr, pa);
+    st_moving_psd(b, sr, pb);
+    for (size_t j = 0; j < nw; j++) {
+        for (size_t k = 0; k < nk; k++) {
+            ca[k] = pa[k * nw + j];
+            cb[k] = pb[k * nw + j];
+        }
+        for (int band = -17; band <= -7; band++) { /* 20 Hz … 200 Hz */
+            double fc = st_third_octave_centre(band);
+            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
+            double ea = st_band_integral(f, ca, nk, lo, hi);
+            double eb = st_band_integral(f, cb, nk, lo, hi);
+            double d = fabs(10.0 * log10(ea / eb));
+            if (!(d <= worst)) {
+                worst = d;
+                *at = fc;
+            }
+        }
+    }
+    free(sr), free(f), free(pa), free(pb), free(ca), free(cb);
+    return worst;
+}
+
+static void guard(st_bed_model bed, const char *name, double kmh)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = bed;
+    c.vehicle.speed = kmh / 3.6;
+    c.solver.fmax = FMAX + 11.0 * c.vehicle.speed / st_case_period(&c);
+    st_track *t;
+    st_error e;
+    if (st_track_alloc(&c, &t, &e) != ST_OK) {
+        st_test_true(0, "%s track: %s", name, e.msg);
+        return;
+    }
+    st_moving *m[2] = {NULL, NULL};
+    for (int r = 0; r < 2; r++) {
+        st_moving_opts o = {.harmonics = 10, .reference = r};
+        if (st_moving_solve(t, &o, FMAX, DF, &m[r], &e) != ST_OK) {
+            st_test_true(0, "%s, %g km/h, %s path: %s", name, kmh,
+                         r ? "reference" : "fast", e.msg);
+            st_moving_free(m[0]);
+            st_track_free(t);
+            return;
+        }
+    }
+    double at = 0.0, w = worst_db(m[0], m[1], &at);
+    st_test_le(w, 0.01, "%s bed, %g km/h, 8 wheels: moving force PSD, fast "
+               "path vs the path before issue 10, worst |dL| over the "
+               "one-third octaves 20-200 Hz and the wheels, dB (at %g Hz)",
+               name, kmh, at);
+    st_moving_free(m[0]);
+    st_moving_free(m[1]);
+    st_track_free(t);
+}
+
+int main(void)
+{
+    static const double speeds[2] = {300.0, 100.0};
+    for (int s = 0; s < 2; s++) {
+        guard(ST_BED_RIGID, "rigid", speeds[s]);
+        guard(ST_BED_BEAM, "beam", speeds[s]);
+        guard(ST_BED_PLATE, "plate", speeds[s]);
+    }
+    return st_test_summary();
+}
