@@ -129,10 +129,15 @@ static int moving_child(const run_spec *r, double t_stat)
     return 0;
 }
 
-/* bench_force [N]: only the first N moving runs (all by default). */
+/* bench_force [N | =K]: only the first N moving runs, or only run K (all
+ * by default). */
 int main(int argc, char **argv)
 {
-    size_t n_runs = argc > 1 ? (size_t)atoi(argv[1]) : (size_t)-1;
+    size_t n_runs = (size_t)-1, only = (size_t)-1;
+    if (argc > 1 && argv[1][0] == '=')
+        only = (size_t)atoi(argv[1] + 1);
+    else if (argc > 1)
+        n_runs = (size_t)atoi(argv[1]);
     st_case c;
     st_case_reference(&c);
     c.solver.fmax = 2000.0 + 11 * c.vehicle.speed / st_case_period(&c);
@@ -177,6 +182,8 @@ int main(int argc, char **argv)
          0, 1},
     };
     for (size_t k = 0; k < sizeof runs / sizeof runs[0] && k < n_runs; k++) {
+        if (only != (size_t)-1 && k != only)
+            continue;
         fflush(stdout);
         if (moving_child(&runs[k], best_cpu) != 0) {
             fprintf(stderr, "bench: %s failed\n", runs[k].what);

@@ -480,6 +480,13 @@ typedef struct st_moving st_moving;
 
 int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                     double df, st_moving **out, st_error *err);
+/* The solver.fmax a track needs for the case's moving formulation up to
+ * fmax (its solver.harmonics, .doppler, .kappa_max): the highest sideband
+ * fmax + N f_L (one f_L spare), the parametric excitation's 2N f_L, and,
+ * with the moving-load Green's function, its lattice rows v κ_max / 2π
+ * above them.  st_moving_solve and st_moving_parametric refuse, before
+ * computing, a track built for less. */
+double st_moving_track_fmax(const st_case *c, double fmax);
 void st_moving_free(st_moving *m);
 size_t st_moving_n_freq(const st_moving *m);
 size_t st_moving_n_wheels(const st_moving *m);

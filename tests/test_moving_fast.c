@@ -4,7 +4,8 @@
  * ring, against the path before (square groups of every wheel pair, the
  * full lattice; st_moving_opts.reference), on the rigid, beam and plate
  * beds at 300 and 100 km/h: the force PSD of every wheel within 0.01 dB in
- * every one-third octave 20–200 Hz.  A guard only: the independent checks
+ * every one-third octave 20–200 Hz; and on a grid of 0.5 Hz (20–50 Hz),
+ * where the fast path thins the κ lattice.  A guard only: the independent checks
  * of the formulation (the smeared track's closed form, the time domain)
  * are in test_moving.c and test_timedomain.c. */
 #include <math.h>
@@ -18,7 +19,8 @@
 #define DF 2.0
 
 /* The largest |ΔL| (dB) over bands and wheels, fast against reference. */
-static double worst_db(const st_moving *a, const st_moving *b, double *at)
+static double worst_db(const st_moving *a, const st_moving *b, int band_hi,
+                       double *at)
 {
     size_t nk = st_moving_n_freq(a), nw = st_moving_n_wheels(a);
     double *sr = malloc(nk * sizeof *sr), *f = malloc(nk * sizeof *f);
@@ -36,7 +38,7 @@ static double worst_db(const st_moving *a, const st_moving *b, double *at)
             ca[k] = pa[k * nw + j];
             cb[k] = pb[k * nw + j];
         }
-        for (int band = -17; band <= -7; band++) { /* 20 Hz … 200 Hz */
+        for (int band = -17; band <= band_hi; band++) { /* from 20 Hz */
             double fc = st_third_octave_centre(band);
             double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
             double ea = st_band_integral(f, ca, nk, lo, hi);
@@ -52,13 +54,14 @@ static double worst_db(const st_moving *a, const st_moving *b, double *at)
     return worst;
 }
 
-static void guard(st_bed_model bed, const char *name, double kmh)
+static void guard(st_bed_model bed, const char *name, double kmh,
+                  double fmax_out, double df, int band_hi)
 {
     st_case c;
     st_case_reference(&c);
     c.slab.model = bed;
     c.vehicle.speed = kmh / 3.6;
-    c.solver.fmax = FMAX + 11.0 * c.vehicle.speed / st_case_period(&c);
+    c.solver.fmax = fmax_out + 11.0 * c.vehicle.speed / st_case_period(&c);
     st_track *t;
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {
@@ -68,7 +71,7 @@ static void guard(st_bed_model bed, const char *name, double kmh)
     st_moving *m[2] = {NULL, NULL};
     for (int r = 0; r < 2; r++) {
         st_moving_opts o = {.harmonics = 10, .reference = r};
-        if (st_moving_solve(t, &o, FMAX, DF, &m[r], &e) != ST_OK) {
+        if (st_moving_solve(t, &o, fmax_out, df, &m[r], &e) != ST_OK) {
             st_test_true(0, "%s, %g km/h, %s path: %s", name, kmh,
                          r ? "reference" : "fast", e.msg);
             st_moving_free(m[0]);
@@ -76,11 +79,11 @@ static void guard(st_bed_model bed, const char *name, double kmh)
             return;
         }
     }
-    double at = 0.0, w = worst_db(m[0], m[1], &at);
-    st_test_le(w, 0.01, "%s bed, %g km/h, 8 wheels: moving force PSD, fast "
-               "path vs the path before issue 10, worst |dL| over the "
-               "one-third octaves 20-200 Hz and the wheels, dB (at %g Hz)",
-               name, kmh, at);
+    double at = 0.0, w = worst_db(m[0], m[1], band_hi, &at);
+    st_test_le(w, 0.01, "%s bed, %g km/h, 8 wheels, df %g Hz: moving force "
+               "PSD, fast path vs the path before issue 10, worst |dL| over "
+               "the one-third octaves 20-%.0f Hz and the wheels, dB (at %g "
+               "Hz)", name, kmh, df, st_third_octave_centre(band_hi), at);
     st_moving_free(m[0]);
     st_moving_free(m[1]);
     st_track_free(t);
@@ -89,10 +92,12 @@ static void guard(st_bed_model bed, const char *name, double kmh)
 int main(void)
 {
     static const double speeds[2] = {300.0, 100.0};
-    for (int s = 0; s < 2; s++) {
-        guard(ST_BED_RIGID, "rigid", speeds[s]);
-        guard(ST_BED_BEAM, "beam", speeds[s]);
-        guard(ST_BED_PLATE, "plate", speeds[s]);
+    for (int s = 0; s < 2; s++) { /* bands to 200 Hz */
+        guard(ST_BED_RIGID, "rigid", speeds[s], FMAX, DF, -7);
+        guard(ST_BED_BEAM, "beam", speeds[s], FMAX, DF, -7);
+        guard(ST_BED_PLATE, "plate", speeds[s], FMAX, DF, -7);
     }
+    /* a fine grid: the lattice's ring (about 27 units) thinned to 13 */
+    guard(ST_BED_PLATE, "plate", 300.0, 60.0, 0.5, -13);
     return st_test_summary();
 }

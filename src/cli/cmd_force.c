@@ -495,9 +495,8 @@ int cmd_force(int argc, char **argv)
     if (cli_freq_grid(&c, &g))
         return 1;
     if (moving) {
-        /* the track must reach the highest sideband */
-        double fL = c.vehicle.speed / st_case_period(&c);
-        c.solver.fmax = g.f[g.n - 1] + (c.solver.harmonics + 1) * fL;
+        /* the track must reach every frequency the formulation uses */
+        c.solver.fmax = st_moving_track_fmax(&c, g.f[g.n - 1]);
     }
     st_error err;
     st_roughness *rough = NULL;

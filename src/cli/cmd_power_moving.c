@@ -30,10 +30,9 @@ static void mp_free(moving_power *p)
 static int compute(const st_case *c0, const cli_freqs *g, moving_power *p)
 {
     st_case c = *c0;
-    double fL = c.vehicle.speed / st_case_period(&c);
     double fmin = g->f[0], fmax = g->f[g->n - 1];
     double df = g->n > 1 ? (fmax - fmin) / (double)(g->n - 1) : 1.0;
-    c.solver.fmax = fmax + (c.solver.harmonics + 1) * fL; /* the sidebands */
+    c.solver.fmax = st_moving_track_fmax(&c, fmax); /* every frequency used */
     st_error e;
     st_roughness *rough = NULL;
     st_track *t = NULL;

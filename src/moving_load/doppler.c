@@ -49,6 +49,7 @@ typedef struct {
     const double *x0;
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
+    long sk;            /* lattice rows per κ step (the ring thinned) */
     double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
     size_t nu;          /* distinct wheel separations X_a − X_b */
     int *pair;          /* nw²: the separation of pair (a, b) */
@@ -92,8 +93,8 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
     w->cm = malloc(CHUNK * nk * nmh(d) * sizeof *w->cm);
-    w->buf = malloc((CHUNK + 2 * (size_t)d->Q) * nmh(d) * d->nu *
-                    sizeof *w->buf);
+    w->buf = malloc((CHUNK + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
+                    d->nu * sizeof *w->buf);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
         !w->phase)
         return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: out of memory");
@@ -103,7 +104,8 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
                                  n, (fftw_complex *)w->ft, NULL, 1, n,
                                  FFTW_FORWARD, FFTW_ESTIMATE);
     if (!w->plan)
-        return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: no FFTW plan");
+        return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
+                            "not plan a transform of %d points", n);
     for (int q = 0; q < n; q++)
         w->pts[q] = (st_point){d->period * q / n, ST_RAIL_LEFT};
     for (int q = -d->Q; q <= d->Q; q++)
@@ -167,15 +169,15 @@ static void row_terms(const dop *d, size_t i, const double complex *c,
         /* the row's mirror at −ω_i is row −i−1 (grid (i + ½)δ) or −i (grid
          * iδ, where row 0 is its own mirror): its κ is −κ_q, and it is the
          * moving term of Ω_k, k = mirror + q */
-        long km = -(long)i - half + q;
+        long km = -(long)i - half + q * d->sk;
         if ((half || i > 0) && km >= 0 && km < (long)d->ni)
             add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm, 1.0, 1);
     }
     if (i >= d->ni)
         return;
     /* quasi-stationary term of Ω_i at κ_q, where its moving partner (row
-     * i + q) lies in the band: q < n_rows − i */
-    long nq = (long)d->n_rows - (long)i + d->Q;
+     * i + q sk) lies in the band: q sk < n_rows − i */
+    long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
     if (nq > 2 * d->Q + 1)
         nq = 2 * d->Q + 1;
     if (nq <= 0)
@@ -187,37 +189,45 @@ static void row_terms(const dop *d, size_t i, const double complex *c,
 }
 
 /* Moving terms of the chunk's rows [i0, i1) (their p_m in cm, nk × nm
- * each): Ω_k receives row i at κ_q, q = i − k.  Target by target, so that
- * each Ω's block stays in cache while its ≤ CHUNK terms are added. */
+ * each): Ω_k receives row i at κ_q, q = i − k.  Per target one matrix
+ * product, (nu × n)(n × nm) over its n ≤ CHUNK terms: consecutive rows
+ * i hold their column q = i − k at the constant stride (nk + 1) nm, and
+ * the factors e^{−iκ_q Δ_u} of consecutive q are contiguous. */
+static long floor_div(long a, long b)
+{
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
 static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
                                const double complex *cm, double complex *buf,
                                long k0)
 {
     size_t nm = nmh(d), nu = d->nu, nk = (size_t)(2 * d->Q + 1);
-    long klo = (long)i0 - d->Q, khi = (long)i1 + d->Q;
+    long sk = d->sk, reach = (long)d->Q * sk;
+    long klo = (long)i0 - reach, khi = (long)i1 + reach;
     if (klo < 0)
         klo = 0;
     if (khi > (long)d->ni)
         khi = (long)d->ni;
+    const double complex one = 1.0;
     for (long k = klo; k < khi; k++) {
-        double *out = (double *)(buf + (size_t)(k - k0) * nm * nu);
-        long ia = k - d->Q > (long)i0 ? k - d->Q : (long)i0;
-        long ib = k + d->Q + 1 < (long)i1 ? k + d->Q + 1 : (long)i1;
-        for (long i = ia; i < ib; i++) {
-            long q = i - k;
-            const double complex *c =
-                cm + ((size_t)(i - (long)i0) * nk + (size_t)(q + d->Q)) * nm;
-            const double *e = (const double *)(d->eq + (size_t)(q + d->Q) * nu);
-            for (size_t mi = 0; mi < nm; mi++) {
-                double cr = creal(c[mi]), ci = cimag(c[mi]);
-                double *o = out + 2 * mi * nu;
-                for (size_t u = 0; u < nu; u++) {
-                    double er = e[2 * u], ei = e[2 * u + 1];
-                    o[2 * u] += cr * er - ci * ei;
-                    o[2 * u + 1] += cr * ei + ci * er;
-                }
-            }
-        }
+        /* rows i = k + q sk of the chunk, |q| ≤ Q */
+        long qa = -floor_div(k - (long)i0, sk); /* ceil((i0 − k)/sk) */
+        long qb = floor_div((long)i1 - 1 - k, sk);
+        if (qa < -d->Q)
+            qa = -d->Q;
+        if (qb > d->Q)
+            qb = d->Q;
+        if (qb < qa)
+            continue;
+        long ia = k + qa * sk;
+        const double complex *c =
+            cm + ((size_t)(ia - (long)i0) * nk + (size_t)(qa + d->Q)) * nm;
+        const double complex *e = d->eq + (size_t)(qa + d->Q) * nu;
+        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
+                    (int)(qb - qa + 1), &one, e, (int)nu, c,
+                    (int)(((size_t)sk * nk + 1) * nm), &one,
+                    buf + (size_t)(k - k0) * nm * nu, (int)nu);
     }
 }
 
@@ -240,8 +250,8 @@ static long lattice_refinement(double speed, double delta, double L,
 
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t nw, int N, int n_xi, double delta, double phi,
-                       size_t ni, double kappa_max, double complex *coef,
-                       st_error *err)
+                       size_t ni, double kappa_max, int thin,
+                       double complex *coef, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0) ||
@@ -252,8 +262,13 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     long ring, off, r = lattice_refinement(speed, delta, L, phi, &ring, &off);
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
-    dop d = {t, speed, dd, 2.0 * M_PI * dd / speed, L, phi, x0, nw, ni_in,
-             0, N, n_xi, 0, NULL, 0, NULL, NULL};
+    /* a ring longer than twice DOPPLER_RING_MIN (a fine output grid): the
+     * κ step is widened to a ring of ≥ DOPPLER_RING_MIN units, each row
+     * then serving the Ω sk rows apart */
+    long sk = thin && r == 1 && ring >= 2 * DOPPLER_RING_MIN
+                  ? ring / DOPPLER_RING_MIN : 1;
+    dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
+             nw, ni_in, 0, N, n_xi, 0, sk, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -287,17 +302,19 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     for (int q = -d.Q; q <= d.Q; q++)
         for (size_t u = 0; u < d.nu; u++)
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
-                dd / speed * cexp(-I * q * d.dk * sep[u]);
+                dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
     free(sep);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
     d.n_rows = (size_t)floor(flim / dd - phi) + 1;
-    if (d.n_rows > ni_in + (size_t)d.Q)
-        d.n_rows = ni_in + (size_t)d.Q; /* no Ω_k < ni reaches further */
+    if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
+        d.n_rows = ni_in + (size_t)d.Q * (size_t)sk; /* no Ω_k < ni reaches
+                                                        * further */
     size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1), nu = d.nu;
     size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
-    size_t span = CHUNK + 2 * (size_t)d.Q; /* Ω reached by a chunk */
-    int bad = 0;
-    st_error first = {0};
+    size_t span = CHUNK + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
+                                                          * chunk */
+    st_par_fail fail;
+    st_par_fail_init(&fail);
     /* BLAS inside the parallel loop runs on its thread alone: OpenBLAS's own
      * threads on top of OpenMP's would oversubscribe the cores */
     int blas_threads = openblas_get_num_threads();
@@ -307,24 +324,29 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         dop_ws w;
         st_error e;
         int rc = ws_alloc(&d, &w, &e);
+        if (rc != ST_OK)
+            st_par_fail_at(&fail, 0, &e);
 #pragma omp for ordered schedule(static, 1)
         for (size_t ch = 0; ch < n_chunks; ch++) {
             size_t i0 = ch * CHUNK, i1 = i0 + CHUNK < d.n_rows ? i0 + CHUNK : d.n_rows;
-            long k0 = (long)i0 - d.Q;
-            if (rc == ST_OK && !bad) {
+            long k0 = (long)i0 - (long)d.Q * sk;
+            int ok = rc == ST_OK && !st_par_skip(&fail, ch);
+            if (ok) {
                 memset(w.buf, 0, span * nm * nu * sizeof *w.buf);
-                for (size_t i = i0; rc == ST_OK && i < i1; i++) {
+                for (size_t i = i0; ok && i < i1; i++) {
                     double complex *cm = w.cm + (i - i0) * nk * nm;
-                    rc = row_coefficients(&d, &w, i, cm, &e);
-                    if (rc == ST_OK)
+                    ok = row_coefficients(&d, &w, i, cm, &e) == ST_OK;
+                    if (ok)
                         row_terms(&d, i, cm, w.buf, k0);
+                    else
+                        st_par_fail_at(&fail, ch, &e);
                 }
-                if (rc == ST_OK)
+                if (ok)
                     chunk_moving_terms(&d, i0, i1, w.cm, w.buf, k0);
             }
 #pragma omp ordered
             {
-                if (rc == ST_OK && !bad) {
+                if (ok && !st_par_skip(&fail, ch)) {
                     /* mirrored rows reach Ω_k below k0 only from the first
                      * chunks; the buffer covers [k0, k0 + span) */
                     for (size_t s = 0; s < span; s++) {
@@ -342,23 +364,11 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                 }
             }
         }
-        if (rc != ST_OK) {
-#pragma omp critical(slabtrack_doppler_err)
-            if (!bad) {
-                bad = 1;
-                first = e;
-            }
-        }
         ws_free(&w);
     }
     openblas_set_num_threads(blas_threads);
     free(d.ph), free(d.eq), free(d.pair);
-    if (bad) {
-        if (err)
-            *err = first;
-        return first.code ? first.code : ST_EINVAL;
-    }
-    return ST_OK;
+    return st_par_result(&fail, err);
 }
 
 /* ---- Track-bed power under the moving formulation ----
@@ -406,15 +416,20 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     size_t nm = (size_t)(4 * N + 1);
     /* e^{iκ_q X_j} for every lattice column and wheel */
     double complex *ex = malloc(nk * nw * sizeof *ex);
-    if (!prow || !ex || !pin || n_xi < 4 * N + 1) {
+    if (n_xi < 4 * N + 1) {
+        free(prow), free(ex), free(pin);
+        ST_ERROR(err, ST_EINVAL, "moving bed power: need n_xi >= 4N + 1 "
+                 "(N = %d, n_xi = %d)", N, n_xi);
+    }
+    if (!prow || !ex || !pin) {
         free(prow), free(ex), free(pin);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
     }
     for (long q = -Q; q <= Q; q++)
         for (size_t j = 0; j < nw; j++)
             ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]);
-    int bad = 0;
-    st_error first = {0};
+    st_par_fail fail;
+    st_par_fail_init(&fail);
     int blas_threads = openblas_get_num_threads();
     openblas_set_num_threads(1);
 #pragma omp parallel
@@ -432,28 +447,33 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         double complex *pm = malloc(nm * nk * sizeof *pm);
         double complex *scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *scr);
         double complex *M = malloc(2048 * sizeof *M), uc[128];
-        double complex ch[128], chj[128 * 64], vh[128];
+        size_t nh = (size_t)(2 * N + 1);
+        double complex *ch = malloc(nh * sizeof *ch);
+        double complex *chj = malloc(nh * nw * sizeof *chj);
+        double complex *vh = malloc(nh * sizeof *vh);
         fftw_plan plan = NULL;
-        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M ||
-            2 * N + 1 > 128)
-            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
         double *cb = malloc(nk_out * nw * sizeof *cb);
-        if (!cb && rc == ST_OK)
+        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M || !cb ||
+            !ch || !chj || !vh)
             rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
+        if (rc != ST_OK)
+            st_par_fail_at(&fail, 0, &e);
         size_t n_chunks = (n_rows + CHUNK - 1) / CHUNK;
 #pragma omp for ordered schedule(static, 1)
         for (size_t chk = 0; chk < n_chunks; chk++) {
           if (cb)
               memset(cb, 0, nk_out * nw * sizeof *cb);
           size_t i_end = (chk + 1) * CHUNK < n_rows ? (chk + 1) * CHUNK : n_rows;
-          for (size_t i = chk * CHUNK; i < i_end; i++) {
-            if (rc != ST_OK || bad)
-                continue;
+          int ok = rc == ST_OK && !st_par_skip(&fail, chk);
+          for (size_t i = chk * CHUNK; ok && i < i_end; i++) {
+            /* a failure below ends the chunk: it is recorded at chk */
+            ok = 0;
             double f = ((double)i + 0.5) * dd;
             int n = 0;
-            rc = st_track_bed_form(t, f, ws, M, &n, &e);
-            if (rc != ST_OK)
+            if (st_track_bed_form(t, f, ws, M, &n, &e) != ST_OK) {
+                st_par_fail_at(&fail, chk, &e);
                 continue;
+            }
             int R = n / nf;
             size_t nr = (size_t)n + (size_t)n_xi; /* response points */
             for (int rr = 0; rr < R; rr++)
@@ -461,10 +481,11 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                     pts[rr * nf + j] = (st_point){st_case_fastener_x(c, j), rr};
             for (int z = 0; z < n_xi; z++)
                 pts[n + z] = (st_point){L * z / n_xi, ST_RAIL_LEFT};
-            rc = st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, nr, ws, p,
-                                       scr, &e);
-            if (rc != ST_OK)
+            if (st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, nr, ws, p,
+                                      scr, &e) != ST_OK) {
+                st_par_fail_at(&fail, chk, &e);
                 continue;
+            }
             if (!plan) {
                 int len = n_xi;
 #pragma omp critical(st_fftw_planner)
@@ -474,8 +495,9 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                                           n_xi, FFTW_FORWARD,
                                           FFTW_ESTIMATE | FFTW_UNALIGNED);
                 if (!plan) {
-                    rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: no "
-                                      "FFTW plan");
+                    ST_ERROR_SET(&e, ST_EINVAL, "moving bed power: FFTW could "
+                                 "not plan a transform of %d points", n_xi);
+                    st_par_fail_at(&fail, chk, &e);
                     continue;
                 }
             }
@@ -578,22 +600,16 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 }
             }
             prow[i] = acc * delta * dd / (L * speed);
+            ok = 1;
           }
 #pragma omp ordered
           {
-              if (rc == ST_OK && !bad && cb)
+              if (ok && !st_par_skip(&fail, chk))
                   for (size_t z = 0; z < nk_out * nw; z++)
                       pin[z] += cb[z];
           }
         }
-        free(cb);
-        if (rc != ST_OK) {
-#pragma omp critical(slabtrack_doppler_err)
-            if (!bad) {
-                bad = 1;
-                first = e;
-            }
-        }
+        free(cb), free(ch), free(chj), free(vh);
         st_rec_ws_free(ws);
         free(pts), fftw_free(p), free(ur), fftw_free(ft), free(pm), free(scr);
         free(M);
@@ -603,7 +619,8 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         }
     }
     openblas_set_num_threads(blas_threads);
-    if (!bad)
+    int rc = st_par_result(&fail, err);
+    if (rc == ST_OK)
         for (size_t ko = 0; ko < nk_out; ko++) {
             double s = 0.0;
             for (long q = 0; q < r; q++)
@@ -613,10 +630,5 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 in_psd[(size_t)ko * nw + j] = pin[(size_t)ko * nw + j] / delta;
         }
     free(prow), free(ex), free(pin);
-    if (bad) {
-        if (err)
-            *err = first;
-        return first.code ? first.code : ST_EINVAL;
-    }
-    return ST_OK;
+    return rc;
 }

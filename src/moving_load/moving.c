@@ -22,6 +22,9 @@
 #include <string.h>
 
 #include <complex.h>
+#include <float.h>
+
+#include <cblas.h>
 #include <fftw3.h>
 #include <lapacke.h>
 
@@ -196,13 +199,89 @@ static int coefficients(const st_track *t, const st_moving *m, double f_hz,
     return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
 }
 
-/* Assemble and solve the Hill system of Ω_k with right-hand side rhs
- * (S = nw(2N+1) entries, overwritten by the solution); blk: 2 nw². */
-static int hill_solve(const st_moving *m, size_t k, double complex *H,
-                      double complex *blk, int *piv, double complex *rhs,
-                      st_error *err)
+/* Per-thread buffers of the Hill solves. */
+typedef struct {
+    double complex *H, *blk, *rhs, *r;
+    float complex *Hs, *rs;
+    int *piv;
+} hill_ws;
+
+static void hill_ws_free(hill_ws *h)
+{
+    free(h->H), free(h->blk), free(h->rhs), free(h->r), free(h->Hs);
+    free(h->rs), free(h->piv);
+}
+
+static int hill_ws_alloc(hill_ws *h, size_t S, size_t nw, st_error *err)
+{
+    h->H = malloc(S * S * sizeof *h->H);
+    h->blk = malloc(2 * nw * nw * sizeof *h->blk);
+    h->rhs = malloc(S * sizeof *h->rhs);
+    h->r = malloc(S * sizeof *h->r);
+    h->Hs = malloc(S * S * sizeof *h->Hs);
+    h->rs = malloc(S * sizeof *h->rs);
+    h->piv = malloc(S * sizeof *h->piv);
+    if (!h->H || !h->blk || !h->rhs || !h->r || !h->Hs || !h->rs || !h->piv)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    return ST_OK;
+}
+
+static double norm1_max(const double complex *v, size_t n)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++)
+        s = fmax(s, fabs(creal(v[i])) + fabs(cimag(v[i])));
+    return s;
+}
+
+/* Refinement steps of the single-precision Hill solve before it gives up
+ * and factorises in double. */
+#define HILL_REFINE_MAX 6
+
+/* Solve H x = h->rhs (S unknowns; H intact) by a single-precision LU and
+ * iterative refinement with double residuals (LAPACK cgetrf/cgetrs, BLAS
+ * zgemv), to the backward error of a double solve: ‖r‖ ≤ √S ε ‖H‖ ‖x‖
+ * (the test of LAPACK's zcgesv, with the norm |re| + |im|, which needs no
+ * square roots).  Falls back to zgesv when the refinement stalls.  0 or
+ * the LAPACK info of the double solve. */
+static lapack_int hill_mixed(hill_ws *h, size_t S, double anrm,
+                             double complex *x)
+{
+    lapack_int n = (lapack_int)S;
+    for (size_t q = 0; q < S * S; q++)
+        h->Hs[q] = (float complex)h->H[q];
+    int ok = LAPACKE_cgetrf_work(LAPACK_COL_MAJOR, n, n, h->Hs, n, h->piv) == 0;
+    memset(x, 0, S * sizeof *x);
+    memcpy(h->r, h->rhs, S * sizeof *h->r);
+    double tol = sqrt((double)S) * DBL_EPSILON * anrm;
+    const double complex one = 1.0, mone = -1.0;
+    for (int it = 0; ok && it < HILL_REFINE_MAX; it++) {
+        for (size_t i = 0; i < S; i++)
+            h->rs[i] = (float complex)h->r[i];
+        if (LAPACKE_cgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, h->Hs, n, h->piv,
+                                h->rs, n) != 0)
+            break;
+        for (size_t i = 0; i < S; i++)
+            x[i] += (double complex)h->rs[i];
+        memcpy(h->r, h->rhs, S * sizeof *h->r);
+        cblas_zgemv(CblasColMajor, CblasNoTrans, n, n, &mone, h->H, n, x, 1,
+                    &one, h->r, 1);
+        if (!isfinite(norm1_max(x, S)))
+            break;
+        if (norm1_max(h->r, S) <= tol * norm1_max(x, S))
+            return 0;
+    }
+    memcpy(x, h->rhs, S * sizeof *x);
+    return LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, h->H, n, h->piv, x, n);
+}
+
+/* Assemble and solve the Hill system of Ω_k with right-hand side h->rhs
+ * (S = nw(2N+1) entries) into x. */
+static int hill_solve(const st_moving *m, size_t k, hill_ws *h,
+                      double complex *x, st_error *err)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
+    double complex *H = h->H, *blk = h->blk;
     for (size_t b = 0; b < nh; b++) {     /* column block n' */
         long ib = (long)k + ((long)b - m->N) * m->m_sub;
         for (size_t a = 0; a < nh; a++) { /* row block n */
@@ -220,8 +299,21 @@ static int hill_solve(const st_moving *m, size_t k, double complex *H,
                     H[(a * nw + i) + (b * nw + j) * S] = blk[i + j * nw];
         }
     }
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)S, 1, H,
-                                    (lapack_int)S, piv, rhs, (lapack_int)S);
+    lapack_int n = (lapack_int)S, info;
+    if (m->reference) {
+        memcpy(x, h->rhs, S * sizeof *x);
+        info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, H, n, h->piv, x, n);
+    } else {
+        /* ‖H‖∞ in the |re| + |im| norm */
+        double anrm = 0.0;
+        for (size_t i = 0; i < S; i++) {
+            double rs = 0.0;
+            for (size_t j = 0; j < S; j++)
+                rs += fabs(creal(H[i + j * S])) + fabs(cimag(H[i + j * S]));
+            anrm = fmax(anrm, rs);
+        }
+        info = hill_mixed(h, S, anrm, x);
+    }
     if (info != 0)
         ST_ERROR(err, ST_ESING, "moving formulation: Hill system singular at "
                  "%g Hz", (k + 0.5) * m->delta);
@@ -305,8 +397,8 @@ static fftw_plan make_plan(const st_moving *m, double complex *in,
 /* Fill m->coef and m->aw at (i + ½) δ, i < m->ni, in parallel. */
 static int sweep(const st_track *t, st_moving *m, st_error *err)
 {
-    int bad = 0;
-    st_error first = {0};
+    st_par_fail fail;
+    st_par_fail_init(&fail);
     size_t n2 = m->nw * m->nw;
 #pragma omp parallel
     {
@@ -315,21 +407,19 @@ static int sweep(const st_track *t, st_moving *m, st_error *err)
         int rc = sweep_alloc(t, m, &w, 1, &e);
         fftw_plan plan = rc == ST_OK ? make_plan(m, w.al, w.ft) : NULL;
         if (rc == ST_OK && !plan)
-            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving formulation: no FFTW plan");
+            rc = ST_ERROR_SET(&e, ST_EINVAL, "moving formulation: FFTW could "
+                              "not plan a transform of %d points", m->n_xi);
+        if (rc != ST_OK)
+            st_par_fail_at(&fail, 0, &e);
 #pragma omp for schedule(dynamic, 8)
         for (size_t i = 0; i < m->ni; i++) {
-            if (rc != ST_OK || bad)
+            if (rc != ST_OK || st_par_skip(&fail, i))
                 continue;
             double f = ((double)i + 0.5) * m->delta;
-            rc = coefficients(t, m, f, w.ws, w.veh, w.pts, w.al, w.ft, plan,
-                              m->coef + i * nm(m) * n2, m->aw + i * n2, &e);
-        }
-        if (rc != ST_OK) {
-#pragma omp critical(slabtrack_moving_err)
-            if (!bad) {
-                bad = 1;
-                first = e;
-            }
+            if (coefficients(t, m, f, w.ws, w.veh, w.pts, w.al, w.ft, plan,
+                             m->coef + i * nm(m) * n2, m->aw + i * n2,
+                             &e) != ST_OK)
+                st_par_fail_at(&fail, i, &e);
         }
         if (plan) {
 #pragma omp critical(st_fftw_planner)
@@ -337,52 +427,76 @@ static int sweep(const st_track *t, st_moving *m, st_error *err)
         }
         sweep_free(&w);
     }
-    if (bad) {
-        if (err)
-            *err = first;
-        return first.code ? first.code : ST_EINVAL;
-    }
-    return ST_OK;
+    return st_par_result(&fail, err);
 }
 
+/* The Hill systems: single-precision LU refined to double (hill_mixed),
+ * the same answer at about half the cost of the double LU. */
 static int hill_all(st_moving *m, st_error *err)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
-    int bad = 0;
-    st_error first = {0};
+    st_par_fail fail;
+    st_par_fail_init(&fail);
 #pragma omp parallel
     {
         st_error e;
-        double complex *H = malloc(S * S * sizeof *H);
-        double complex *blk = malloc(2 * nw * nw * sizeof *blk);
-        int *piv = malloc(S * sizeof *piv);
-        int rc = (H && blk && piv) ? ST_OK
-                 : ST_ERROR_SET(&e, ST_ENOMEM, "moving formulation: out of memory");
+        hill_ws h;
+        int rc = hill_ws_alloc(&h, S, nw, &e);
+        if (rc != ST_OK)
+            st_par_fail_at(&fail, 0, &e);
 #pragma omp for schedule(dynamic, 8)
         for (size_t k = 0; k < m->nk; k++) {
-            if (rc != ST_OK || bad)
+            if (rc != ST_OK || st_par_skip(&fail, k))
                 continue;
             double complex *rhs = m->F + k * S;
             double om = 2.0 * M_PI * ((double)k + 0.5) * m->delta;
-            memset(rhs, 0, S * sizeof *rhs);
+            memset(h.rhs, 0, S * sizeof *h.rhs);
             for (size_t j = 0; j < nw; j++)
-                rhs[(size_t)m->N * nw + j] = cexp(-I * om * m->s[j] / m->speed);
-            rc = hill_solve(m, k, H, blk, piv, rhs, &e);
+                h.rhs[(size_t)m->N * nw + j] = cexp(-I * om * m->s[j] / m->speed);
+            if (hill_solve(m, k, &h, rhs, &e) != ST_OK)
+                st_par_fail_at(&fail, k, &e);
         }
-        if (rc != ST_OK) {
-#pragma omp critical(slabtrack_moving_err)
-            if (!bad) {
-                bad = 1;
-                first = e;
-            }
-        }
-        free(H), free(blk), free(piv);
+        hill_ws_free(&h);
     }
-    if (bad) {
-        if (err)
-            *err = first;
-        return first.code ? first.code : ST_EINVAL;
-    }
+    return st_par_result(&fail, err);
+}
+
+double st_moving_track_fmax(const st_case *c, double fmax_out)
+{
+    double fL = c->vehicle.speed / st_case_period(c);
+    int N = c->solver.harmonics;
+    double top = fmax(fmax_out + (N + 1) * fL, 2.0 * N * fL);
+    if (c->solver.doppler)
+        top += c->vehicle.speed *
+               (c->solver.kappa_max > 0.0 ? c->solver.kappa_max
+                                          : ST_DOPPLER_KAPPA_MAX) /
+               (2.0 * M_PI);
+    return top;
+}
+
+/* The band the track was built for (st_rec_begin's limit). */
+static double design_band(const st_case *c)
+{
+    return fmax(c->solver.fmax, 2500.0);
+}
+
+/* Refuse, before computing, a band the track was not built for: the
+ * receptance harmonics reach f_top (+ v κ_max / 2π for the moving-load
+ * Green's function's lattice rows). */
+static int check_band(const st_case *c, const char *what, int N, double f_top,
+                      int quasi_static, double kappa_max, st_error *err)
+{
+    double reach = f_top + (quasi_static ? 0.0
+                            : c->vehicle.speed * kappa_max / (2.0 * M_PI));
+    if (reach > design_band(c) * (1.0 + 1e-12))
+        ST_ERROR(err, ST_EINVAL, "%s: %d harmonics of f_L = %g Hz%s reach "
+                 "%.6g Hz, above the band the track was built for "
+                 "(max(solver.fmax, 2500 Hz) = %g Hz): raise solver.fmax to "
+                 "at least %.6g or lower solver.harmonics", what, N,
+                 c->vehicle.speed / st_case_period(c),
+                 quasi_static ? "" : " and the moving-load lattice "
+                                     "(v kappa_max / 2 pi)",
+                 reach, design_band(c), reach);
     return ST_OK;
 }
 
@@ -399,6 +513,13 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                  o->harmonics, n_xi);
     if (!(c->vehicle.speed > 0.0))
         ST_ERROR(err, ST_EINVAL, "moving formulation: vehicle.speed must be > 0");
+    double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
+    int rc0 = check_band(c, "moving formulation", o->harmonics,
+                         fmax + o->harmonics * c->vehicle.speed /
+                                    st_case_period(c),
+                         o->quasi_static, kmax, err);
+    if (rc0 != ST_OK)
+        return rc0;
     st_moving *m = calloc(1, sizeof *m);
     if (!m)
         ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
@@ -447,7 +568,7 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                                 o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
                                 m->delta, 0.5, m->ni, o->kappa_max > 0.0 ? o->kappa_max
                                                           : ST_DOPPLER_KAPPA_MAX,
-                                m->coef, err);
+                                !o->reference, m->coef, err);
     free(x0);
     if (rc == ST_OK)
         rc = hill_all(m, err);
@@ -556,9 +677,21 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
     if (o->harmonics < 1 || o->harmonics > 200 || n_xi < 4 * o->harmonics + 1)
         ST_ERROR(err, ST_EINVAL, "parametric excitation: need 1 <= N <= 200 "
                  "and n_xi >= 4N + 1 (N = %d, n_xi = %d)", o->harmonics, n_xi);
+    if (!(c->vehicle.speed > 0.0))
+        ST_ERROR(err, ST_EINVAL, "parametric excitation: vehicle.speed must "
+                 "be > 0");
+    /* the coefficients at q f_L, q ≤ 2N */
+    int rc = check_band(c, "parametric excitation", o->harmonics,
+                        2.0 * o->harmonics * c->vehicle.speed /
+                            st_case_period(c),
+                        o->quasi_static,
+                        o->kappa_max > 0.0 ? o->kappa_max
+                                           : ST_DOPPLER_KAPPA_MAX, err);
+    if (rc != ST_OK)
+        return rc;
     st_moving m = {0};
     st_vehicle *veh = NULL;
-    int rc = st_vehicle_alloc(c, &veh, err);
+    rc = st_vehicle_alloc(c, &veh, err);
     if (rc != ST_OK)
         return rc;
     m.nw = st_vehicle_n_wheels(veh);
@@ -616,7 +749,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                                     m.fL / M, 0.0, ni,
                                     o->kappa_max > 0.0 ? o->kappa_max
                                                        : ST_DOPPLER_KAPPA_MAX,
-                                    corr, err);
+                                    !o->reference, corr, err);
         for (size_t q = 0; rc == ST_OK && q < ncf; q++)
             for (size_t z = 0; z < nm(&m) * n2; z++)
                 coef[q * nm(&m) * n2 + z] += corr[q * (size_t)M * nm(&m) * n2 + z];

@@ -6,6 +6,8 @@
 #ifndef MOVING_LOAD_IMPL_H
 #define MOVING_LOAD_IMPL_H
 
+#include <stdint.h>
+
 #include <gsl/gsl_integration.h>
 
 #include "st_impl.h"
@@ -77,11 +79,13 @@ int st_rough_file_load(const st_case *c, int alone, st_rough_source *s,
 /* doppler.c: add to the quasi-stationary receptance harmonics coef
  * (ni × (4N+1) × nw², as moving.c keeps them, at (i + phi)δ, phi = ½ or 0)
  * the Doppler correction of the moving-load Green's function, wavenumbers
- * |κ| ≤ kappa_max (rad/m), positions x0 of the wheels at t = 0. */
+ * |κ| ≤ kappa_max (rad/m), positions x0 of the wheels at t = 0; thin: a
+ * lattice ring longer than twice the minimum is thinned to it (0: the
+ * full lattice of before issue 10, the regression guard's reference). */
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t nw, int N, int n_xi, double delta, double phi,
-                       size_t ni, double kappa_max, double complex *coef,
-                       st_error *err);
+                       size_t ni, double kappa_max, int thin,
+                       double complex *coef, st_error *err);
 
 /* doppler.c: the one-sided PSDs (W/Hz, one rail side) at the moving
  * formulation's frequencies (k + ½)δ, k < nk_out, of the track-bed power
@@ -94,6 +98,49 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nk_out, const double complex *F,
                          const double *sr, double kappa_max, double *psd,
                          double *in_psd, st_error *err);
+
+/* Failures of a parallel loop over indices 0, 1, …: the error of the
+ * lowest failing index, whatever the number of threads.  An index above
+ * the lowest failure seen so far is skipped (st_par_skip): nothing below
+ * it is, so the lowest failure is always reached. */
+typedef struct {
+    size_t at; /* lowest failing index, SIZE_MAX while none */
+    st_error e;
+} st_par_fail;
+
+static inline void st_par_fail_init(st_par_fail *f)
+{
+    f->at = SIZE_MAX;
+    f->e.code = ST_OK;
+}
+
+static inline int st_par_skip(st_par_fail *f, size_t i)
+{
+    size_t at;
+#pragma omp atomic read
+    at = f->at;
+    return i > at;
+}
+
+static inline void st_par_fail_at(st_par_fail *f, size_t i, const st_error *e)
+{
+#pragma omp critical(st_par_fail)
+    if (i < f->at) {
+        f->e = *e;
+#pragma omp atomic write
+        f->at = i;
+    }
+}
+
+/* ST_OK, or the recorded failure (copied to err). */
+static inline int st_par_result(const st_par_fail *f, st_error *err)
+{
+    if (f->at == SIZE_MAX)
+        return ST_OK;
+    if (err)
+        *err = f->e;
+    return f->e.code ? f->e.code : ST_EINVAL;
+}
 
 /* A static receptance is taken at this fraction of the grid step. */
 #define ST_FREQ_STATIC_REL 1e-6
