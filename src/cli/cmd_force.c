@@ -316,11 +316,17 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
     if (r->moving)
         fprintf(o.fp, "# formulation: moving, %d slab-passing harmonics, "
                       "f_L = v/L_u = %.5g Hz, frequencies (k + 1/2) %.5g Hz; "
-                      "%s\n",
+                      "%s",
                 r->N, r->fL, g->n > 1 ? g->f[1] - g->f[0] : 0.0,
                 c->solver.doppler ? "moving-load Green's function (Doppler "
                                     "included)"
                                   : "quasi-stationary receptance (no Doppler)");
+    if (r->moving && c->solver.doppler)
+        fprintf(o.fp, ", |kappa| <= %g rad/m (solver.kappa_max)",
+                c->solver.kappa_max > 0.0 ? c->solver.kappa_max
+                                          : ST_DOPPLER_KAPPA_MAX);
+    if (r->moving)
+        fprintf(o.fp, "\n");
     else
         fprintf(o.fp, "# formulation: stationary\n");
     fprintf(o.fp, "# roughness: %s; speed %.4g m/s; wheels at x =",

@@ -51,35 +51,31 @@ static wave_part particular(const st_rail_params *r, double omega, double k)
     return p;
 }
 
-/* Particular end values d_p and end forces F_p of a base segment whose
- * phases e^{−iκ(x0 + s_b)}, e^{−iκh_b} are sp[0], sp[1]. */
-static void segment_particular(const wave_part *wp, const double complex *sp,
-                               double complex dp[4], double complex fp[4])
+/* The equivalent nodal loads K d_p − F_p of a base segment without the
+ * phase e^{−iκ(x0 + s_b)} of its start: d_p = (W, Ψ, eW, eΨ), F_p =
+ * (−Q, −M, eQ, eM), e = e^{−iκh_b}.  They depend on the segment's length
+ * only, so a run of equal segments (every span is cut into equal ones)
+ * shares them: the caller keeps the last length's. */
+static void segment_load_shape(const wave_part *wp, const double complex *K,
+                               double complex e, double complex g[4])
 {
-    double complex ph = sp[0], e = sp[1];
-    dp[0] = ph * wp->W;
-    dp[1] = ph * wp->Psi;
-    dp[2] = ph * e * wp->W;
-    dp[3] = ph * e * wp->Psi;
-    fp[0] = -ph * wp->Q;
-    fp[1] = -ph * wp->M;
-    fp[2] = ph * e * wp->Q;
-    fp[3] = ph * e * wp->M;
-}
-
-/* Add the equivalent nodal loads K d_p − F_p of base segment b to the cell
- * load vector u (every rail of the line loaded alike). */
-static void segment_loads(const st_rec_ws *ws, const wave_part *wp, size_t b,
-                          const double complex *sp, int R, int nd,
-                          double complex *u)
-{
-    double complex dp[4], fp[4];
-    segment_particular(wp, sp, dp, fp);
-    const double complex *K = ws->kseg + 16 * b;
+    double complex dp[4] = {wp->W, wp->Psi, e * wp->W, e * wp->Psi};
+    double complex fp[4] = {-wp->Q, -wp->M, e * wp->Q, e * wp->M};
     for (int i = 0; i < 4; i++) {
         double complex v = -fp[i];
         for (int j = 0; j < 4; j++)
             v += K[i + 4 * j] * dp[j];
+        g[i] = v;
+    }
+}
+
+/* Add the loads ph·g of base segment b to the cell load vector u (every
+ * rail of the line loaded alike). */
+static void segment_loads(const double complex g[4], double complex ph,
+                          size_t b, int R, int nd, double complex *u)
+{
+    for (int i = 0; i < 4; i++) {
+        double complex v = ph * g[i];
         int node = (int)b + i / 2;
         for (int r = 0; r < R; r++)
             u[node * nd + 2 * r + i % 2] += v;
@@ -152,13 +148,18 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
         wave_part wp = particular(&t->c.rail, omega, k);
         WP[2 * q] = wp.W;
         WP[2 * q + 1] = wp.Psi;
-        double complex *u = U + q * (size_t)nt;
+        double complex *u = U + q * (size_t)nt, g[4];
+        double h_last = -1.0;
         for (size_t b = 0; b < nseg; b++) {
             double complex *z = zs + 4 * b;
-            phase_step(z, -(t->x0 + t->base_s[b]),
-                       -(t->base_s[b + 1] - t->base_s[b]), k, dk,
+            double h = t->base_s[b + 1] - t->base_s[b];
+            phase_step(z, -(t->x0 + t->base_s[b]), -h, k, dk,
                        q % PHASE_RESEED == 0);
-            segment_loads(ws, &wp, b, z, R, nd, u);
+            if (fabs(h - h_last) > 1e-12 * h) {
+                segment_load_shape(&wp, ws->kseg + 16 * b, z[1], g);
+                h_last = h;
+            }
+            segment_loads(g, z[0], b, R, nd, u);
         }
     }
     /* 2. condensed boundary loads g = f_B − Xᵀ f_I */
@@ -199,7 +200,9 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             U[q * nt + j] = G[q * nb + j];
             U[q * nt + nt - nd + j] = G[q * nb + nd + j];
         }
-    /* 5. the response points */
+    /* 5. the response points; non-finite values are caught by one running
+     * sum of 0·v (NaN for an inf or NaN, never an overflow) */
+    double bad = 0.0;
     for (size_t q = 0; q < nk; q++) {
         double k = k0 + dk * (double)q;
         int reseed = q % PHASE_RESEED == 0;
@@ -209,10 +212,11 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             const point_op *qp = &pr[i];
             double complex *z = zp + 6 * i;
             int sg = qp->seg, r = R == 2 ? qp->rail : 0;
-            double d1 = qp->node >= 0 ? 0.0 : qp->s - t->base_s[sg];
-            double h = qp->node >= 0 ? 0.0 : t->base_s[sg + 1] - t->base_s[sg];
             /* z: e^{iκ(x0+s)}, e^{iκd1} and steps; z[4], z[5]: e^{−iκh} */
             if (reseed) {
+                double d1 = qp->node >= 0 ? 0.0 : qp->s - t->base_s[sg];
+                double h = qp->node >= 0 ? 0.0
+                                         : t->base_s[sg + 1] - t->base_s[sg];
                 z[0] = cexp(I * k * (t->x0 + qp->s));
                 z[1] = cexp(I * k * d1);
                 z[2] = cexp(I * dk * (t->x0 + qp->s));
@@ -236,12 +240,18 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                                     (qp->T[2] + qp->T[6] * e) * Psi;
                 v = W + z[0] * td - z[1] * tp;
             }
-            if (!isfinite(creal(v)) || !isfinite(cimag(v)))
-                ST_ERROR(err, ST_ENAN, "travelling-wave load at %g Hz, kappa "
-                         "= %g rad/m: response not finite", f_hz, k);
+            bad += 0.0 * creal(v) + 0.0 * cimag(v);
             p[i + q * n_resp] = v;
         }
     }
+    if (!isfinite(bad))
+        for (size_t q = 0; q < nk; q++)
+            for (size_t i = 0; i < n_resp; i++)
+                if (!isfinite(creal(p[i + q * n_resp])) ||
+                    !isfinite(cimag(p[i + q * n_resp])))
+                    ST_ERROR(err, ST_ENAN, "travelling-wave load at %g Hz, "
+                             "kappa = %g rad/m: response not finite", f_hz,
+                             k0 + dk * (double)q);
     return ST_OK;
 }
 
