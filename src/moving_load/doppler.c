@@ -42,6 +42,11 @@
  * slowest wave of the reference track has decayed by ≥ 55 dB (4.6 dB per
  * unit near the pinned–pinned frequency, docs/MOVING.md). */
 #define DOPPLER_RING_MIN 12
+/* ... and in metres, for thinning a longer ring: 12 units of the
+ * reference track (6.5 m); the track's waves decay per metre, and a track
+ * of short units (the smeared track of tests/test_moving.c, 0.29 m) needs
+ * far more than 12 of them. */
+#define DOPPLER_RING_MIN_M 78.0
 
 typedef struct {
     const st_track *t;
@@ -262,11 +267,17 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     long ring, off, r = lattice_refinement(speed, delta, L, phi, &ring, &off);
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
-    /* a ring longer than twice DOPPLER_RING_MIN (a fine output grid): the
-     * κ step is widened to a ring of ≥ DOPPLER_RING_MIN units, each row
-     * then serving the Ω sk rows apart */
-    long sk = thin && r == 1 && ring >= 2 * DOPPLER_RING_MIN
-                  ? ring / DOPPLER_RING_MIN : 1;
+    /* a ring far longer than needed (a fine output grid): the κ step is
+     * widened so that the ring keeps ≥ DOPPLER_RING_MIN units and
+     * ≥ DOPPLER_RING_MIN_M metres, each row then serving the Ω sk rows
+     * apart */
+    long sk = 1;
+    if (thin && r == 1) {
+        double need = fmax(DOPPLER_RING_MIN * L, DOPPLER_RING_MIN_M);
+        sk = (long)floor((double)ring * L / need);
+        if (sk < 1)
+            sk = 1;
+    }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
