@@ -162,8 +162,6 @@ int st_moving_spectra_compute(const st_case *c, const double *f, size_t nf,
                               const st_moving_spectra_opts *o,
                               st_moving_spectra **out, st_error *err);
 void st_moving_spectra_free(st_moving_spectra *s);
-/* Highest frequency the track must reach: fmax + (N + 1) v / L_u. */
-double st_moving_track_fmax(const st_case *c, double fmax);
 
 /* -------------------------------------------------------------- sweep */
 

@@ -22,9 +22,13 @@
 #include <string.h>
 
 #include <complex.h>
+#include <float.h>
+
+#include <cblas.h>
 #include <fftw3.h>
 #include <lapacke.h>
 
+#include "first_error.h"
 #include "moving_load_impl.h"
 
 struct st_moving {
@@ -37,6 +41,16 @@ struct st_moving {
     double complex *aw;   /* ni × nw², A_W at +(i+½)δ */
     double complex *F;    /* nk × (2N+1) × nw */
     double *s;            /* wheel offsets behind the leading wheel */
+    /* the receptance between wheels i, j depends on x_lo = min(x_i, x_j)
+     * and the separation |x_i − x_j| only (reciprocity), so the sweep
+     * samples one force and the nu distinct separations per position */
+    size_t nu;            /* distinct separations ≥ 0 */
+    double *sep;          /* nu of them */
+    int *pair;            /* nw²: separation of pair (i, j) */
+    double complex *ph;   /* (4N+1) × nw²: e^{i2πm(x_lo − η0)/L} */
+    double eta0;          /* the sample grid η0 + qL/n_xi */
+    int reference;        /* opts.reference: square groups of every pair */
+    double *x0;           /* the wheels at t = 0 */
 };
 
 static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
@@ -64,41 +78,211 @@ static void aw_at(const st_moving *m, long i, double complex *out)
         out[q] = i >= 0 ? src[q] : conj(src[q]);
 }
 
+/* The wheels' separations: m->sep, m->pair and the phases m->ph of the
+ * shift from the sample grid η0 + qL/n_xi to each pair's lower wheel:
+ *     a^{ij}_m = e^{i2πm(x_lo − η0)/L} ĝ_m(|x_i − x_j|),
+ * ĝ_m the coefficients of g(η, s) = α(η + s, η) sampled on the grid (a
+ * shift of the samples, so the two differ by the aliasing of both). */
+static int separations(st_moving *m, const double *x0, double L,
+                       st_error *err)
+{
+    size_t nw = m->nw, n2 = nw * nw, nmm = nm(m);
+    m->sep = malloc(n2 * sizeof *m->sep);
+    m->pair = malloc(n2 * sizeof *m->pair);
+    m->ph = malloc(nmm * n2 * sizeof *m->ph);
+    if (!m->sep || !m->pair || !m->ph)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    m->eta0 = x0[0];
+    m->x0 = malloc(nw * sizeof *m->x0);
+    if (!m->x0)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    memcpy(m->x0, x0, nw * sizeof *x0);
+    m->nu = 0;
+    for (size_t j = 0; j < nw; j++)
+        for (size_t i = 0; i < nw; i++) {
+            double sv = fabs(x0[i] - x0[j]), lo = fmin(x0[i], x0[j]);
+            size_t u = 0;
+            while (u < m->nu && fabs(m->sep[u] - sv) > 1e-9 * L)
+                u++;
+            if (u == m->nu)
+                m->sep[m->nu++] = sv;
+            m->pair[i + j * nw] = (int)u;
+            for (int mm = -2 * m->N; mm <= 2 * m->N; mm++)
+                m->ph[(size_t)(mm + 2 * m->N) * n2 + i + j * nw] =
+                    cexp(I * 2.0 * M_PI * mm * (lo - m->eta0) / L);
+        }
+    return ST_OK;
+}
+
+/* The reference path (opts.reference): the receptance matrix between the
+ * wheels x0[j] + Lq/n_xi as square groups, every pair sampled. */
+static int coefficients_groups(const st_track *t, const st_moving *m,
+                               double f_hz, st_rec_ws *ws, st_point *pts,
+                               double complex *al, double complex *ft,
+                               double complex *coef, st_error *err)
+{
+    size_t nw = m->nw, n2 = nw * nw, nx = (size_t)m->n_xi;
+    double L = st_case_period(st_track_case(t));
+    for (size_t q = 0; q < nx; q++)
+        for (size_t j = 0; j < nw; j++)
+            pts[q * nw + j] =
+                (st_point){m->x0[j] + L * (double)q / (double)nx, ST_RAIL_LEFT};
+    int rc = st_receptance_eval_groups(t, f_hz, ST_LOAD_SYMMETRIC, pts, nw, nx,
+                                       ws, al, err);
+    if (rc != ST_OK)
+        return rc;
+    fftw_complex *in = fftw_alloc_complex(nx), *out = fftw_alloc_complex(nx);
+    fftw_plan p = NULL;
+    if (in && out) {
+        int n = (int)nx;
+#pragma omp critical(st_fftw_planner)
+        p = fftw_plan_dft_1d(n, in, out, FFTW_FORWARD, FFTW_ESTIMATE);
+    }
+    if (!p) {
+        fftw_free(in), fftw_free(out);
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    }
+    for (size_t z = 0; z < n2; z++) {
+        for (size_t q = 0; q < nx; q++)
+            memcpy(&in[q], &al[q * n2 + z], sizeof in[q]);
+        fftw_execute(p);
+        for (int mm = -2 * m->N; mm <= 2 * m->N; mm++) {
+            size_t row = (size_t)(((mm % m->n_xi) + m->n_xi) % m->n_xi);
+            memcpy(&coef[(size_t)(mm + 2 * m->N) * n2 + z], &out[row],
+                   sizeof out[row]);
+            coef[(size_t)(mm + 2 * m->N) * n2 + z] /= (double)nx;
+        }
+    }
+#pragma omp critical(st_fftw_planner)
+    fftw_destroy_plan(p);
+    fftw_free(in), fftw_free(out);
+    (void)ft;
+    return ST_OK;
+}
+
 /* Fourier coefficients over ξ of the receptance matrix between the wheels
- * at f_hz, into coef (nm × nw²), and the vehicle receptance into aw. */
+ * at f_hz, into coef (nm × nw²), and the vehicle receptance into aw: one
+ * fan (a force at η_q, responses at η_q + s_u) per position. */
 static int coefficients(const st_track *t, const st_moving *m, double f_hz,
-                        const double *x0, st_rec_ws *ws, st_vehicle *veh,
-                        st_point *pts, double complex *al, double complex *ft,
+                        st_rec_ws *ws, st_vehicle *veh, st_point *pts,
+                        double complex *al, double complex *ft,
                         const fftw_plan plan, double complex *coef,
                         double complex *aw, st_error *err)
 {
-    size_t nw = m->nw, n2 = nw * nw;
+    size_t n2 = m->nw * m->nw, nu = m->nu, nx = (size_t)m->n_xi;
     double L = st_case_period(st_track_case(t));
-    for (int q = 0; q < m->n_xi; q++)
-        for (size_t j = 0; j < nw; j++)
-            pts[(size_t)q * nw + j] =
-                (st_point){x0[j] + L * q / m->n_xi, ST_RAIL_LEFT};
-    int rc = st_receptance_eval_groups(t, f_hz, ST_LOAD_SYMMETRIC, pts, nw,
-                                       (size_t)m->n_xi, ws, al, err);
+    if (m->reference) {
+        int rc = coefficients_groups(t, m, f_hz, ws, pts, al, ft, coef, err);
+        if (rc != ST_OK)
+            return rc;
+        return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
+    }
+    st_point *force = pts, *resp = pts + nx;
+    for (size_t q = 0; q < nx; q++) {
+        double eta = m->eta0 + L * (double)q / (double)nx;
+        force[q] = (st_point){eta, ST_RAIL_LEFT};
+        for (size_t u = 0; u < nu; u++)
+            resp[q * nu + u] = (st_point){eta + m->sep[u], ST_RAIL_LEFT};
+    }
+    int rc = st_receptance_eval_fans(t, f_hz, ST_LOAD_SYMMETRIC, force, resp,
+                                     nu, nx, ws, al, err);
     if (rc != ST_OK)
         return rc;
     fftw_execute_dft(plan, (fftw_complex *)al, (fftw_complex *)ft);
     for (int mm = -2 * m->N; mm <= 2 * m->N; mm++) {
-        int row = ((mm % m->n_xi) + m->n_xi) % m->n_xi;
+        size_t row = (size_t)(((mm % m->n_xi) + m->n_xi) % m->n_xi);
+        const double complex *g = ft + row * nu;
+        const double complex *ph = m->ph + (size_t)(mm + 2 * m->N) * n2;
+        double complex *dst = coef + (size_t)(mm + 2 * m->N) * n2;
         for (size_t q = 0; q < n2; q++)
-            coef[(size_t)(mm + 2 * m->N) * n2 + q] =
-                ft[(size_t)row * n2 + q] / m->n_xi;
+            dst[q] = ph[q] * g[m->pair[q]] / (double)nx;
     }
     return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
 }
 
-/* Assemble and solve the Hill system of Ω_k with right-hand side rhs
- * (S = nw(2N+1) entries, overwritten by the solution); blk: 2 nw². */
-static int hill_solve(const st_moving *m, size_t k, double complex *H,
-                      double complex *blk, int *piv, double complex *rhs,
-                      st_error *err)
+/* Per-thread buffers of the Hill solves. */
+typedef struct {
+    double complex *H, *blk, *rhs, *r;
+    float complex *Hs, *rs;
+    int *piv;
+} hill_ws;
+
+static void hill_ws_free(hill_ws *h)
+{
+    free(h->H), free(h->blk), free(h->rhs), free(h->r), free(h->Hs);
+    free(h->rs), free(h->piv);
+}
+
+static int hill_ws_alloc(hill_ws *h, size_t S, size_t nw, st_error *err)
+{
+    h->H = malloc(S * S * sizeof *h->H);
+    h->blk = malloc(2 * nw * nw * sizeof *h->blk);
+    h->rhs = malloc(S * sizeof *h->rhs);
+    h->r = malloc(S * sizeof *h->r);
+    h->Hs = malloc(S * S * sizeof *h->Hs);
+    h->rs = malloc(S * sizeof *h->rs);
+    h->piv = malloc(S * sizeof *h->piv);
+    if (!h->H || !h->blk || !h->rhs || !h->r || !h->Hs || !h->rs || !h->piv)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    return ST_OK;
+}
+
+static double norm1_max(const double complex *v, size_t n)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++)
+        s = fmax(s, fabs(creal(v[i])) + fabs(cimag(v[i])));
+    return s;
+}
+
+/* Refinement steps of the single-precision Hill solve before it gives up
+ * and factorises in double. */
+#define HILL_REFINE_MAX 6
+
+/* Solve H x = h->rhs (S unknowns; H intact) by a single-precision LU and
+ * iterative refinement with double residuals (LAPACK cgetrf/cgetrs, BLAS
+ * zgemv), to the backward error of a double solve: ‖r‖ ≤ √S ε ‖H‖ ‖x‖
+ * (the test of LAPACK's zcgesv, with the norm |re| + |im|, which needs no
+ * square roots).  Falls back to zgesv when the refinement stalls.  0 or
+ * the LAPACK info of the double solve. */
+static lapack_int hill_mixed(hill_ws *h, size_t S, double anrm,
+                             double complex *x)
+{
+    lapack_int n = (lapack_int)S;
+    for (size_t q = 0; q < S * S; q++)
+        h->Hs[q] = (float complex)h->H[q];
+    int ok = LAPACKE_cgetrf_work(LAPACK_COL_MAJOR, n, n, h->Hs, n, h->piv) == 0;
+    memset(x, 0, S * sizeof *x);
+    memcpy(h->r, h->rhs, S * sizeof *h->r);
+    double tol = sqrt((double)S) * DBL_EPSILON * anrm;
+    const double complex one = 1.0, mone = -1.0;
+    for (int it = 0; ok && it < HILL_REFINE_MAX; it++) {
+        for (size_t i = 0; i < S; i++)
+            h->rs[i] = (float complex)h->r[i];
+        if (LAPACKE_cgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, h->Hs, n, h->piv,
+                                h->rs, n) != 0)
+            break;
+        for (size_t i = 0; i < S; i++)
+            x[i] += (double complex)h->rs[i];
+        memcpy(h->r, h->rhs, S * sizeof *h->r);
+        cblas_zgemv(CblasColMajor, CblasNoTrans, n, n, &mone, h->H, n, x, 1,
+                    &one, h->r, 1);
+        if (!isfinite(norm1_max(x, S)))
+            break;
+        if (norm1_max(h->r, S) <= tol * norm1_max(x, S))
+            return 0;
+    }
+    memcpy(x, h->rhs, S * sizeof *x);
+    return LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, h->H, n, h->piv, x, n);
+}
+
+/* Assemble and solve the Hill system of Ω_k with right-hand side h->rhs
+ * (S = nw(2N+1) entries) into x. */
+static int hill_solve(const st_moving *m, size_t k, hill_ws *h,
+                      double complex *x, st_error *err)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
+    double complex *H = h->H, *blk = h->blk;
     for (size_t b = 0; b < nh; b++) {     /* column block n' */
         long ib = (long)k + ((long)b - m->N) * m->m_sub;
         for (size_t a = 0; a < nh; a++) { /* row block n */
@@ -116,8 +300,21 @@ static int hill_solve(const st_moving *m, size_t k, double complex *H,
                     H[(a * nw + i) + (b * nw + j) * S] = blk[i + j * nw];
         }
     }
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)S, 1, H,
-                                    (lapack_int)S, piv, rhs, (lapack_int)S);
+    lapack_int n = (lapack_int)S, info;
+    if (m->reference) {
+        memcpy(x, h->rhs, S * sizeof *x);
+        info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, H, n, h->piv, x, n);
+    } else {
+        /* ‖H‖∞ in the |re| + |im| norm */
+        double anrm = 0.0;
+        for (size_t i = 0; i < S; i++) {
+            double rs = 0.0;
+            for (size_t j = 0; j < S; j++)
+                rs += fabs(creal(H[i + j * S])) + fabs(cimag(H[i + j * S]));
+            anrm = fmax(anrm, rs);
+        }
+        info = hill_mixed(h, S, anrm, x);
+    }
     if (info != 0)
         ST_ERROR(err, ST_ESING, "moving formulation: Hill system singular at "
                  "%g Hz", (k + 0.5) * m->delta);
@@ -171,10 +368,12 @@ static void sweep_free(sweep_ws *w)
 static int sweep_alloc(const st_track *t, const st_moving *m, sweep_ws *w,
                        int with_vehicle, st_error *err)
 {
-    size_t nw = m->nw, n = (size_t)m->n_xi * nw * nw;
+    size_t nx = (size_t)m->n_xi, nw = m->nw;
+    size_t n = m->reference ? nx * nw * nw : nx * m->nu;
     memset(w, 0, sizeof *w);
-    w->ws = st_rec_ws_alloc_groups(t, nw, (size_t)m->n_xi);
-    w->pts = malloc((size_t)m->n_xi * nw * sizeof *w->pts);
+    w->ws = m->reference ? st_rec_ws_alloc_groups(t, nw, nx)
+                         : st_rec_ws_alloc_groups(t, m->nu, nx);
+    w->pts = malloc(nx * (m->reference ? nw : 1 + m->nu) * sizeof *w->pts);
     w->al = fftw_malloc(n * sizeof *w->al);
     w->ft = fftw_malloc(n * sizeof *w->ft);
     int rc = (w->ws && w->pts && w->al && w->ft) ? ST_OK
@@ -187,21 +386,20 @@ static int sweep_alloc(const st_track *t, const st_moving *m, sweep_ws *w,
 static fftw_plan make_plan(const st_moving *m, double complex *in,
                            double complex *out)
 {
-    int n = m->n_xi, n2 = (int)(m->nw * m->nw);
+    int n = m->n_xi, nu = (int)m->nu;
     fftw_plan p;
 #pragma omp critical(st_fftw_planner)
-    p = fftw_plan_many_dft(1, &n, n2, (fftw_complex *)in, NULL, n2, 1,
-                           (fftw_complex *)out, NULL, n2, 1, FFTW_FORWARD,
+    p = fftw_plan_many_dft(1, &n, nu, (fftw_complex *)in, NULL, nu, 1,
+                           (fftw_complex *)out, NULL, nu, 1, FFTW_FORWARD,
                            FFTW_ESTIMATE);
     return p;
 }
 
 /* Fill m->coef and m->aw at (i + ½) δ, i < m->ni, in parallel. */
-static int sweep(const st_track *t, st_moving *m, const double *x0,
-                 st_error *err)
+static int sweep(const st_track *t, st_moving *m, st_error *err)
 {
-    int bad = 0;
-    st_error first = {0};
+    st_first_error fail;
+    st_first_error_init(&fail);
     size_t n2 = m->nw * m->nw;
 #pragma omp parallel
     {
@@ -210,21 +408,19 @@ static int sweep(const st_track *t, st_moving *m, const double *x0,
         int rc = sweep_alloc(t, m, &w, 1, &e);
         fftw_plan plan = rc == ST_OK ? make_plan(m, w.al, w.ft) : NULL;
         if (rc == ST_OK && !plan)
-            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving formulation: no FFTW plan");
+            rc = ST_ERROR_SET(&e, ST_EINVAL, "moving formulation: FFTW could "
+                              "not plan a transform of %d points", m->n_xi);
+        if (rc != ST_OK)
+            st_first_error_set(&fail, 0, &e);
 #pragma omp for schedule(dynamic, 8)
         for (size_t i = 0; i < m->ni; i++) {
-            if (rc != ST_OK || bad)
+            if (rc != ST_OK || st_first_error_skip(&fail, i))
                 continue;
             double f = ((double)i + 0.5) * m->delta;
-            rc = coefficients(t, m, f, x0, w.ws, w.veh, w.pts, w.al, w.ft, plan,
-                              m->coef + i * nm(m) * n2, m->aw + i * n2, &e);
-        }
-        if (rc != ST_OK) {
-#pragma omp critical(slabtrack_moving_err)
-            if (!bad) {
-                bad = 1;
-                first = e;
-            }
+            if (coefficients(t, m, f, w.ws, w.veh, w.pts, w.al, w.ft, plan,
+                             m->coef + i * nm(m) * n2, m->aw + i * n2,
+                             &e) != ST_OK)
+                st_first_error_set(&fail, i, &e);
         }
         if (plan) {
 #pragma omp critical(st_fftw_planner)
@@ -232,52 +428,76 @@ static int sweep(const st_track *t, st_moving *m, const double *x0,
         }
         sweep_free(&w);
     }
-    if (bad) {
-        if (err)
-            *err = first;
-        return first.code ? first.code : ST_EINVAL;
-    }
-    return ST_OK;
+    return st_first_error_raise(&fail, err);
 }
 
+/* The Hill systems: single-precision LU refined to double (hill_mixed),
+ * the same answer at about half the cost of the double LU. */
 static int hill_all(st_moving *m, st_error *err)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
-    int bad = 0;
-    st_error first = {0};
+    st_first_error fail;
+    st_first_error_init(&fail);
 #pragma omp parallel
     {
         st_error e;
-        double complex *H = malloc(S * S * sizeof *H);
-        double complex *blk = malloc(2 * nw * nw * sizeof *blk);
-        int *piv = malloc(S * sizeof *piv);
-        int rc = (H && blk && piv) ? ST_OK
-                 : ST_ERROR_SET(&e, ST_ENOMEM, "moving formulation: out of memory");
+        hill_ws h;
+        int rc = hill_ws_alloc(&h, S, nw, &e);
+        if (rc != ST_OK)
+            st_first_error_set(&fail, 0, &e);
 #pragma omp for schedule(dynamic, 8)
         for (size_t k = 0; k < m->nk; k++) {
-            if (rc != ST_OK || bad)
+            if (rc != ST_OK || st_first_error_skip(&fail, k))
                 continue;
             double complex *rhs = m->F + k * S;
             double om = 2.0 * M_PI * ((double)k + 0.5) * m->delta;
-            memset(rhs, 0, S * sizeof *rhs);
+            memset(h.rhs, 0, S * sizeof *h.rhs);
             for (size_t j = 0; j < nw; j++)
-                rhs[(size_t)m->N * nw + j] = cexp(-I * om * m->s[j] / m->speed);
-            rc = hill_solve(m, k, H, blk, piv, rhs, &e);
+                h.rhs[(size_t)m->N * nw + j] = cexp(-I * om * m->s[j] / m->speed);
+            if (hill_solve(m, k, &h, rhs, &e) != ST_OK)
+                st_first_error_set(&fail, k, &e);
         }
-        if (rc != ST_OK) {
-#pragma omp critical(slabtrack_moving_err)
-            if (!bad) {
-                bad = 1;
-                first = e;
-            }
-        }
-        free(H), free(blk), free(piv);
+        hill_ws_free(&h);
     }
-    if (bad) {
-        if (err)
-            *err = first;
-        return first.code ? first.code : ST_EINVAL;
-    }
+    return st_first_error_raise(&fail, err);
+}
+
+double st_moving_track_fmax(const st_case *c, double fmax_out)
+{
+    double fL = c->vehicle.speed / st_case_period(c);
+    int N = c->solver.harmonics;
+    double top = fmax(fmax_out + (N + 1) * fL, 2.0 * N * fL);
+    if (c->solver.doppler)
+        top += c->vehicle.speed *
+               (c->solver.kappa_max > 0.0 ? c->solver.kappa_max
+                                          : ST_DOPPLER_KAPPA_MAX) /
+               (2.0 * M_PI);
+    return top;
+}
+
+/* The band the track was built for (st_rec_begin's limit). */
+static double design_band(const st_case *c)
+{
+    return fmax(c->solver.fmax, 2500.0);
+}
+
+/* Refuse, before computing, a band the track was not built for: the
+ * receptance harmonics reach f_top (+ v κ_max / 2π for the moving-load
+ * Green's function's lattice rows). */
+static int check_band(const st_case *c, const char *what, int N, double f_top,
+                      int quasi_static, double kappa_max, st_error *err)
+{
+    double reach = f_top + (quasi_static ? 0.0
+                            : c->vehicle.speed * kappa_max / (2.0 * M_PI));
+    if (reach > design_band(c) * (1.0 + 1e-12))
+        ST_ERROR(err, ST_EINVAL, "%s: %d harmonics of f_L = %g Hz%s reach "
+                 "%.6g Hz, above the band the track was built for "
+                 "(max(solver.fmax, 2500 Hz) = %g Hz): raise solver.fmax to "
+                 "at least %.6g or lower solver.harmonics", what, N,
+                 c->vehicle.speed / st_case_period(c),
+                 quasi_static ? "" : " and the moving-load lattice "
+                                     "(v kappa_max / 2 pi)",
+                 reach, design_band(c), reach);
     return ST_OK;
 }
 
@@ -294,6 +514,13 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                  o->harmonics, n_xi);
     if (!(c->vehicle.speed > 0.0))
         ST_ERROR(err, ST_EINVAL, "moving formulation: vehicle.speed must be > 0");
+    double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
+    int rc0 = check_band(c, "moving formulation", o->harmonics,
+                         fmax + o->harmonics * c->vehicle.speed /
+                                    st_case_period(c),
+                         o->quasi_static, kmax, err);
+    if (rc0 != ST_OK)
+        return rc0;
     st_moving *m = calloc(1, sizeof *m);
     if (!m)
         ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
@@ -305,6 +532,7 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
     }
     m->nw = st_vehicle_n_wheels(veh);
     m->N = o->harmonics;
+    m->reference = o->reference;
     m->n_xi = n_xi;
     m->speed = c->vehicle.speed;
     m->fL = m->speed / st_case_period(c);
@@ -333,13 +561,15 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
     for (size_t j = 0; j < m->nw; j++)
         x0[j] = c->vehicle.wheel_x - m->s[j];
     st_vehicle_free(veh);
-    rc = sweep(t, m, x0, err);
+    rc = separations(m, x0, st_case_period(c), err);
+    if (rc == ST_OK)
+        rc = sweep(t, m, err);
     if (rc == ST_OK && !o->quasi_static)
         rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N,
                                 o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
                                 m->delta, 0.5, m->ni, o->kappa_max > 0.0 ? o->kappa_max
                                                           : ST_DOPPLER_KAPPA_MAX,
-                                m->coef, err);
+                                !o->reference, m->coef, err);
     free(x0);
     if (rc == ST_OK)
         rc = hill_all(m, err);
@@ -356,6 +586,7 @@ void st_moving_free(st_moving *m)
     if (!m)
         return;
     free(m->coef), free(m->aw), free(m->F), free(m->s);
+    free(m->sep), free(m->pair), free(m->ph), free(m->x0);
     free(m);
 }
 
@@ -447,13 +678,26 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
     if (o->harmonics < 1 || o->harmonics > 200 || n_xi < 4 * o->harmonics + 1)
         ST_ERROR(err, ST_EINVAL, "parametric excitation: need 1 <= N <= 200 "
                  "and n_xi >= 4N + 1 (N = %d, n_xi = %d)", o->harmonics, n_xi);
+    if (!(c->vehicle.speed > 0.0))
+        ST_ERROR(err, ST_EINVAL, "parametric excitation: vehicle.speed must "
+                 "be > 0");
+    /* the coefficients at q f_L, q ≤ 2N */
+    int rc = check_band(c, "parametric excitation", o->harmonics,
+                        2.0 * o->harmonics * c->vehicle.speed /
+                            st_case_period(c),
+                        o->quasi_static,
+                        o->kappa_max > 0.0 ? o->kappa_max
+                                           : ST_DOPPLER_KAPPA_MAX, err);
+    if (rc != ST_OK)
+        return rc;
     st_moving m = {0};
     st_vehicle *veh = NULL;
-    int rc = st_vehicle_alloc(c, &veh, err);
+    rc = st_vehicle_alloc(c, &veh, err);
     if (rc != ST_OK)
         return rc;
     m.nw = st_vehicle_n_wheels(veh);
     m.N = o->harmonics;
+    m.reference = o->reference;
     m.n_xi = n_xi;
     m.speed = c->vehicle.speed;
     m.fL = m.speed / st_case_period(c);
@@ -467,17 +711,23 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
     double complex *H = malloc(S * S * sizeof *H);
     double complex *blk = malloc(n2 * sizeof *blk);
     int *piv = malloc(S * sizeof *piv);
-    sweep_ws w;
-    rc = sweep_alloc(t, &m, &w, 0, err);
-    fftw_plan plan = rc == ST_OK ? make_plan(&m, w.al, w.ft) : NULL;
-    if (rc == ST_OK && (!x0 || !coef || !aw || !H || !blk || !piv || !plan))
-        rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of memory");
+    sweep_ws w = {0};
     const double *s = st_vehicle_wheel_offsets(veh);
+    if (!x0 || !coef || !aw || !H || !blk || !piv)
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of memory");
     for (size_t j = 0; rc == ST_OK && j < nw; j++)
         x0[j] = c->vehicle.wheel_x - s[j];
+    if (rc == ST_OK)
+        rc = separations(&m, x0, st_case_period(c), err);
+    if (rc == ST_OK)
+        rc = sweep_alloc(t, &m, &w, 0, err);
+    fftw_plan plan = rc == ST_OK ? make_plan(&m, w.al, w.ft) : NULL;
+    if (rc == ST_OK && !plan)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "parametric excitation: FFTW could "
+                          "not plan a transform of %d points", m.n_xi);
     for (size_t q = 0; rc == ST_OK && q < ncf; q++) {
         double f = q == 0 ? FREQ_STATIC_REL * m.fL : (double)q * m.fL;
-        rc = coefficients(t, &m, f, x0, w.ws, NULL, w.pts, w.al, w.ft, plan,
+        rc = coefficients(t, &m, f, w.ws, NULL, w.pts, w.al, w.ft, plan,
                           coef + q * nm(&m) * n2, NULL, err);
         if (rc == ST_OK && q > 0)
             rc = st_vehicle_receptance(veh, f, aw + q * n2, err);
@@ -500,7 +750,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                                     m.fL / M, 0.0, ni,
                                     o->kappa_max > 0.0 ? o->kappa_max
                                                        : ST_DOPPLER_KAPPA_MAX,
-                                    corr, err);
+                                    !o->reference, corr, err);
         for (size_t q = 0; rc == ST_OK && q < ncf; q++)
             for (size_t z = 0; z < nm(&m) * n2; z++)
                 coef[q * nm(&m) * n2 + z] += corr[q * (size_t)M * nm(&m) * n2 + z];
@@ -563,6 +813,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
     }
     sweep_free(&w);
     free(x0), free(coef), free(aw), free(H), free(blk), free(piv), free(rhs);
+    free(m.sep), free(m.pair), free(m.ph), free(m.x0);
     st_vehicle_free(veh);
     return rc;
 }

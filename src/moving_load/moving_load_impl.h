@@ -6,6 +6,8 @@
 #ifndef MOVING_LOAD_IMPL_H
 #define MOVING_LOAD_IMPL_H
 
+#include <stdint.h>
+
 #include <gsl/gsl_integration.h>
 
 #include "st_impl.h"
@@ -77,11 +79,13 @@ int st_rough_file_load(const st_case *c, int alone, st_rough_source *s,
 /* doppler.c: add to the quasi-stationary receptance harmonics coef
  * (ni × (4N+1) × nw², as moving.c keeps them, at (i + phi)δ, phi = ½ or 0)
  * the Doppler correction of the moving-load Green's function, wavenumbers
- * |κ| ≤ kappa_max (rad/m), positions x0 of the wheels at t = 0. */
+ * |κ| ≤ kappa_max (rad/m), positions x0 of the wheels at t = 0; thin: a
+ * lattice ring longer than twice the minimum is thinned to it (0: the
+ * full lattice of before issue 10, the regression guard's reference). */
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t nw, int N, int n_xi, double delta, double phi,
-                       size_t ni, double kappa_max, double complex *coef,
-                       st_error *err);
+                       size_t ni, double kappa_max, int thin,
+                       double complex *coef, st_error *err);
 
 /* doppler.c: the one-sided PSDs (W/Hz, one rail side) at the moving
  * formulation's frequencies (k + ½)δ, k < nk_out, of the track-bed power

@@ -24,12 +24,6 @@ void st_moving_spectra_free(st_moving_spectra *s)
     free(s);
 }
 
-double st_moving_track_fmax(const st_case *c, double fmax)
-{
-    double fL = c->vehicle.speed / st_case_period(c);
-    return fmax + (c->solver.harmonics + 1) * fL;
-}
-
 /* Cut the first k0 of nk rows of width w off a malloc'ed array. */
 static void drop_rows(void *a, size_t k0, size_t nk, size_t w, size_t size)
 {
@@ -134,7 +128,7 @@ int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
     st_case c = *c0;
     double fmin = f[0], fmax = f[nf - 1];
     double df = nf > 1 ? (fmax - fmin) / (double)(nf - 1) : 1.0;
-    c.solver.fmax = st_moving_track_fmax(&c, fmax); /* the sidebands */
+    c.solver.fmax = st_moving_track_fmax(&c, fmax); /* every frequency used */
     st_roughness *rough = NULL;
     st_track *t = NULL;
     st_vehicle *veh = NULL;
