@@ -26,5 +26,5 @@ for b in $(cat "$logs/list"); do
         fi
     fi
 done
-echo "$pass passed, $fail failed"
+echo "programs: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
