@@ -186,6 +186,34 @@ static void check_power_option(const char *exe, const char *what,
     remove(casepath), remove(errpath), remove(outpath);
 }
 
+/* The moving force's parametric lines say where they stop being converged
+ * (docs/MOVING.md, "Convergence of the parametric lines"): with N f_L
+ * reaching 2 v/d (N = 20 on the 5.67 m period, 2 v/d = 18 f_L at
+ * 300 km/h) the CSV says so; with N = 10 (only v/d, converged to 1 %) it
+ * does not. */
+static void check_parametric_note(const char *exe, const char *harm,
+                                  int want)
+{
+    char casepath[512], outpath[512], errpath[512], out[65536], set[64];
+    snprintf(casepath, sizeof casepath, "%s/good_par.ini", tmpdir);
+    snprintf(outpath, sizeof outpath, "%s/out_par.csv", tmpdir);
+    snprintf(errpath, sizeof errpath, "%s/stderr_par.txt", tmpdir);
+    snprintf(set, sizeof set, "solver.harmonics=%s", harm);
+    write_variant(casepath, -1, "");
+    char *argv[] = {(char *)"slabtrack", (char *)"force", casepath,
+                    (char *)"--formulation", (char *)"moving",
+                    (char *)"--fmin", (char *)"1", (char *)"--fmax",
+                    (char *)"20", (char *)"--df", (char *)"5", (char *)"--set",
+                    set, (char *)"-o", outpath, NULL};
+    int code = run_cli(exe, argv, errpath);
+    slurp(outpath, out, sizeof out);
+    int has = strstr(out, "2 v/d = 264.5503 Hz are NOT converged") != NULL;
+    st_test_true(code == 0 && has == want, "cli force --formulation moving "
+                 "%s: exit %d, \"NOT converged\" note %s (want %s)", set,
+                 code, has ? "present" : "absent", want ? "present" : "absent");
+    remove(casepath), remove(errpath), remove(outpath);
+}
+
 int main(void)
 {
     const char *build = getenv("ST_TEST_BUILD");
@@ -219,6 +247,8 @@ int main(void)
     check_power_option(exe, "with quasi-static receptance", "--set",
                        "solver.doppler=quasi-static",
                        "needs the moving-load Green's function");
+    check_parametric_note(exe, "20", 1);
+    check_parametric_note(exe, "10", 0);
     rmdir(tmpdir);
     return st_test_summary();
 }
