@@ -329,7 +329,8 @@ int st_beam_roots(const st_beam *b, double omega_max, double **omega,
         free(o);
         free(f);
     } else {
-        qsort(l.r, l.n, sizeof *l.r, root_cmp);
+        if (l.n) /* no root: l.r is NULL, which qsort may not take */
+            qsort(l.r, l.n, sizeof *l.r, root_cmp);
         for (size_t i = 0; i < l.n; i++) {
             o[i] = l.r[i].omega;
             f[i] = l.r[i].family;
