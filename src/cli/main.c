@@ -72,12 +72,14 @@ static int fit_memory_limit(void)
     struct rlimit rl;
     if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY)
         return 0;
-    /* per thread: OpenBLAS's 128 MB buffer, the 64 MB of address space
-     * glibc reserves for a new thread's malloc arena, its stack; with
-     * 136 MB a 384 MB limit on 2 threads hung now and then in CI */
-    const double per_thread = 200.0, work = 48.0; /* MB */
+    /* the first thread: OpenBLAS's 128 MB buffer and its stack; each
+     * further thread also the 64 MB of address space glibc reserves for
+     * its malloc arena (counting 136 MB for every thread, a 384 MB limit
+     * on 2 threads hung now and then in CI) */
+    const double per_thread = 136.0, per_extra = 200.0, work = 48.0; /* MB */
     double limit = (double)rl.rlim_cur / 1048576.0, base = vm_size_mb();
-    int fit = (int)floor((limit - base - work) / per_thread);
+    double room = limit - base - work - per_thread;
+    int fit = room < 0.0 ? 0 : 1 + (int)floor(room / per_extra);
     if (fit < 1) {
         fprintf(stderr, "slabtrack: out of memory: the address-space limit "
                 "(ulimit -v) of %.0f MB is below the %.0f MB one thread "
