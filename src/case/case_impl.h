@@ -115,9 +115,6 @@ int st_case_check(const st_case *c, const st_case_origin *o, st_error *err);
  * string, path, enum or bool); set one to an SI value, range-checked as
  * the parser checks it (the caller runs st_case_validate for the cross-key
  * checks after the last one); read one back. */
-/* Any key "section.key" of the tables (ST_EINVAL naming it if none). */
-int st_case_key_by_name(const char *name, const st_case_key **key,
-                        st_error *err);
 int st_case_numeric_key(const char *name, const st_case_key **key,
                         st_error *err);
 int st_case_set_number(st_case *c, const char *name, double v, st_error *err);
