@@ -125,7 +125,53 @@ static void test_plot_injection(void)
                  "case file named with line breaks and !touch: no shell "
                  "command run (exit %d, P3 %s)", rc,
                  exists("P3") ? "created" : "absent");
+    /* every command that draws: the case's name reaches each title */
+    static const char *const draw[] = {
+        "force", "force --formulation moving", "power",
+        "power --formulation moving", "modes --modes 1",
+        "sweep --param fastener.stiffness --from 20MN/m --to 40MN/m --n 2",
+        "coupling-map --param fastener.stiffness --from 20MN/m --to 40MN/m "
+        "--n 2",
+    };
+    sh("cp case.ini \"d'.system('touch P4').'.ini\"");
+    for (size_t i = 0; i < sizeof draw / sizeof *draw; i++) {
+        sh("rm -f P4 d.png");
+        rc = sh("timeout 120 \"$S\" %s \"d'.system('touch P4').'.ini\" "
+                "-o d.csv --plot d.png 2>err", draw[i]);
+        st_test_true(rc == 0 && !exists("P4") && exists("d.png"),
+                     "%s on case file d'.system('touch P4').'.ini (a rigid "
+                     "bed): figure drawn, no shell command run (exit %d, P4 "
+                     "%s)", draw[i], rc, exists("P4") ? "created" : "absent");
+    }
+    /* gnuplot's messages never reach stdout, which may be the CSV */
+    rc = sh("timeout 60 \"$S\" power case.ini -o - --plot e.png >out "
+            "2>err; grep -v '^#' out | grep -v '^[-0-9.e+,a-z_na]*$' | "
+            "grep -q .");
+    st_test_true(rc != 0, "stdout holds nothing but the CSV when a figure "
+                 "is drawn");
     st_test_true(no_temporaries(), "no temporary file left by the figures");
+}
+
+/* A figure gnuplot refuses: its own message, not a guess. */
+static void test_plot_failure(void)
+{
+    if (sh("command -v gnuplot >/dev/null") != 0)
+        return;
+    sh("mkdir -p fakebin && printf '#!/bin/sh\\ncat >/dev/null; echo "
+       "\"line 3: all points y value undefined!\" >&2; exit 1\\n' "
+       ">fakebin/gnuplot && chmod +x fakebin/gnuplot");
+    int rc = sh("PATH=\"$PWD/fakebin:$PATH\" timeout 60 \"$S\" " RUN_ARGS
+                "-o f.csv --plot f.png 2>err");
+    st_test_true(rc == 1 && sh("grep -q 'gnuplot failed: line 3: all points "
+                               "y value undefined' err") == 0 &&
+                     !exists("f.png"),
+                 "a failing gnuplot: exit %d, its message quoted, no figure "
+                 "file", rc);
+    rc = sh("env PATH=/nonexistent \"$S\" " RUN_ARGS
+            "-o g.csv --plot g.png 2>err");
+    st_test_true(rc == 1 && sh("grep -q 'gnuplot is not installed' err") == 0,
+                 "no gnuplot on PATH: exit %d, 'gnuplot is not installed'", rc);
+    sh("rm -rf fakebin");
 }
 
 static void test_nodes(void)
@@ -324,6 +370,7 @@ int main(void)
         fclose(f);
     }
     test_plot_injection();
+    test_plot_failure();
     test_nodes();
     test_modes();
     test_write_errors();

@@ -79,6 +79,13 @@ int cli_gnuplot(const char *plot_path, const char *script_body);
 /* A user's text made safe inside a single-quoted gnuplot string with
  * enhanced text (static buffer). */
 const char *cli_plot_text(const char *s);
+/* ... for a script that has set termoption noenhanced (static buffer). */
+const char *cli_plot_plain(const char *s);
+/* A panel that says why it has nothing to draw (all its points undefined,
+ * e.g. no track-bed power on a rigid bed), over the x range [x0, x1];
+ * returns the length written. */
+int cli_plot_message_panel(char *script, size_t size, double x0, double x1,
+                           const char *message);
 
 /* cli_keys.c: a case key named by --param, a value with its unit suffix,
  * an integer option (left unchanged when absent). */

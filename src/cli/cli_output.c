@@ -21,6 +21,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -273,23 +274,23 @@ void cli_csv_header(FILE *fp, const cli_args *a, const st_case *c)
 
 /* ------------------------------------------------------------- figures */
 
-const char *cli_plot_text(const char *s)
+/* The text goes between single quotes in a gnuplot script, where only
+ * '' is special (it stands for one quote): doubling every quote keeps the
+ * text a string, whatever it holds (a quote followed by .system('...').
+ * would otherwise run a shell command).  A line break would end the
+ * command: control characters become '?'.  With enhanced text gnuplot also
+ * reads '_' '^' '{' '}' '@' '&' '~' as markup, escaped by a backslash. */
+static const char *plot_string(const char *s, int enhanced, char *buf,
+                               size_t size)
 {
-    /* The text goes between single quotes in a gnuplot script, where only
-     * '' is special (it stands for one quote): doubling every quote keeps
-     * the text a string, whatever it holds (a quote followed by
-     * .system('...'). would otherwise run a shell command).  A line break
-     * would end the command: control characters become '?'.  gnuplot's
-     * enhanced text reads '_' '^' '{' '}' '@' '&' '~' as markup. */
-    static char buf[256];
     size_t n = 0;
-    for (; *s && n + 3 < sizeof buf; s++) {
+    for (; *s && n + 3 < size; s++) {
         unsigned char ch = (unsigned char)*s;
         if (ch < 0x20 || ch == 0x7f) {
             buf[n++] = '?';
             continue;
         }
-        if (strchr("_^{}@&~", ch))
+        if (enhanced && strchr("_^{}@&~", ch))
             buf[n++] = '\\';
         else if (ch == '\'')
             buf[n++] = '\'';
@@ -297,6 +298,54 @@ const char *cli_plot_text(const char *s)
     }
     buf[n] = '\0';
     return buf;
+}
+
+const char *cli_plot_text(const char *s)
+{
+    static char buf[256];
+    return plot_string(s, 1, buf, sizeof buf);
+}
+
+const char *cli_plot_plain(const char *s)
+{
+    static char buf[256];
+    return plot_string(s, 0, buf, sizeof buf);
+}
+
+int cli_plot_message_panel(char *script, size_t size, double x0, double x1,
+                           const char *message)
+{
+    /* a constant above the y range: gnuplot refuses a plot whose points
+     * are all undefined, and draws nothing of a function out of range */
+    return snprintf(script, size,
+                    "set label 99 '%s' at graph 0.5, graph 0.5 center\n"
+                    "set xrange [%.9g:%.9g]\nset yrange [0:1]\n"
+                    "set format y ''\nplot 2 notitle\n"
+                    "unset label 99\nset autoscale y\nset format y '%%g'\n",
+                    cli_plot_text(message), x0, x1);
+}
+
+/* gnuplot's exit status 127 is the shell's "not found"; otherwise its first
+ * message that names a line of the script says what went wrong. */
+static int gnuplot_failed(const char *plot_path, const char *log, int status)
+{
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        return cli_fail("--plot %s: gnuplot is not installed (`make deps` "
+                        "installs it)", plot_path);
+    char line[256], msg[256] = "";
+    FILE *f = fopen(log, "r");
+    while (f && fgets(line, sizeof line, f)) {
+        char *p = line + strspn(line, " ");
+        p[strcspn(p, "\n")] = '\0';
+        if (strncmp(p, "line ", 5) == 0 || (!msg[0] && *p && *p != '^'))
+            snprintf(msg, sizeof msg, "%s", p);
+        if (strncmp(p, "line ", 5) == 0)
+            break;
+    }
+    if (f)
+        fclose(f);
+    return cli_fail("--plot %s: gnuplot failed: %s", plot_path,
+                    msg[0] ? msg : "no message");
 }
 
 /* Copy a finished file into an open output. */
@@ -334,10 +383,15 @@ int cli_gnuplot(const char *plot_path, const char *script_body)
                         plot_path, strerror(errno));
     }
     int sd = cli_tmp_register(dir);
+    char log[64], cmd[128];
     snprintf(fig, sizeof fig, "%s/figure.%s", dir, svg ? "svg" : "png");
-    int sf = cli_tmp_register(fig);
+    snprintf(log, sizeof log, "%s/gnuplot.log", dir);
+    int sf = cli_tmp_register(fig), sl = cli_tmp_register(log);
+    /* gnuplot's messages go to a log of our own, never to our stdout (it
+     * may be the CSV of `-o -`); the first one is quoted when it fails */
+    snprintf(cmd, sizeof cmd, "gnuplot >'%s' 2>&1", log);
     int rc = 0;
-    FILE *gp = popen("gnuplot 2>&1", "w");
+    FILE *gp = popen(cmd, "w");
     if (!gp) {
         rc = cli_fail("--plot %s: cannot run gnuplot", plot_path);
     } else {
@@ -350,15 +404,17 @@ int cli_gnuplot(const char *plot_path, const char *script_body)
          * xrange still rules */
         fprintf(gp, "set output '%s'\nset autoscale xfix\n%s\nunset output\n",
                 fig, script_body);
-        if (pclose(gp) != 0)
-            rc = cli_fail("--plot %s: gnuplot failed (is gnuplot installed? "
-                          "`make deps` installs it)", plot_path);
+        int st = pclose(gp);
+        if (st != 0)
+            rc = gnuplot_failed(plot_path, log, st);
     }
     if (rc == 0 && copy_into(fig, &o) != 0)
         rc = cli_fail("--plot %s: cannot copy the figure from %s", plot_path,
                       fig);
     unlink(fig);
     cli_tmp_forget(sf);
+    unlink(log);
+    cli_tmp_forget(sl);
     rmdir(dir);
     cli_tmp_forget(sd);
     if (rc) {

@@ -150,7 +150,8 @@ static int plot(const cli_args *a, const st_case *c, const st_cmap_opts *o,
                      "%s\nset xrange [%.6g:%.6g]\nset grid\n"
                      "set palette defined (0 '#2c7bb6', 0.5 '#ffffbf', 1 "
                      "'#d7191c')\nset cbrange [0:1]\n",
-                     c->name, o->key, o->threshold,
+                     cli_plot_plain(c->name), o->key /* a key of the table */,
+                     o->threshold,
                      o->log_spacing ? "set logscale x" : "",
                      fmin(m->values[0], m->values[m->n_values - 1]),
                      fmax(m->values[0], m->values[m->n_values - 1]));

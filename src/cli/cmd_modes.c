@@ -80,7 +80,7 @@ static int plot(const cli_args *a, const st_case *c, const st_cmodel *cm,
                      "set multiplot layout %zu,1 title 'slabtrack modes: %s "
                      "(real part, largest entry = 1)'\nset grid\n"
                      "set ylabel 'w'\nset key outside right\n",
-                     np, c->name);
+                     np, cli_plot_plain(c->name));
     for (size_t p = 0; p < np && n > 0 && (size_t)n < sizeof script; p++) {
         size_t r = idx[p];
         n += snprintf(script + n, sizeof script - (size_t)n,

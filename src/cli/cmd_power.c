@@ -177,6 +177,14 @@ static double fin(double x)
     return isfinite(x) ? x : NAN;
 }
 
+static int any_bed_power(const st_power_spectra *s)
+{
+    for (size_t i = 0; i < s->nf; i++)
+        if (s->bed[i] > 0.0)
+            return 1;
+    return 0;
+}
+
 static int plot(const cli_args *a, const design *A, const design *B)
 {
     const st_power_spectra *s = A->s;
@@ -234,17 +242,26 @@ static int plot(const cli_args *a, const design *A, const design *B)
                       ", '%s' u 1:5 w l lw 1.5 dt 2 t 'P_t B', '%s' u 1:6 w l "
                       "lw 1.5 dt 2 t 'P_s B'", dat, dat);
     n += snprintf(script + n, sizeof script - (size_t)n,
-                  "\nset ylabel 'E_{TL} (dB)'\nset xlabel 'frequency (Hz)'\n"
-                  "plot '%s' u 1:4 w l lw 1.5 t 'E_{TL}%s'%s%s%s\n",
-                  dat, B ? " A" : "", B ? ", '" : "", B ? dat : "",
-                  B ? "' u 1:7 w l lw 1.5 dt 2 t 'E_{TL} B'" : "");
+                  "\nset ylabel 'E_{TL} (dB)'\nset xlabel 'frequency (Hz)'\n");
+    if (!any_bed_power(s) && (!B || !any_bed_power(B->s)))
+        n += cli_plot_message_panel(script + n, sizeof script - (size_t)n,
+                                    s->f[0], s->f[s->nf - 1],
+                                    "no track-bed power (a rigid bed): "
+                                    "E_TL is not defined");
+    else
+        n += snprintf(script + n, sizeof script - (size_t)n,
+                      "plot '%s' u 1:4 w l lw 1.5 t 'E_{TL}%s'%s%s%s\n",
+                      dat, B ? " A" : "", B ? ", '" : "", B ? dat : "",
+                      B ? "' u 1:7 w l lw 1.5 dt 2 t 'E_{TL} B'" : "");
     snprintf(script + n, sizeof script - (size_t)n,
              "unset logscale x\nset autoscale x\nset style data histograms\nset style fill solid 0.7\n"
              "set boxwidth 0.8\nset xtics rotate by -60 font ',8'\n"
              "set ylabel '%s'\nset xlabel 'one-third-octave band centre (Hz)'\n"
-             "plot '%s' u 3:xtic(sprintf('%%g',$2)) t 'P_t', '' u 4 t 'P_s'\n"
+             "plot '%s' u 3:xtic(sprintf('%%g',$2)) t 'P_t'%s\n"
              "unset multiplot\n",
-             B ? "band level B - A (dB)" : "band level (dB re 1e-12 W)", bars);
+             B ? "band level B - A (dB)" : "band level (dB re 1e-12 W)", bars,
+             any_bed_power(s) && (!B || any_bed_power(B->s)) ? ", '' u 4 t 'P_s'"
+                                                             : "");
     int rc = cli_gnuplot(a->plot, script);
     unlink(dat);
     unlink(bars);

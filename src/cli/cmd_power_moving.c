@@ -102,22 +102,36 @@ static int plot(const cli_args *a, const st_case *c, const moving_power *p)
     if (fd < 0)
         return cli_fail("--plot: cannot create a temporary file");
     FILE *fp = fdopen(fd, "w");
-    for (size_t i = 0; i < p->n; i++)
-        if (p->pt[i] > 0.0 && p->bed[i] > 0.0)
-            fprintf(fp, "%.6g %.6f %.6f %.6f\n", p->f[i],
-                    st_power_level_db(p->pt[i]), st_power_level_db(p->bed[i]),
-                    st_power_tl_db(p->pt[i], p->bed[i]));
+    int any_bed = 0;
+    for (size_t i = 0; i < p->n; i++) {
+        int bed = p->pt[i] > 0.0 && p->bed[i] > 0.0;
+        any_bed |= bed;
+        fprintf(fp, "%.6g %.6f %.6f %.6f\n", p->f[i],
+                p->pt[i] > 0.0 ? st_power_level_db(p->pt[i]) : NAN,
+                bed ? st_power_level_db(p->bed[i]) : NAN,
+                bed ? st_power_tl_db(p->pt[i], p->bed[i]) : NAN);
+    }
     fclose(fp);
     char script[4096];
-    snprintf(script, sizeof script,
+    int n = snprintf(script, sizeof script,
              "set multiplot layout 2,1 title 'slabtrack power (moving "
              "formulation): %s, %.0f km/h'\nset grid\nset logscale x\n"
              "set ylabel 'level (dB re 1e-12 W, PSD x 1 Hz)'\nunset xlabel\n"
-             "plot '%s' u 1:2 w l lw 1.5 t 'impact power P_t', '%s' u 1:3 w l "
-             "lw 1.5 t 'track-bed power P_s'\nset ylabel 'E_{TL} (dB)'\n"
-             "set xlabel 'frequency (Hz)'\nplot '%s' u 1:4 w l lw 1.5 t "
-             "'transmission loss'\nunset multiplot\n",
-             cli_plot_text(c->name), 3.6 * c->vehicle.speed, dat, dat, dat);
+             "plot '%s' u 1:2 w l lw 1.5 t 'impact power P_t'%s%s%s\n"
+             "set ylabel 'E_{TL} (dB)'\nset xlabel 'frequency (Hz)'\n",
+             cli_plot_text(c->name), 3.6 * c->vehicle.speed, dat,
+             any_bed ? ", '" : "", any_bed ? dat : "",
+             any_bed ? "' u 1:3 w l lw 1.5 t 'track-bed power P_s'" : "");
+    if (any_bed)
+        n += snprintf(script + n, sizeof script - (size_t)n,
+                      "plot '%s' u 1:4 w l lw 1.5 t 'transmission loss'\n",
+                      dat);
+    else
+        n += cli_plot_message_panel(script + n, sizeof script - (size_t)n,
+                                    p->f[0], p->f[p->n - 1],
+                                    "no track-bed power (a rigid bed): "
+                                    "E_TL is not defined");
+    snprintf(script + n, sizeof script - (size_t)n, "unset multiplot\n");
     int rc = cli_gnuplot(a->plot, script);
     remove(dat);
     return rc;

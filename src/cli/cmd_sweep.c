@@ -116,14 +116,28 @@ static int plot(const cli_args *a, const char *key, const char *unit,
                       "set object %zu rect from %.9g, graph 0 to %.9g, graph 1 "
                       "behind fc rgb '#f0a0a0' fs solid 0.35 noborder\n",
                       b + 1, s->band[b][0], s->band[b][1]);
-    snprintf(script + n, sizeof script - (size_t)n,
-             "set ylabel 'energy (dB re 1e-12 W)'\nunset xlabel\n"
-             "plot '%s' u 1:2 w lp pt 7 ps 0.5 lw 1.5 t 'impact P_t', '' u 1:3 "
-             "w lp pt 7 ps 0.5 lw 1.5 t 'track bed P_s'\n"
-             "set ylabel 'E_{TL} (dB)'\nset xlabel '%s (%s)%s'\n"
-             "plot '%s' u 1:4 w lp pt 7 ps 0.5 lw 1.5 t 'E_{TL}'\n"
-             "unset multiplot\n", dat, cli_plot_text(key), unit,
-             s->n_bands ? ", shaded: band to avoid (coupling map)" : "", dat);
+    int any_tl = 0;
+    for (size_t i = 0; i < s->n; i++)
+        any_tl |= isfinite(s->row[i].tl_db);
+    n += snprintf(script + n, sizeof script - (size_t)n,
+                  "set ylabel 'energy (dB re 1e-12 W)'\nunset xlabel\n"
+                  "plot '%s' u 1:2 w lp pt 7 ps 0.5 lw 1.5 t 'impact P_t'%s\n"
+                  "set ylabel 'E_{TL} (dB)'\nset xlabel '%s (%s)%s'\n", dat,
+                  any_tl ? ", '' u 1:3 w lp pt 7 ps 0.5 lw 1.5 t 'track bed "
+                           "P_s'" : "",
+                  cli_plot_text(key), unit,
+                  s->n_bands ? ", shaded: band to avoid (coupling map)" : "");
+    if (any_tl)
+        n += snprintf(script + n, sizeof script - (size_t)n,
+                      "plot '%s' u 1:4 w lp pt 7 ps 0.5 lw 1.5 t 'E_{TL}'\n",
+                      dat);
+    else
+        n += cli_plot_message_panel(script + n, sizeof script - (size_t)n,
+                                    fmin(s->row[0].value, s->row[s->n - 1].value),
+                                    fmax(s->row[0].value, s->row[s->n - 1].value),
+                                    "no track-bed power (a rigid bed): "
+                                    "E_TL is not defined");
+    snprintf(script + n, sizeof script - (size_t)n, "unset multiplot\n");
     int rc = cli_gnuplot(a->plot, script);
     unlink(dat);
     return rc;
