@@ -132,6 +132,7 @@ static void test_plot_injection(void)
         "sweep --param fastener.stiffness --from 20MN/m --to 40MN/m --n 2",
         "coupling-map --param fastener.stiffness --from 20MN/m --to 40MN/m "
         "--n 2",
+        "study --grid fastener.stiffness=20MN/m:40MN/m:2",
     };
     sh("cp case.ini \"d'.system('touch P4').'.ini\"");
     for (size_t i = 0; i < sizeof draw / sizeof *draw; i++) {

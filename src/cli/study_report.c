@@ -302,16 +302,41 @@ static int plot_one_key(const table *t, size_t km, FILE *dat, char *s,
                               "graph 0 to %.9g, graph 1 behind fc rgb "
                               "'#f0a0a0' fs solid 0.35 noborder\n", b + 1,
                               band[b][0], band[b][1]);
-    l += (size_t)snprintf(s + l, cap - l, "set ylabel '%s'\nunset xlabel\n"
-                          "plot '%s' u 1:2 w lp pt 7 ps 0.6 lw 1.5 t '%s'\n"
-                          "set ylabel 'intermodulation index'\nset yrange "
-                          "[0:1]\nset xlabel '%s%s'\nplot '%s' u 1:3 w lp pt 7 "
-                          "ps 0.6 lw 1.5 t 'p2\\_index', %g w l dt 2 t "
-                          "'threshold'\nunset multiplot\n",
-                          tx(t->col[km]), datp,
-                          tx(t->col[km]), tx(r->key[0]),
-                          nb ? " (shaded: band to avoid, p2\\_index > 0.5)" : "",
-                          datp, P2_THRESHOLD);
+    /* a metric no design defines (track-bed power on a rigid bed) gets a
+     * panel that says so: gnuplot refuses a plot of undefined points */
+    int any_m = 0, any_p2 = 0;
+    for (size_t q = 0; q < r->n; q++) {
+        any_m |= isfinite(at(t, q, km));
+        any_p2 |= have_p2 && isfinite(at(t, q, kp));
+    }
+    double x0 = at(t, 0, 0), x1 = x0;
+    for (size_t q = 1; q < r->n; q++)
+        x0 = fmin(x0, at(t, q, 0)), x1 = fmax(x1, at(t, q, 0));
+    char why[128];
+    l += (size_t)snprintf(s + l, cap - l, "set ylabel '%s'\nunset xlabel\n",
+                          tx(t->col[km]));
+    if (any_m) {
+        l += (size_t)snprintf(s + l, cap - l, "plot '%s' u 1:2 w lp pt 7 ps "
+                              "0.6 lw 1.5 t '%s'\n", datp, tx(t->col[km]));
+    } else {
+        snprintf(why, sizeof why, "%s is not defined for any design (no "
+                 "track-bed power: a rigid bed?)", t->col[km]);
+        l += (size_t)cli_plot_message_panel(s + l, cap - l, x0, x1, why);
+    }
+    l += (size_t)snprintf(s + l, cap - l, "set ylabel 'intermodulation "
+                          "index'\nset yrange [0:1]\nset xlabel '%s%s'\n",
+                          tx(r->key[0]),
+                          nb ? " (shaded: band to avoid, p2\\_index > 0.5)"
+                             : "");
+    if (any_p2)
+        l += (size_t)snprintf(s + l, cap - l, "plot '%s' u 1:3 w lp pt 7 ps "
+                              "0.6 lw 1.5 t 'p2\\_index', %g w l dt 2 t "
+                              "'threshold'\n", datp, P2_THRESHOLD);
+    else
+        l += (size_t)cli_plot_message_panel(s + l, cap - l, x0, x1,
+                                            "p2_index is not defined for any "
+                                            "design");
+    snprintf(s + l, cap - l, "unset multiplot\n");
     return 0;
 }
 
