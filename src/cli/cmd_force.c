@@ -177,42 +177,91 @@ static int power_summary(FILE *fp, const cli_freqs *g, const force_result *r)
     return 0;
 }
 
+/* The figure: the force PSD of wheel 1, the mean over the wheels and
+ * their range shaded; below, the one-third-octave levels (dB re 1 N) of the
+ * mean with the wheels' range as bars.  Eight lines of eight wheels on one
+ * log axis could not be read. */
 static int plot(const cli_args *a, const st_case *c, const cli_freqs *g,
                 const force_result *r)
 {
-    char dat[] = "/tmp/slabtrack-plot-XXXXXX";
-    int fd = mkstemp(dat);
-    if (fd < 0)
+    char dat[] = "/tmp/slabtrack-plot-XXXXXX", bands[] = "/tmp/slabtrack-bands-XXXXXX";
+    int fd = mkstemp(dat), fb = mkstemp(bands);
+    FILE *fp = fd >= 0 ? fdopen(fd, "w") : NULL;
+    FILE *fq = fb >= 0 ? fdopen(fb, "w") : NULL;
+    double *col = malloc(g->n * sizeof *col);
+    if (!fp || !fq || !col) {
+        if (fp)
+            fclose(fp), unlink(dat);
+        if (fq)
+            fclose(fq), unlink(bands);
+        free(col);
         return cli_fail("--plot: cannot create a temporary file");
-    FILE *fp = fdopen(fd, "w");
+    }
+    int sd = cli_tmp_register(dat), sb = cli_tmp_register(bands);
     for (size_t i = 0; i < g->n; i++) {
-        fprintf(fp, "%.6g", g->f[i]);
+        const double *p = r->psd + i * r->nw;
+        double lo = p[0], hi = p[0], mean = 0.0;
         for (size_t j = 0; j < r->nw; j++)
-            fprintf(fp, " %.6e %.6e", cabs(r->F[i * r->nw + j]),
-                    r->psd[i * r->nw + j]);
-        fputc('\n', fp);
+            lo = fmin(lo, p[j]), hi = fmax(hi, p[j]), mean += p[j] / (double)r->nw;
+        if (mean > 0.0)
+            fprintf(fp, "%.6g %.6e %.6e %.6e %.6e\n", g->f[i], p[0], mean,
+                    lo > 0.0 ? lo : mean, hi);
+    }
+    size_t nb = 0;
+    for (int k = -30; k <= 10; k++) {
+        double lo, hi;
+        st_third_octave_edges(k, &lo, &hi);
+        if (lo < g->f[0] || hi > g->f[g->n - 1])
+            continue;
+        double bmin = INFINITY, bmax = 0.0, bmean = 0.0;
+        for (size_t j = 0; j < r->nw; j++) {
+            for (size_t i = 0; i < g->n; i++)
+                col[i] = r->psd[i * r->nw + j];
+            double b = st_band_integral(g->f, col, g->n, lo, hi);
+            bmin = fmin(bmin, b), bmax = fmax(bmax, b), bmean += b / (double)r->nw;
+        }
+        if (bmin > 0.0) { /* a band without roughness has no level */
+            fprintf(fq, "%g %.3f %.3f %.3f\n", st_third_octave_nominal(k),
+                    10.0 * log10(bmean), 10.0 * log10(bmin), 10.0 * log10(bmax));
+            nb++;
+        }
     }
     fclose(fp);
-    char script[16384];
+    fclose(fq);
+    free(col);
+    char script[8192];
     int n = snprintf(script, sizeof script,
                      "set multiplot layout 2,1 title 'slabtrack force: %s, %.0f km/h, "
-                     "%zu wheels, %s'\nset grid\nset logscale xy\nset format y '10^{%%L}'\n"
-                     "set key outside right\nset ylabel '|F/r| (N/m)'\nunset xlabel\nplot ",
+                     "%zu wheels, %s'\nset grid\nset logscale x\n"
+                     "set xrange [%.6g:%.6g]\nset lmargin 12\nset rmargin 3\n"
+                     "set key inside top right opaque box\n"
+                     "set logscale y\nset format y '10^{%%L}'\n"
+                     "set ylabel 'force PSD (N^2/Hz)'\nunset xlabel\n"
+                     "plot '%s' u 1:4:5 w filledcurves lc rgb '#c6d4ea' t 'range of the "
+                     "%zu wheels', '' u 1:3 w l lw 1.5 lc rgb '#1f4e9c' t 'mean of the "
+                     "wheels', '' u 1:2 w l lw 1 lc rgb '#b03a2e' t 'wheel 1'\n"
+                     "unset logscale y\nset format y '%%g'\n"
+                     "set ylabel 'one-third-octave level (dB re 1 N)'\n"
+                     "set xlabel 'one-third-octave band, nominal centre (Hz)'\n",
                      cli_plot_text(c->name), 3.6 * c->vehicle.speed, r->nw,
-                     r->moving ? "moving" : "stationary");
-    for (int pass = 0; pass < 2; pass++) {
-        if (pass == 1)
-            n += snprintf(script + n, sizeof script - (size_t)n,
-                          "\nset ylabel 'force PSD (N^2/Hz)'\n"
-                          "set xlabel 'frequency (Hz)'\nplot ");
-        for (size_t j = 0; j < r->nw && (size_t)n < sizeof script - 200; j++)
-            n += snprintf(script + n, sizeof script - (size_t)n,
-                          "%s'%s' u 1:%zu w l lw 1.5 t 'wheel %zu'", j ? ", " : "",
-                          dat, 2 + 2 * j + (size_t)pass, j + 1);
-    }
-    snprintf(script + n, sizeof script - (size_t)n, "\nunset multiplot\n");
+                     r->moving ? "moving" : "stationary", g->f[0],
+                     g->f[g->n - 1], dat, r->nw);
+    if (nb)
+        n += snprintf(script + n, sizeof script - (size_t)n,
+                      "plot '%s' u 1:2:3:4 w yerrorbars pt 7 ps 0.8 lc rgb "
+                      "'#1f4e9c' t 'mean of the wheels (bars: their range)', "
+                      "'' u 1:2 w l lw 1 lc rgb '#1f4e9c' notitle\n", bands);
+    else
+        n += cli_plot_message_panel(script + n, sizeof script - (size_t)n,
+                                    g->f[0], g->f[g->n - 1],
+                                    "no whole one-third-octave band in the "
+                                    "frequency range");
+    snprintf(script + n, sizeof script - (size_t)n, "unset multiplot\n");
     int rc = cli_gnuplot(a->plot, script);
     unlink(dat);
+    unlink(bands);
+    cli_tmp_forget(sd);
+    cli_tmp_forget(sb);
     return rc;
 }
 

@@ -45,19 +45,32 @@ static int parse_list(const char *s, size_t *idx, size_t *n)
     return 0;
 }
 
+/* The vertical displacements a panel shows, scaled so that the largest
+ * of them is 1: the mode's own normalisation (largest entry = 1) may sit
+ * in a rotation, leaving the drawn shape at 0.02 with ticks no one reads.
+ * Block 1: rail; block 2: bed under the fasteners; block 3: wheel. */
 static void shape_data(FILE *fp, const st_cmodel *cm, const double complex *x)
 {
-    /* block 1: rail; block 2: bed under the fasteners; block 3: wheel */
+    double big = 0.0;
     for (size_t k = 0; k < cm->n_nodes && cm->has_rail; k++)
-        fprintf(fp, "%.4f %.5f\n", cm->node_x[k], creal(x[cm->rail_dof[k]]));
+        big = fmax(big, fabs(creal(x[cm->rail_dof[k]])));
+    for (int u = 0; u < cm->n_units; u++)
+        for (int j = 0; j < cm->nf; j++)
+            big = fmax(big, fabs(creal(st_cmodel_bed_w(cm, x, u, j, 0))));
+    if (cm->n_wheels)
+        big = fmax(big, fabs(creal(x[cm->wheel_dof[0]])));
+    double sc = big > 0.0 ? 1.0 / big : 1.0;
+    for (size_t k = 0; k < cm->n_nodes && cm->has_rail; k++)
+        fprintf(fp, "%.4f %.5f\n", cm->node_x[k],
+                sc * creal(x[cm->rail_dof[k]]));
     fprintf(fp, "\n\n");
     for (int u = 0; u < cm->n_units; u++)
         for (int j = 0; j < cm->nf; j++)
             fprintf(fp, "%.4f %.5f\n", cm->node_x[cm->fast_node[u * cm->nf + j]],
-                    creal(st_cmodel_bed_w(cm, x, u, j, 0)));
+                    sc * creal(st_cmodel_bed_w(cm, x, u, j, 0)));
     fprintf(fp, "\n\n");
     if (cm->n_wheels)
-        fprintf(fp, "%.4f %.5f\n", cm->wheel_x, creal(x[cm->wheel_dof[0]]));
+        fprintf(fp, "%.4f %.5f\n", cm->wheel_x, sc * creal(x[cm->wheel_dof[0]]));
     else
         fprintf(fp, "%.4f 0\n", cm->wheel_x);
     fprintf(fp, "\n\n");
@@ -75,22 +88,28 @@ static int plot(const cli_args *a, const st_case *c, const st_cmodel *cm,
         shape_data(fp, cm, s->shape + idx[p] * cm->n);
     fclose(fp);
     char script[16384];
+    /* one legend (above the first panel), the same margins and y range in
+     * every panel, three y ticks */
     int n = snprintf(script, sizeof script,
                      "set termoption noenhanced\n"
                      "set multiplot layout %zu,1 title 'slabtrack modes: %s "
-                     "(real part, largest entry = 1)'\nset grid\n"
-                     "set ylabel 'w'\nset key outside right\n",
+                     "(vertical displacement, real part, scaled to the "
+                     "largest shown = 1)'\nset grid\n"
+                     "set lmargin 8\nset rmargin 3\nset yrange [-1.15:1.15]\n"
+                     "set ytics -1, 1, 1\nset ylabel 'w'\n"
+                     "set key horizontal top right opaque box\n",
                      np, cli_plot_plain(c->name));
     for (size_t p = 0; p < np && n > 0 && (size_t)n < sizeof script; p++) {
         size_t r = idx[p];
         n += snprintf(script + n, sizeof script - (size_t)n,
                       "set title 'mode %zu: %.1f Hz, ζ = %.3f, %s "
-                      "(e_w %.2f, e_r %.2f, e_b %.2f)'\n%s"
+                      "(e_w %.2f, e_r %.2f, e_b %.2f)'\n%s%s"
                       "plot '%s' i %zu u 1:2 w l lw 2 lc rgb '#1f4e9c' t 'rail', "
                       "'' i %zu u 1:2 w lp pt 7 lc rgb '#b03a2e' t 'track bed', "
                       "'' i %zu u 1:2 w p pt 9 ps 2 lc rgb '#2e7d32' t 'wheel'\n",
                       r + 1, s->freq_hz[r], s->damping_ratio[r], s->label[r],
                       s->e_wheel[r], s->e_rail[r], s->e_bed[r],
+                      p == 1 ? "unset key\n" : "",
                       p + 1 == np ? "set xlabel 'x (m)'\n" : "", dat, 3 * p,
                       3 * p + 1, 3 * p + 2);
     }
