@@ -4,7 +4,7 @@
 # check itself: it must fail on a deliberately added back-edge (a temporary
 # object in rail that calls power), on a use of a module the table does not
 # know from one it knows, on a table with a cycle, and on the tree's known
-# cycle once its exception is dropped from the table.
+# cycle coming back (roughness using the track).
 build=${1:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 . "$top/tests/lib/check.sh"
@@ -55,7 +55,11 @@ expect_fail "a known module using the new one (bed -> newmod)" \
 rm -rf "$tmp/src" && cp -r "$build/src" "$tmp/src"
 { cat $table; echo "case bed"; } > "$tmp/cyclic.txt"
 expect_fail "a table with a cycle (case bed added)" 'cycle through' "$tmp/cyclic.txt"
-grep -v known-cycle $table > "$tmp/strict.txt"
-expect_fail "the known cycle receptance -> moving_load without its exception" \
-    'edge receptance moving_load .*NOT ALLOWED' "$tmp/strict.txt"
+check "the table records no known cycle (the receptance <-> moving_load one went with the roughness module)" \
+    sh -c "! grep -q '^[^#]*known-cycle' $table"
+with_object roughness '#include "slabtrack.h"
+void zz_up(void);
+void zz_up(void) { st_track_free(0); }'
+expect_fail "a back-edge roughness -> receptance (the old cycle coming back)" \
+    'edge roughness receptance .*NOT ALLOWED' $table
 summary

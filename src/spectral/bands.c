@@ -1,4 +1,4 @@
-/* src/moving_load/bands.c — integrals of sampled spectra over bands
+/* src/spectral/bands.c — integrals of sampled spectra over bands
  * (one-third octaves, user bands) and the one-third-octave bands of
  * IEC 61260-1 (base ten: exact centres 1000·10^{k/10} Hz, edges at
  * centre·10^{±1/20}, labelled with their nominal centres).  The trapezoidal rule with linear

@@ -1,4 +1,4 @@
-/* src/moving_load/roughness_file.c — user roughness from [roughness] file.
+/* src/roughness/roughness_file.c — user roughness from [roughness] file.
  *
  * Two kinds of CSV, told apart by the header line (the first line that is
  * neither blank nor a '#' comment):
@@ -7,7 +7,7 @@
  *   x_m, r_m                 a measured profile at a constant step.
  * The levels become a PSD exactly as iso3095 does (each band's mean square
  * spread evenly in n over the band).  The profile's PSD is the Welch
- * estimate (welch.c) over its usable band (moving_load_impl.h,
+ * estimate (welch.c) over its usable band (roughness_impl.h,
  * docs/ROUGHNESS_MODELS.md), 0 outside.  Every fault is refused with
  * "file:line: what is wrong". */
 #include <errno.h>
@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "moving_load_impl.h"
+#include "roughness_impl.h"
 
 /* Steps of a profile must agree with the mean step to 1 %, and positions
  * with x_0 + i·dx to 5 % of a step, or the FFT's frequencies are wrong. */

@@ -1,4 +1,4 @@
-/* src/moving_load/welch.c — Welch estimate of a one-sided PSD with FFTW.
+/* src/spectral/welch.c — Welch estimate of a one-sided PSD with FFTW.
  *
  * The record is cut into segments of seg points overlapping by half
  * (hop seg/2; a tail shorter than a hop is left out).  Each segment has its
@@ -29,7 +29,7 @@
 
 #include <fftw3.h> /* after <complex.h>: fftw_complex is double complex */
 
-#include "moving_load_impl.h"
+#include "st_impl.h"
 
 /* Least-squares line through (j, y_j), j = 0..m-1, subtracted into d. */
 static void detrend(const double *y, size_t m, double *d)

@@ -1,4 +1,4 @@
-/* src/moving_load/roughness.c — the roughness and irregularity spectra of
+/* src/roughness/roughness.c — the roughness and irregularity spectra of
  * docs/ROUGHNESS.md and their sum (formulas, units and ranges in
  * docs/ROUGHNESS_MODELS.md).
  *
@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "moving_load_impl.h"
+#include "roughness_impl.h"
 
 static const double r0_sq = 1e-12; /* (1 µm)², reference of the levels */
 
