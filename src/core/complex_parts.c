@@ -15,5 +15,14 @@ double st_complex_imag(st_complex z)
 
 st_complex st_complex_make(double re, double im)
 {
+#ifdef CMPLX
     return CMPLX(re, im);
+#else
+    /* glibc's <complex.h> gives clang no CMPLX; re + im·I would turn an
+     * infinite part into NaN.  C11 lays a complex out as double[2]. */
+    st_complex z;
+    ((double *)&z)[0] = re;
+    ((double *)&z)[1] = im;
+    return z;
+#endif
 }
