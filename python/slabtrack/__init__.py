@@ -248,6 +248,53 @@ class Case:
             out["w%d_psd" % (j + 1)] = (np.abs(F[:, j]) ** 2) * sr
         return out
 
+    def force_moving(self, freqs_hz=None, power=True):
+        """Moving formulation of the whole train (`slabtrack force
+        --formulation moving`): the Hill system over the slab-passing
+        harmonics with the moving-load Green's function (the case's
+        solver.harmonics, solver.kappa_max, solver.doppler).  Returns
+        {"freq_hz" (the moving grid (k + 1/2) δ inside the band),
+        "w<j>_re", "w<j>_im" (N/m per unit roughness at Ω_k), "w<j>_psd"
+        (N²/Hz, every sideband), and with power (needs solver.doppler =
+        exact) "p_impact_psd_w_hz", "p_bed_psd_w_hz" (W/Hz, one rail side),
+        "parametric": {"f_l_hz", "lines_n" (2|F_n| of each wheel, N, n =
+        1..N, an N × n_wheels array)}}.  freqs_hz: a grid whose first, last
+        and mean spacing give fmin, fmax, df (default the case's grid)."""
+        f = self.freqs() if freqs_hz is None else _freqs(freqs_hz)
+        opts = _lib.StMovingSpectraOpts(1 if power else 0, 1, None, None)
+        err = _lib.StError()
+        sp = ctypes.POINTER(_lib.StMovingSpectra)()
+        _check(lib.st_moving_spectra_compute(self._ptr, _dptr(f), f.size,
+                                             ctypes.byref(opts),
+                                             ctypes.byref(sp),
+                                             ctypes.byref(err)), err)
+        try:
+            s = sp.contents
+            nf, nw = s.nf, s.nw
+
+            def arr(p, n=nf):
+                return np.ctypeslib.as_array(p, (n,)).copy()
+
+            F = arr(s.F, 2 * nf * nw).view(complex).reshape(nf, nw)
+            psd = arr(s.fpsd, nf * nw).reshape(nf, nw)
+            out = {"freq_hz": arr(s.f)}
+            for j in range(nw):
+                out["w%d_re" % (j + 1)] = F[:, j].real.copy()
+                out["w%d_im" % (j + 1)] = F[:, j].imag.copy()
+                out["w%d_psd" % (j + 1)] = psd[:, j].copy()
+            if s.pt and s.bed:
+                out["p_impact_psd_w_hz"] = arr(s.pt)
+                out["p_bed_psd_w_hz"] = arr(s.bed)
+            if s.par and s.harmonics > 0:
+                N = s.harmonics
+                par = arr(s.par, 2 * (2 * N + 1) * nw).view(complex)
+                par = par.reshape(2 * N + 1, nw)
+                out["parametric"] = {"f_l_hz": s.fL,
+                                     "lines_n": 2.0 * np.abs(par[N + 1:])}
+            return out
+        finally:
+            lib.st_moving_spectra_free(sp)
+
     # ----------------------------------------------------------- power
     def power(self, freqs_hz=None, near=None, threads=0):
         """Stationary power flow (`slabtrack power`), PSDs in W/Hz per rail

@@ -69,10 +69,28 @@ class StModes(ctypes.Structure):
                 ("n_overdamped", ctypes.c_size_t)]
 
 
+class StMovingSpectraOpts(ctypes.Structure):
+    _fields_ = [("power", ctypes.c_int), ("parametric", ctypes.c_int),
+                ("rough", ctypes.c_void_p), ("bed", ctypes.c_void_p)]
+
+
+class StMovingSpectra(ctypes.Structure):
+    _fields_ = [("nf", ctypes.c_size_t), ("nw", ctypes.c_size_t),
+                ("f", c_double_p), ("sr", c_double_p),
+                ("F", c_double_p),  # double complex *
+                ("fpsd", c_double_p), ("pt", c_double_p),
+                ("pt_wheel", c_double_p), ("bed", c_double_p),
+                ("wheel_x", c_double_p), ("p0", ctypes.c_double),
+                ("fL", ctypes.c_double), ("harmonics", ctypes.c_int),
+                ("par", c_double_p)]  # double complex *
+
+
 MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_wheel_input": StWheelInput, "st_power_opts": StPowerOpts,
            "st_power_spectra": StPowerSpectra, "st_cm_opts": StCmOpts,
-           "st_modes_opts": StModesOpts, "st_modes": StModes}
+           "st_modes_opts": StModesOpts, "st_modes": StModes,
+           "st_moving_spectra_opts": StMovingSpectraOpts,
+           "st_moving_spectra": StMovingSpectra}
 
 ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
 ST_MODES_CUT_FACTOR = 1.5  # include/slabtrack_modal.h
@@ -144,6 +162,10 @@ def _declare(lib):
         "st_modes_solve": (I, [P, ctypes.POINTER(StModesOpts),
                                ctypes.POINTER(ctypes.POINTER(StModes)), E]),
         "st_modes_free": (None, [ctypes.POINTER(StModes)]),
+        "st_moving_spectra_compute": (
+            I, [P, c_double_p, S, ctypes.POINTER(StMovingSpectraOpts),
+                ctypes.POINTER(ctypes.POINTER(StMovingSpectra)), E]),
+        "st_moving_spectra_free": (None, [ctypes.POINTER(StMovingSpectra)]),
     }
     for name, (res, args) in protos.items():
         fn = getattr(lib, name)

@@ -60,6 +60,26 @@ def test_force(tmp_path):
         close("force " + k, got[k], want[k], RT)
 
 
+def test_force_moving(tmp_path):
+    """The binding against the CLI: the physics of the moving formulation
+    is checked in tests/test_moving*.c (closed form of the smeared track)
+    and against the time domain (tests/test_timedomain.c)."""
+    c = slabtrack.load(REF)
+    grid = ["--fmin", 10, "--fmax", 200, "--df", 2]
+    got = c.force_moving(np.arange(10.0, 200.5, 2.0))
+    want = cli_csv(tmp_path, "force", REF, "--formulation", "moving", *grid)
+    cols = [k for k in got if k != "parametric"]
+    assert cols == list(want)
+    for k in want:
+        # the CLI prints frequencies with %.6g: relative 5e-6
+        close("moving force " + k, got[k], want[k], RT if k != "freq_hz"
+              else 5e-6)
+    lines = got["parametric"]["lines_n"]
+    print("parametric: f_L = %.4f Hz, %d lines, v/d line of wheel 1 %.1f N"
+          % (got["parametric"]["f_l_hz"], lines.shape[0], lines[8, 0]))
+    assert lines.shape == (10, 8) and np.all(np.isfinite(lines))
+
+
 def test_force_default_grid_is_the_case_grid():
     c = slabtrack.load(REF, sets=["solver.fmin=5", "solver.fmax=50",
                                   "solver.df=5"])

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "slabtrack.h"
+#include "slabtrack_power.h"
 
 size_t st_struct_size(const char *name)
 {
@@ -21,6 +22,8 @@ size_t st_struct_size(const char *name)
         {"st_cm_opts", sizeof(st_cm_opts)},
         {"st_modes_opts", sizeof(st_modes_opts)},
         {"st_modes", sizeof(st_modes)},
+        {"st_moving_spectra_opts", sizeof(st_moving_spectra_opts)},
+        {"st_moving_spectra", sizeof(st_moving_spectra)},
     };
     for (size_t i = 0; name && i < sizeof sizes / sizeof sizes[0]; i++)
         if (strcmp(name, sizes[i].name) == 0)
