@@ -16,6 +16,8 @@
 
 #include "slabtrack.h"
 
+#include "slabtrack_begin.h"
+
 #define ST_CALIB_MAC_MIN 0.8  /* default pairing threshold */
 #define ST_CALIB_TIE_MAC 0.02 /* MACs this close: the nearer frequency wins */
 #define ST_CALIB_MIN_HZ 0.01  /* model modes below this (rigid, free-free)
@@ -144,5 +146,7 @@ void st_calib_result_free(st_calib_result *r);
 int st_case_text_update(const char *text, size_t len,
                         const st_calib_key *keys, const double *values,
                         size_t n, char **out, st_error *err);
+
+#include "slabtrack_end.h"
 
 #endif /* SLABTRACK_CALIB_H */

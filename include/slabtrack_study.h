@@ -20,6 +20,8 @@
 
 #include "slabtrack_power.h"
 
+#include "slabtrack_begin.h"
+
 enum { ST_STUDY_STATIONARY = 0, ST_STUDY_MOVING = 1 };
 
 #define ST_STUDY_MAX_KEYS 16
@@ -137,5 +139,7 @@ enum { ST_SAMPLE_SOBOL = 0, ST_SAMPLE_LHS = 1 };
 int st_design_sample(int method, const st_design_axis *axes, size_t n_keys,
                      size_t n, unsigned long seed, double **values,
                      st_error *err);
+
+#include "slabtrack_end.h"
 
 #endif /* SLABTRACK_STUDY_H */

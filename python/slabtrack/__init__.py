@@ -342,6 +342,75 @@ class Case:
         finally:
             lib.st_power_spectra_free(sp)
 
+    # ----------------------------------------------------------- study
+    def study(self, keys, values, formulation="stationary", modes=True,
+              near=None, threads=0):
+        """A design study (`slabtrack study`, docs/STUDY.md) over the
+        case's frequency grid: keys, a list of "section.key" names; values,
+        one row per design (SI values, n_designs × len(keys)).  Returns
+        {"<section.key>" (the designs' values), "force_rms_n", "p_impact_w",
+        "p_bed_w", "tl_db", "force_rms_max_n", "p_bed_near_w", "p_rail_w",
+        "p_fastener_w", "peak_impact_hz", "peak_bed_hz", "force_peak_hz",
+        "balance_rel", "defl_rms_max_m", "p2_index", "p2_freqs_hz" (a list
+        per design), "thirds_hz" (nominal band centres), "third_force_n2",
+        "third_p_impact_w", "third_p_bed_w" (n_designs × bands)}, totals
+        per rail side over the grid.  formulation: "stationary" or "moving"
+        (the moving-load Green's function); modes: the P2 family and the
+        intermodulation index from the coupled modes; threads: designs in
+        parallel (0: the OpenMP default); results do not depend on it."""
+        keys = [str(k) for k in keys]
+        v = np.ascontiguousarray(np.asarray(values, dtype=float).reshape(
+            -1, len(keys)))
+        form = {"stationary": _lib.ST_STUDY_STATIONARY,
+                "moving": _lib.ST_STUDY_MOVING}.get(formulation)
+        if form is None:
+            raise ValueError("formulation %r: 'stationary' or 'moving'"
+                             % formulation)
+        opts = _lib.StStudyOpts(form, self.period() if near is None
+                                else float(near), 1 if modes else 0, 0.0,
+                                None, 0, int(threads))
+        ckeys = (ctypes.c_char_p * len(keys))(*[k.encode() for k in keys])
+        err = _lib.StError()
+        nd = v.shape[0]
+        rows = [None] * nd
+
+        def keep(i, m, ctx):  # called once per design, possibly from
+            rows[i] = _metrics_copy(m.contents)  # another thread
+            return 0
+
+        cb = _lib.STUDY_CB(keep)
+        with _Owned(lib.st_study_free) as st:
+            _check(lib.st_study_alloc(self._ptr, ckeys, len(keys),
+                                      ctypes.byref(opts), ctypes.byref(st.ptr),
+                                      ctypes.byref(err)), err)
+            nb = lib.st_study_n_thirds(st.ptr)
+            k = ctypes.c_int()
+            thirds = np.empty(nb)
+            for b in range(nb):
+                lib.st_study_third_centre(st.ptr, b, ctypes.byref(k))
+                thirds[b] = lib.st_third_octave_nominal(k.value)
+            _check(lib.st_study_run(st.ptr, _dptr(v), nd, None, cb, None,
+                                    ctypes.byref(err)), err)
+        out = {key: v[:, j].copy() for j, key in enumerate(keys)}
+        names = {"force_rms": "force_rms_n", "pt": "p_impact_w",
+                 "bed": "p_bed_w", "tl_db": "tl_db",
+                 "force_rms_max": "force_rms_max_n",
+                 "bed_near": "p_bed_near_w", "rail": "p_rail_w",
+                 "fastener": "p_fastener_w", "peak_pt_hz": "peak_impact_hz",
+                 "peak_bed_hz": "peak_bed_hz", "fpeak_hz": "force_peak_hz",
+                 "balance": "balance_rel", "defl_rms_max": "defl_rms_max_m",
+                 "p2_index": "p2_index"}
+        for c_name, py_name in names.items():
+            out[py_name] = np.array([r[c_name] for r in rows])
+        out["p2_freqs_hz"] = [r["p2_hz"] for r in rows]
+        out["thirds_hz"] = thirds
+        for c_name, py_name in (("third_force", "third_force_n2"),
+                                ("third_pt", "third_p_impact_w"),
+                                ("third_bed", "third_p_bed_w")):
+            out[py_name] = np.array([r[c_name][:nb] for r in rows]).reshape(
+                nd, nb)
+        return out
+
     # ----------------------------------------------------------- modes
     def modes(self, n=None, fmax=None, units=None, elements_per_span=None,
               undamped=False):
@@ -391,6 +460,18 @@ class Case:
                                        for i in range(k)])}
         finally:
             lib.st_modes_free(sm)
+
+
+def _metrics_copy(m):
+    """A design's metrics as plain Python values (the struct is the
+    library's, valid only during the callback)."""
+    d = {n: getattr(m, n) for n, _ in _lib.StDesignMetrics._fields_
+         if n not in ("p2_hz", "third_force", "third_pt", "third_bed",
+                      "user_pt", "user_bed", "n_p2")}
+    d["p2_hz"] = list(m.p2_hz[:m.n_p2])
+    for n in ("third_force", "third_pt", "third_bed"):
+        d[n] = np.array(getattr(m, n)[:])
+    return d
 
 
 def load(path, sets=()):

@@ -85,12 +85,46 @@ class StMovingSpectra(ctypes.Structure):
                 ("par", c_double_p)]  # double complex *
 
 
+ST_SWEEP_MAX_P2 = 8            # include/slabtrack_power.h
+ST_STUDY_MAX_BANDS = 32        # include/slabtrack_study.h
+ST_STUDY_MAX_THIRDS = 48
+ST_STUDY_STATIONARY, ST_STUDY_MOVING = 0, 1
+
+
+class StStudyOpts(ctypes.Structure):
+    _fields_ = [("formulation", ctypes.c_int), ("near_dist", ctypes.c_double),
+                ("modes", ctypes.c_int), ("modes_fmax", ctypes.c_double),
+                ("bands", c_double_p), ("n_bands", ctypes.c_size_t),
+                ("n_threads", ctypes.c_int)]
+
+
+class StDesignMetrics(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in (
+        "force_rms", "force_rms_max", "pt", "bed", "bed_near", "rail",
+        "fastener", "tl_db", "peak_pt_hz", "peak_bed_hz", "fpeak_hz",
+        "balance", "defl_rms_max")] + [
+        ("n_p2", ctypes.c_size_t),
+        ("p2_hz", ctypes.c_double * ST_SWEEP_MAX_P2),
+        ("p2_index", ctypes.c_double),
+        ("third_force", ctypes.c_double * ST_STUDY_MAX_THIRDS),
+        ("third_pt", ctypes.c_double * ST_STUDY_MAX_THIRDS),
+        ("third_bed", ctypes.c_double * ST_STUDY_MAX_THIRDS),
+        ("user_pt", ctypes.c_double * ST_STUDY_MAX_BANDS),
+        ("user_bed", ctypes.c_double * ST_STUDY_MAX_BANDS)]
+
+
+STUDY_CB = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_size_t,
+                            ctypes.POINTER(StDesignMetrics), ctypes.c_void_p)
+
+
 MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_wheel_input": StWheelInput, "st_power_opts": StPowerOpts,
            "st_power_spectra": StPowerSpectra, "st_cm_opts": StCmOpts,
            "st_modes_opts": StModesOpts, "st_modes": StModes,
            "st_moving_spectra_opts": StMovingSpectraOpts,
-           "st_moving_spectra": StMovingSpectra}
+           "st_moving_spectra": StMovingSpectra,
+           "st_study_opts": StStudyOpts,
+           "st_design_metrics": StDesignMetrics}
 
 ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
 ST_MODES_CUT_FACTOR = 1.5  # include/slabtrack_modal.h
@@ -166,6 +200,13 @@ def _declare(lib):
             I, [P, c_double_p, S, ctypes.POINTER(StMovingSpectraOpts),
                 ctypes.POINTER(ctypes.POINTER(StMovingSpectra)), E]),
         "st_moving_spectra_free": (None, [ctypes.POINTER(StMovingSpectra)]),
+        "st_study_alloc": (I, [P, ctypes.POINTER(cs), S,
+                               ctypes.POINTER(StStudyOpts), pp, E]),
+        "st_study_free": (None, [P]),
+        "st_study_run": (I, [P, c_double_p, S, P, STUDY_CB, P, E]),
+        "st_study_n_thirds": (S, [P]),
+        "st_study_third_centre": (D, [P, S, ctypes.POINTER(I)]),
+        "st_third_octave_nominal": (D, [I]),
     }
     for name, (res, args) in protos.items():
         fn = getattr(lib, name)

@@ -80,6 +80,43 @@ def test_force_moving(tmp_path):
     assert lines.shape == (10, 8) and np.all(np.isfinite(lines))
 
 
+def test_study(tmp_path):
+    """Two designs: against the CLI's study (the binding), and the impact
+    power against a second path, the trapezoidal integral of Case.power's
+    PSD for each design (the study integrates inside the library)."""
+    grid = {"solver.fmin": "10Hz", "solver.fmax": "300Hz", "solver.df": "5Hz"}
+    c = slabtrack.load(REF)
+    for k, v in grid.items():
+        c.set(k, v)
+    ks = [50e6, 200e6]
+    got = c.study(["isolating_layer.k"], [[k] for k in ks], threads=2)
+    sets = []
+    for k, v in grid.items():
+        sets += ["--set", "%s=%s" % (k, v)]
+    want = cli_csv(tmp_path, "study", REF, "--grid",
+                   "isolating_layer.k=50MPa/m:200MPa/m:2", *sets)
+    close("study isolating_layer.k", got["isolating_layer.k"],
+          want["isolating_layer.k"], 1e-9)
+    # CSV precision: %.9e, tl_db %.6f, p2_index %.4f, defl_rms_max_m %.6e
+    for k, rtol, atol in (("p_impact_w", RT, 0), ("p_bed_w", RT, 0),
+                          ("force_rms_n", RT, 0), ("tl_db", RT, 5e-7),
+                          ("p2_index", RT, 5e-5),
+                          ("defl_rms_max_m", 5e-7, 0)):
+        close("study " + k, got[k], want[k], rtol, atol)
+    for i, k in enumerate(ks):
+        d = slabtrack.load(REF)
+        for key, v in grid.items():
+            d.set(key, v)
+        d.set("isolating_layer.k", "%gPa/m" % k)
+        p = d.power()
+        pt = np.trapz(p["p_impact_w"], p["freq_hz"])
+        close("study p_impact_w = trapz(power) (k = %g)" % k,
+              got["p_impact_w"][i], pt, 1e-9)
+    assert list(got["thirds_hz"][:3]) == [12.5, 16.0, 20.0]
+    one = c.study(["isolating_layer.k"], [[k] for k in ks], threads=1)
+    close("study on 1 thread = 2 threads", one["p_bed_w"], got["p_bed_w"], 0)
+
+
 def test_force_default_grid_is_the_case_grid():
     c = slabtrack.load(REF, sets=["solver.fmin=5", "solver.fmax=50",
                                   "solver.df=5"])

@@ -6,6 +6,7 @@
 
 #include "slabtrack.h"
 #include "slabtrack_power.h"
+#include "slabtrack_study.h"
 
 size_t st_struct_size(const char *name)
 {
@@ -24,6 +25,8 @@ size_t st_struct_size(const char *name)
         {"st_modes", sizeof(st_modes)},
         {"st_moving_spectra_opts", sizeof(st_moving_spectra_opts)},
         {"st_moving_spectra", sizeof(st_moving_spectra)},
+        {"st_study_opts", sizeof(st_study_opts)},
+        {"st_design_metrics", sizeof(st_design_metrics)},
     };
     for (size_t i = 0; name && i < sizeof sizes / sizeof sizes[0]; i++)
         if (strcmp(name, sizes[i].name) == 0)
