@@ -342,6 +342,45 @@ class Case:
         finally:
             lib.st_power_spectra_free(sp)
 
+    # ----------------------------------------------------- time domain
+    def time_domain(self, **opts):
+        """The independent time-domain solver (docs/TIMEDOMAIN.md): one
+        wheel over a sliding window of the track, Newmark average
+        acceleration.  opts override st_td_defaults(): dt, n_el, n_units,
+        end_units, end_alpha, run_in, duration, f_ref, rough_fmin,
+        rough_fmax (<= 0: smooth rail), seed, dynamic_only.  Returns
+        {"t_s", "force_n" (total contact force), "rail_u_m", "wheel_u_m",
+        "bed_u_m", "roughness_m", "rail_v_ms", "p0_n", "k_h_n_m",
+        "bed_freq_hz", "bed_psd_w_hz"}.  The case must suit it
+        (vehicle.model = wheel, ...): the library's message says what is
+        missing."""
+        o = lib.st_td_defaults()
+        names = [n for n, _ in _lib.StTdOpts._fields_]
+        for k, v in opts.items():
+            if k not in names:
+                raise TypeError("time_domain: unknown option %r (one of %s)"
+                                % (k, ", ".join(names)))
+            setattr(o, k, v)
+        err = _lib.StError()
+        rp = ctypes.POINTER(_lib.StTdResult)()
+        _check(lib.st_td_run(self._ptr, ctypes.byref(o), ctypes.byref(rp),
+                             ctypes.byref(err)), err)
+        try:
+            r = rp.contents
+
+            def arr(p, n=r.n):
+                return np.ctypeslib.as_array(p, (n,)).copy() if n else \
+                    np.empty(0)
+
+            return {"t_s": np.arange(r.n) * r.dt, "force_n": arr(r.force),
+                    "rail_u_m": arr(r.rail_u), "wheel_u_m": arr(r.wheel_u),
+                    "bed_u_m": arr(r.bed_u), "roughness_m": arr(r.roughness),
+                    "rail_v_ms": arr(r.rail_v), "p0_n": r.p0,
+                    "k_h_n_m": r.k_h, "bed_freq_hz": arr(r.bed_f, r.n_bed),
+                    "bed_psd_w_hz": arr(r.bed_psd, r.n_bed)}
+        finally:
+            lib.st_td_result_free(rp)
+
     # ----------------------------------------------------------- study
     def study(self, keys, values, formulation="stationary", modes=True,
               near=None, threads=0):

@@ -117,6 +117,28 @@ STUDY_CB = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_size_t,
                             ctypes.POINTER(StDesignMetrics), ctypes.c_void_p)
 
 
+class StTdOpts(ctypes.Structure):
+    _fields_ = [("dt", ctypes.c_double), ("n_el", ctypes.c_int),
+                ("n_units", ctypes.c_int), ("end_units", ctypes.c_int),
+                ("end_alpha", ctypes.c_double), ("run_in", ctypes.c_double),
+                ("duration", ctypes.c_double), ("f_ref", ctypes.c_double),
+                ("rough_fmin", ctypes.c_double),
+                ("rough_fmax", ctypes.c_double),
+                ("seed", ctypes.c_ulong), ("dynamic_only", ctypes.c_int)]
+
+
+class StTdResult(ctypes.Structure):
+    _fields_ = [("n", ctypes.c_size_t), ("dt", ctypes.c_double),
+                ("force", c_double_p), ("rail_u", c_double_p),
+                ("wheel_u", c_double_p), ("bed_u", c_double_p),
+                ("roughness", c_double_p), ("rail_v", c_double_p),
+                ("p0", ctypes.c_double), ("k_h", ctypes.c_double),
+                ("n_dof", ctypes.c_size_t), ("kl", ctypes.c_size_t),
+                ("seconds", ctypes.c_double), ("n_bed", ctypes.c_size_t),
+                ("bed_units", ctypes.c_size_t), ("bed_f", c_double_p),
+                ("bed_psd", c_double_p)]
+
+
 MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_wheel_input": StWheelInput, "st_power_opts": StPowerOpts,
            "st_power_spectra": StPowerSpectra, "st_cm_opts": StCmOpts,
@@ -124,7 +146,8 @@ MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_moving_spectra_opts": StMovingSpectraOpts,
            "st_moving_spectra": StMovingSpectra,
            "st_study_opts": StStudyOpts,
-           "st_design_metrics": StDesignMetrics}
+           "st_design_metrics": StDesignMetrics,
+           "st_td_opts": StTdOpts, "st_td_result": StTdResult}
 
 ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
 ST_MODES_CUT_FACTOR = 1.5  # include/slabtrack_modal.h
@@ -207,6 +230,10 @@ def _declare(lib):
         "st_study_n_thirds": (S, [P]),
         "st_study_third_centre": (D, [P, S, ctypes.POINTER(I)]),
         "st_third_octave_nominal": (D, [I]),
+        "st_td_defaults": (StTdOpts, []),
+        "st_td_run": (I, [P, ctypes.POINTER(StTdOpts),
+                          ctypes.POINTER(ctypes.POINTER(StTdResult)), E]),
+        "st_td_result_free": (None, [ctypes.POINTER(StTdResult)]),
     }
     for name, (res, args) in protos.items():
         fn = getattr(lib, name)

@@ -117,6 +117,26 @@ def test_study(tmp_path):
     close("study on 1 thread = 2 threads", one["p_bed_w"], got["p_bed_w"], 0)
 
 
+def test_time_domain():
+    """The time-domain solver through the package, against identities of
+    the record itself: the contact force is k_H times the compression
+    (wheel minus rail minus roughness, positive while in contact), and on a
+    smooth rail its mean is the static load P_0 (the dynamic part of a
+    steady passage has no mean)."""
+    rigid = slabtrack.load(REF.replace("crts3_geotextile", "rigid_support"),
+                           sets=["vehicle.model=wheel"])
+    r = rigid.time_domain(duration=0.2, rough_fmax=0.0)
+    comp = r["wheel_u_m"] - r["rail_u_m"] - r["roughness_m"]
+    close("time domain: force = k_H (w_wheel - w_rail - r)", r["force_n"],
+          r["k_h_n_m"] * comp, 1e-9, 1e-9 * r["p0_n"])
+    mean = float(np.mean(r["force_n"]))
+    print("smooth rail, 0.2 s: mean force %.1f N, P_0 %.1f N" %
+          (mean, r["p0_n"]))
+    assert abs(mean / r["p0_n"] - 1) < 0.01
+    with pytest.raises(TypeError):
+        rigid.time_domain(no_such_option=1)
+
+
 def test_force_default_grid_is_the_case_grid():
     c = slabtrack.load(REF, sets=["solver.fmin=5", "solver.fmax=50",
                                   "solver.df=5"])

@@ -7,6 +7,7 @@
 #include "slabtrack.h"
 #include "slabtrack_power.h"
 #include "slabtrack_study.h"
+#include "slabtrack_timedomain.h"
 
 size_t st_struct_size(const char *name)
 {
@@ -27,6 +28,8 @@ size_t st_struct_size(const char *name)
         {"st_moving_spectra", sizeof(st_moving_spectra)},
         {"st_study_opts", sizeof(st_study_opts)},
         {"st_design_metrics", sizeof(st_design_metrics)},
+        {"st_td_opts", sizeof(st_td_opts)},
+        {"st_td_result", sizeof(st_td_result)},
     };
     for (size_t i = 0; name && i < sizeof sizes / sizeof sizes[0]; i++)
         if (strcmp(name, sizes[i].name) == 0)
