@@ -491,7 +491,9 @@ static int predict(const cli_args *a, st_case *c, const estimate *e,
     st_third_octave_edges(e->k_hi, &bottom_edge, &top_edge);
     double top = top_edge + N * fL;
     double df = c->solver.df > 0 ? c->solver.df : 1.0;
-    c->solver.fmax = top + (N + 1) * fL;
+    /* the track's band: the library's sideband rule (and the Doppler
+     * shifts of the moving-load Green's function) above the top */
+    c->solver.fmax = st_moving_track_fmax(c, top);
     st_track *t = NULL;
     st_error err;
     if (st_track_alloc(c, &t, &err) != ST_OK)
