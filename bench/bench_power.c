@@ -4,16 +4,22 @@
  *  - `slabtrack power` for the reference case (cases/crts3_geotextile.ini,
  *    1-2000 Hz every 1 Hz, 8 wheels) through the library on one core: case,
  *    track set-up, spectra (force + power) and band totals (target < 1.5 s);
+ *    then the same frequencies again, the stationary force and the power
+ *    flow (st_track_power_flow, target <= 60 us/frequency, issue 10) timed
+ *    apart;
  *  - a sweep of 100 isolating_layer.k values, 25-900 MPa/m log-spaced,
  *    stationary, force + power + coupling-map modes, on 2 threads
  *    (omp_set_num_threads(2): run_bench.sh sets OMP_NUM_THREADS=1 for the
  *    others), on the case's own 1 Hz grid (target < 30 s), and on a
  *    screening grid of 400 log-spaced frequencies (totals within 0.3 % of
  *    the 1 Hz grid, docs/POWER.md).
- * The time per design is printed for each. */
+ * The time per design is printed for each.  `bench_power power` runs the
+ * first item only. */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include <omp.h>
@@ -70,11 +76,38 @@ static int bench_power(void)
     printf("  P_t = %.6g W, P_s = %.6g W, E_TL = %.3f dB; energy balance max "
            "rel. error %.2e\n", b.pt, b.bed, st_power_tl_db(b.pt, b.bed),
            s->balance);
+    /* the two parts of a frequency apart: force, then power flow */
+    st_force_ws *fw = st_force_ws_alloc(t, &e);
+    st_power_flow_ws *pw = fw ? st_power_flow_ws_alloc(t, s->nw, &e) : NULL;
+    double complex *F = malloc(s->nw * sizeof *F);
+    st_point *p = malloc(s->nw * sizeof *p);
+    double t_force = 0.0, t_power = 0.0;
+    int rc = !fw || !pw || !F || !p;
+    for (size_t j = 0; !rc && j < s->nw; j++)
+        p[j] = (st_point){s->wheel_x[j], ST_RAIL_LEFT};
+    for (size_t i = 0; !rc && i < nf; i++) {
+        st_power_parts pp;
+        double ta = now();
+        rc = st_force_stationary(t, fw, f[i], F, NULL, &e);
+        double tb = now();
+        if (!rc)
+            rc = st_track_power_flow(t, f[i], p, F, s->nw, s->near_dist,
+                                     st_force_rec_ws(fw), pw, &pp, &e);
+        t_force += tb - ta;
+        t_power += now() - tb;
+    }
+    if (!rc)
+        printf("  the same frequencies again: stationary force %.0f us/frequency, "
+               "power flow (st_track_power_flow) %.0f us/frequency  (target <= "
+               "60 us)\n", 1e6 * t_force / (double)nf, 1e6 * t_power / (double)nf);
+    free(F), free(p);
+    st_power_flow_ws_free(pw);
+    st_force_ws_free(fw);
     st_power_spectra_free(s);
     st_track_free(t);
     st_roughness_free(r);
     free(f);
-    return 0;
+    return rc ? fail("force and power apart", &e) : 0;
 }
 
 static int bench_sweep(size_t n, const char *const *sets, size_t n_sets,
@@ -112,12 +145,14 @@ static int bench_sweep(size_t n, const char *const *sets, size_t n_sets,
     return 0;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     openblas_set_num_threads(1);
     omp_set_num_threads(1);
     if (bench_power())
         return 1;
+    if (argc > 1 && !strcmp(argv[1], "power"))
+        return 0; /* `bench_power power`: the power run alone */
     omp_set_num_threads(2);
     if (bench_sweep(100, NULL, 0, "the case's 1 Hz grid (2000 frequencies)",
                     "  (target < 30 s)"))

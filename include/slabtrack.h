@@ -629,6 +629,20 @@ int st_track_power(const st_track *t, double f_hz, const st_point *pts,
                    const double complex *F, size_t n, double near_dist,
                    st_rec_ws *ws, st_power_parts *out, st_error *err);
 
+/* The same without allocating: the scratch of up to max_forces forces on
+ * track t sized once (st_track_power allocates and frees one per call).
+ * One per thread; more forces than max_forces are refused (ST_EINVAL). */
+typedef struct st_power_flow_ws st_power_flow_ws;
+
+st_power_flow_ws *st_power_flow_ws_alloc(const st_track *t, size_t max_forces,
+                                         st_error *err);
+void st_power_flow_ws_free(st_power_flow_ws *pw);
+size_t st_power_flow_ws_max_forces(const st_power_flow_ws *pw);
+int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
+                        const double complex *F, size_t n, double near_dist,
+                        st_rec_ws *ws, st_power_flow_ws *pw,
+                        st_power_parts *out, st_error *err);
+
 /* ------------------------------------------------------------- spectra */
 
 /* ∫_{f_lo}^{f_hi} S df of a spectrum sampled at ascending f[0..n-1], by

@@ -6,15 +6,23 @@
  *  - the power into the bed over all fasteners against the sum over the
  *    fasteners of the long finite model of the tests (31 units, Richardson
  *    16/32 elements per span), with the bed compliance summed here from the
- *    supported modes (MODEL.md §3). */
+ *    supported modes (MODEL.md §3);
+ *  - refactoring guard (issue 10): st_track_power_flow, the fast path with
+ *    its workspace, equals st_track_power_reference, the path before it,
+ *    to 1e-12 of the input power in every part, 8 forces, rigid, beam and
+ *    plate beds, with and without a baseplate mass; the workspace refuses
+ *    more forces than it was sized for. */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <lapacke.h>
 
 #include "long_fe.h"
 #include "slabtrack.h"
+#include "st_impl.h"
 #include "st_test.h"
 
 #ifndef M_PI
@@ -165,6 +173,72 @@ static void test_vs_long_fe(int model, double kg)
     st_track_free(t);
 }
 
+static void test_guard(int model, double kg, double baseplate)
+{
+    static const char *name[] = {"rigid", "beam", "plate"};
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = model;
+    c.isolating_layer.k = kg;
+    c.fastener.baseplate_mass = baseplate;
+    if (baseplate > 0.0)
+        c.fastener.lower_stiffness = 2.0 * c.fastener.stiffness;
+    st_track *t;
+    st_error e;
+    if (st_track_alloc(&c, &t, &e)) {
+        st_test_true(0, "track: %s", e.msg);
+        return;
+    }
+    /* 8 forces: two in one cell, one on a fastener node, spread over cells */
+    st_point p[8] = {{3.05, 0}, {0.615, 0}, {-14.385, 0}, {5.9, 0},
+                     {20.2, 0}, {22.7, 0}, {-31.0, 0}, {47.3, 0}};
+    double complex F[8];
+    for (int j = 0; j < 8; j++)
+        F[j] = cexp(I * 0.7 * j) * (1.0 + 0.1 * j);
+    st_rec_ws *w_ref = st_rec_ws_alloc(t, 8), *w_new = st_rec_ws_alloc(t, 8);
+    st_power_flow_ws *pw = st_power_flow_ws_alloc(t, 8, &e);
+    double worst = 0, fw = 0;
+    int nfreq = 0;
+    for (double f = 5; f <= 2000 && pw; f *= 1.37) {
+        st_power_parts a, b;
+        if (st_track_power_reference(t, f, p, F, 8, 2.0, w_ref, &a, &e) ||
+            st_track_power_flow(t, f, p, F, 8, 2.0, w_new, pw, &b, &e)) {
+            st_test_true(0, "%s guard at %g Hz: %s", name[model], f, e.msg);
+            break;
+        }
+        double pa[5] = {a.input, a.rail, a.fastener, a.bed, a.bed_near};
+        double pb[5] = {b.input, b.rail, b.fastener, b.bed, b.bed_near};
+        for (int q = 0; q < 5; q++) {
+            double d = fabs(pa[q] - pb[q]) / fabs(a.input);
+            if (d > worst)
+                worst = d, fw = f;
+        }
+        nfreq++;
+    }
+    st_test_le(worst, 1e-12, "%s bed, k_g %.0f MPa/m, baseplate %g kg: "
+               "refactoring guard, fast power flow vs the path before issue "
+               "10, 8 forces, %d frequencies 5-2000 Hz: max |difference| / "
+               "input over input, rail, fastener, bed, bed_near (at %.1f Hz)",
+               name[model], kg / 1e6, baseplate, nfreq, fw);
+    if (model == ST_BED_PLATE && baseplate == 0.0 && pw) {
+        st_power_parts b;
+        st_point p9[9];
+        double complex F9[9];
+        for (int j = 0; j < 9; j++)
+            p9[j] = (st_point){0.3 + 1.1 * j, 0}, F9[j] = 1.0;
+        st_rec_ws *w9 = st_rec_ws_alloc(t, 9);
+        int rc = st_track_power_flow(t, 100.0, p9, F9, 9, 2.0, w9, pw, &b, &e);
+        st_test_true(rc == ST_EINVAL && strstr(e.msg, "holds 1 to 8"),
+                     "power workspace for 8 forces refuses 9: \"%s\"",
+                     rc ? e.msg : "accepted");
+        st_rec_ws_free(w9);
+    }
+    st_power_flow_ws_free(pw);
+    st_rec_ws_free(w_ref);
+    st_rec_ws_free(w_new);
+    st_track_free(t);
+}
+
 int main(void)
 {
     test_balance(ST_BED_RIGID, 900e6);
@@ -173,5 +247,9 @@ int main(void)
     test_balance(ST_BED_PLATE, 25e6);
     test_vs_long_fe(ST_BED_BEAM, 900e6);
     test_vs_long_fe(ST_BED_PLATE, 25e6);
+    test_guard(ST_BED_RIGID, 900e6, 0.0);
+    test_guard(ST_BED_BEAM, 25e6, 0.0);
+    test_guard(ST_BED_PLATE, 900e6, 0.0);
+    test_guard(ST_BED_PLATE, 25e6, 3.0);
     return st_test_summary();
 }

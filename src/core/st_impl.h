@@ -58,4 +58,11 @@ int st_receptance_eval_fans(const st_track *t, double f_hz,
 int st_track_bed_form(const st_track *t, double f_hz, st_rec_ws *ws,
                       double complex *M, int *n, st_error *err);
 
+/* src/receptance/power_flow_reference.c: st_track_power as it was before
+ * issue 10 (1 to 64 forces), the refactoring guard's reference. */
+int st_track_power_reference(const st_track *t, double f_hz,
+                             const st_point *pts, const double complex *F,
+                             size_t n, double near_dist, st_rec_ws *ws,
+                             st_power_parts *out, st_error *err);
+
 #endif /* ST_IMPL_H */

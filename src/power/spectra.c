@@ -59,11 +59,13 @@ typedef struct {
     st_force_ws *fws;
     double complex *AR;
     st_point *pts;
+    st_power_flow_ws *pw;
 } worker;
 
 static void worker_free(worker *w)
 {
     st_force_ws_free(w->fws);
+    st_power_flow_ws_free(w->pw);
     free(w->AR);
     free(w->pts);
 }
@@ -75,6 +77,11 @@ static int worker_alloc(const st_track *t, const st_power_spectra *s,
     w->fws = st_force_ws_alloc(t, err);
     if (!w->fws)
         return err->code ? err->code : ST_ENOMEM;
+    w->pw = st_power_flow_ws_alloc(t, s->nw, err);
+    if (!w->pw) {
+        worker_free(w);
+        return err->code ? err->code : ST_ENOMEM;
+    }
     w->AR = malloc(s->nw * s->nw * sizeof *w->AR);
     w->pts = malloc(s->nw * sizeof *w->pts);
     if (!w->AR || !w->pts) {
@@ -102,8 +109,8 @@ static int one_freq(const st_track *t, const st_wheel_input *wi,
         return rc;
     st_power_parts pp;
     /* the force workspace's receptance set-up at f serves the power too */
-    rc = st_track_power(t, f, w->pts, F, nw, s->near_dist,
-                        st_force_rec_ws(w->fws), &pp, err);
+    rc = st_track_power_flow(t, f, w->pts, F, nw, s->near_dist,
+                             st_force_rec_ws(w->fws), w->pw, &pp, err);
     if (rc != ST_OK)
         return rc;
     double sr = st_wheel_input_psd(wi, f);

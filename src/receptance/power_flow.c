@@ -13,7 +13,18 @@
  *     u_s = −(aI − K_r) u_r / b,    f_s = −(b u_r + c u_s).
  * Cells are summed outwards from the loaded ones until a cell adds less
  * than POWER_TOL (1e-12) of the total.  The three parts are computed separately,
- * so input = rail + fastener + bed is a real check of the solution. */
+ * so input = rail + fastener + bed is a real check of the solution.
+ *
+ * Cost (issue 10).  Only a cell holding a force needs its whole field; any
+ * other cell is driven through its two boundaries alone, so its powers are
+ * Hermitian forms of its 2nd boundary displacements (far_forms, built once
+ * per frequency) and its per-fastener fields (for the bed power near the
+ * forces) linear maps of them.  Right of the loaded cells the boundary
+ * values of all forces are carried as one sum (the propagation is linear);
+ * the split segments' stiffnesses are the ones the receptance set-up at the
+ * same frequency computed (st_rec_split_segment).  The path before this is
+ * st_track_power_reference (power_flow_reference.c), the refactoring
+ * guard's reference. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +33,81 @@
 
 #define POWER_TOL 1e-12
 #define POWER_MAX_CELLS 200000
+
+/* Scratch of st_track_power_flow, sized at allocation from the track. */
+struct st_power_flow_ws {
+    size_t max_forces;
+    int cap_nt, cap_nk;        /* cell DOFs, fasteners × rails (R = 2) */
+    size_t cap_seg;            /* rail segments of a cell */
+    double complex *uj;        /* max_forces × cap_nt loaded-cell solutions */
+    double complex *u;         /* cap_nt: the field of a loaded cell */
+    double complex *bnd;       /* max_forces × 8 boundary values */
+    double complex *U;         /* 8 × cap_nt: fields of unit boundary values */
+    double complex *fur, *fus, *ffs, *ffr; /* 8 × cap_nk: their fastener fields */
+    double complex *ur, *us;   /* cap_nk */
+    double complex *hseg;      /* 16 × cap_seg: (K − Kᴴ)/2i per segment */
+    double *fx;                /* max_forces */
+    const point_op **here;     /* max_forces */
+    double complex *fk;        /* max_forces */
+};
+
+st_power_flow_ws *st_power_flow_ws_alloc(const st_track *t, size_t max_forces,
+                                         st_error *err)
+{
+    if (max_forces < 1) {
+        ST_ERROR_SET(err, ST_EINVAL, "power workspace: at least one force");
+        return NULL;
+    }
+    st_power_flow_ws *w = calloc(1, sizeof *w);
+    if (!w) {
+        ST_ERROR_SET(err, ST_ENOMEM, "power workspace: out of memory");
+        return NULL;
+    }
+    w->max_forces = max_forces;
+    w->cap_nt = (int)(4 * t->n_base); /* two rails: 4 DOFs a node */
+    w->cap_nk = 2 * t->nf;
+    w->cap_seg = t->n_base - 1;
+    size_t nt = (size_t)w->cap_nt, nk = (size_t)w->cap_nk;
+    w->uj = malloc(max_forces * nt * sizeof *w->uj);
+    w->u = malloc(nt * sizeof *w->u);
+    w->bnd = malloc(max_forces * 8 * sizeof *w->bnd);
+    w->U = malloc(8 * nt * sizeof *w->U);
+    w->fur = malloc(8 * nk * sizeof *w->fur);
+    w->fus = malloc(8 * nk * sizeof *w->fus);
+    w->ffs = malloc(8 * nk * sizeof *w->ffs);
+    w->ffr = malloc(8 * nk * sizeof *w->ffr);
+    w->ur = malloc(nk * sizeof *w->ur);
+    w->us = malloc(nk * sizeof *w->us);
+    w->hseg = malloc(16 * w->cap_seg * sizeof *w->hseg);
+    w->fx = malloc(max_forces * sizeof *w->fx);
+    w->here = malloc(max_forces * sizeof *w->here);
+    w->fk = malloc(max_forces * sizeof *w->fk);
+    if (!w->uj || !w->u || !w->bnd || !w->U || !w->fur || !w->fus ||
+        !w->ffs || !w->ffr || !w->ur || !w->us || !w->hseg || !w->fx ||
+        !w->here || !w->fk) {
+        st_power_flow_ws_free(w);
+        ST_ERROR_SET(err, ST_ENOMEM, "power workspace: out of memory (%zu "
+                     "forces, %zu cell DOFs)", max_forces, nt);
+        return NULL;
+    }
+    return w;
+}
+
+void st_power_flow_ws_free(st_power_flow_ws *w)
+{
+    if (!w)
+        return;
+    free(w->uj), free(w->u), free(w->bnd), free(w->U);
+    free(w->fur), free(w->fus), free(w->ffs), free(w->ffr);
+    free(w->ur), free(w->us), free(w->hseg);
+    free(w->fx), free(w->here), free(w->fk);
+    free(w);
+}
+
+size_t st_power_flow_ws_max_forces(const st_power_flow_ws *w)
+{
+    return w->max_forces;
+}
 
 typedef struct {
     double rail, fast, bed, near;
@@ -40,10 +126,26 @@ static double seg_power(const double complex *K, const double complex *u,
     return 0.5 * omega * cimag(s);
 }
 
-/* Rail power of one rail r of a cell with base-node displacements u; the
+/* ½ω uᴴ H u for a Hermitian 4×4 H: the upper triangle only. */
+static double herm_power(const double complex *H, const double complex *u,
+                         double omega)
+{
+    double s = 0.0;
+    for (int j = 0; j < 4; j++) {
+        double complex c = 0.0;
+        for (int i = 0; i < j; i++)
+            c += conj(u[i]) * H[i + 4 * j];
+        s += creal(H[j + 4 * j]) * creal(u[j] * conj(u[j])) +
+             2.0 * creal(c * u[j]);
+    }
+    return 0.5 * omega * s;
+}
+
+/* Rail power of rail r of a loaded cell with base-node displacements u; the
  * forces of this cell (pf[k], amplitude Fk[k]) split their segments. */
 static int rail_power(const st_track *t, double omega, const line_state *ls,
-                      const st_rec_ws *ws, const double complex *u, int r,
+                      const st_rec_ws *ws, const st_power_flow_ws *pw,
+                      const double complex *u, int r,
                       const point_op *const *pf, const double complex *Fk,
                       int nk, double *out, st_error *err)
 {
@@ -57,7 +159,7 @@ static int rail_power(const st_track *t, double omega, const line_state *ls,
         while (k < nk && !(pf[k]->node < 0 && pf[k]->seg == (int)b))
             k++;
         if (k == nk) {
-            p += seg_power(ws->kseg + 16 * b, ue, omega);
+            p += herm_power(pw->hseg + 16 * b, ue, omega);
             continue;
         }
         for (int q = k + 1; q < nk; q++)
@@ -72,11 +174,8 @@ static int rail_power(const st_track *t, double omega, const line_state *ls,
             for (int j = 0; j < 4; j++)
                 up[i] += pt->T[i + 2 * j] * ue[j];
         }
-        double d1 = pt->s - t->base_s[b], d2 = t->base_s[b + 1] - pt->s;
         double complex K1[16], K2[16];
-        int rc = st_timoshenko_segment(&t->c.rail, omega, d1, K1, err);
-        if (rc == ST_OK)
-            rc = st_timoshenko_segment(&t->c.rail, omega, d2, K2, err);
+        int rc = st_rec_split_segment(t, omega, pt, ws, K1, K2, err);
         if (rc != ST_OK)
             return rc;
         double complex u1[4] = {ue[0], ue[1], up[0], up[1]};
@@ -87,32 +186,64 @@ static int rail_power(const st_track *t, double omega, const line_state *ls,
     return ST_OK;
 }
 
-/* Fastener and bed power of a cell (index m) with base-node displacements u. */
-static void fastener_power(const st_track *t, double omega,
-                           const line_state *ls, const double complex *u,
-                           long m, const double *fx, size_t n,
-                           double near_dist, cell_power *cp)
+/* Rail deflections at the fasteners of a cell field u, rail-major. */
+static void fastener_ur(const st_track *t, const line_state *ls,
+                        const double complex *u, double complex *ur)
 {
-    int nd = ls->nd, R = ls->R, nf = t->nf, nk = R * nf;
-    double complex a, b, c, ur[128], us[128];
-    st_fastener_port(&t->c.fastener, omega, &a, &b, &c);
-    const st_fastener_params *fp = &t->c.fastener;
-    int massless = !(fp->baseplate_mass > 0.0);
-    double imk = fp->stiffness * fp->loss_factor + omega * fp->damping;
     for (size_t i = 0; i < t->n_base; i++) {
         int f = t->base_fastener[i];
         if (f < 0)
             continue;
-        for (int r = 0; r < R; r++)
-            ur[r * nf + f] = u[i * nd + 2 * r];
+        for (int r = 0; r < ls->R; r++)
+            ur[r * t->nf + f] = u[i * ls->nd + 2 * r];
     }
+}
+
+/* u_s = −(aI − K_r) u_r / b (zero on the rigid base). */
+static void fastener_us(const st_track *t, const line_state *ls,
+                        double complex a, double complex b,
+                        const double complex *ur, double complex *us)
+{
+    int nk = ls->R * t->nf;
     double complex mib = t->bed ? -1.0 / b : 0.0;
-    for (int p = 0; p < nk; p++) { /* u_s = −(aI − K_r) u_r / b */
+    for (int p = 0; p < nk; p++) {
         double complex s = a * ur[p];
         for (int q = 0; q < nk; q++)
             s -= ls->kfs[p + q * nk] * ur[q];
         us[p] = mib * s;
     }
+}
+
+/* Position of fastener p (rail-major index) of cell m. */
+static double fastener_pos(const st_track *t, long m, int p)
+{
+    return t->x0 + (double)m * t->period +
+           (st_case_fastener_x(&t->c, p % t->nf) - t->x0);
+}
+
+static int near_force(double x, const double *fx, size_t n, double near_dist)
+{
+    for (size_t j = 0; j < n; j++)
+        if (fabs(x - fx[j]) <= near_dist)
+            return 1;
+    return 0;
+}
+
+/* Fastener and bed power of a cell (index m) with base-node displacements u. */
+static void fastener_power(const st_track *t, double omega,
+                           const line_state *ls, const double complex *u,
+                           long m, const double *fx, size_t n,
+                           double near_dist, st_power_flow_ws *pw,
+                           cell_power *cp)
+{
+    int nk = ls->R * t->nf;
+    double complex a, b, c, *ur = pw->ur, *us = pw->us;
+    st_fastener_port(&t->c.fastener, omega, &a, &b, &c);
+    const st_fastener_params *fp = &t->c.fastener;
+    int massless = !(fp->baseplate_mass > 0.0);
+    double imk = fp->stiffness * fp->loss_factor + omega * fp->damping;
+    fastener_ur(t, ls, u, ur);
+    fastener_us(t, ls, a, b, ur, us);
     for (int p = 0; p < nk; p++) {
         double complex fs = -(b * ur[p] + c * us[p]);
         double pb = 0.5 * creal(conj(fs) * I * omega * us[p]);
@@ -126,17 +257,12 @@ static void fastener_power(const st_track *t, double omega,
         }
         cp->bed += pb;
         cp->fast += pf;
-        double x = t->x0 + (double)m * t->period +
-                   (st_case_fastener_x(&t->c, p % nf) - t->x0);
-        for (size_t j = 0; j < n; j++)
-            if (fabs(x - fx[j]) <= near_dist) {
-                cp->near += pb;
-                break;
-            }
+        if (near_force(fastener_pos(t, m, p), fx, n, near_dist))
+            cp->near += pb;
     }
 }
 
-/* Base-node displacements of a far cell from its boundary values. */
+/* Base-node displacements of a cell from its boundary values. */
 static void from_boundary(const line_state *ls, const double complex *ub,
                           double complex *u)
 {
@@ -151,111 +277,102 @@ static void from_boundary(const line_state *ls, const double complex *ub,
     }
 }
 
-/* Far cells (no force inside, no fastener near a force) are driven only
- * through their boundaries, so each of their powers is a Hermitian form
- * of the boundary displacements, P = Re(u_Bᴴ M u_B).  The three M are
- * built once per frequency from the cell fields of unit boundary
- * displacements, with the bilinear forms whose diagonals are the powers
- * of rail_power and fastener_power:
- *   rail   ½ω u1ᴴ (K − Kᴴ)/(2i) u2 per segment,
+/* Cells without a force are driven only through their boundaries, so each
+ * of their powers is a Hermitian form of the boundary displacements,
+ * P = Re(u_Bᴴ M u_B).  The three M are built once per frequency from the
+ * cell fields U_b of unit boundary displacements (u_I = −X e_b), with the
+ * bilinear forms whose diagonals are the powers of rail_power and
+ * fastener_power:
+ *   rail   ½ω u1ᴴ H u2 per segment, H = (K − Kᴴ)/(2i),
  *   pads   ½ω Im(K_p) Δu1* Δu2 (massless), or ¼iω(f_r1* u_r2 − u_r1* f_r2)
  *          minus the bed's,
- *   bed    ¼iω (f_s1* u_s2 − u_s1* f_s2). */
-typedef struct {
-    double complex ur[128], us[128], fs[128], fr[128];
-} fastener_field;
-
-static void fastener_fields(const st_track *t, double omega,
-                            const line_state *ls, const double complex *u,
-                            fastener_field *ff)
-{
-    int nd = ls->nd, R = ls->R, nf = t->nf, nk = R * nf;
-    double complex a, b, c;
-    st_fastener_port(&t->c.fastener, omega, &a, &b, &c);
-    for (size_t i = 0; i < t->n_base; i++) {
-        int f = t->base_fastener[i];
-        if (f < 0)
-            continue;
-        for (int r = 0; r < R; r++)
-            ff->ur[r * nf + f] = u[i * nd + 2 * r];
-    }
-    double complex mib = t->bed ? -1.0 / b : 0.0;
-    for (int p = 0; p < nk; p++) {
-        double complex s = a * ff->ur[p];
-        for (int q = 0; q < nk; q++)
-            s -= ls->kfs[p + q * nk] * ff->ur[q];
-        ff->us[p] = mib * s;
-    }
-    for (int p = 0; p < nk; p++) {
-        ff->fs[p] = -(b * ff->ur[p] + c * ff->us[p]);
-        ff->fr[p] = a * ff->ur[p] + b * ff->us[p];
-    }
-}
-
+ *   bed    ¼iω (f_s1* u_s2 − u_s1* f_s2).
+ * The fastener fields of the U_b stay in the workspace for the bed power
+ * near the forces (near_bed).  Also fills pw->hseg for rail_power. */
 static void far_forms(const st_track *t, double omega, const line_state *ls,
-                      const st_rec_ws *ws, double complex M[3][64])
+                      const st_rec_ws *ws, st_power_flow_ws *pw,
+                      double complex M[3][64])
 {
-    int nd = ls->nd, nb = 2 * nd, R = ls->R, nk = R * t->nf;
+    int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
+    int nk = R * t->nf, ck = pw->cap_nk;
     const st_fastener_params *fp = &t->c.fastener;
     int massless = !(fp->baseplate_mass > 0.0);
     double imk = fp->stiffness * fp->loss_factor + omega * fp->damping;
-    static _Thread_local double complex U[8][4096];
-    static _Thread_local fastener_field F[8];
-    for (int b = 0; b < nb; b++) {
-        double complex e[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-        e[b] = 1.0;
-        from_boundary(ls, e, U[b]);
-        fastener_fields(t, omega, ls, U[b], &F[b]);
+    double complex a, b, c;
+    st_fastener_port(&t->c.fastener, omega, &a, &b, &c);
+    for (int e = 0; e < nb; e++) {
+        double complex *Ue = pw->U + (size_t)e * (size_t)pw->cap_nt;
+        memset(Ue, 0, (size_t)nt * sizeof *Ue);
+        Ue[e < nd ? e : nt - nb + e] = 1.0;
+        for (int i = 0; i < ni; i++)
+            Ue[nd + i] = -ls->X[i + e * ni];
+        double complex *ur = pw->fur + e * ck, *us = pw->fus + e * ck;
+        fastener_ur(t, ls, Ue, ur);
+        fastener_us(t, ls, a, b, ur, us);
+        for (int p = 0; p < nk; p++) {
+            pw->ffs[e * ck + p] = -(b * ur[p] + c * us[p]);
+            pw->ffr[e * ck + p] = a * ur[p] + b * us[p];
+        }
     }
     for (int q = 0; q < 3; q++)
         for (int k = 0; k < nb * nb; k++)
             M[q][k] = 0.0;
-    /* rail: per segment H = (K − Kᴴ)/(2i), then U_bᴴ H U_c for all b, c */
+    /* rail: U_bᴴ H U_c summed over the segments, upper triangle b ≤ c */
     for (size_t g = 0; g + 1 < t->n_base; g++) {
         const double complex *K = ws->kseg + 16 * g;
-        double complex H[16];
+        double complex *H = pw->hseg + 16 * g;
         for (int i = 0; i < 4; i++)
             for (int j = 0; j < 4; j++)
                 H[i + 4 * j] = -0.5 * I * (K[i + 4 * j] - conj(K[j + 4 * i]));
         for (int r = 0; r < R; r++) {
             int d[4] = {(int)g * nd + 2 * r, (int)g * nd + 2 * r + 1,
                         (int)(g + 1) * nd + 2 * r, (int)(g + 1) * nd + 2 * r + 1};
-            double complex V[8][4];
-            for (int c = 0; c < nb; c++)
+            double complex V[8][4], W[8][4];
+            for (int e = 0; e < nb; e++) {
+                const double complex *Ue = pw->U + (size_t)e * (size_t)pw->cap_nt;
+                for (int i = 0; i < 4; i++)
+                    W[e][i] = Ue[d[i]];
+            }
+            for (int e = 0; e < nb; e++)
                 for (int i = 0; i < 4; i++) {
                     double complex v = 0.0;
                     for (int j = 0; j < 4; j++)
-                        v += H[i + 4 * j] * U[c][d[j]];
-                    V[c][i] = v;
+                        v += H[i + 4 * j] * W[e][j];
+                    V[e][i] = v;
                 }
-            for (int b = 0; b < nb; b++)
-                for (int c = 0; c < nb; c++) {
+            for (int e = 0; e < nb; e++)
+                for (int f = e; f < nb; f++) {
                     double complex v = 0.0;
                     for (int i = 0; i < 4; i++)
-                        v += conj(U[b][d[i]]) * V[c][i];
-                    M[0][b + nb * c] += 0.5 * omega * v;
+                        v += conj(W[e][i]) * V[f][i];
+                    M[0][e + nb * f] += 0.5 * omega * v;
                 }
         }
     }
-    for (int b = 0; b < nb; b++)
-        for (int c = 0; c < nb; c++) {
+    for (int e = 0; e < nb; e++)
+        for (int f = e + 1; f < nb; f++)
+            M[0][f + nb * e] = conj(M[0][e + nb * f]);
+    for (int e = 0; e < nb; e++)
+        for (int f = 0; f < nb; f++) {
             double complex fast = 0.0, bed = 0.0;
-            const fastener_field *f1 = &F[b], *f2 = &F[c];
+            const double complex *ur1 = pw->fur + e * ck, *ur2 = pw->fur + f * ck;
+            const double complex *us1 = pw->fus + e * ck, *us2 = pw->fus + f * ck;
+            const double complex *fs1 = pw->ffs + e * ck, *fs2 = pw->ffs + f * ck;
+            const double complex *fr1 = pw->ffr + e * ck, *fr2 = pw->ffr + f * ck;
             for (int p = 0; p < nk; p++) {
                 double complex pb = 0.25 * I * omega *
-                                    (conj(f1->fs[p]) * f2->us[p] -
-                                     conj(f1->us[p]) * f2->fs[p]);
+                                    (conj(fs1[p]) * us2[p] - conj(us1[p]) * fs2[p]);
                 bed += pb;
                 if (massless)
-                    fast += 0.5 * omega * imk * conj(f1->ur[p] - f1->us[p]) *
-                            (f2->ur[p] - f2->us[p]);
+                    fast += 0.5 * omega * imk * conj(ur1[p] - us1[p]) *
+                            (ur2[p] - us2[p]);
                 else
-                    fast += 0.25 * I * omega * (conj(f1->fr[p]) * f2->ur[p] -
-                                                conj(f1->ur[p]) * f2->fr[p]) -
+                    fast += 0.25 * I * omega * (conj(fr1[p]) * ur2[p] -
+                                                conj(ur1[p]) * fr2[p]) -
                             pb;
             }
-            M[1][b + nb * c] = fast;
-            M[2][b + nb * c] = bed;
+            M[1][e + nb * f] = fast;
+            M[2][e + nb * f] = bed;
         }
 }
 
@@ -266,6 +383,28 @@ static double form(const double complex *M, const double complex *x, int nb)
         for (int c = 0; c < nb; c++)
             s += conj(x[b]) * M[b + nb * c] * x[c];
     return creal(s);
+}
+
+/* Bed power into the fasteners of cell m within near_dist of a force, the
+ * cell driven through its boundary values ub: the fastener fields of the
+ * unit boundary values (far_forms) superposed. */
+static double near_bed(const st_track *t, double omega, const line_state *ls,
+                       const st_power_flow_ws *pw, const double complex *ub,
+                       long m, const double *fx, size_t n, double near_dist)
+{
+    int nb = 2 * ls->nd, nk = ls->R * t->nf, ck = pw->cap_nk;
+    double s = 0.0;
+    for (int p = 0; p < nk; p++) {
+        if (!near_force(fastener_pos(t, m, p), fx, n, near_dist))
+            continue;
+        double complex us = 0.0, fs = 0.0;
+        for (int e = 0; e < nb; e++) {
+            us += pw->fus[e * ck + p] * ub[e];
+            fs += pw->ffs[e * ck + p] * ub[e];
+        }
+        s += 0.5 * creal(conj(fs) * I * omega * us);
+    }
+    return s;
 }
 
 /* Is every fastener of cell m farther than near_dist from every force? */
@@ -281,14 +420,41 @@ static int far_cell(const st_track *t, long m, const double *fx, size_t n,
     return 1;
 }
 
-int st_track_power(const st_track *t, double f_hz, const st_point *pts,
-                   const double complex *F, size_t n, double near_dist,
-                   st_rec_ws *ws, st_power_parts *out, st_error *err)
+/* Power put in by the forces of a loaded cell with field u. */
+static double input_power(const line_state *ls, double omega,
+                          const double complex *u, const point_op *const *here,
+                          const double complex *fk, int nk)
+{
+    int nd = ls->nd;
+    double input = 0.0;
+    for (int k = 0; k < nk; k++) {
+        const point_op *q = here[k];
+        for (int r = 0; r < ls->R; r++) {
+            double complex w;
+            if (q->node >= 0) {
+                w = u[q->node * nd + 2 * r];
+            } else {
+                const double complex *ua = u + q->seg * nd + 2 * r;
+                const double complex *ub = u + (q->seg + 1) * nd + 2 * r;
+                w = q->T[0] * ua[0] + q->T[2] * ua[1] + q->T[4] * ub[0] +
+                    q->T[6] * ub[1] + q->G[0] * fk[k];
+            }
+            input += 0.5 * creal(conj(fk[k]) * I * omega * w);
+        }
+    }
+    return input;
+}
+
+int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
+                        const double complex *F, size_t n, double near_dist,
+                        st_rec_ws *ws, st_power_flow_ws *pw,
+                        st_power_parts *out, st_error *err)
 {
     memset(out, 0, sizeof *out);
     double omega = 2.0 * M_PI * f_hz;
-    if (n < 1 || n > 64)
-        ST_ERROR(err, ST_EINVAL, "power: 1 to 64 forces (%zu)", n);
+    if (n < 1 || n > pw->max_forces)
+        ST_ERROR(err, ST_EINVAL, "power: %zu forces; the power workspace "
+                 "holds 1 to %zu (st_power_flow_ws_alloc)", n, pw->max_forces);
     int rc = st_rec_begin(t, f_hz, n, n, ws, err);
     if (rc == ST_OK)
         rc = st_rec_prepare_points(t, omega, pts, n, pts, n, ws, err);
@@ -297,28 +463,22 @@ int st_track_power(const st_track *t, double f_hz, const st_point *pts,
     if (rc != ST_OK)
         return rc;
     line_state *ls = &ws->line[0];
-    int nd = ls->nd, nt = ls->nt, R = ls->R;
-    if (nt > 4096)
-        ST_ERROR(err, ST_EINVAL, "power: cell too large");
+    int nd = ls->nd, nt = ls->nt, nb = 2 * nd, R = ls->R;
+    if (nt > pw->cap_nt || R * t->nf > pw->cap_nk)
+        ST_ERROR(err, ST_EINVAL, "power: the workspace was allocated for "
+                 "another track (%d cell DOFs, capacity %d)", nt, pw->cap_nt);
     const point_op *pf = ws->pts;
-    double fx[64];
+    double *fx = pw->fx;
     long cmin = pf[0].cell, cmax = pf[0].cell;
     for (size_t j = 0; j < n; j++) {
         fx[j] = pts[j].x;
         cmin = pf[j].cell < cmin ? pf[j].cell : cmin;
         cmax = pf[j].cell > cmax ? pf[j].cell : cmax;
     }
-    /* loaded-cell solutions of every force, scaled by its amplitude */
-    double complex *uj = malloc(n * (size_t)nt * sizeof *uj);
-    double complex *u = malloc((size_t)nt * sizeof *u);
-    double complex *bnd = malloc(n * 8 * sizeof *bnd);
-    int have_run[64];
-    if (!uj || !u || !bnd) {
-        free(uj), free(u), free(bnd);
-        ST_ERROR(err, ST_ENOMEM, "power: out of memory");
-    }
-    /* the loaded-cell solutions: those the receptance of the same forces
-     * at this frequency left in the workspace, or solved here */
+    /* loaded-cell solutions of every force, scaled by its amplitude: those
+     * the receptance of the same forces at this frequency left in the
+     * workspace, or solved here */
+    double complex *uj = pw->uj, *u = pw->u;
     int reuse = ws->n_last == n;
     for (size_t j = 0; reuse && j < n; j++)
         reuse = ws->last_pts[j].x == pts[j].x && ws->last_pts[j].rail == pts[j].rail;
@@ -329,97 +489,73 @@ int st_track_power(const st_track *t, double f_hz, const st_point *pts,
             sparse_load L;
             st_rec_force_load(ls, ST_LOAD_SYMMETRIC, &pf[j], &L);
             if ((rc = st_rec_solve_load(ls, &L, uj + j * nt, err)) != ST_OK)
-                break;
+                return rc;
         }
         for (int d = 0; d < nt; d++)
             uj[j * nt + d] *= F[j];
     }
-    double input = 0.0, total = 0.0;
     double complex Mf[3][64];
-    int have_forms = 0;
+    far_forms(t, omega, ls, ws, pw, Mf);
+    double input = 0.0, total = 0.0;
     cell_power sum = {0, 0, 0, 0};
     long cells = 0;
     /* Cells in [cmin, cmax], then outwards to the right and to the left. */
     for (int dir = 0; dir < 3 && rc == ST_OK; dir++) {
         long m = dir == 0 ? cmin : dir == 1 ? cmax + 1 : cmin - 1;
         int quiet = 0;
-        memset(have_run, 0, sizeof have_run);
+        double complex ubsum[8];
         for (;; m += dir == 2 ? -1 : 1) {
             if (dir == 0 && m > cmax)
                 break;
-            memset(u, 0, (size_t)nt * sizeof *u);
-            double complex ubsum[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-            int nfar = 0;
-            const point_op *here[64];
-            double complex fk[64];
             int nk = 0;
-            for (size_t j = 0; j < n; j++) {
-                double complex ub[8];
-                if (pf[j].cell == m) {
-                    for (int d = 0; d < nt; d++)
-                        u[d] += uj[j * nt + d];
-                    here[nk] = &pf[j];
-                    fk[nk++] = F[j];
-                    continue;
-                }
-                /* boundary values of cell m for force j: carried along
-                 * one cell at a time in the outward sweeps */
-                double complex *run = bnd + j * 8;
-                if (dir == 0 || !have_run[j]) {
+            if (dir == 0 || m == cmax + 1 || m == cmin - 1) {
+                /* every force's boundary values of cell m, summed; the
+                 * forces inside it counted in nk */
+                memset(ubsum, 0, sizeof ubsum);
+                for (size_t j = 0; j < n; j++) {
+                    if (pf[j].cell == m) {
+                        pw->here[nk] = &pf[j];
+                        pw->fk[nk++] = F[j];
+                        continue;
+                    }
+                    double complex ub[8];
                     long hops = m > pf[j].cell ? m - pf[j].cell - 1
                                                : pf[j].cell - m - 1;
                     const double complex *src = uj + j * nt;
                     st_rec_far_boundary(ls, m > pf[j].cell ? src + nt - nd : src,
-                                        hops, m > pf[j].cell, run);
-                    have_run[j] = dir != 0;
-                } else {
-                    st_rec_far_boundary(ls, dir == 1 ? run + nd : run, 0,
-                                        dir == 1, ub);
-                    memcpy(run, ub, (size_t)(2 * nd) * sizeof *ub);
+                                        hops, m > pf[j].cell, ub);
+                    for (int d = 0; d < nb; d++)
+                        ubsum[d] += ub[d];
                 }
-                memcpy(ub, run, (size_t)(2 * nd) * sizeof *ub);
-                /* the far forces act on this cell through its boundaries
-                 * only: add their boundary values, one interior solve */
-                for (int d = 0; d < 2 * nd; d++)
-                    ubsum[d] += ub[d];
-                nfar++;
-            }
-            if (nfar && !(dir != 0 && far_cell(t, m, fx, n, near_dist))) {
-                double complex uc[4096];
-                from_boundary(ls, ubsum, uc);
-                for (int d = 0; d < nt; d++)
-                    u[d] += uc[d];
+            } else { /* one more cell out: the sum carried along */
+                double complex ub[8];
+                st_rec_far_boundary(ls, dir == 1 ? ubsum + nd : ubsum, 0,
+                                    dir == 1, ub);
+                memcpy(ubsum, ub, sizeof ub);
             }
             cell_power cp = {0, 0, 0, 0};
-            if (dir != 0 && far_cell(t, m, fx, n, near_dist)) {
-                if (!have_forms) {
-                    far_forms(t, omega, ls, ws, Mf);
-                    have_forms = 1;
+            if (nk > 0) { /* a loaded cell: its whole field */
+                if ((size_t)nk < n) {
+                    from_boundary(ls, ubsum, u);
+                } else {
+                    memset(u, 0, (size_t)nt * sizeof *u);
                 }
-                cp.rail = form(Mf[0], ubsum, 2 * nd);
-                cp.fast = form(Mf[1], ubsum, 2 * nd);
-                cp.bed = form(Mf[2], ubsum, 2 * nd);
-            } else {
+                for (size_t j = 0; j < n; j++)
+                    if (pf[j].cell == m)
+                        for (int d = 0; d < nt; d++)
+                            u[d] += uj[j * nt + d];
                 for (int r = 0; r < R && rc == ST_OK; r++)
-                    rc = rail_power(t, omega, ls, ws, u, r, here, fk, nk,
-                                    &cp.rail, err);
-                fastener_power(t, omega, ls, u, m, fx, n, near_dist, &cp);
-            }
-            /* the input at the forces of this cell */
-            for (int k = 0; k < nk; k++) {
-                const point_op *q = here[k];
-                for (int r = 0; r < R; r++) {
-                    double complex w;
-                    if (q->node >= 0) {
-                        w = u[q->node * nd + 2 * r];
-                    } else {
-                        const double complex *ua = u + q->seg * nd + 2 * r;
-                        const double complex *ub2 = u + (q->seg + 1) * nd + 2 * r;
-                        w = q->T[0] * ua[0] + q->T[2] * ua[1] + q->T[4] * ub2[0] +
-                            q->T[6] * ub2[1] + q->G[0] * fk[k];
-                    }
-                    input += 0.5 * creal(conj(fk[k]) * I * omega * w);
-                }
+                    rc = rail_power(t, omega, ls, ws, pw, u, r, pw->here,
+                                    pw->fk, nk, &cp.rail, err);
+                fastener_power(t, omega, ls, u, m, fx, n, near_dist, pw, &cp);
+                input += input_power(ls, omega, u, pw->here, pw->fk, nk);
+            } else {
+                cp.rail = form(Mf[0], ubsum, nb);
+                cp.fast = form(Mf[1], ubsum, nb);
+                cp.bed = form(Mf[2], ubsum, nb);
+                if (!far_cell(t, m, fx, n, near_dist))
+                    cp.near = near_bed(t, omega, ls, pw, ubsum, m, fx, n,
+                                       near_dist);
             }
             sum.rail += cp.rail;
             sum.fast += cp.fast;
@@ -441,7 +577,6 @@ int st_track_power(const st_track *t, double f_hz, const st_point *pts,
             }
         }
     }
-    free(uj), free(u), free(bnd);
     if (rc != ST_OK)
         return rc;
     /* per rail side: a two-rail line carries both sides */
@@ -455,6 +590,19 @@ int st_track_power(const st_track *t, double f_hz, const st_point *pts,
     if (!isfinite(out->input) || !isfinite(out->bed))
         ST_ERROR(err, ST_ENAN, "power at %g Hz is not finite", f_hz);
     return ST_OK;
+}
+
+int st_track_power(const st_track *t, double f_hz, const st_point *pts,
+                   const double complex *F, size_t n, double near_dist,
+                   st_rec_ws *ws, st_power_parts *out, st_error *err)
+{
+    st_power_flow_ws *pw = st_power_flow_ws_alloc(t, n > 0 ? n : 1, err);
+    if (!pw)
+        return err->code ? err->code : ST_ENOMEM;
+    int rc = st_track_power_flow(t, f_hz, pts, F, n, near_dist, ws, pw, out,
+                                 err);
+    st_power_flow_ws_free(pw);
+    return rc;
 }
 
 /* The bed power of a cell as a Hermitian form of the rail deflections at

@@ -131,8 +131,29 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
         sc->d2 = d2;
         memcpy(sc->T, p->T, sizeof p->T);
         memcpy(sc->G, p->G, sizeof p->G);
+        memcpy(sc->K1, K1, sizeof K1);
+        memcpy(sc->K2, K2, sizeof K2);
     }
     return ST_OK;
+}
+
+int st_rec_split_segment(const st_track *t, double omega, const point_op *p,
+                         const st_rec_ws *ws, double complex *K1,
+                         double complex *K2, st_error *err)
+{
+    double d1 = p->s - t->base_s[p->seg], d2 = t->base_s[p->seg + 1] - p->s;
+    double tol = 1e-12 * t->period;
+    for (size_t k = 0; k < ws->n_cache; k++) {
+        const shape_cache *sc = &ws->cache[k];
+        if (fabs(sc->d1 - d1) <= tol && fabs(sc->d2 - d2) <= tol) {
+            memcpy(K1, sc->K1, sizeof sc->K1);
+            memcpy(K2, sc->K2, sizeof sc->K2);
+            return ST_OK;
+        }
+    }
+    int rc = st_timoshenko_segment(&t->c.rail, omega, d1, K1, err);
+    return rc == ST_OK ? st_timoshenko_segment(&t->c.rail, omega, d2, K2, err)
+                       : rc;
 }
 
 /* Clamped-segment displacement at q per unit force at p, both inside the

@@ -67,6 +67,7 @@ typedef struct {
 typedef struct {
     double d1, d2;
     double complex T[8], G[4];
+    double complex K1[16], K2[16]; /* the two parts' exact stiffnesses */
 } shape_cache;
 
 struct st_rec_ws {
@@ -132,6 +133,13 @@ int st_rec_solve_load(line_state *ls, sparse_load *L, double complex *buf,
                       st_error *err);
 void st_rec_far_boundary(const line_state *ls, const double complex *ub0,
                          long hops, int rightwards, double complex *ub);
+/* The exact stiffnesses of the parts [a, s] (K1) and [s, b] (K2) of the
+ * base segment that point p (not on a node) splits, at the frequency ws is
+ * set up for: the ones st_rec_prepare_points computed, or computed here. */
+int st_rec_split_segment(const struct st_track *t, double omega,
+                         const point_op *p, const struct st_rec_ws *ws,
+                         double complex *K1, double complex *K2,
+                         st_error *err);
 
 /* bed_stiffness.c */
 void st_fastener_port(const st_fastener_params *f, double omega,
