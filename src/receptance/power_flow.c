@@ -43,12 +43,16 @@ struct st_power_flow_ws {
     double complex *u;         /* cap_nt: the field of a loaded cell */
     double complex *bnd;       /* max_forces × 8 boundary values */
     double complex *U;         /* 8 × cap_nt: fields of unit boundary values */
+    double complex *Y;         /* 8 × cap_nt: H_cell U (the rail's forms) */
     double complex *fur, *fus, *ffs, *ffr; /* 8 × cap_nk: their fastener fields */
     double complex *ur, *us;   /* cap_nk */
     double complex *hseg;      /* 16 × cap_seg: (K − Kᴴ)/2i per segment */
     double *fx;                /* max_forces */
     const point_op **here;     /* max_forces */
     double complex *fk;        /* max_forces */
+    double complex *run;       /* 2 × 8 × cap_run: boundary values carried
+                                * through the loaded span, right and left */
+    size_t cap_run;            /* cells; grows with the span of the forces */
 };
 
 st_power_flow_ws *st_power_flow_ws_alloc(const st_track *t, size_t max_forces,
@@ -72,6 +76,7 @@ st_power_flow_ws *st_power_flow_ws_alloc(const st_track *t, size_t max_forces,
     w->u = malloc(nt * sizeof *w->u);
     w->bnd = malloc(max_forces * 8 * sizeof *w->bnd);
     w->U = malloc(8 * nt * sizeof *w->U);
+    w->Y = malloc(8 * nt * sizeof *w->Y);
     w->fur = malloc(8 * nk * sizeof *w->fur);
     w->fus = malloc(8 * nk * sizeof *w->fus);
     w->ffs = malloc(8 * nk * sizeof *w->ffs);
@@ -82,7 +87,7 @@ st_power_flow_ws *st_power_flow_ws_alloc(const st_track *t, size_t max_forces,
     w->fx = malloc(max_forces * sizeof *w->fx);
     w->here = malloc(max_forces * sizeof *w->here);
     w->fk = malloc(max_forces * sizeof *w->fk);
-    if (!w->uj || !w->u || !w->bnd || !w->U || !w->fur || !w->fus ||
+    if (!w->uj || !w->u || !w->bnd || !w->U || !w->Y || !w->fur || !w->fus ||
         !w->ffs || !w->ffr || !w->ur || !w->us || !w->hseg || !w->fx ||
         !w->here || !w->fk) {
         st_power_flow_ws_free(w);
@@ -97,10 +102,10 @@ void st_power_flow_ws_free(st_power_flow_ws *w)
 {
     if (!w)
         return;
-    free(w->uj), free(w->u), free(w->bnd), free(w->U);
+    free(w->uj), free(w->u), free(w->bnd), free(w->U), free(w->Y);
     free(w->fur), free(w->fus), free(w->ffs), free(w->ffr);
     free(w->ur), free(w->us), free(w->hseg);
-    free(w->fx), free(w->here), free(w->fk);
+    free(w->fx), free(w->here), free(w->fk), free(w->run);
     free(w);
 }
 
@@ -317,7 +322,10 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
     for (int q = 0; q < 3; q++)
         for (int k = 0; k < nb * nb; k++)
             M[q][k] = 0.0;
-    /* rail: U_bᴴ H U_c summed over the segments, upper triangle b ≤ c */
+    /* rail: U_eᴴ H_cell U_f, H_cell the segments' H = (K − Kᴴ)/(2i)
+     * assembled; Y = H_cell U first, then the upper triangle e ≤ f */
+    size_t cnt = (size_t)pw->cap_nt;
+    memset(pw->Y, 0, (size_t)nb * cnt * sizeof *pw->Y);
     for (size_t g = 0; g + 1 < t->n_base; g++) {
         const double complex *K = ws->kseg + 16 * g;
         double complex *H = pw->hseg + 16 * g;
@@ -327,31 +335,25 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
         for (int r = 0; r < R; r++) {
             int d[4] = {(int)g * nd + 2 * r, (int)g * nd + 2 * r + 1,
                         (int)(g + 1) * nd + 2 * r, (int)(g + 1) * nd + 2 * r + 1};
-            double complex V[8][4], W[8][4];
             for (int e = 0; e < nb; e++) {
-                const double complex *Ue = pw->U + (size_t)e * (size_t)pw->cap_nt;
+                const double complex *Ue = pw->U + (size_t)e * cnt;
+                double complex *Ye = pw->Y + (size_t)e * cnt;
+                double complex w[4] = {Ue[d[0]], Ue[d[1]], Ue[d[2]], Ue[d[3]]};
                 for (int i = 0; i < 4; i++)
-                    W[e][i] = Ue[d[i]];
+                    Ye[d[i]] += H[i] * w[0] + H[i + 4] * w[1] +
+                                H[i + 8] * w[2] + H[i + 12] * w[3];
             }
-            for (int e = 0; e < nb; e++)
-                for (int i = 0; i < 4; i++) {
-                    double complex v = 0.0;
-                    for (int j = 0; j < 4; j++)
-                        v += H[i + 4 * j] * W[e][j];
-                    V[e][i] = v;
-                }
-            for (int e = 0; e < nb; e++)
-                for (int f = e; f < nb; f++) {
-                    double complex v = 0.0;
-                    for (int i = 0; i < 4; i++)
-                        v += conj(W[e][i]) * V[f][i];
-                    M[0][e + nb * f] += 0.5 * omega * v;
-                }
         }
     }
     for (int e = 0; e < nb; e++)
-        for (int f = e + 1; f < nb; f++)
-            M[0][f + nb * e] = conj(M[0][e + nb * f]);
+        for (int f = e; f < nb; f++) {
+            const double complex *Ue = pw->U + (size_t)e * cnt;
+            const double complex *Yf = pw->Y + (size_t)f * cnt;
+            double complex v = 0.0;
+            for (int k = 0; k < nt; k++)
+                v += conj(Ue[k]) * Yf[k];
+            M[0][e + nb * f] = 0.5 * omega * v;
+        }
     for (int e = 0; e < nb; e++)
         for (int f = 0; f < nb; f++) {
             double complex fast = 0.0, bed = 0.0;
@@ -376,13 +378,23 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
         }
 }
 
-static double form(const double complex *M, const double complex *x, int nb)
+/* The three powers Re(xᴴ M_q x) of the Hermitian forms at once: the
+ * diagonal plus twice the upper triangle. */
+static void forms(const double complex M[3][64], const double complex *x,
+                  int nb, cell_power *cp)
 {
-    double complex s = 0.0;
-    for (int b = 0; b < nb; b++)
-        for (int c = 0; c < nb; c++)
-            s += conj(x[b]) * M[b + nb * c] * x[c];
-    return creal(s);
+    double s[3] = {0, 0, 0};
+    for (int c = 0; c < nb; c++) {
+        double d = creal(x[c] * conj(x[c]));
+        for (int q = 0; q < 3; q++)
+            s[q] += creal(M[q][c + nb * c]) * d;
+        for (int b = 0; b < c; b++) {
+            double complex p = conj(x[b]) * x[c];
+            for (int q = 0; q < 3; q++)
+                s[q] += 2.0 * creal(M[q][b + nb * c] * p);
+        }
+    }
+    cp->rail = s[0], cp->fast = s[1], cp->bed = s[2];
 }
 
 /* Bed power into the fasteners of cell m within near_dist of a force, the
@@ -494,6 +506,43 @@ int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
         for (int d = 0; d < nt; d++)
             uj[j * nt + d] *= F[j];
     }
+    /* Boundary values of the cells cmin − 1 .. cmax + 1 (slot m − cmin + 1)
+     * from the forces left of them (Rr) and right of them (Rl), carried
+     * one cell at a time: each force's field is free of loads beyond its
+     * own cell, so the sums propagate as one. */
+    size_t span = (size_t)(cmax - cmin) + 3;
+    if (span > pw->cap_run) {
+        double complex *g = realloc(pw->run, 16 * span * sizeof *g);
+        if (!g)
+            ST_ERROR(err, ST_ENOMEM, "power: out of memory (forces over %zu "
+                     "cells)", span - 2);
+        pw->run = g;
+        pw->cap_run = span;
+    }
+    double complex *Rr = pw->run, *Rl = pw->run + 8 * span;
+    memset(pw->run, 0, 16 * span * sizeof *pw->run);
+    for (size_t k = 1; k + 1 < span; k++) { /* cell m = cmin + k − 1 */
+        long m = cmin + (long)k - 1;
+        double complex ub[8];
+        st_rec_far_boundary(ls, Rr + 8 * k + nd, 0, 1, Rr + 8 * (k + 1));
+        for (size_t j = 0; j < n; j++)
+            if (pf[j].cell == m) {
+                st_rec_far_boundary(ls, uj + j * nt + nt - nd, 0, 1, ub);
+                for (int d = 0; d < nb; d++)
+                    Rr[8 * (k + 1) + d] += ub[d];
+            }
+    }
+    for (size_t k = span - 2; k >= 1; k--) {
+        long m = cmin + (long)k - 1;
+        double complex ub[8];
+        st_rec_far_boundary(ls, Rl + 8 * k, 0, 0, Rl + 8 * (k - 1));
+        for (size_t j = 0; j < n; j++)
+            if (pf[j].cell == m) {
+                st_rec_far_boundary(ls, uj + j * nt, 0, 0, ub);
+                for (int d = 0; d < nb; d++)
+                    Rl[8 * (k - 1) + d] += ub[d];
+            }
+    }
     double complex Mf[3][64];
     far_forms(t, omega, ls, ws, pw, Mf);
     double input = 0.0, total = 0.0;
@@ -509,24 +558,15 @@ int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
                 break;
             int nk = 0;
             if (dir == 0 || m == cmax + 1 || m == cmin - 1) {
-                /* every force's boundary values of cell m, summed; the
-                 * forces inside it counted in nk */
-                memset(ubsum, 0, sizeof ubsum);
-                for (size_t j = 0; j < n; j++) {
+                /* the carried sums of the forces left and right of m */
+                size_t k = (size_t)(m - cmin + 1);
+                for (int d = 0; d < nb; d++)
+                    ubsum[d] = Rr[8 * k + d] + Rl[8 * k + d];
+                for (size_t j = 0; j < n; j++)
                     if (pf[j].cell == m) {
                         pw->here[nk] = &pf[j];
                         pw->fk[nk++] = F[j];
-                        continue;
                     }
-                    double complex ub[8];
-                    long hops = m > pf[j].cell ? m - pf[j].cell - 1
-                                               : pf[j].cell - m - 1;
-                    const double complex *src = uj + j * nt;
-                    st_rec_far_boundary(ls, m > pf[j].cell ? src + nt - nd : src,
-                                        hops, m > pf[j].cell, ub);
-                    for (int d = 0; d < nb; d++)
-                        ubsum[d] += ub[d];
-                }
             } else { /* one more cell out: the sum carried along */
                 double complex ub[8];
                 st_rec_far_boundary(ls, dir == 1 ? ubsum + nd : ubsum, 0,
@@ -550,9 +590,7 @@ int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
                 fastener_power(t, omega, ls, u, m, fx, n, near_dist, pw, &cp);
                 input += input_power(ls, omega, u, pw->here, pw->fk, nk);
             } else {
-                cp.rail = form(Mf[0], ubsum, nb);
-                cp.fast = form(Mf[1], ubsum, nb);
-                cp.bed = form(Mf[2], ubsum, nb);
+                forms(Mf, ubsum, nb, &cp);
                 if (!far_cell(t, m, fx, n, near_dist))
                     cp.near = near_bed(t, omega, ls, pw, ubsum, m, fx, n,
                                        near_dist);
