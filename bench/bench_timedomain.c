@@ -3,7 +3,10 @@
  * geometry (plate track bed on 900 MPa/m, Newmark at dt = 5e-5 s, 6 rail
  * elements per span, 13-unit window), against the frequency-domain answer
  * for the same spectra: track set-up + moving formulation (±10 harmonics)
- * up to the same 1500 Hz at 1 Hz, one wheel, on one core. */
+ * up to the same 1500 Hz at 1 Hz, one wheel, on one core.  The ratio is
+ * the time domain's cost over the frequency domain's: it grows when the
+ * frequency domain gets cheaper and shrinks when the time domain does
+ * (the condensed Cholesky solver of issue 10, docs/TIMEDOMAIN.md). */
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -37,9 +40,8 @@ int main(void)
     size_t steps = r->n;
     printf("reference case geometry, one wheel, plate bed, 300 km/h\n");
     printf("  time domain, 1 s of travel (%zu steps of %g s, %zu equations, "
-           "band %zu): %8.3f s  (%.1f us/step; integration %.3f s)\n",
-           steps, o.dt, r->n_dof, r->kl, t_td, 1e6 * r->seconds / (double)steps,
-           r->seconds);
+           "band %zu): %8.3f s  (%.1f us/step, set-up included)\n",
+           steps, o.dt, r->n_dof, r->kl, t_td, 1e6 * r->seconds / (double)steps);
     st_td_result_free(r);
 
     double fL = c.vehicle.speed / st_case_period(&c);
@@ -60,7 +62,8 @@ int main(void)
            st_moving_n_freq(m), o.rough_fmax, t_fd);
     printf("  ratio time domain (1 s of travel) / frequency domain: %.1f; "
            "for the 4.25 s of travel of the agreement tests (20 Hz band to "
-           "about 0.7 dB statistical error): %.0f\n", t_td / t_fd,
+           "about 0.7 dB statistical error): %.0f (cost of the time domain "
+           "over that of the frequency domain)\n", t_td / t_fd,
            4.25 * t_td / t_fd);
     st_moving_free(m);
     st_track_free(t);

@@ -36,6 +36,10 @@ typedef struct {
     unsigned long seed; /* phases of the roughness realisation */
     int dynamic_only;   /* 1: no static load, the roughness response alone
                          * (no parametric excitation); 0: P_0 applied */
+    int reference;      /* 1: the slower solver of before issue 10 (band LU
+                         * of the whole window, dense band products), kept
+                         * as the refactoring guard's reference; 0: the
+                         * condensed Cholesky solver (docs/TIMEDOMAIN.md) */
 } st_td_opts;
 
 /* dt 5e-5 s, 6 elements per span, 13 units, 3 absorbing units at each end

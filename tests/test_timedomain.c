@@ -15,6 +15,12 @@
  *    st_moving_bed_psd);
  *  - smooth rail: the fastener-passing line v/d of the contact force
  *    (frequency and amplitude) vs st_moving_parametric, 72 and 300 km/h.
+ *  - refactoring guard (issue 10): the condensed Cholesky solver against
+ *    the band LU of the whole window it replaced (st_td_opts.reference),
+ *    rigid and beam beds: one solve with K_eff within 1e-12; static load +
+ *    roughness, 400 steps: every recorded history within 1e-10 of its
+ *    largest value (the rounding of the two solvers, 1e-16 a solve, is
+ *    carried along by the undamped Newmark rule: 1e-11 after 400 steps).
  * The frequency domain uses the moving-load Green's function (Doppler);
  * its quasi-stationary form misses the damping mat and the smooth-rail
  * line at 300 km/h by up to 7.6 dB (docs/MOVING.md). */
@@ -26,9 +32,12 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <lapacke.h>
+
 #include "slabtrack.h"
 #include "slabtrack_timedomain.h"
 #include "st_test.h"
+#include "../src/timedomain/timedomain_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -440,8 +449,112 @@ static void compare_bad(const char *what, int bad_row, const char *bad_text,
     remove(rec);
 }
 
+/* The fast solver = the reference one (rounding only): one solve with
+ * K_eff = K + (2/Δt) C + (4/Δt²) M against LAPACK's band LU. */
+static void solve_guard(const st_case *c, const char *what)
+{
+    st_td_opts o = st_td_defaults();
+    st_error e;
+    st_bed_modes *b = NULL;
+    td_model m;
+    if ((c->slab.model != ST_BED_RIGID && st_bed_modes_for_case(c, 1, &b, &e)) ||
+        td_model_build(c, b, &o, &m, &e)) {
+        st_test_true(0, "solve guard: %s", e.msg);
+        st_bed_modes_free(b);
+        return;
+    }
+    size_t n = m.n, kl = m.kl, ld = 3 * kl + 1, lf = 2 * kl + 1;
+    double dt = o.dt, sc = 2.0 / dt, sm = 4.0 / (dt * dt);
+    double *ab = calloc(ld * n, sizeof *ab), *x1 = malloc(n * sizeof *x1),
+           *x2 = malloc(n * sizeof *x2);
+    lapack_int *ip = malloc(n * sizeof *ip);
+    td_solver s;
+    for (size_t j = 0; j < n; j++)
+        for (size_t d = 0; d < lf; d++) {
+            size_t at = d + j * lf;
+            ab[kl + d + j * ld] = m.K[at] + sc * m.C[at] + sm * m.M[at];
+        }
+    for (size_t i = 0; i < n; i++)
+        x1[i] = x2[i] = sin(0.37 * (double)i) + (i % 7 == 0);
+    lapack_int N = (lapack_int)n, L = (lapack_int)kl;
+    int ok = LAPACKE_dgbtrf(LAPACK_COL_MAJOR, N, N, L, L, ab, (lapack_int)ld,
+                            ip) == 0 &&
+             LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N, L, L, 1, ab,
+                            (lapack_int)ld, ip, x1, N) == 0 &&
+             td_solver_build(&m, 1.0, sc, sm, &s, &e) == ST_OK;
+    if (ok) {
+        td_solver_solve(&s, x2);
+        double big = 0, d = 0;
+        for (size_t i = 0; i < n; i++) {
+            big = fmax(big, fabs(x1[i]));
+            d = fmax(d, fabs(x1[i] - x2[i]));
+        }
+        st_test_le(d / big, 1e-12, "%s: refactoring guard, K_eff x = b "
+                   "(%zu equations, band %zu): condensed Cholesky (%zu "
+                   "retained, band %zu) vs band LU of the window: max "
+                   "|difference| / max |x|", what, n, kl, s.nr, s.kdr);
+    } else {
+        st_test_true(0, "solve guard: %s: factorisation failed", what);
+    }
+    td_solver_free(&s);
+    free(ab), free(x1), free(x2), free(ip);
+    td_model_free(&m);
+    st_bed_modes_free(b);
+}
+
+/* The histories of the fast solver = those of the reference one. */
+static void solver_guard(int bed)
+{
+    st_case c;
+    make_case(&c, bed);
+    const char *what = bed ? "beam bed 25 MPa/m" : "rigid";
+    solve_guard(&c, what);
+    st_td_opts o = st_td_defaults();
+    o.run_in = 0.0;
+    o.duration = 0.02;
+    st_td_result *r[2] = {NULL, NULL};
+    st_error e;
+    for (int k = 0; k < 2; k++) {
+        o.reference = k;
+        if (st_td_run(&c, &o, &r[k], &e)) {
+            st_test_true(0, "solver guard: time domain: %s", e.msg);
+            st_td_result_free(r[0]);
+            return;
+        }
+    }
+    static const char *name[5] = {"contact force", "rail deflection",
+                                  "wheel displacement", "bed displacement",
+                                  "rail velocity"};
+    for (int q = 0; q < 5; q++) {
+        const double *a[2];
+        for (int k = 0; k < 2; k++) {
+            const double *h[5] = {r[k]->force, r[k]->rail_u, r[k]->wheel_u,
+                                  r[k]->bed_u, r[k]->rail_v};
+            a[k] = h[q];
+        }
+        double big = 0, d = 0;
+        for (size_t i = 0; i < r[0]->n; i++) {
+            big = fmax(big, fabs(a[1][i]));
+            d = fmax(d, fabs(a[0][i] - a[1][i]));
+        }
+        if (big == 0.0) /* the rigid base does not move */
+            continue;
+        st_test_le(d / big, 1e-10, "%s: refactoring guard, condensed "
+                   "Cholesky vs band LU of the whole window, %zu steps: max "
+                   "|difference| / max |reference| of the %s", what,
+                   r[0]->n, name[q]);
+    }
+    st_test_note("time domain, %s, %zu steps: %.3f s with the condensed "
+                 "solver, %.3f s with the band LU (set-up included)", what,
+                 r[0]->n, r[0]->seconds, r[1]->seconds);
+    st_td_result_free(r[0]);
+    st_td_result_free(r[1]);
+}
+
 int main(void)
 {
+    solver_guard(0);
+    solver_guard(1);
     st_case c;
     st_td_opts o = st_td_defaults();
     o.dynamic_only = 1;

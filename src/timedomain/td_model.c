@@ -35,6 +35,27 @@ void td_shape(double len, double phi_s, double xi, double N[4])
     N[3] = q * len * (s3 - (1 - phi_s / 2) * s2 - (phi_s / 2) * s);
 }
 
+void td_fastener_mv(const td_model *m, const double *x, double *y)
+{
+    size_t nm = m->n_modes;
+    for (int u = 0; u < m->n_units; u++) {
+        size_t b = (size_t)u * m->block;
+        const double *xq = x + b + m->q0;
+        double *yq = y + b + m->q0;
+        for (int j = 0; j < m->nf; j++) {
+            size_t r = b + m->dof[m->fnode[j]];
+            const double *ph = m->phi + (size_t)j * nm;
+            double d = x[r];
+            for (size_t i = 0; i < nm; i++)
+                d -= ph[i] * xq[i];
+            d *= m->cp;
+            y[r] += d;
+            for (size_t i = 0; i < nm; i++)
+                yq[i] -= ph[i] * d;
+        }
+    }
+}
+
 void td_band_mv(const td_model *m, const double *A, const double *x,
                 double *y)
 {
@@ -78,7 +99,7 @@ static double end_alpha(const td_model *m, const st_td_opts *o, int u)
 static void assemble(td_model *m, const st_td_opts *o, int fill)
 {
     double *K = fill ? m->K : NULL, *M = fill ? m->M : NULL;
-    double *C = fill ? m->C : NULL;
+    double *C = fill ? m->C : NULL, *Cr = fill ? m->Cr : NULL;
     for (int u = 0; u < m->n_units; u++) {
         size_t b = (size_t)u * m->block;
         double al = end_alpha(m, o, u);
@@ -94,6 +115,7 @@ static void assemble(td_model *m, const st_td_opts *o, int fill)
                     add(m, K, g[p], g[q], dk);
                     add(m, M, g[p], g[q], dm);
                     add(m, C, g[p], g[q], m->beta * dk + al * dm);
+                    add(m, Cr, g[p], g[q], m->beta * dk + al * dm);
                 }
         }
         for (int j = 0; j < m->nf; j++) {
@@ -117,6 +139,7 @@ static void assemble(td_model *m, const st_td_opts *o, int fill)
             add(m, K, qi, qi, m->mk[i]);
             add(m, M, qi, qi, m->mm[i]);
             add(m, C, qi, qi, m->mc[i] + al * m->mm[i]);
+            add(m, Cr, qi, qi, m->mc[i] + al * m->mm[i]);
         }
     }
 }
@@ -239,7 +262,8 @@ int td_model_build(const st_case *c, const st_bed_modes *bed,
     m->K = calloc(sz, sizeof *m->K);
     m->M = calloc(sz, sizeof *m->M);
     m->C = calloc(sz, sizeof *m->C);
-    if (!m->K || !m->M || !m->C) {
+    m->Cr = calloc(sz, sizeof *m->Cr);
+    if (!m->K || !m->M || !m->C || !m->Cr) {
         td_model_free(m);
         ST_ERROR(err, ST_ENOMEM, "time domain: out of memory (%zu equations, "
                  "band %zu)", m->n, m->kl);
@@ -254,6 +278,6 @@ void td_model_free(td_model *m)
         return;
     free(m->xn), free(m->dof), free(m->fnode), free(m->phi);
     free(m->mm), free(m->mk), free(m->mc);
-    free(m->K), free(m->M), free(m->C);
+    free(m->K), free(m->M), free(m->C), free(m->Cr);
     memset(m, 0, sizeof *m);
 }

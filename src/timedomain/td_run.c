@@ -109,8 +109,11 @@ static int roughness(const st_case *c, const st_td_opts *o, double p0,
 
 /* Everything one run needs beside the model. */
 typedef struct {
-    double *ab, *abs_;         /* K_eff and K, LAPACK band storage */
+    int reference;             /* the band-LU path of before issue 10 */
+    double *ab, *abs_;         /* reference: K_eff and K, LAPACK band LU */
     lapack_int *ipiv, *ipiv_s;
+    td_solver se, ss;          /* K_eff and K, condensed Cholesky */
+    td_csr mc;                 /* M and C without the pads, sparse rows */
     double *G;                 /* ncol columns of K_eff⁻¹ */
     size_t ncol, gb;           /* columns, first equation of the wheel block */
     double *u, *v, *a, *t1, *t2, *rhs, *r;
@@ -118,6 +121,7 @@ typedef struct {
 
 static void work_free(td_work *w)
 {
+    td_solver_free(&w->se), td_solver_free(&w->ss), td_csr_free(&w->mc);
     free(w->ab), free(w->abs_), free(w->ipiv), free(w->ipiv_s), free(w->G);
     free(w->u), free(w->v), free(w->a), free(w->t1), free(w->t2);
     free(w->rhs), free(w->r);
@@ -139,12 +143,15 @@ static int factor(const td_model *m, const st_td_opts *o, td_work *w,
                   size_t nrec, st_error *err)
 {
     size_t n = m->n, kl = m->kl, ld = 3 * kl + 1;
+    w->reference = o->reference;
     w->ncol = 2 * (m->nodes + 1);
     w->gb = (size_t)(m->n_units / 2) * m->block;
-    w->ab = calloc(ld * n, sizeof *w->ab);
-    w->abs_ = calloc(ld * n, sizeof *w->abs_);
-    w->ipiv = malloc(n * sizeof *w->ipiv);
-    w->ipiv_s = malloc(n * sizeof *w->ipiv_s);
+    if (w->reference) {
+        w->ab = calloc(ld * n, sizeof *w->ab);
+        w->abs_ = calloc(ld * n, sizeof *w->abs_);
+        w->ipiv = malloc(n * sizeof *w->ipiv);
+        w->ipiv_s = malloc(n * sizeof *w->ipiv_s);
+    }
     w->G = calloc(w->ncol * n, sizeof *w->G);
     w->u = calloc(n, sizeof *w->u);
     w->v = calloc(n, sizeof *w->v);
@@ -153,11 +160,26 @@ static int factor(const td_model *m, const st_td_opts *o, td_work *w,
     w->t2 = malloc(n * sizeof *w->t2);
     w->rhs = malloc(n * sizeof *w->rhs);
     w->r = malloc(nrec * sizeof *w->r);
-    if (!w->ab || !w->abs_ || !w->ipiv || !w->ipiv_s || !w->G || !w->u ||
-        !w->v || !w->a || !w->t1 || !w->t2 || !w->rhs || !w->r)
+    if ((w->reference && (!w->ab || !w->abs_ || !w->ipiv || !w->ipiv_s)) ||
+        !w->G || !w->u || !w->v || !w->a || !w->t1 || !w->t2 || !w->rhs ||
+        !w->r)
         ST_ERROR(err, ST_ENOMEM, "time domain: out of memory (%zu equations, "
                  "band %zu)", n, kl);
     double dt = o->dt;
+    for (size_t k = 0; k <= m->nodes; k++)
+        for (size_t d = 0; d < 2; d++)
+            w->G[(2 * k + d) * n + w->gb + m->dof[k] + d] = 1.0;
+    if (!w->reference) {
+        int st = td_solver_build(m, 1.0, 2.0 / dt, 4.0 / (dt * dt), &w->se, err);
+        if (st == ST_OK)
+            st = td_solver_build(m, 1.0, 0.0, 0.0, &w->ss, err);
+        if (st == ST_OK && td_csr_build(m, m->M, m->Cr, &w->mc) != ST_OK)
+            ST_ERROR(err, ST_ENOMEM, "time domain: out of memory (%zu "
+                     "equations)", n);
+        for (size_t k = 0; st == ST_OK && k < w->ncol; k++)
+            td_solver_solve(&w->se, w->G + k * n);
+        return st;
+    }
     lapack_band(m, 1.0, 2.0 / dt, 4.0 / (dt * dt), w->ab);
     lapack_band(m, 1.0, 0.0, 0.0, w->abs_);
     lapack_int N = (lapack_int)n, L = (lapack_int)kl, LD = (lapack_int)ld;
@@ -165,9 +187,6 @@ static int factor(const td_model *m, const st_td_opts *o, td_work *w,
         LAPACKE_dgbtrf(LAPACK_COL_MAJOR, N, N, L, L, w->abs_, LD, w->ipiv_s) != 0)
         ST_ERROR(err, ST_ESING, "time domain: track matrix singular "
                  "(%zu equations)", n);
-    for (size_t k = 0; k <= m->nodes; k++)
-        for (size_t d = 0; d < 2; d++)
-            w->G[(2 * k + d) * n + w->gb + m->dof[k] + d] = 1.0;
     if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N, L, L, (lapack_int)w->ncol,
                        w->ab, LD, w->ipiv, w->G, N) != 0)
         ST_ERROR(err, ST_ESING, "time domain: back-substitution failed");
@@ -361,8 +380,10 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
     memset(w->rhs, 0, n * sizeof *w->rhs);
     for (int i = 0; i < 4; i++)
         w->rhs[w->gb + m->dof[col[i] / 2] + col[i] % 2] += Nf[i] * p0;
-    if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N_, L, L, 1, w->abs_, LD,
-                       w->ipiv_s, w->rhs, N_) != 0)
+    if (!w->reference)
+        td_solver_solve(&w->ss, w->rhs);
+    else if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N_, L, L, 1, w->abs_, LD,
+                            w->ipiv_s, w->rhs, N_) != 0)
         ST_ERROR(err, ST_ESING, "time domain: static solve failed");
     memcpy(w->u, w->rhs, n * sizeof *w->u);
     double z = contact_w(m, w, w->u, Nf, col) + p0 / kh - w->r[0];
@@ -380,13 +401,19 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
             w->t1[i] = a0 * w->u[i] + a2 * w->v[i] + w->a[i];
             w->t2[i] = a1 * w->u[i] + w->v[i];
         }
-        td_band_mv(m, m->M, w->t1, w->rhs);
-        td_band_mv(m, m->C, w->t2, w->t1);
-        for (size_t i = 0; i < n; i++)
-            w->rhs[i] += w->t1[i];
-        if (LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', N_, L, L, 1, w->ab, LD,
-                                w->ipiv, w->rhs, N_) != 0)
-            ST_ERROR(err, ST_ESING, "time domain: back-substitution failed");
+        if (!w->reference) {
+            td_csr_mv2(&w->mc, w->t1, w->t2, w->rhs);
+            td_fastener_mv(m, w->t2, w->rhs);
+            td_solver_solve(&w->se, w->rhs);
+        } else {
+            td_band_mv(m, m->M, w->t1, w->rhs);
+            td_band_mv(m, m->C, w->t2, w->t1);
+            for (size_t i = 0; i < n; i++)
+                w->rhs[i] += w->t1[i];
+            if (LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', N_, L, L, 1, w->ab,
+                                    LD, w->ipiv, w->rhs, N_) != 0)
+                ST_ERROR(err, ST_ESING, "time domain: back-substitution failed");
+        }
         double wf = contact_w(m, w, w->rhs, Nf, col), g = 0.0;
         const double *Gc[4];
         for (int i = 0; i < 4; i++)
