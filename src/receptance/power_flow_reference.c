@@ -198,14 +198,13 @@ static void fastener_fields(const st_track *t, double omega,
 }
 
 static void far_forms(const st_track *t, double omega, const line_state *ls,
-                      const st_rec_ws *ws, double complex M[3][64])
+                      const st_rec_ws *ws, double complex (*U)[4096],
+                      fastener_field *F, double complex M[3][64])
 {
     int nd = ls->nd, nb = 2 * nd, R = ls->R, nk = R * t->nf;
     const st_fastener_params *fp = &t->c.fastener;
     int massless = !(fp->baseplate_mass > 0.0);
     double imk = fp->stiffness * fp->loss_factor + omega * fp->damping;
-    static _Thread_local double complex U[8][4096];
-    static _Thread_local fastener_field F[8];
     for (int b = 0; b < nb; b++) {
         double complex e[8] = {0, 0, 0, 0, 0, 0, 0, 0};
         e[b] = 1.0;
@@ -319,8 +318,11 @@ int st_track_power_reference(const st_track *t, double f_hz,
     double complex *u = malloc((size_t)nt * sizeof *u);
     double complex *bnd = malloc(n * 8 * sizeof *bnd);
     int have_run[64];
-    if (!uj || !u || !bnd) {
-        free(uj), free(u), free(bnd);
+    /* the far forms' unit fields (heap: this path is the tests' only) */
+    double complex (*Uf)[4096] = malloc(8 * sizeof *Uf);
+    fastener_field *Ff = malloc(8 * sizeof *Ff);
+    if (!uj || !u || !bnd || !Uf || !Ff) {
+        free(uj), free(u), free(bnd), free(Uf), free(Ff);
         ST_ERROR(err, ST_ENOMEM, "power: out of memory");
     }
     /* the loaded-cell solutions: those the receptance of the same forces
@@ -391,7 +393,7 @@ int st_track_power_reference(const st_track *t, double f_hz,
                 nfar++;
             }
             if (nfar && !(dir != 0 && far_cell(t, m, fx, n, near_dist))) {
-                double complex uc[4096];
+                double complex *uc = Uf[0]; /* free until the forms */
                 from_boundary(ls, ubsum, uc);
                 for (int d = 0; d < nt; d++)
                     u[d] += uc[d];
@@ -399,7 +401,7 @@ int st_track_power_reference(const st_track *t, double f_hz,
             cell_power cp = {0, 0, 0, 0};
             if (dir != 0 && far_cell(t, m, fx, n, near_dist)) {
                 if (!have_forms) {
-                    far_forms(t, omega, ls, ws, Mf);
+                    far_forms(t, omega, ls, ws, Uf, Ff, Mf);
                     have_forms = 1;
                 }
                 cp.rail = form(Mf[0], ubsum, 2 * nd);
@@ -447,7 +449,7 @@ int st_track_power_reference(const st_track *t, double f_hz,
             }
         }
     }
-    free(uj), free(u), free(bnd);
+    free(uj), free(u), free(bnd), free(Uf), free(Ff);
     if (rc != ST_OK)
         return rc;
     /* per rail side: a two-rail line carries both sides */
