@@ -124,7 +124,8 @@ class StTdOpts(ctypes.Structure):
                 ("duration", ctypes.c_double), ("f_ref", ctypes.c_double),
                 ("rough_fmin", ctypes.c_double),
                 ("rough_fmax", ctypes.c_double),
-                ("seed", ctypes.c_ulong), ("dynamic_only", ctypes.c_int)]
+                ("seed", ctypes.c_ulong), ("dynamic_only", ctypes.c_int),
+                ("reference", ctypes.c_int)]
 
 
 class StTdResult(ctypes.Structure):
