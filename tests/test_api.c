@@ -8,6 +8,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "slabtrack.h"
+#include "slabtrack_study.h"
 #include "st_test.h"
 
 static void test_version(void)
@@ -74,10 +75,27 @@ static void test_case_get(void)
     rc = st_case_get_text(&c, "roughness.type", buf, sizeof buf, &e);
     st_test_true(rc == ST_OK && strcmp(buf, c.roughness.type) == 0,
                  "roughness.type: \"%s\"", buf);
-    rc = st_case_get_number(&c, "slab.no_such", &v, &e);
-    st_test_true(rc == ST_EINVAL, "unknown key: ST_EINVAL (%s)", e.msg);
-    rc = st_case_get_number(&c, "nodot", &v, &e);
-    st_test_true(rc == ST_EINVAL, "no section: ST_EINVAL (%s)", e.msg);
+    /* one lookup of a key by name: the getters and the study's keys
+     * (--grid, --range, --table) give the same code and the same message */
+    static const struct { const char *name, *msg; } bad[] = {
+        {"slab.no_such", "slab.no_such: no such case key (docs/CASE_FILES.md)"},
+        {"nodot", "nodot: need SECTION.KEY, e.g. isolating_layer.k"},
+        {"slab.", "slab.: need SECTION.KEY, e.g. isolating_layer.k"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        st_error eg = {0}, et = {0}, es = {0};
+        int rg = st_case_get_number(&c, bad[i].name, &v, &eg);
+        int rt = st_case_get_text(&c, bad[i].name, buf, sizeof buf, &et);
+        st_study *s = NULL;
+        int rs = st_study_alloc(&c, &bad[i].name, 1, NULL, &s, &es);
+        st_study_free(s);
+        st_test_true(rg == ST_EINVAL && rt == ST_EINVAL && rs == ST_EINVAL &&
+                     strcmp(eg.msg, bad[i].msg) == 0 &&
+                     strcmp(et.msg, bad[i].msg) == 0 &&
+                     strcmp(es.msg, bad[i].msg) == 0,
+                     "key \"%s\": get, get_text and study_alloc say \"%s\" "
+                     "(want \"%s\")", bad[i].name, eg.msg, bad[i].msg);
+    }
     rc = st_case_get_number(&c, "roughness.type", &v, &e);
     st_test_true(rc == ST_EINVAL, "text key as a number: ST_EINVAL (%s)",
                  e.msg);

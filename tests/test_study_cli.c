@@ -438,7 +438,8 @@ static void test_refused(void)
 {
     bad_table("table: unknown key in the header",
               "isolating_layer.k,isolating_layer.stiffness\n1e8,0.2\n",
-              ":1: column 2: isolating_layer.stiffness: no such case key");
+              ":1: column 2: isolating_layer.stiffness: no such case key "
+              "(docs/CASE_FILES.md)");
     bad_table("table: bad unit on line 3",
               "isolating_layer.k,isolating_layer.loss_factor\n"
               "20 MPa/m,0.1\n30 MN,0.2\n", ":3: isolating_layer.k = 30 MN");
@@ -452,7 +453,10 @@ static void test_refused(void)
     bad_table("table: only a header", "isolating_layer.k\n",
               ": no design (only the header)");
     const char *g1[] = {"--grid", "isolating_layer.kg=1:2:3", NULL};
-    refused("--grid: unknown key", g1, "no such case key");
+    /* the one message of a key lookup by name (st_case_key_by_name, as the
+     * getters of src/api and the Python package give it) */
+    refused("--grid: unknown key", g1,
+            "isolating_layer.kg: no such case key (docs/CASE_FILES.md)");
     const char *g2[] = {"--grid", "isolating_layer.loss_factor=-1:0.3:2", NULL};
     refused("--grid: value out of range", g2, "out of range");
     const char *g3[] = {"--grid", "isolating_layer.k=5MPa/m:5MPa/m:3", NULL};

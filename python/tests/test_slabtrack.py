@@ -121,8 +121,11 @@ def test_errors_carry_the_library_message(tmp_path):
     assert str(e.value) == ("--set isolating_layer.k=-3: value -3 is out of "
                             "range: must be > 0 Pa/m (key isolating_layer.k)")
     assert c.get("isolating_layer.k") == 900e6   # left as it was
-    with pytest.raises(slabtrack.Error, match="no such key"):
+    with pytest.raises(slabtrack.Error) as e:
         c.get("slab.no_such_key")
+    print("message:", e.value)
+    assert str(e.value) == ("slab.no_such_key: no such case key "
+                            "(docs/CASE_FILES.md)")   # as a study's --grid
     with pytest.raises(slabtrack.Error, match="<dict>:"):
         slabtrack.from_dict({"rail": {"mass": "heavy"}})
     with pytest.raises(slabtrack.Error):

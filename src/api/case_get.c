@@ -7,28 +7,11 @@
 
 #include "../case/case_impl.h"
 
-/* The key "section.key" of the tables, or an ST_EINVAL naming it. */
-static int find_key(const char *name, const st_case_key **key, st_error *err)
-{
-    const char *dot = name ? strchr(name, '.') : NULL;
-    char section[64];
-    if (!dot || (size_t)(dot - name) >= sizeof section)
-        ST_ERROR(err, ST_EINVAL, "%s: not a key (section.key)",
-                 name ? name : "(null)");
-    memcpy(section, name, (size_t)(dot - name));
-    section[dot - name] = '\0';
-    size_t s, k;
-    if (st_case_key_find(section, dot + 1, &s, &k))
-        ST_ERROR(err, ST_EINVAL, "%s: no such key (docs/CASE_FILES.md)", name);
-    *key = &st_case_sections[s].keys[k];
-    return ST_OK;
-}
-
 int st_case_get_number(const st_case *c, const char *name, double *value,
                        st_error *err)
 {
     const st_case_key *key;
-    int rc = find_key(name, &key, err);
+    int rc = st_case_key_by_name(name, &key, err);
     if (rc != ST_OK)
         return rc;
     const char *p = (const char *)c + key->offset;
@@ -54,7 +37,7 @@ int st_case_get_text(const st_case *c, const char *name, char *buf,
                      size_t size, st_error *err)
 {
     const st_case_key *key;
-    int rc = find_key(name, &key, err);
+    int rc = st_case_key_by_name(name, &key, err);
     if (rc != ST_OK)
         return rc;
     const char *p = (const char *)c + key->offset;

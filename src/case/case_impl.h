@@ -111,7 +111,13 @@ int st_case_check_range(const st_case_key *key, double v, char *why,
  * messages start with the case's path or name). */
 int st_case_check(const st_case *c, const st_case_origin *o, st_error *err);
 
-/* case_set.c: overrides in memory.  The numeric key "section.key" (not a
+/* case_set.c: the one lookup of a key by its case-file name
+ * "section.key" (any kind), for every caller that takes a key by name (the
+ * getters of src/api, the study's designs): ST_EINVAL "NAME: need
+ * SECTION.KEY, ..." or "NAME: no such case key (docs/CASE_FILES.md)". */
+int st_case_key_by_name(const char *name, const st_case_key **key,
+                        st_error *err);
+/* The numeric key "section.key" (not a
  * string, path, enum or bool); set one to an SI value, range-checked as
  * the parser checks it (the caller runs st_case_validate for the cross-key
  * checks after the last one); read one back. */

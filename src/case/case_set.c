@@ -9,7 +9,7 @@
 
 #include "case_impl.h"
 
-int st_case_numeric_key(const char *name, const st_case_key **key,
+int st_case_key_by_name(const char *name, const st_case_key **key,
                         st_error *err)
 {
     char sec[64];
@@ -23,7 +23,17 @@ int st_case_numeric_key(const char *name, const st_case_key **key,
     if (st_case_key_find(sec, dot + 1, &s, &k))
         ST_ERROR(err, ST_EINVAL, "%s: no such case key (docs/CASE_FILES.md)",
                  name);
-    const st_case_key *kk = &st_case_sections[s].keys[k];
+    *key = &st_case_sections[s].keys[k];
+    return ST_OK;
+}
+
+int st_case_numeric_key(const char *name, const st_case_key **key,
+                        st_error *err)
+{
+    const st_case_key *kk;
+    int rc = st_case_key_by_name(name, &kk, err);
+    if (rc != ST_OK)
+        return rc;
     if (kk->kind == ST_KIND_STRING || kk->kind == ST_KIND_PATH ||
         kk->kind == ST_KIND_ENUM || kk->kind == ST_KIND_BOOL)
         ST_ERROR(err, ST_EINVAL, "%s: not a numeric key", name);
