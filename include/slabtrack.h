@@ -10,7 +10,12 @@
  * Conventions of this header:
  *  - every function that can fail returns an int status (ST_OK = 0, or one of
  *    the codes of ST_STATUS_LIST) and fills the caller's st_error;
- *  - the library never prints and never aborts;
+ *  - the library never prints and never aborts, whatever GSL error handler
+ *    the program has (GSL's default aborts): it checks GSL's preconditions
+ *    and, around the GSL calls that can still fail (allocations, solvers),
+ *    swaps in a silent handler and back.  GSL's handler is process-wide,
+ *    so meanwhile the program's other threads' GSL errors are silent too
+ *    (docs/LIBRARY.md);
  *  - X_alloc is paired with X_free, X_free(NULL) is a no-op;
  *  - matrices are flat, column-major (LAPACK layout), element (i,j) of an
  *    m-row matrix is a[i + j*m];

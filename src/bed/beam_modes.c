@@ -46,6 +46,7 @@
 #include <gsl/gsl_roots.h>
 
 #include "bed_impl.h"
+#include "gsl_scope.h"
 
 /* Scan resolution: the phase |√λ| L/2 of the fastest wave changes by at
  * most π/ST_BEAM_SCAN_DIV between samples.  Roots of one family are at
@@ -312,6 +313,7 @@ int st_beam_roots(const st_beam *b, double omega_max, double **omega,
     *n = 0;
     if (!(omega_max > 0.0) || !isfinite(omega_max))
         ST_ERROR(err, ST_EINVAL, "beam: frequency limit must be positive");
+    st_gsl_scope_enter(); /* the solvers' allocations and iterations */
     gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     gsl_min_fminimizer *mz = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
     if (!rs || !mz)
@@ -344,6 +346,7 @@ int st_beam_roots(const st_beam *b, double omega_max, double **omega,
         gsl_root_fsolver_free(rs);
     if (mz)
         gsl_min_fminimizer_free(mz);
+    st_gsl_scope_leave();
     return rc;
 }
 
@@ -421,7 +424,7 @@ static int beam_quad_alloc(const st_beam *b, double omega_max, beam_quad *q)
     q->panels = (size_t)ceil(pts / ST_BEAM_GL_BASE);
     q->n = q->panels * ST_BEAM_GL_BASE;
     q->length = b->length;
-    q->t = gsl_integration_glfixed_table_alloc(ST_BEAM_GL_BASE);
+    q->t = st_gsl_glfixed_table_alloc(ST_BEAM_GL_BASE);
     return q->t ? ST_OK : ST_ENOMEM;
 }
 

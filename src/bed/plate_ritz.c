@@ -26,6 +26,7 @@
 #include <gsl/gsl_sf_legendre.h>
 
 #include "bed_impl.h"
+#include "gsl_scope.h"
 
 /* One-dimensional integrals over [0, len] of the Legendre basis in
  * ξ = 2x/len − 1: X[ab][i + j q] = ∫ φ_i^(a) φ_j^(b) dx, a, b ∈ {0, 1},
@@ -51,15 +52,17 @@ int st_plate_legendre(int p, double xi, double *P)
 
 static void free_1d(ritz_1d *r)
 {
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; k < 4; k++) {
         free(r->X[k]);
+        r->X[k] = NULL; /* ctx_free may free it again after a failure */
+    }
 }
 
 static int integrals_1d(int p, double len, ritz_1d *r, st_error *err)
 {
     size_t q = (size_t)(p + 1), nq = (size_t)(p + 2);
     double *P = malloc(2 * q * sizeof *P);
-    gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(nq);
+    gsl_integration_glfixed_table *t = st_gsl_glfixed_table_alloc(nq);
     int ok = P && t;
     for (int k = 0; k < 4; k++) {
         r->X[k] = calloc(q * q, sizeof *r->X[k]);
@@ -67,7 +70,8 @@ static int integrals_1d(int p, double len, ritz_1d *r, st_error *err)
     }
     if (!ok) {
         free(P);
-        gsl_integration_glfixed_table_free(t);
+        if (t) /* GSL's free does not take NULL */
+            gsl_integration_glfixed_table_free(t);
         free_1d(r);
         ST_ERROR(err, ST_ENOMEM, "plate: out of memory (1-D integrals)");
     }

@@ -30,6 +30,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include "calib_impl.h"
+#include "gsl_scope.h"
 #include "../modal_coupling/modal_coupling_impl.h"
 
 #define H_FIT 1e-6   /* forward-difference step in u */
@@ -748,7 +749,9 @@ int st_calibrate(const st_case *c, const st_sensors *s, const st_measured *m,
     if (!rc) {
         res->n_keys = n_keys;
         res->n_meas = m->n_modes;
+        st_gsl_scope_enter(); /* GSL's vectors, trust region and SVD */
         rc = calibrate(&x, keys, res);
+        st_gsl_scope_leave();
     }
     ctx_free(&x);
     if (rc)

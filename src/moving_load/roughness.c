@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "moving_load_impl.h"
+#include "gsl_scope.h"
 
 static const double r0_sq = 1e-12; /* (1 µm)², reference of the levels */
 
@@ -317,7 +318,7 @@ int st_roughness_alloc(const st_case *c, st_roughness **out, st_error *err)
     st_roughness *r = calloc(1, sizeof *r);
     if (!r)
         ST_ERROR(err, ST_ENOMEM, "roughness: out of memory");
-    r->gl = gsl_integration_glfixed_table_alloc(20);
+    r->gl = st_gsl_glfixed_table_alloc(20);
     if (!r->gl) {
         free(r);
         ST_ERROR(err, ST_ENOMEM, "roughness: out of memory");

@@ -19,6 +19,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "st_impl.h"
+#include "gsl_scope.h"
 
 int st_time_history(double T, size_t k0, size_t nk, const double *sr,
                     const double complex *H, size_t nw, unsigned long seed,
@@ -32,7 +33,7 @@ int st_time_history(double T, size_t k0, size_t nk, const double *sr,
     double *phi = malloc(nk * sizeof *phi);
     fftw_complex *X = fftw_malloc(nc * sizeof *X);
     double *out = fftw_malloc(nt * sizeof *out);
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng *rng = st_gsl_rng_alloc(gsl_rng_mt19937);
     fftw_plan p = NULL;
     if (phi && X && out && rng) {
 #pragma omp critical(st_fftw_planner)

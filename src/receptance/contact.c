@@ -24,6 +24,7 @@
 #include <gsl/gsl_sf_bessel.h>
 #include <gsl/gsl_sf_ellint.h>
 
+#include "gsl_scope.h"
 #include "vehicle_impl.h"
 
 /* Below this excess of B/A over 1 the patch is taken as circular: the
@@ -120,12 +121,14 @@ int st_contact_patch(double p0, double r_wheel, double r_rail, double e_star,
         major = minor = cbrt(3.0 * p0 / (8.0 * e_star * amin));
     } else {
         double e = 0.0, k, ee;
+        st_gsl_scope_enter(); /* the root solver's allocation */
         int st = solve_eccentricity(ratio, &e, err);
+        if (st == ST_OK && ellint_ke(e, &k, &ee) != GSL_SUCCESS)
+            st = ST_ERROR_SET(err, ST_ENAN, "contact patch: elliptic "
+                              "integrals failed at e = %g", e);
+        st_gsl_scope_leave();
         if (st != ST_OK)
             return st;
-        if (ellint_ke(e, &k, &ee) != GSL_SUCCESS)
-            ST_ERROR(err, ST_ENAN, "contact patch: elliptic integrals failed "
-                     "at e = %g", e);
         major = cbrt(3.0 * p0 * (k - ee) / (2.0 * M_PI * e_star * e * e * amin));
         minor = major * sqrt(1.0 - e * e);
     }

@@ -11,6 +11,7 @@
 
 #include "slabtrack_study.h"
 #include "st_impl.h"
+#include "gsl_scope.h"
 
 #define MAX_DESIGNS 10000000.0
 
@@ -89,8 +90,8 @@ static int sobol(const st_design_axis *axes, size_t n_keys, size_t n,
     if (n_keys > 40)
         ST_ERROR(err, ST_EINVAL, "designs: Sobol sample of %zu keys (GSL "
                  "gives at most 40)", n_keys);
-    gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)n_keys);
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_qrng *q = st_gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)n_keys);
+    gsl_rng *r = st_gsl_rng_alloc(gsl_rng_mt19937);
     if (!q || !r) {
         gsl_qrng_free(q);
         gsl_rng_free(r);
@@ -121,7 +122,7 @@ static int sobol(const st_design_axis *axes, size_t n_keys, size_t n,
 static int lhs(const st_design_axis *axes, size_t n_keys, size_t n,
                unsigned long seed, double *v, st_error *err)
 {
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng *r = st_gsl_rng_alloc(gsl_rng_mt19937);
     size_t *perm = malloc(n * sizeof *perm);
     if (!r || !perm) {
         gsl_rng_free(r);
