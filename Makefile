@@ -169,7 +169,7 @@ FUZZ_CLI  := $(filter-out build-fuzz/src/cli/main.o build-fuzz/src/cli/cmd_compa
 fuzz-build:
 	$(MAKE) BUILD=build-fuzz CC=clang OPT=-O1 SAN="$(FUZZ_SAN)" CX_LIMITED= \
 	  build-fuzz/libslabtrack.a $(FUZZ_CLI)
-	for r in case roughness modes compare; do \
+	for r in case roughness modes compare measured table; do \
 	  clang -std=c11 -O1 -g -D_POSIX_C_SOURCE=200809L -fopenmp -Iinclude \
 	    -Isrc/core $(PKG_CFLAGS) -fsanitize=fuzzer,address,undefined \
 	    tests/fuzz/fuzz_$$r.c $(FUZZ_CLI) build-fuzz/libslabtrack.a \

@@ -273,6 +273,21 @@ static int alloc_study(study_run *r)
     return 0;
 }
 
+int study_table_read(study_run *r, const char *path, char (*names)[160])
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return cli_fail("--table %s: cannot open: %s", path, strerror(errno));
+    int line = 0;
+    int rc = table_header(fp, path, r, names, &line);
+    if (rc == 0)
+        rc = alloc_study(r);
+    if (rc == 0)
+        rc = table_rows(fp, path, r, &line);
+    fclose(fp);
+    return rc;
+}
+
 static size_t count_opt(const cli_args *a, const char *name)
 {
     size_t n = 0;
@@ -298,18 +313,7 @@ static int make_designs(study_run *r, char (*names)[160])
         return cli_fail("--table/--sample: give it once");
     if (table) {
         cli_input_add(table); /* no output may overwrite it */
-        FILE *fp = fopen(table, "r");
-        if (!fp)
-            return cli_fail("--table %s: cannot open: %s", table,
-                            strerror(errno));
-        int line = 0;
-        int rc = table_header(fp, table, r, names, &line);
-        if (rc == 0)
-            rc = alloc_study(r);
-        if (rc == 0)
-            rc = table_rows(fp, table, r, &line);
-        fclose(fp);
-        return rc;
+        return study_table_read(r, table, names);
     }
     st_design_axis ax[MAX_KEYS];
     const char *opt = sample ? "--range" : "--grid";

@@ -42,6 +42,10 @@ typedef struct {
  * bookkeeping of a finished design: journal, progress. */
 char *study_format_row(const study_run *r, size_t i, const st_design_metrics *m);
 int study_finished(study_run *r, size_t i, char *row);
+/* The design table at path (--table): its header's keys (names[k], 160
+ * bytes each), the study set up on them (r->st, from r->c and r->a) and
+ * every row checked on the case (r->values, r->n).  1 after a message. */
+int study_table_read(study_run *r, const char *path, char (*names)[160]);
 
 /* study_journal.c */
 int study_journal_open(study_run *r, int resume);

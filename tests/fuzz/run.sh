@@ -14,7 +14,7 @@ fi
 rm -f /tmp/slabtrack-fuzz-probe.$$
 make -s fuzz-build >/dev/null || { echo "fuzz: build failed"; exit 1; }
 status=0
-for r in case roughness modes compare; do
+for r in case roughness modes compare measured table; do
     work=$(mktemp -d)
     cp tests/fuzz/corpus/$r/* "$work/"
     log=build-fuzz/fuzz_$r.log
