@@ -24,6 +24,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "slabtrack.h"
 #include "st_test.h"
 
 static char tmp[256], exe[512], mpi_exe[512];
@@ -159,6 +160,69 @@ static long find_num(const char *errpath, const char *key)
     return v;
 }
 
+/* Replace the first occurrence of from by to in file path (to no longer
+ * than from); 1 if done. */
+static int replace_in_file(const char *path, const char *from, const char *to)
+{
+    size_t n = 0;
+    char *s = slurp(path, &n);
+    char *p = s ? strstr(s, from) : NULL;
+    FILE *f = p ? fopen(path, "wb") : NULL;
+    if (f) {
+        fwrite(s, 1, (size_t)(p - s), f);
+        fputs(to, f);
+        size_t lf = strlen(from);
+        fwrite(p + lf, 1, n - (size_t)(p - s) - lf, f);
+        fclose(f);
+    }
+    free(s);
+    return f != NULL;
+}
+
+/* The journal jr of the grid study left by a kill: with its version
+ * changed, --resume is refused by name (both versions), output none, the
+ * journal kept; with the version put back, --resume completes it to the
+ * bytes of the uninterrupted run ref (the version alone was refused). */
+static void resume_other_version(const char *ref, const char *out,
+                                 const char *jr, const char *err)
+{
+    char mine[64], tag[96], other_tag[96];
+    snprintf(mine, sizeof mine, "slabtrack %s", st_version());
+    snprintf(tag, sizeof tag, "# %s study journal ", mine);
+    snprintf(other_tag, sizeof other_tag, "# slabtrack 0.0.9 study journal ");
+    const char *argv[64];
+    const char *res[8] = {grid[0], grid[1], grid[2], grid[3], "--resume", NULL};
+    build_argv(argv, exe, res, out);
+    int edited = exists(jr) && replace_in_file(jr, tag, other_tag);
+    int rc = run(argv, err);
+    char *msg = slurp(err, NULL);
+    char want[160];
+    snprintf(want, sizeof want, "was written by slabtrack 0.0.9, this is %s",
+             mine);
+    st_test_true(edited && rc != 0 && msg && strstr(msg, want) &&
+                 !exists(out) && exists(jr),
+                 "--resume on a journal of slabtrack 0.0.9: refused (\"%s\", "
+                 "want \"%s\"), no output, the journal kept",
+                 msg ? strtok(msg, "\n") : "", want);
+    free(msg);
+    /* a journal from before the version was written in it */
+    edited = replace_in_file(jr, other_tag, "# slabtrack study journal ");
+    rc = run(argv, err);
+    msg = slurp(err, NULL);
+    st_test_true(edited && rc != 0 && msg &&
+                 strstr(msg, "was written by an earlier slabtrack (no version "
+                        "in its journal)") && !exists(out),
+                 "--resume on a journal without a version: refused (\"%s\")",
+                 msg ? strtok(msg, "\n") : "");
+    free(msg);
+    edited = replace_in_file(jr, "# slabtrack study journal ", tag);
+    rc = run(argv, err);
+    st_test_true(edited && rc == 0 && same_file(out, ref) && !exists(jr),
+                 "the same journal with this version (%s) resumes: exit %d, "
+                 "the CSV byte-identical to the uninterrupted run", mine, rc);
+    unlink(out);
+}
+
 static void test_resume(const char *ref)
 {
     const int kill_at[4] = {0, 3, 6, 2};
@@ -246,6 +310,7 @@ static void test_resume(const char *ref)
                  "a journal left and no --resume: refused, the journal kept "
                  "(\"%s\")", msg ? strtok(msg, "\n") : "");
     free(msg);
+    resume_other_version(ref, out, jr, err);
     unlink(jr);
 }
 

@@ -1,8 +1,11 @@
 /* src/cli/study_journal.c — the journal of a study's finished designs
  * (docs/STUDY.md): FILE.csv.journal, one line "INDEX<TAB>ROW" per design,
  * written with one write() and fsync'ed as each design finishes, after a
- * first line naming the study by a fingerprint of its header, columns,
- * designs and case.  --resume reads the complete lines back (a line cut
+ * first line naming the program's version and the study, by a fingerprint
+ * of the version, header, columns, designs and case.  A journal of
+ * another version is refused by name: its rows may not be this version's
+ * numbers, and a resumed file must be the bytes of one uninterrupted run.
+ * --resume reads the complete lines back (a line cut
  * by a kill or a power loss is dropped and the file truncated there), so
  * only the missing designs are computed; the rows are the same text, so
  * the final CSV is the same bytes.  The journal is removed once the CSV
@@ -31,6 +34,7 @@ static uint64_t fnv(uint64_t h, const void *p, size_t n)
 static uint64_t fingerprint(const study_run *r)
 {
     uint64_t h = 14695981039346656037ULL;
+    h = fnv(h, st_version(), strlen(st_version()));
     h = fnv(h, r->header, strlen(r->header));
     h = fnv(h, r->columns, strlen(r->columns));
     h = fnv(h, r->values, r->n * r->n_keys * sizeof *r->values);
@@ -51,9 +55,33 @@ static int write_all(int fd, const char *s, size_t n)
     return 0;
 }
 
+#define JOURNAL_TAG "# slabtrack "
+
+/* The program that wrote a journal, from its first line s (JOURNAL_TAG
+ * VERSION " study journal ..."): "slabtrack 0.1.0" in v, or "" if s is not
+ * a journal's first line.  Journals from before the version was written
+ * begin "# slabtrack study journal". */
+static void journal_version(const char *s, char *v, size_t n)
+{
+    size_t lt = strlen(JOURNAL_TAG);
+    v[0] = '\0';
+    if (strncmp(s, JOURNAL_TAG, lt) != 0)
+        return;
+    s += lt;
+    if (strncmp(s, "study journal ", 14) == 0) {
+        snprintf(v, n, "an earlier slabtrack (no version in its journal)");
+        return;
+    }
+    size_t l = strcspn(s, " \n");
+    if (strncmp(s + l, " study journal ", 15) == 0)
+        snprintf(v, n, "slabtrack %.*s", (int)(l < 64 ? l : 64), s);
+}
+
 /* Read the journal fd of study r: fill r->row, return the length of the
- * complete part, or -1 (another study's journal, or a read error). */
-static long read_back(study_run *r, int fd, const char *first)
+ * complete part, -1 on a read error, -2 for another study's journal and
+ * -3 for a journal of another version (named in other[0..n-1]). */
+static long read_back(study_run *r, int fd, const char *first, char *other,
+                      size_t n_other)
 {
     struct stat st;
     if (fstat(fd, &st) != 0)
@@ -74,8 +102,12 @@ static long read_back(study_run *r, int fd, const char *first)
     buf[got] = '\0';
     size_t lf = strlen(first);
     if (got < lf || memcmp(buf, first, lf) != 0) {
+        journal_version(buf, other, n_other);
+        char mine[80];
+        snprintf(mine, sizeof mine, "slabtrack %s", st_version());
+        int other_version = other[0] && strcmp(other, mine) != 0;
         free(buf);
-        return -2;
+        return other_version ? -3 : -2;
     }
     size_t pos = lf;
     while (pos < got) {
@@ -104,9 +136,9 @@ static long read_back(study_run *r, int fd, const char *first)
 int study_journal_open(study_run *r, int resume)
 {
     snprintf(r->jpath, sizeof r->jpath, "%s.journal", r->a.out);
-    char first[128];
-    snprintf(first, sizeof first, "# slabtrack study journal %016" PRIx64
-             " %zu designs\n", fingerprint(r), r->n);
+    char first[160];
+    snprintf(first, sizeof first, JOURNAL_TAG "%s study journal %016" PRIx64
+             " %zu designs\n", st_version(), fingerprint(r), r->n);
     int fd = open(r->jpath, O_RDWR);
     if (fd >= 0 && !resume) {
         close(fd);
@@ -114,7 +146,15 @@ int study_journal_open(study_run *r, int resume)
                         "continues it (or remove the file)", r->jpath);
     }
     if (fd >= 0) {
-        long keep = read_back(r, fd, first);
+        char other[80];
+        long keep = read_back(r, fd, first, other, sizeof other);
+        if (keep == -3) {
+            close(fd);
+            return cli_fail("--resume: %s was written by %s, this is "
+                            "slabtrack %s: its designs may not give this "
+                            "version's numbers; remove it to start the study "
+                            "afresh", r->jpath, other, st_version());
+        }
         if (keep == -2) {
             close(fd);
             return cli_fail("--resume: %s is the journal of another study "
