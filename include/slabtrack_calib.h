@@ -95,6 +95,12 @@ typedef struct {
     int free_free;     /* 1: the measured unit was free–free (no layer) */
     int max_iter;      /* trust-region iterations per pairing pass */
     int max_passes;    /* re-pairing passes */
+    /* optional, NULL: none.  Called in the calling thread after each model
+     * evaluation with the evaluations so far and the pairing pass
+     * (1-based); the total is not known beforehand.  For a progress line:
+     * the library prints nothing. */
+    void (*progress)(int evaluations, int pass, void *ctx);
+    void *progress_ctx;
 } st_calib_opts;
 
 void st_calib_opts_default(st_calib_opts *o);

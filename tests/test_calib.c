@@ -335,6 +335,21 @@ static void no_effect(void)
     st_sensors_free(s);
 }
 
+/* The progress callback's record: calls, the last count, passes seen in
+ * order. */
+typedef struct {
+    int calls, last, pass, ordered;
+} progress_log;
+
+static void on_progress(int evaluations, int pass, void *ctx)
+{
+    progress_log *p = ctx;
+    p->ordered &= evaluations == p->last + 1 && pass >= p->pass;
+    p->calls++;
+    p->last = evaluations;
+    p->pass = pass;
+}
+
 /* Plate on 900 MPa/m: roll < pitch < bounce within 0.8 %; measured
  * rigid-body shapes in the opposite order, pitch 0.5 % above bounce. */
 static void close_modes(void)
@@ -365,10 +380,19 @@ static void close_modes(void)
     st_calib_key_parse("isolating_layer.k", &c, &k, &err);
     st_calib_opts o;
     st_calib_opts_default(&o);
+    progress_log pl = {0, 0, 0, 1};
+    o.progress = on_progress;
+    o.progress_ctx = &pl;
     st_calib_result *r = NULL;
     int rc = st_calibrate(&c, s, m, &k, 1, &o, &r, &err);
     st_test_true(rc == 0 && r, "close modes: calibrate runs (%s)",
                  rc ? err.msg : "ok");
+    st_test_true(r && pl.calls == r->evaluations && pl.ordered &&
+                 pl.pass == r->passes,
+                 "progress callback: %d calls counting 1, 2, ... (%s), for "
+                 "%d model evaluations; last pass %d of %d",
+                 pl.calls, pl.ordered ? "yes" : "no", r ? r->evaluations : -1,
+                 pl.pass, r ? r->passes : -1);
     if (!rc && r) {
         const st_calib_state *b = &r->before;
         static const char *const want[3] = {"bounce", "pitch", "roll"};

@@ -261,6 +261,32 @@ static void test_cli(void)
              "-o %s/fit.ini", cs, dir, dir, dir);
     st = run(args, e, sizeof e);
     st_test_true(st == 0 && exists("fit.ini"), "calibrate -o fit.ini (%s)", e);
+    st_test_true(!strstr(e, "calibrate: pass"), "stderr not a terminal, no "
+                 "--progress: no progress line (stderr \"%s\")", e);
+    /* --progress: lines on stderr, none in the report on stdout */
+    strcat(args, " --progress");
+    st = run(args, e, sizeof e);
+    char out[128];
+    snprintf(out, sizeof out, "%s/stdout.txt", dir);
+    FILE *so = fopen(out, "r");
+    char rep[16384] = "";
+    size_t nr = so ? fread(rep, 1, sizeof rep - 1, so) : 0;
+    rep[nr] = '\0';
+    if (so)
+        fclose(so);
+    const char *ev = strstr(rep, "model evaluations");
+    const char *b = ev;
+    while (b && b > rep && (b[-1] == ' ' || (b[-1] >= '0' && b[-1] <= '9')))
+        b--;
+    int n_eval = b ? atoi(b) : -1;
+    char want[96];
+    snprintf(want, sizeof want, "calibrate: pass 1, %d model evaluations\n",
+             n_eval / 10 * 10);
+    st_test_true(st == 0 && n_eval >= 10 && strstr(e, want) &&
+                 !strstr(rep, "calibrate: pass"),
+                 "--progress: a line every 10 of the report's %d evaluations "
+                 "on stderr (has \"%.*s\"), none on stdout", n_eval,
+                 (int)strlen(want) - 1, want);
     char p[128];
     snprintf(p, sizeof p, "%s/fit.ini", dir);
     st_case c;

@@ -66,6 +66,7 @@ typedef struct {
     double *last_u, *last_r;
     int have_last;
     int evaluations, full_solves;
+    int pass;                  /* the pairing pass, 0-based */
     int hard;             /* a failure that must end the fit */
     st_error *err;
 } calib_ctx;
@@ -77,6 +78,8 @@ void st_calib_opts_default(st_calib_opts *o)
     o->free_free = 0;
     o->max_iter = 100;
     o->max_passes = 5;
+    o->progress = NULL;
+    o->progress_ctx = NULL;
 }
 
 static int is_layer_key(const st_calib_key *k)
@@ -121,6 +124,8 @@ static int model_at(calib_ctx *x, const double *theta)
     for (size_t k = 0; k < x->nk; k++)
         *key_slot(&w, x->key[k]) = exp(theta[k]);
     x->evaluations++;
+    if (x->o->progress)
+        x->o->progress(x->evaluations, x->pass + 1, x->o->progress_ctx);
     int rc = st_case_validate(&w, x->err);
     if (rc)
         return ST_EINVAL;
@@ -673,6 +678,7 @@ static int calibrate(calib_ctx *x, const st_calib_key *keys,
     if (!rc)
         set_active(x, &res->before);
     for (int pass = 0; !rc && pass < x->o->max_passes; pass++) {
+        x->pass = pass;
         if (x->n_active < nk) {
             rc = ST_ERROR_SET(x->err, ST_EINVAL, "%s:%d: only %zu of the %zu "
                               "measured modes pair with a model mode (MAC >= "

@@ -14,7 +14,7 @@ static const char usage[] =
     "usage: slabtrack calibrate CASE --sensors S.csv --modes M.csv\n"
     "         --fit KEY[:LO:HI][,KEY[:LO:HI]]... [--mac-min M] [--mac-weight W]\n"
     "         [--free] [--max-iter N] [--set section.key=value]...\n"
-    "         [-o FILE.ini] [--plot FILE.png|.svg]\n"
+    "         [-o FILE.ini] [--plot FILE.png|.svg] [--progress]\n"
     "Pairs the measured modes with the track-bed modes of the case by MAC at\n"
     "the sensors (threshold M, default 0.8; MACs within 0.02: the nearer\n"
     "frequency) and fits the keys (numeric case keys, bounds with unit\n"
@@ -24,7 +24,9 @@ static const char usage[] =
     "free-free.  Report (stdout): per measured mode before/after, fitted\n"
     "values, standard errors, correlations, condition, identifiability.\n"
     "-o: the case file with the fitted values (comments kept).  --plot: the\n"
-    "error per mode before/after and the MAC matrix after.\n";
+    "error per mode before/after and the MAC matrix after.  Progress (the\n"
+    "pass and model evaluations) on stderr when it is a terminal, or with\n"
+    "--progress a line every 10 evaluations; never in the report.\n";
 
 static int parse_fit(const char *list, const st_case *c, st_calib_key *keys,
                      size_t *n)
@@ -265,12 +267,33 @@ static int write_case(const char *path, const st_case *c,
     return rc;
 }
 
+/* The fit's progress on stderr: rewritten in place on a terminal, else
+ * (--progress) a line every 10 evaluations, for batch logs. */
+typedef struct {
+    int tty, shown;
+} progress_state;
+
+static void progress(int evaluations, int pass, void *ctx)
+{
+    progress_state *p = ctx;
+    if (p->tty)
+        fprintf(stderr, "\rcalibrate: pass %d, %d model evaluations ", pass,
+                evaluations);
+    else if (evaluations % 10 == 0)
+        fprintf(stderr, "calibrate: pass %d, %d model evaluations\n", pass,
+                evaluations);
+    else
+        return;
+    p->shown = 1;
+    fflush(stderr);
+}
+
 int cmd_calibrate(int argc, char **argv)
 {
     static const char *const opts[] = {"--sensors", "--modes", "--fit",
                                        "--mac-min", "--mac-weight",
                                        "--max-iter", NULL};
-    static const char *const flags[] = {"--free", NULL};
+    static const char *const flags[] = {"--free", "--progress", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
@@ -284,6 +307,11 @@ int cmd_calibrate(int argc, char **argv)
     st_calib_opts o;
     st_calib_opts_default(&o);
     o.free_free = cli_opt(&a, "--free") != NULL;
+    progress_state ps = {isatty(STDERR_FILENO), 0};
+    if (ps.tty || cli_opt(&a, "--progress")) {
+        o.progress = progress;
+        o.progress_ctx = &ps;
+    }
     if (cli_opt_double(&a, "--mac-min", &o.mac_min, 0) ||
         cli_opt_double(&a, "--mac-weight", &o.mac_weight, 0) ||
         cli_int_opt(&a, "--max-iter", 1, &o.max_iter))
@@ -310,8 +338,13 @@ int cmd_calibrate(int argc, char **argv)
     int rc = cli_load_sensors("--sensors", sp, &c, &s);
     if (!rc)
         rc = cli_load_measured("--modes", mp, s, &m);
-    if (!rc && st_calibrate(&c, s, m, keys, nk, &o, &r, &err))
-        rc = cli_fail("%s", err.msg);
+    if (!rc) {
+        int st = st_calibrate(&c, s, m, keys, nk, &o, &r, &err);
+        if (ps.tty && ps.shown)
+            fputc('\n', stderr); /* end the line rewritten in place */
+        if (st)
+            rc = cli_fail("%s", err.msg);
+    }
     if (!rc && !r->converged)
         rc = cli_fail("calibrate: the fit did not converge in %d iterations "
                       "(max |error| %.3g %%); raise --max-iter or check the "
