@@ -89,6 +89,23 @@ static void test_case_get(void)
         st_study *s = NULL;
         int rs = st_study_alloc(&c, &bad[i].name, 1, NULL, &s, &es);
         st_study_free(s);
+        /* the coupling map's key: the same message after its prefix */
+        st_cmap_opts co;
+        st_cmap_opts_default(&co);
+        const double val = 1e8;
+        co.key = bad[i].name;
+        co.values = &val;
+        co.n_values = 1;
+        st_cmap *cm = NULL;
+        st_error ec = {0};
+        char want_c[200];
+        snprintf(want_c, sizeof want_c, "coupling map: --param %s",
+                 bad[i].msg);
+        int rcm = st_cmap_solve(&c, &co, &cm, &ec);
+        st_cmap_free(cm);
+        st_test_true(rcm == ST_EINVAL && strcmp(ec.msg, want_c) == 0,
+                     "key \"%s\": st_cmap_solve says \"%s\"", bad[i].name,
+                     ec.msg);
         st_test_true(rg == ST_EINVAL && rt == ST_EINVAL && rs == ST_EINVAL &&
                      strcmp(eg.msg, bad[i].msg) == 0 &&
                      strcmp(et.msg, bad[i].msg) == 0 &&

@@ -21,21 +21,9 @@ int cli_key_value(const cli_args *a, const char *opt, const st_case_key *key,
 
 int cli_find_key(const char *param, const st_case_key **key)
 {
-    char sec[64];
-    const char *dot = param ? strchr(param, '.') : NULL;
-    size_t s, k;
-    if (!dot || (size_t)(dot - param) >= sizeof sec)
-        return cli_fail("--param %s: need SECTION.KEY, e.g. isolating_layer.k",
-                        param ? param : "");
-    memcpy(sec, param, (size_t)(dot - param));
-    sec[dot - param] = '\0';
-    if (st_case_key_find(sec, dot + 1, &s, &k))
-        return cli_fail("--param %s: no such case key (docs/CASE_FILES.md)",
-                        param);
-    *key = &st_case_sections[s].keys[k];
-    if ((*key)->kind == ST_KIND_STRING || (*key)->kind == ST_KIND_PATH ||
-        (*key)->kind == ST_KIND_ENUM || (*key)->kind == ST_KIND_BOOL)
-        return cli_fail("--param %s: not a numeric key", param);
+    st_error e;
+    if (st_case_numeric_key(param ? param : "", key, &e) != ST_OK)
+        return cli_fail("--param %s", e.msg);
     return 0;
 }
 

@@ -245,16 +245,10 @@ static int setup(const st_case *c, const st_cmap_opts *o, shared *sh,
     memset(sh, 0, sizeof *sh);
     sh->c = c;
     sh->o = o;
-    char sec[64], *dot = o->key ? strchr(o->key, '.') : NULL;
-    size_t s, k;
-    if (!dot || (size_t)(dot - o->key) >= sizeof sec)
-        ST_ERROR(err, ST_EINVAL, "coupling map: --param %s: need SECTION.KEY",
-                 o->key ? o->key : "(none)");
-    memcpy(sec, o->key, (size_t)(dot - o->key));
-    sec[dot - o->key] = '\0';
-    if (st_case_key_find(sec, dot + 1, &s, &k))
-        ST_ERROR(err, ST_EINVAL, "coupling map: --param %s: no such case key",
-                 o->key);
+    const st_case_key *key;
+    st_error e;
+    if (st_case_key_by_name(o->key, &key, &e) != ST_OK)
+        ST_ERROR(err, ST_EINVAL, "coupling map: --param %s", e.msg);
     if (o->n_values < 1 || !(o->f_max > 0.0) || !(o->mac_min >= 0.0) ||
         !(o->mac_min <= 1.0))
         ST_ERROR(err, ST_EINVAL, "coupling map: need values (%zu), f_max > 0 "
@@ -271,7 +265,6 @@ static int setup(const st_case *c, const st_cmap_opts *o, shared *sh,
         ST_ERROR(err, ST_EINVAL, "coupling map: %s: the track bed is rigid "
                  "(slab.model = rigid): isolating_layer.k has no effect",
                  c->name);
-    const st_case_key *key = &st_case_sections[s].keys[k];
     for (size_t i = 0; i < o->n_values; i++) {
         char why[256];
         if (st_case_check_range(key, o->values[i], why, sizeof why))
