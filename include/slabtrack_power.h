@@ -133,6 +133,12 @@ typedef struct {
     const st_roughness *rough; /* the case's roughness, or NULL: built */
     const st_bed_modes *bed;   /* supported track-bed modes to use, or NULL:
                                 * built from the case */
+    /* optional, NULL: none.  Called in the calling thread as each step
+     * starts: step 1..n_steps and what it computes ("contact forces of the
+     * moving train", ...), for a progress line (the library prints
+     * nothing). */
+    void (*progress)(int step, int n_steps, const char *what, void *ctx);
+    void *progress_ctx;
 } st_moving_spectra_opts;
 
 /* One design under the moving formulation, per rail side.  Rows at the

@@ -214,6 +214,36 @@ static void check_parametric_note(const char *exe, const char *harm,
     remove(casepath), remove(errpath), remove(outpath);
 }
 
+/* The moving force's steps on stderr with --progress (stderr a file
+ * here, not a terminal), none without it, none in the CSV. */
+static void check_progress(const char *exe, int with)
+{
+    char casepath[512], outpath[512], errpath[512], out[65536], err[4096];
+    snprintf(casepath, sizeof casepath, "%s/good_prog.ini", tmpdir);
+    snprintf(outpath, sizeof outpath, "%s/out_prog.csv", tmpdir);
+    snprintf(errpath, sizeof errpath, "%s/stderr_prog.txt", tmpdir);
+    write_variant(casepath, -1, "");
+    char *argv[] = {(char *)"slabtrack", (char *)"force", casepath,
+                    (char *)"--formulation", (char *)"moving",
+                    (char *)"--fmin", (char *)"1", (char *)"--fmax",
+                    (char *)"20", (char *)"--df", (char *)"5", (char *)"--set",
+                    (char *)"solver.harmonics=10", (char *)"-o", outpath,
+                    with ? (char *)"--progress" : NULL, NULL};
+    int code = run_cli(exe, argv, errpath);
+    slurp(outpath, out, sizeof out);
+    slurp(errpath, err, sizeof err);
+    int steps = strstr(err, "force: step 1/") &&
+                strstr(err, "track, vehicle and roughness\n") &&
+                strstr(err, "contact forces of the moving train\n");
+    st_test_true(code == 0 && steps == with && !strstr(err, "step") == !with &&
+                 !strstr(out, "step"),
+                 "cli force --formulation moving%s: exit %d, step lines on "
+                 "stderr %s (want %s), none in the CSV; stderr \"%s\"",
+                 with ? " --progress" : "", code, steps ? "present" : "absent",
+                 with ? "present" : "absent", err);
+    remove(casepath), remove(errpath), remove(outpath);
+}
+
 int main(void)
 {
     const char *build = getenv("ST_TEST_BUILD");
@@ -249,6 +279,8 @@ int main(void)
                        "needs the moving-load Green's function");
     check_parametric_note(exe, "20", 1);
     check_parametric_note(exe, "10", 0);
+    check_progress(exe, 1);
+    check_progress(exe, 0);
     rmdir(tmpdir);
     return st_test_summary();
 }

@@ -98,6 +98,18 @@ int cli_load_sensors(const char *opt, const char *path, const st_case *c,
 int cli_load_measured(const char *opt, const char *path, const st_sensors *s,
                       st_measured **out);
 
+/* cli_progress.c: the steps of a long command on stderr (a terminal, or
+ * --progress).  init returns 1 when they are to be shown; step has the
+ * shape of the library's progress callbacks (ctx: the cli_progress); end
+ * finishes a line rewritten in place. */
+typedef struct {
+    const char *cmd;
+    int tty, shown;
+} cli_progress;
+int cli_progress_init(cli_progress *p, const cli_args *a);
+void cli_progress_step(int step, int n_steps, const char *what, void *ctx);
+void cli_progress_end(cli_progress *p);
+
 int cmd_receptance(int argc, char **argv);
 int cmd_slab_modes(int argc, char **argv);
 int cmd_force(int argc, char **argv);

@@ -12,7 +12,7 @@ static const char usage[] =
     "usage: slabtrack force CASE [--formulation stationary|moving]\n"
     "         [--set section.key=value]... [--fmin F] [--fmax F]\n"
     "         [--df F | --points N [--log]] [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
-    "         [--time-history FILE.csv [--seed S] [--duration T]]\n"
+    "         [--time-history FILE.csv [--seed S] [--duration T]] [--progress]\n"
     "Wheel-rail contact force of every wheel: force per unit roughness (N/m)\n"
     "and force PSD (N^2/Hz) under the case's roughness (MODEL.md 6), wheels\n"
     "at vehicle.wheel_x - s_j over the infinite periodic track.\n"
@@ -64,12 +64,20 @@ static int compute(const st_track *t, const st_roughness *rough,
 
 /* Moving formulation (st_moving_spectra_compute): its own grid replaces g;
  * the arrays are taken over from the library's result. */
-static int compute_moving(const st_case *c, cli_freqs *g, force_result *r)
+static int compute_moving(const cli_args *a, const st_case *c, cli_freqs *g,
+                          force_result *r)
 {
     st_moving_spectra_opts o = {.power = 1, .parametric = 1};
+    cli_progress pr;
+    if (cli_progress_init(&pr, a)) {
+        o.progress = cli_progress_step;
+        o.progress_ctx = &pr;
+    }
     st_moving_spectra *s;
     st_error e;
-    if (st_moving_spectra_compute(c, g->f, g->n, &o, &s, &e) != ST_OK)
+    int rc = st_moving_spectra_compute(c, g->f, g->n, &o, &s, &e);
+    cli_progress_end(&pr);
+    if (rc != ST_OK)
         return cli_fail("moving formulation: %s", e.msg);
     free(g->f);
     g->f = s->f;
@@ -371,8 +379,9 @@ int cmd_force(int argc, char **argv)
 {
     static const char *const opts[] = {"--formulation", "--time-history",
                                        "--seed", "--duration", NULL};
+    static const char *const flags[] = {"--progress", NULL};
     cli_args a;
-    if (cli_parse(argc, argv, 2, opts, NULL, &a))
+    if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
     if (a.help) {
         fputs(usage, stdout);
@@ -401,7 +410,7 @@ int cmd_force(int argc, char **argv)
     st_track *t = NULL;
     int rc = 0;
     if (moving) {
-        rc = compute_moving(&c, &g, &r);
+        rc = compute_moving(&a, &c, &g, &r);
     } else if (st_roughness_alloc(&c, &rough, &err) != ST_OK ||
                st_track_alloc(&c, &t, &err) != ST_OK) {
         rc = cli_fail("%s", err.msg);

@@ -15,6 +15,7 @@ static const char usage[] =
     "         [--bands LO-HI,LO-HI,...] [--vs OTHER.ini | --vs-set key=value ...]\n"
     "         [--set section.key=value]... [--fmin F] [--fmax F]\n"
     "         [--df F | --points N [--log]] [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
+    "         [--progress]\n"
     "Power flow into the track under the case's roughness, per rail side\n"
     "(docs/POWER.md): impact power P_t of the wheels (sum), track-bed\n"
     "vibration energy P_s over every fastener of the infinite periodic\n"
@@ -341,8 +342,9 @@ int cmd_power(int argc, char **argv)
 {
     static const char *const opts[] = {"--formulation", "--near", "--bands",
                                        "--vs", "--vs-set", NULL};
+    static const char *const flags[] = {"--progress", NULL};
     cli_args a;
-    if (cli_parse(argc, argv, 2, opts, NULL, &a))
+    if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
     if (a.help) {
         fputs(usage, stdout);

@@ -28,11 +28,19 @@ static void mp_free(moving_power *p)
     st_moving_spectra_free(p->s);
 }
 
-static int compute(const st_case *c, const cli_freqs *g, moving_power *p)
+static int compute(const cli_args *a, const st_case *c, const cli_freqs *g,
+                   moving_power *p)
 {
     st_moving_spectra_opts o = {.power = 1};
+    cli_progress pr;
+    if (cli_progress_init(&pr, a)) {
+        o.progress = cli_progress_step;
+        o.progress_ctx = &pr;
+    }
     st_error e;
-    if (st_moving_spectra_compute(c, g->f, g->n, &o, &p->s, &e) != ST_OK)
+    int rc = st_moving_spectra_compute(c, g->f, g->n, &o, &p->s, &e);
+    cli_progress_end(&pr);
+    if (rc != ST_OK)
         return cli_fail("%s: %s", c->name, e.msg);
     const st_moving_spectra *s = p->s;
     p->n = s->nf;
@@ -135,7 +143,7 @@ int cmd_power_moving(const cli_args *a, const st_case *c,
     if (cli_freq_grid(c, &g))
         return 1;
     moving_power p = {0};
-    int rc = compute(c, &g, &p);
+    int rc = compute(a, c, &g, &p);
     cli_freqs_free(&g);
     if (rc)
         return rc;

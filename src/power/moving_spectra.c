@@ -31,16 +31,30 @@ static void drop_rows(void *a, size_t k0, size_t nk, size_t w, size_t size)
         memmove(a, (char *)a + k0 * w * size, (nk - k0) * w * size);
 }
 
+/* The steps reported to o->progress: set-up, forces, the parametric
+ * excitation and the power when asked for. */
+typedef struct {
+    const st_moving_spectra_opts *o;
+    int step, n;
+} steps;
+
+static void step(steps *p, const char *what)
+{
+    if (p->o->progress)
+        p->o->progress(++p->step, p->n, what, p->o->progress_ctx);
+}
+
 static int compute(const st_track *t, const st_roughness *rough,
                    const st_vehicle *veh, const st_moving_spectra_opts *o,
                    double fmin, double fmax, double df, st_moving_spectra *s,
-                   st_error *err)
+                   steps *sp, st_error *err)
 {
     const st_case *c = st_track_case(t);
     st_moving_opts mo = {.harmonics = c->solver.harmonics,
                          .quasi_static = !c->solver.doppler,
                          .kappa_max = c->solver.kappa_max};
     st_moving *m = NULL;
+    step(sp, "contact forces of the moving train");
     int rc = st_moving_solve(t, &mo, fmax, df, &m, err);
     if (rc != ST_OK)
         return rc;
@@ -51,6 +65,7 @@ static int compute(const st_track *t, const st_roughness *rough,
     s->p0 = st_vehicle_static_load(veh);
     if (o->parametric && s->harmonics > 0) {
         s->par = malloc((size_t)(2 * s->harmonics + 1) * nw * sizeof *s->par);
+        step(sp, "parametric excitation");
         rc = s->par ? st_moving_parametric(t, &mo, s->par, err)
                     : ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: "
                                    "out of memory");
@@ -91,9 +106,11 @@ static int compute(const st_track *t, const st_roughness *rough,
                 s->F[k * nw + j] = st_moving_force(m, k, 0, j);
         }
         st_moving_psd(m, s->sr, s->fpsd);
-        if (power)
+        if (power) {
+            step(sp, "impact and track-bed power");
             rc = st_moving_power_psd(t, m, s->sr, c->solver.kappa_max, s->bed,
                                      s->pt_wheel, err);
+        }
     }
     st_moving_free(m);
     if (rc != ST_OK)
@@ -126,6 +143,9 @@ int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
     if (!o)
         o = &def;
     st_case c = *c0;
+    steps sp = {o, 0, 2 + (o->parametric && c.solver.harmonics > 0) +
+                          (o->power && c.solver.doppler)};
+    step(&sp, "track, vehicle and roughness");
     double fmin = f[0], fmax = f[nf - 1];
     double df = nf > 1 ? (fmax - fmin) / (double)(nf - 1) : 1.0;
     c.solver.fmax = st_moving_track_fmax(&c, fmax); /* every frequency used */
@@ -143,7 +163,7 @@ int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
         rc = ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of memory");
     if (rc == ST_OK)
         rc = compute(t, o->rough ? o->rough : rough, veh, o, fmin, fmax, df, s,
-                     err);
+                     &sp, err);
     st_vehicle_free(veh);
     st_track_free(t);
     st_roughness_free(rough);
