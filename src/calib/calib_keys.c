@@ -64,9 +64,11 @@ int st_calib_key_parse(const char *spec, const st_case *c, st_calib_key *k,
     const st_case_key *key = st_calib_key_lookup(buf, why, sizeof why);
     if (!key)
         ST_ERROR(err, ST_EINVAL, "%s", why);
-    if (strlen(buf) >= sizeof k->key)
+    size_t len = strlen(buf);
+    if (len >= sizeof k->key)
         ST_ERROR(err, ST_EINVAL, "key name '%s' is too long", buf);
-    snprintf(k->key, sizeof k->key, "%s", buf);
+    memcpy(k->key, buf, len + 1); /* (snprintf: a false truncation warning
+                                   * at -O1, the length being checked) */
     double start = *(const double *)((const char *)c + key->offset);
     if (!(start > 0.0) || !isfinite(start))
         ST_ERROR(err, ST_EINVAL, "%s = %g: a fitted key must start > 0 (the "
