@@ -71,7 +71,9 @@ class StModes(ctypes.Structure):
 
 class StMovingSpectraOpts(ctypes.Structure):
     _fields_ = [("power", ctypes.c_int), ("parametric", ctypes.c_int),
-                ("rough", ctypes.c_void_p), ("bed", ctypes.c_void_p)]
+                ("rough", ctypes.c_void_p), ("bed", ctypes.c_void_p),
+                ("progress", ctypes.c_void_p),  # a C callback, unused here
+                ("progress_ctx", ctypes.c_void_p)]
 
 
 class StMovingSpectra(ctypes.Structure):

@@ -30,6 +30,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include "calib_impl.h"
+#include "gsl_scope.h"
 #include "../modal_coupling/modal_coupling_impl.h"
 
 #define H_FIT 1e-6   /* forward-difference step in u */
@@ -65,6 +66,7 @@ typedef struct {
     double *last_u, *last_r;
     int have_last;
     int evaluations, full_solves;
+    int pass;                  /* the pairing pass, 0-based */
     int hard;             /* a failure that must end the fit */
     st_error *err;
 } calib_ctx;
@@ -76,6 +78,8 @@ void st_calib_opts_default(st_calib_opts *o)
     o->free_free = 0;
     o->max_iter = 100;
     o->max_passes = 5;
+    o->progress = NULL;
+    o->progress_ctx = NULL;
 }
 
 static int is_layer_key(const st_calib_key *k)
@@ -120,6 +124,8 @@ static int model_at(calib_ctx *x, const double *theta)
     for (size_t k = 0; k < x->nk; k++)
         *key_slot(&w, x->key[k]) = exp(theta[k]);
     x->evaluations++;
+    if (x->o->progress)
+        x->o->progress(x->evaluations, x->pass + 1, x->o->progress_ctx);
     int rc = st_case_validate(&w, x->err);
     if (rc)
         return ST_EINVAL;
@@ -672,6 +678,7 @@ static int calibrate(calib_ctx *x, const st_calib_key *keys,
     if (!rc)
         set_active(x, &res->before);
     for (int pass = 0; !rc && pass < x->o->max_passes; pass++) {
+        x->pass = pass;
         if (x->n_active < nk) {
             rc = ST_ERROR_SET(x->err, ST_EINVAL, "%s:%d: only %zu of the %zu "
                               "measured modes pair with a model mode (MAC >= "
@@ -748,7 +755,9 @@ int st_calibrate(const st_case *c, const st_sensors *s, const st_measured *m,
     if (!rc) {
         res->n_keys = n_keys;
         res->n_meas = m->n_modes;
+        st_gsl_scope_enter(); /* GSL's vectors, trust region and SVD */
         rc = calibrate(&x, keys, res);
+        st_gsl_scope_leave();
     }
     ctx_free(&x);
     if (rc)

@@ -18,11 +18,13 @@ st_complex st_complex_make(double re, double im)
 #ifdef CMPLX
     return CMPLX(re, im);
 #else
-    /* glibc's <complex.h> gives clang no CMPLX; re + im·I would turn an
-     * infinite part into NaN.  C11 lays a complex out as double[2]. */
+    /* glibc defines CMPLX for GCC only; a complex value is laid out as an
+     * array of its two parts (C11 6.2.5), which keeps a NaN or -0 part
+     * exact, as CMPLX does (re + im*I would not) */
     st_complex z;
-    ((double *)&z)[0] = re;
-    ((double *)&z)[1] = im;
+    double *p = (double *)&z;
+    p[0] = re;
+    p[1] = im;
     return z;
 #endif
 }
