@@ -155,6 +155,17 @@ typedef struct {
     double loss_factor; /* η_g */
 } st_isolating_params;
 
+/* The baseplate on an elastic foundation (docs/TRACK_BED.md): absent
+ * (stiffness = 0) the baseplate is the rigid ground.  The baseplate's
+ * material and size are [slab] baseplate_*. */
+typedef enum { ST_BASEPLATE_ELASTIC, ST_BASEPLATE_RIGID } st_baseplate_model;
+
+typedef struct {
+    double stiffness;   /* Pa/m, k_f per unit area under the baseplate; 0 = none */
+    double loss_factor; /* η_f */
+    int baseplate;      /* st_baseplate_model: its free–free modes, or rigid */
+} st_foundation_params;
+
 typedef enum { ST_VEHICLE_TRAIN, ST_VEHICLE_WHEEL } st_vehicle_model;
 
 typedef struct {
@@ -207,6 +218,7 @@ typedef struct {
     st_fastener_params fastener;
     st_slab_params slab;
     st_isolating_params isolating_layer;
+    st_foundation_params foundation;
     st_vehicle_params vehicle;
     st_contact_params contact;
     st_roughness_params roughness;
@@ -306,6 +318,16 @@ typedef struct {
     double *grid_shape;  /* n_grid × n_modes: w of each stored shape there */
     char (*label)[32];   /* "bounce", "pitch", "roll", "bending-2", ... */
     int supported;       /* 1 if the isolating layer is included */
+    /* The baseplate on a [foundation] (docs/TRACK_BED.md), NULL/0 without
+     * one.  A free–free set carries the baseplate and its foundation (what
+     * lies under the isolating layer; opaque, owned by the set), so that
+     * st_bed_support couples slab and baseplate through the layer; a
+     * supported set's modes are then the coupled modes, shape/grid_shape
+     * their slab part and base_shape their baseplate part. */
+    struct st_bed_base *base; /* free–free set: baseplate + foundation */
+    size_t n_base;       /* supported set: baseplate sampling points */
+    double *base_xy;     /* 2 × n_base: (x from slab start, y) on the baseplate */
+    double *base_shape;  /* n_base × n_modes: baseplate w of each mode there */
 } st_bed_modes;
 
 st_bed_modes *st_bed_modes_alloc(size_t n_modes, size_t n_nodes, int with_mw);
@@ -354,6 +376,25 @@ int st_bed_point_check(const st_case *c, double x, double y, char *why,
  * set from here keeps its points through st_bed_support. */
 int st_bed_modes_at(const st_case *c, int supported, const double *xy,
                     size_t n_pts, st_bed_modes **out, st_error *err);
+
+/* 0 if (x, y) is a point of the baseplate of a case with a [foundation]
+ * (0 <= x <= slab.length, |y| <= baseplate_width/2; the beam ignores y),
+ * else ST_EINVAL and the reason in why[0..n-1] (also: no [foundation], so
+ * the baseplate is the rigid ground and does not move). */
+int st_bed_baseplate_point_check(const st_case *c, double x, double y,
+                                 char *why, size_t n);
+/* The supported track-bed modes of a case with a [foundation], with the
+ * slab's shapes at n_pts slab points appended to the grid (as
+ * st_bed_modes_at) and the baseplate's at n_base baseplate points
+ * base_xy[2k], base_xy[2k+1] appended to base_xy/base_shape: rows
+ * n_base_total − n_base .. n_base_total − 1 of base_shape, in order.  The
+ * baseplate's w at a point is then Σ_i base_shape[k + i n_base] q_i with
+ * the same modal coordinates q_i as the slab's.  Without a [foundation],
+ * n_base > 0 is ST_EINVAL (the baseplate is the ground). */
+int st_bed_modes_at_baseplate(const st_case *c, const double *xy,
+                              size_t n_pts, const double *base_xy,
+                              size_t n_base, st_bed_modes **out,
+                              st_error *err);
 
 /* --------------------------------------------------------------- track */
 

@@ -23,8 +23,10 @@ static void peaks_without_points(st_bed_modes *m, size_t n_pts)
     }
 }
 
-int st_bed_modes_at(const st_case *c, int supported, const double *xy,
-                    size_t n_pts, st_bed_modes **out, st_error *err)
+/* The modes with slab points xy and baseplate points bxy (foundation.c). */
+static int build(const st_case *c, int supported, const double *xy,
+                 size_t n_pts, const double *bxy, size_t n_bpts,
+                 st_bed_modes **out, st_error *err)
 {
     st_bed_modes *free_modes = NULL;
     int rc = ST_OK, included = 0;
@@ -34,8 +36,21 @@ int st_bed_modes_at(const st_case *c, int supported, const double *xy,
         if (st_bed_point_check(c, xy[2 * k], xy[2 * k + 1], why, sizeof why))
             ST_ERROR(err, ST_EINVAL, "point %zu: %s", k + 1, why);
     }
-    switch (c->slab.model) {
+    for (size_t k = 0; k < n_bpts; k++) {
+        char why[256];
+        if (st_bed_baseplate_point_check(c, bxy[2 * k], bxy[2 * k + 1], why,
+                                         sizeof why))
+            ST_ERROR(err, ST_EINVAL, "baseplate point %zu: %s", k + 1, why);
+    }
+    if (c->foundation.stiffness > 0.0 && c->slab.model != ST_BED_RIGID)
+        rc = st_bed_free_on_foundation(c, xy, n_pts, bxy, n_bpts, &free_modes,
+                                       err);
+    else
+        switch (c->slab.model) {
     case ST_BED_RIGID:
+        if (n_bpts)
+            ST_ERROR(err, ST_EINVAL, "baseplate points: the slab model is "
+                     "rigid");
         return ST_OK;
     case ST_BED_BEAM:
         rc = st_bed_beam_free_at(c, xy, n_pts, &free_modes, err);
@@ -79,6 +94,20 @@ int st_bed_modes_at(const st_case *c, int supported, const double *xy,
         peaks_without_points(*out, n_pts);
     st_bed_modes_free(free_modes);
     return rc;
+}
+
+int st_bed_modes_at(const st_case *c, int supported, const double *xy,
+                    size_t n_pts, st_bed_modes **out, st_error *err)
+{
+    return build(c, supported, xy, n_pts, NULL, 0, out, err);
+}
+
+int st_bed_modes_at_baseplate(const st_case *c, const double *xy,
+                              size_t n_pts, const double *base_xy,
+                              size_t n_base, st_bed_modes **out,
+                              st_error *err)
+{
+    return build(c, 1, xy, n_pts, base_xy, n_base, out, err);
 }
 
 int st_bed_modes_for_case(const st_case *c, int supported, st_bed_modes **out,

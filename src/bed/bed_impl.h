@@ -132,4 +132,42 @@ int st_bed_beam_free_at(const st_case *c, const double *xy, size_t n_pts,
 int st_bed_file_points(const st_case *c, const double *xy, size_t n_pts,
                        st_bed_modes *m, st_error *err);
 
+/* ------------------------------- the baseplate on its foundation (foundation.c)
+ *
+ * What a free–free slab set carries when the case has a [foundation]: the
+ * baseplate's free–free modes ψ_j (mass-normalised) and the integrals that
+ * couple them to the slab's modes φ_i through the isolating layer, whose
+ * area A_s is the slab's plan (x in [0, L], |y| <= W_s/2):
+ *     csb = ∫_{A_s} φ_i ψ_j dA  (ns × nb, per unit modal mass of φ_i),
+ *     cbb = ∫_{A_s} ψ_i ψ_j dA,   cf = ∫_{A_b} ψ_i ψ_j dA (= Ψᵀ M_w Ψ / μ_b),
+ * and the foundation k_f (1 + i η_f) under the whole baseplate A_b. */
+struct st_bed_base {
+    double k_f, eta_f;  /* Pa/m, - */
+    size_t ns, nb;      /* slab modes of the set it belongs to, baseplate modes */
+    double *omega2;     /* nb, free–free baseplate ω² */
+    double *csb;        /* ns × nb */
+    double *cbb;        /* nb × nb */
+    double *cf;         /* nb × nb */
+    char (*label)[32];  /* nb baseplate labels */
+    size_t n_grid;      /* baseplate sampling points: its grid, then extra points */
+    double *grid_xy;    /* 2 × n_grid */
+    double *grid_shape; /* n_grid × nb */
+};
+typedef struct st_bed_base st_bed_base;
+
+void st_bed_base_free(st_bed_base *b);
+st_bed_base *st_bed_base_copy(const st_bed_base *b);
+
+/* The free–free slab modes of a case with a [foundation] (plate or beam),
+ * with n_pts slab points on the grid and the baseplate (with n_bpts
+ * baseplate points on its grid) attached as m->base. */
+int st_bed_free_on_foundation(const st_case *c, const double *xy,
+                              size_t n_pts, const double *bxy, size_t n_bpts,
+                              st_bed_modes **out, st_error *err);
+
+/* The case of the baseplate itself: one homogeneous layer of [slab]
+ * baseplate_* (as two bonded halves, which st_section_eval takes exactly),
+ * width baseplate_width, same length, model, basis and f_max as the slab. */
+void st_bed_baseplate_case(const st_case *c, st_case *b);
+
 #endif /* BED_IMPL_H */

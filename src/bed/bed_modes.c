@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "st_impl.h"
+#include "bed_impl.h"
 
 st_bed_modes *st_bed_modes_alloc(size_t n_modes, size_t n_nodes, int with_mw)
 {
@@ -46,7 +46,27 @@ void st_bed_modes_free(st_bed_modes *m)
     free(m->mw);
     free(m->grid_xy);
     free(m->grid_shape);
+    st_bed_base_free(m->base);
+    free(m->base_xy);
+    free(m->base_shape);
     free(m);
+}
+
+/* A copy of n sampling points (xy, 2 × n) and their shapes (n × nm);
+ * nothing if there are none.  -1 when out of memory. */
+static int copy_points(const double *xy, const double *shape, size_t n,
+                       size_t nm, double **cxy, double **cshape, size_t *cn)
+{
+    if (!n || !xy || !shape)
+        return 0;
+    *cxy = malloc(2 * n * sizeof **cxy);
+    *cshape = malloc(n * (nm ? nm : 1) * sizeof **cshape);
+    if (!*cxy || !*cshape)
+        return -1;
+    *cn = n;
+    memcpy(*cxy, xy, 2 * n * sizeof **cxy);
+    memcpy(*cshape, shape, n * nm * sizeof **cshape);
+    return 0;
 }
 
 st_bed_modes *st_bed_modes_copy(const st_bed_modes *m)
@@ -67,17 +87,13 @@ st_bed_modes *st_bed_modes_copy(const st_bed_modes *m)
     if (m->mw)
         memcpy(c->mw, m->mw, nm * nm * sizeof *c->mw);
     c->supported = m->supported;
-    if (m->n_grid && m->grid_xy && m->grid_shape) {
-        c->grid_xy = malloc(2 * m->n_grid * sizeof *c->grid_xy);
-        c->grid_shape = malloc(m->n_grid * nm * sizeof *c->grid_shape);
-        if (!c->grid_xy || !c->grid_shape) {
-            st_bed_modes_free(c);
-            return NULL;
-        }
-        c->n_grid = m->n_grid;
-        memcpy(c->grid_xy, m->grid_xy, 2 * m->n_grid * sizeof *c->grid_xy);
-        memcpy(c->grid_shape, m->grid_shape,
-               m->n_grid * nm * sizeof *c->grid_shape);
+    if (copy_points(m->grid_xy, m->grid_shape, m->n_grid, nm, &c->grid_xy,
+                    &c->grid_shape, &c->n_grid) ||
+        copy_points(m->base_xy, m->base_shape, m->n_base, nm, &c->base_xy,
+                    &c->base_shape, &c->n_base) ||
+        (m->base && !(c->base = st_bed_base_copy(m->base)))) {
+        st_bed_modes_free(c);
+        return NULL;
     }
     return c;
 }

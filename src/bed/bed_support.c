@@ -13,6 +13,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -53,17 +54,27 @@ static int shift_only(const st_bed_modes *f, double kmu, double eta_g,
     return copy_grid(f, s, err);
 }
 
+/* dst (rows × nc) = src (rows × nk) diag(scale) Q, Q nk × nc with leading
+ * dimension ldq (scale NULL: the identity). */
+static void combine_ld(const double *src, size_t rows, size_t nk,
+                       const double *scale, const double *Q, size_t ldq,
+                       size_t nc, double *dst)
+{
+    for (size_t j = 0; j < nc; j++)
+        for (size_t r = 0; r < rows; r++) {
+            double v = 0.0;
+            for (size_t k = 0; k < nk; k++)
+                v += src[r + k * rows] * (scale ? scale[k] : 1.0) *
+                     Q[k + j * ldq];
+            dst[r + j * rows] = v;
+        }
+}
+
 /* dst (rows × nm) = src (rows × nm) diag(scale) Q; Q is nm × nm. */
 static void combine(const double *src, size_t rows, size_t nm,
                     const double *scale, const double *Q, double *dst)
 {
-    for (size_t j = 0; j < nm; j++)
-        for (size_t r = 0; r < rows; r++) {
-            double v = 0.0;
-            for (size_t k = 0; k < nm; k++)
-                v += src[r + k * rows] * scale[k] * Q[k + j * nm];
-            dst[r + j * rows] = v;
-        }
+    combine_ld(src, rows, nm, scale, Q, nm, nm, dst);
 }
 
 static double col_peak(const double *a, size_t rows)
@@ -72,6 +83,20 @@ static double col_peak(const double *a, size_t rows)
     for (size_t r = 0; r < rows; r++)
         p = fmax(p, fabs(a[r]));
     return p;
+}
+
+/* Supported mode i of unit modal mass: ω² (rounding below 0 clamped), its
+ * hysteretic share, ζ, and the peak over the grid (or the nodes). */
+static void set_mode(st_bed_modes *s, size_t i, double w2, double eta_w2,
+                     double zeta)
+{
+    size_t nn = s->n_nodes;
+    s->omega2[i] = fmax(w2, 0.0);
+    s->eta_omega2[i] = eta_w2;
+    s->modal_mass[i] = 1.0;
+    s->zeta[i] = zeta;
+    s->peak[i] = s->n_grid ? col_peak(s->grid_shape + i * s->n_grid, s->n_grid)
+                           : col_peak(s->shape + i * nn, nn);
 }
 
 /* Thick models: the modal-basis eigenproblem of the header comment. */
@@ -121,18 +146,126 @@ static int modal_solve(const st_bed_modes *f, double kmu, double eta_g,
                 arg = k;
             }
         }
-        s->omega2[i] = fmax(ev[i], 0.0);
-        s->eta_omega2[i] = eta_g * kmu * qmq;
-        s->modal_mass[i] = 1.0;
-        s->zeta[i] = zeta;
+        set_mode(s, i, ev[i], eta_g * kmu * qmq, zeta);
         memcpy(s->label[i], f->label[arg], sizeof s->label[i]);
-        s->peak[i] = s->n_grid ? col_peak(s->grid_shape + i * s->n_grid,
-                                          s->n_grid)
-                               : col_peak(s->shape + i * nn, nn);
     }
 done:
     free(A);
     free(ev);
+    free(sc);
+    return rc;
+}
+
+/* With a baseplate on its foundation (foundation.c): slab modes q_s and
+ * baseplate modes q_b, both unit modal mass, one coupled problem
+ *     [Λ_s + k_g C_ss    −k_g C_sb              ] q = ω² q,
+ *     [−k_g C_bs         Λ_b + k_g C_bb + k_f C_f]
+ * C_ss = Φᵀ M_w Φ / μ (as without the foundation), the rest from the base.
+ * The hysteretic share of mode i is η_g (layer energy) + η_f (foundation
+ * energy), the diagonal of the loss matrices in the coupled modes, as the
+ * layer's share is without the foundation. */
+static int coupled_solve(const st_bed_modes *f, double k_g, double mu,
+                         double eta_g, double zeta, st_bed_modes *s,
+                         st_error *err)
+{
+    const st_bed_base *b = f->base;
+    size_t ns = f->n_modes, nb = b->nb, n = ns + nb, nn = f->n_nodes;
+    double *A = malloc(n * n * sizeof *A), *ev = malloc(n * sizeof *ev);
+    double *L = malloc(n * n * sizeof *L), *sc = malloc((ns ? ns : 1) * sizeof *sc);
+    int rc = ST_OK;
+    if (!A || !ev || !L || !sc) {
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "support: out of memory (%zu "
+                          "modes)", n);
+        goto done;
+    }
+    for (size_t i = 0; i < ns; i++)
+        sc[i] = 1.0 / sqrt(f->modal_mass[i]);
+    /* L: the layer's stiffness per k_g; A = Λ + k_g L + k_f C_f */
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) {
+            double l;
+            if (i < ns && j < ns)
+                l = (f->mw ? f->mw[i + j * ns] * sc[i] * sc[j]
+                           : (i == j ? 1.0 : 0.0)) / mu;
+            else if (i < ns)
+                l = -b->csb[i + (j - ns) * ns] * sc[i];
+            else if (j < ns)
+                l = -b->csb[j + (i - ns) * ns] * sc[j];
+            else
+                l = b->cbb[(i - ns) + (j - ns) * nb];
+            L[i + j * n] = l;
+            A[i + j * n] = k_g * l;
+        }
+    for (size_t i = 0; i < ns; i++)
+        A[i + i * n] += f->omega2[i];
+    for (size_t j = 0; j < nb; j++)
+        for (size_t i = 0; i < nb; i++)
+            A[(ns + i) + (ns + j) * n] +=
+                b->k_f * b->cf[i + j * nb] + (i == j ? b->omega2[i] : 0.0);
+    lapack_int info = LAPACKE_dsyevd(LAPACK_COL_MAJOR, 'V', 'U',
+                                     (lapack_int)n, A, (lapack_int)n, ev);
+    if (info != 0) {
+        rc = ST_ERROR_SET(err, ST_ESING, "support: dsyevd failed on the "
+                          "slab and baseplate (info %d)", (int)info);
+        goto done;
+    }
+    /* slab part of the shapes at the nodes and on the grid */
+    combine_ld(f->shape, nn, ns, sc, A, n, n, s->shape);
+    if (f->n_grid && f->grid_xy && f->grid_shape) {
+        s->n_grid = f->n_grid;
+        s->grid_xy = malloc(2 * f->n_grid * sizeof *s->grid_xy);
+        s->grid_shape = malloc(f->n_grid * n * sizeof *s->grid_shape);
+        if (!s->grid_xy || !s->grid_shape) {
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "support: out of memory (grid)");
+            goto done;
+        }
+        memcpy(s->grid_xy, f->grid_xy, 2 * f->n_grid * sizeof *s->grid_xy);
+        combine_ld(f->grid_shape, s->n_grid, ns, sc, A, n, n, s->grid_shape);
+    }
+    /* baseplate part on its grid */
+    s->n_base = b->n_grid;
+    s->base_xy = malloc((b->n_grid ? 2 * b->n_grid : 1) * sizeof *s->base_xy);
+    s->base_shape = malloc((b->n_grid ? b->n_grid * n : 1) *
+                           sizeof *s->base_shape);
+    if (!s->base_xy || !s->base_shape) {
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "support: out of memory "
+                          "(baseplate grid)");
+        goto done;
+    }
+    memcpy(s->base_xy, b->grid_xy, 2 * b->n_grid * sizeof *s->base_xy);
+    combine_ld(b->grid_shape, b->n_grid, nb, NULL, A + ns, n, n, s->base_shape);
+    for (size_t i = 0; i < n; i++) {
+        const double *qi = A + i * n;
+        double layer = 0.0, found = 0.0, big = -1.0;
+        size_t arg = 0;
+        for (size_t k = 0; k < n; k++) {
+            double t = 0.0;
+            for (size_t l = 0; l < n; l++)
+                t += L[k + l * n] * qi[l];
+            layer += qi[k] * t;
+            if (k >= ns) {
+                double u = 0.0;
+                for (size_t l = 0; l < nb; l++)
+                    u += b->cf[(k - ns) + l * nb] * qi[ns + l];
+                found += qi[k] * u;
+            }
+            if (fabs(qi[k]) > big) {
+                big = fabs(qi[k]);
+                arg = k;
+            }
+        }
+        set_mode(s, i, ev[i], eta_g * k_g * layer + b->eta_f * b->k_f * found,
+                 zeta);
+        if (arg < ns)
+            memcpy(s->label[i], f->label[arg], sizeof s->label[i]);
+        else
+            snprintf(s->label[i], sizeof s->label[i], "baseplate-%.21s",
+                     b->label[arg - ns]);
+    }
+done:
+    free(A);
+    free(ev);
+    free(L);
     free(sc);
     return rc;
 }
@@ -152,12 +285,16 @@ int st_bed_support(const st_bed_modes *f, double k_g, double eta_g,
         if (!(f->modal_mass[i] > 0.0) || !isfinite(f->omega2[i]))
             ST_ERROR(err, ST_EINVAL, "support: mode %zu has modal mass %g, "
                      "ω² %g", i + 1, f->modal_mass[i], f->omega2[i]);
-    st_bed_modes *s = st_bed_modes_alloc(f->n_modes, f->n_nodes, 0);
+    if (f->base && f->base->ns != f->n_modes)
+        ST_ERROR(err, ST_EINVAL, "support: the baseplate was coupled to %zu "
+                 "slab modes, the set has %zu", f->base->ns, f->n_modes);
+    size_t n = f->n_modes + (f->base ? f->base->nb : 0);
+    st_bed_modes *s = st_bed_modes_alloc(n, f->n_nodes, 0);
     if (!s)
-        ST_ERROR(err, ST_ENOMEM, "support: out of memory (%zu modes)",
-                 f->n_modes);
+        ST_ERROR(err, ST_ENOMEM, "support: out of memory (%zu modes)", n);
     double kmu = k_g / mu;
-    int rc = f->mw && f->n_modes
+    int rc = f->base ? coupled_solve(f, k_g, mu, eta_g, zeta, s, err)
+             : f->mw && f->n_modes
                  ? modal_solve(f, kmu, eta_g, zeta, s, err)
                  : shift_only(f, kmu, eta_g, zeta, s, err);
     s->supported = 1;

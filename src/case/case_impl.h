@@ -47,7 +47,8 @@ enum {
     ST_KEY_MIN_OPEN = 1u << 3, /* value > min (else >= min) */
     ST_KEY_MAX_OPEN = 1u << 4, /* value < max (else <= max) */
     ST_KEY_ZERO_OK = 1u << 5,  /* 0 means "absent" and skips the range */
-    ST_KEY_PLATE = 1u << 6     /* used (and range-checked) only by the plate */
+    ST_KEY_PLATE = 1u << 6,    /* used (and range-checked) only by the plate */
+    ST_KEY_REQ_SECTION = 1u << 7 /* required if its section's header is there */
 };
 
 typedef struct {

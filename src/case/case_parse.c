@@ -32,14 +32,16 @@
 #define POS ST_KEY_MIN_OPEN
 #define TEXT(n, kind, f, fl, d) {n, kind, AT(f), SIZE(f), -INF, INF, fl, 0, d, NULL}
 #define NAMES(n, f, list, fl, d) {n, ST_KIND_ENUM, AT(f), 0, -INF, INF, fl, d, NULL, list}
-#define LAYER(p, f, fl)                                                       \
-    NUM(#p "_density", ST_KIND_DENSITY, slab.f.density, 0, INF, POS | fl, 0), \
+/* The five keys of a layer; d0..d4 their defaults. */
+#define LAYER_D(p, f, fl, d0, d1, d2, d3, d4)                                 \
+    NUM(#p "_density", ST_KIND_DENSITY, slab.f.density, 0, INF, POS | fl, d0),\
     NUM(#p "_youngs_modulus", ST_KIND_MODULUS, slab.f.youngs_modulus, 0, INF, \
-        POS | fl, 0),                                                         \
+        POS | fl, d1),                                                        \
     NUM(#p "_poisson_ratio", ST_KIND_NONE, slab.f.poisson_ratio, -1, 0.5,     \
-        OPEN | fl, 0),                                                        \
-    NUM(#p "_height", ST_KIND_LENGTH, slab.f.height, 0, INF, POS | fl, 0),    \
-    NUM(#p "_width", ST_KIND_LENGTH, slab.f.width, 0, INF, POS | fl, 0)
+        OPEN | fl, d2),                                                       \
+    NUM(#p "_height", ST_KIND_LENGTH, slab.f.height, 0, INF, POS | fl, d3),   \
+    NUM(#p "_width", ST_KIND_LENGTH, slab.f.width, 0, INF, POS | fl, d4)
+#define LAYER(p, f, fl) LAYER_D(p, f, fl, 0, 0, 0, 0, 0)
 
 enum { REQ = ST_KEY_REQ, RBED = ST_KEY_REQ_BED | ST_KEY_BED, BED = ST_KEY_BED };
 
@@ -47,6 +49,7 @@ static const char *const bed_models[] = {"rigid", "beam", "plate", "file", NULL}
 static const char *const vehicle_models[] = {"train", "wheel", NULL};
 static const char *const filters[] = {"none", "hertz1d", NULL};
 static const char *const dopplers[] = {"quasi-static", "exact", NULL};
+static const char *const baseplates[] = {"elastic", "rigid", NULL};
 
 static const st_case_key rail_keys[] = {
     NUM("mass", ST_KIND_MASS_LENGTH, rail.mass, 0, INF, POS | REQ, 0),
@@ -88,12 +91,24 @@ static const st_case_key slab_keys[] = {
     TEXT("modes_file", ST_KIND_PATH, slab.modes_file, 0, NULL),
     LAYER(slab, slab, RBED),
     LAYER(filling, filling, RBED),
-    LAYER(baseplate, baseplate, BED | ST_KEY_ZERO_OK),
+    /* The CRTS-III baseplate: used only on a [foundation]. */
+    LAYER_D(baseplate, baseplate, BED | ST_KEY_ZERO_OK, 2350.0, 38e9, 0.2,
+            0.20, 2.9),
 };
 
 static const st_case_key isolating_keys[] = {
     NUM("k", ST_KIND_AREA_STIFFNESS, isolating_layer.k, 0, INF, POS | RBED, 0),
     NUM("loss_factor", ST_KIND_NONE, isolating_layer.loss_factor, 0, 1, BED, 0.1),
+};
+
+/* Absent (stiffness 0) the baseplate is the rigid ground, as before the
+ * section existed; a [foundation] header without stiffness is an error. */
+static const st_case_key foundation_keys[] = {
+    NUM("stiffness", ST_KIND_AREA_STIFFNESS, foundation.stiffness, 0, INF,
+        POS | ST_KEY_ZERO_OK | ST_KEY_REQ_SECTION | BED, 0),
+    NUM("loss_factor", ST_KIND_NONE, foundation.loss_factor, 0, 1, BED, 0.1),
+    NAMES("baseplate", foundation.baseplate, baseplates, BED,
+          ST_BASEPLATE_ELASTIC),
 };
 
 /* The vehicle defaults are the reference vehicle of MODEL.md §9. */
@@ -154,6 +169,7 @@ const st_case_section st_case_sections[] = {
     SECTION("fastener", fastener_keys),
     SECTION("slab", slab_keys),
     SECTION("isolating_layer", isolating_keys),
+    SECTION("foundation", foundation_keys),
     SECTION("vehicle", vehicle_keys),
     SECTION("contact", contact_keys),
     SECTION("roughness", roughness_keys),
@@ -535,7 +551,8 @@ static int check_required(const st_case *c, const st_case_origin *o,
         for (size_t k = 0; k < sec->n_keys; k++) {
             unsigned f = sec->keys[k].flags;
             int need = (f & ST_KEY_REQ) ||
-                       ((f & ST_KEY_REQ_BED) && c->slab.model != ST_BED_RIGID);
+                       ((f & ST_KEY_REQ_BED) && c->slab.model != ST_BED_RIGID) ||
+                       ((f & ST_KEY_REQ_SECTION) && o->section_line[s]);
             if (!need || o->key_line[st_case_key_index(s, k)])
                 continue;
             if (o->section_line[s])

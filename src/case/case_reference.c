@@ -37,6 +37,9 @@ void st_case_reference(st_case *c)
                                .filling = filling_layer,
                                .baseplate = base_layer};
     c->isolating_layer = (st_isolating_params){.k = 900e6, .loss_factor = 0.1};
+    c->foundation = (st_foundation_params){.stiffness = 0.0, /* rigid ground */
+                                           .loss_factor = 0.1,
+                                           .baseplate = ST_BASEPLATE_ELASTIC};
     c->vehicle = (st_vehicle_params){.model = ST_VEHICLE_TRAIN,
                                      .n_cars = 2,
                                      .wheel_x = 3.115,

@@ -181,6 +181,39 @@ static int check_bed(const st_check *k)
     return ST_OK;
 }
 
+/* The baseplate on a [foundation]: a slab model that knows its shapes
+ * over the unit, and a baseplate under the whole slab. */
+static int check_foundation(const st_check *k)
+{
+    const st_case *c = k->c;
+    const st_layer *b = &c->slab.baseplate;
+    if (!(c->foundation.stiffness > 0))
+        return ST_OK;
+    if (c->slab.model == ST_BED_RIGID || c->slab.model == ST_BED_FILE)
+        FAIL(k, KEYS("foundation.stiffness", "slab.model"),
+             "a [foundation] needs slab.model = plate or beam (%s): the "
+             "coupling of slab and baseplate through the isolating layer "
+             "needs the slab's shapes over the whole unit",
+             c->slab.model == ST_BED_RIGID
+                 ? "rigid puts the fasteners on rigid ground"
+                 : "a modes file knows the shapes at the fasteners only");
+    if (!(b->height > 0) || !(b->width > 0) || !(b->density > 0) ||
+        !(b->youngs_modulus > 0))
+        FAIL(k, KEYS("slab.baseplate_height", "slab.baseplate_width",
+                     "slab.baseplate_density", "slab.baseplate_youngs_modulus",
+                     "foundation.stiffness"),
+             "the baseplate on a [foundation] needs [slab] baseplate_height, "
+             "baseplate_width, baseplate_density and baseplate_youngs_modulus "
+             "> 0 (given %g m, %g m, %g kg/m^3, %g Pa)", b->height, b->width,
+             b->density, b->youngs_modulus);
+    if (b->width < c->slab.slab.width - geom_eps)
+        FAIL(k, KEYS("slab.baseplate_width", "slab.slab_width"),
+             "slab.baseplate_width = %g m is narrower than slab.slab_width = "
+             "%g m: the isolating layer under the slab must lie on the "
+             "baseplate", b->width, c->slab.slab.width);
+    return ST_OK;
+}
+
 static int check_roughness(const st_check *k)
 {
     const char *t = k->c->roughness.type;
@@ -238,6 +271,8 @@ int st_case_check(const st_case *c, const st_case_origin *o, st_error *err)
         st = check_fasteners(&k);
     if (!st)
         st = check_bed(&k);
+    if (!st)
+        st = check_foundation(&k);
     if (!st)
         st = check_roughness(&k);
     if (!st)

@@ -139,7 +139,9 @@ int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
         thirds(s);
     if (rc == ST_OK && !varies_section(s, "roughness"))
         rc = st_roughness_alloc(c, &s->rough, err);
+    /* a free–free set carries the baseplate and its foundation */
     if (rc == ST_OK && !varies_section(s, "slab") &&
+        !varies_section(s, "foundation") &&
         (c->slab.model == ST_BED_PLATE || c->slab.model == ST_BED_BEAM))
         rc = st_bed_modes_for_case(c, 0, &s->free_modes, err);
     if (rc != ST_OK) {
