@@ -184,6 +184,70 @@ static void test_damping_note(void)
     }
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Thin (Euler: h/L = 5e-6, shear and rotary inertia below 1e-7) beams of one width: slab and baseplate share their
+ * free–free shapes X_n, so each shape gives a two-mass system per area,
+ *     (μ_s ω_s,n² + k_g − μ_s ω²)(μ_b ω_b,n² + k_g + k_f − μ_b ω²) = k_g²,
+ * with ω_n = (β_n L)² √(EI/ρA) / L², β_n L the roots of cos βL cosh βL = 1
+ * (0 for bounce and pitch).  The flexible modes test the cross integrals
+ * C_sb of the elastic baseplate. */
+static void test_euler_pairs(void)
+{
+    /* bounce, pitch, then the flexible roots; from the 6th on
+     * (2n + 1)π/2 to 1e-9 */
+    enum { NB = 24, NCMP = 36 };
+    double beta_l[NB] = {0.0, 0.0, 4.7300407449, 7.8532046241,
+                         10.9956078380, 14.1371654913, 17.2787596574};
+    for (int n = 7; n < NB; n++)
+        beta_l[n] = (2.0 * (n - 1) + 1.0) * M_PI / 2.0;
+    st_case c;
+    mat_case(&c, ST_BED_BEAM);
+    double h = 3e-5, rho = 2400.0, E = 40e9, L = c.slab.length;
+    st_layer thin = {rho, E, 0.2, 0.5 * h, 2.5};
+    c.slab.slab = thin;
+    c.slab.filling = thin;
+    c.slab.baseplate = (st_layer){rho, E, 0.2, 2.0 * h, 2.5};
+    c.slab.f_max = 20.0;
+    c.isolating_layer.k = 0.05; /* layer and bending frequencies alike */
+    c.foundation.stiffness = 0.1;
+    double ms = rho * h, mb = 2.0 * ms, kg = c.isolating_layer.k,
+           kf = c.foundation.stiffness;
+    double roots[2 * NB];
+    for (int n = 0; n < NB; n++) {
+        double ws2 = pow(beta_l[n] / L, 4) * E * h * h / (12.0 * rho);
+        double wb2 = 4.0 * ws2; /* twice as thick */
+        double a = ms * mb, b = -(ms * (wb2 * mb + kg + kf) + mb * (ws2 * ms + kg));
+        double cc = (ms * ws2 + kg) * (mb * wb2 + kg + kf) - kg * kg;
+        double d = sqrt(b * b - 4.0 * a * cc), l2 = (-b + d) / (2.0 * a);
+        roots[2 * n] = sqrt(cc / (a * l2)) / (2.0 * M_PI);
+        roots[2 * n + 1] = sqrt(l2) / (2.0 * M_PI);
+    }
+    qsort(roots, 2 * NB, sizeof roots[0], cmp_double);
+    st_error e;
+    st_bed_modes *m = NULL;
+    if (st_bed_modes_for_case(&c, 1, &m, &e)) {
+        st_test_true(0, "Euler pairs: modes (%s)", e.msg);
+        return;
+    }
+    double worst = 0.0;
+    int n_base = 0;
+    for (int i = 0; i < NCMP && (size_t)i < m->n_modes; i++) {
+        worst = fmax(worst, fabs(hz(m, i) / roots[i] - 1.0));
+        n_base += !strncmp(m->label[i], "baseplate-", 10);
+    }
+    st_test_true(m->n_modes >= NCMP, "Euler pairs: %zu coupled modes", m->n_modes);
+    st_test_le(worst, 1e-7, "thin beams, elastic baseplate twice as thick: the "
+               "%d lowest coupled frequencies (%.4g-%.4g Hz, %d of them "
+               "baseplate modes) = the per-shape two-mass roots, max relative "
+               "error", NCMP, roots[0], roots[NCMP - 1], n_base);
+    st_bed_modes_free(m);
+}
+
 /* Relative difference of two receptance sets. */
 static double rec_diff(const st_case *a, const st_case *b, const double *f,
                        size_t nf)
@@ -432,6 +496,7 @@ int main(void)
     test_two_mass(ST_BED_PLATE, ST_BASEPLATE_ELASTIC, 2.5);
     test_two_mass(ST_BED_BEAM, ST_BASEPLATE_RIGID, 2.9);
     test_two_mass(ST_BED_BEAM, ST_BASEPLATE_ELASTIC, 2.5);
+    test_euler_pairs();
     test_damping_note();
     test_stiff_limit(ST_BED_PLATE);
     test_stiff_limit(ST_BED_BEAM);
