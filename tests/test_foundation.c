@@ -22,7 +22,12 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "slabtrack.h"
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_sf_legendre.h>
+#include <lapacke.h>
+
+#include "../src/bed/bed_impl.h"
 #include "st_test.h"
 
 #ifndef M_PI
@@ -246,6 +251,108 @@ static void test_euler_pairs(void)
                "baseplate modes) = the per-shape two-mass roots, max relative "
                "error", NCMP, roots[0], roots[NCMP - 1], n_base);
     st_bed_modes_free(m);
+}
+
+/* ∫ P_a(2y/Wa) P_b(2y/Wb) dy over |y| <= Ws/2, by adaptive quadrature. */
+typedef struct {
+    int a, b;
+    double wa, wb;
+} yprod;
+
+static double yprod_f(double y, void *p)
+{
+    const yprod *q = p;
+    return gsl_sf_legendre_Pl(q->a, 2.0 * y / q->wa) *
+           gsl_sf_legendre_Pl(q->b, 2.0 * y / q->wb);
+}
+
+static double y_integral(int a, int b, double wa, double wb, double ws,
+                         gsl_integration_workspace *w)
+{
+    yprod q = {a, b, wa, wb};
+    gsl_function fn = {yprod_f, &q};
+    double r = 0.0, e;
+    int st = gsl_integration_qag(&fn, -0.5 * ws, 0.5 * ws, 1e-12, 0.0, 200,
+                                 GSL_INTEG_GAUSS61, w, &r, &e);
+    return st ? NAN : r;
+}
+
+/* The direct reference: slab and baseplate Ritz bases whole (order p),
+ * the layer and the foundation in the stiffness of one generalised
+ * eigenproblem, the cross integrals of the two bases by adaptive
+ * quadrature (their y variables differ: 2y/W_s, 2y/W_b); against the
+ * coupled modal problem with every free mode of both bases retained, which
+ * must equal it to rounding. */
+static void test_direct_ritz(void)
+{
+    st_case c, cb;
+    mat_case(&c, ST_BED_PLATE);
+    c.slab.basis_order = 6;
+    c.slab.f_max = 1e7; /* every mode of the basis */
+    c.foundation.stiffness = 100e6;
+    st_bed_baseplate_case(&c, &cb);
+    int p = c.slab.basis_order;
+    size_t q = (size_t)p + 1, n1 = st_plate_ritz_size(p), n = 2 * n1;
+    double kg = c.isolating_layer.k, kf = c.foundation.stiffness;
+    double L = c.slab.length, Ws = c.slab.slab.width, Wb = c.slab.baseplate.width;
+    double *K = calloc(n * n, sizeof *K), *M = calloc(n * n, sizeof *M);
+    double *Ks = malloc(n1 * n1 * sizeof *Ks), *Ms = malloc(n1 * n1 * sizeof *Ms);
+    double *Kb = malloc(n1 * n1 * sizeof *Kb), *Mb = malloc(n1 * n1 * sizeof *Mb);
+    double *ev = malloc(n * sizeof *ev);
+    gsl_integration_workspace *w = gsl_integration_workspace_alloc(200);
+    st_error e;
+    st_bed_modes *m = NULL;
+    int rc = !K || !M || !Ks || !Ms || !Kb || !Mb || !ev || !w ||
+             st_plate_ritz_matrices(&c, kg, Ks, Ms, NULL, &e) ||
+             st_plate_ritz_matrices(&cb, kf, Kb, Mb, NULL, &e);
+    if (!rc) {
+        for (size_t j = 0; j < n1; j++)
+            for (size_t i = 0; i < n1; i++) {
+                K[i + j * n] = Ks[i + j * n1];
+                M[i + j * n] = Ms[i + j * n1];
+                K[(n1 + i) + (n1 + j) * n] = Kb[i + j * n1];
+                M[(n1 + i) + (n1 + j) * n] = Mb[i + j * n1];
+            }
+        /* w unknowns m q + k: P_m(ξ) P_k(η); the x integral is
+         * L/(2m+1) δ_mm' (same length) */
+        for (size_t ma = 0; ma < q; ma++)
+            for (size_t ka = 0; ka < q; ka++)
+                for (size_t kb = 0; kb < q; kb++) {
+                    double x = L / (2.0 * (double)ma + 1.0);
+                    double sb = x * y_integral((int)ka, (int)kb, Ws, Wb, Ws, w);
+                    double bb = x * y_integral((int)ka, (int)kb, Wb, Wb, Ws, w);
+                    size_t ia = ma * q + ka, ib = ma * q + kb;
+                    K[ia + (n1 + ib) * n] -= kg * sb;
+                    K[(n1 + ib) + ia * n] -= kg * sb;
+                    K[(n1 + ia) + (n1 + ib) * n] += kg * bb;
+                }
+        rc = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'N', 'U', (lapack_int)n, K,
+                            (lapack_int)n, M, (lapack_int)n, ev) != 0;
+    }
+    if (!rc)
+        rc = st_bed_modes_for_case(&c, 1, &m, &e);
+    st_test_true(!rc && m && m->n_modes == n, "direct Ritz reference (%zu "
+                 "unknowns) and the coupled set (%zu modes): %s", n,
+                 m ? m->n_modes : 0, rc ? e.msg : "ok");
+    if (!rc && m && m->n_modes == n) {
+        double worst = 0.0;
+        for (int i = 0; i < 20; i++)
+            worst = fmax(worst, fabs(sqrt(m->omega2[i] / ev[i]) - 1.0));
+        st_test_le(worst, 1e-9, "plate p = 6, elastic baseplate 2.9 m on a "
+                   "2.5 m slab, 100 MPa/m, every mode kept: the 20 lowest "
+                   "coupled frequencies (%.5g-%.5g Hz) = the direct Ritz "
+                   "solve, max relative error", sqrt(ev[0]) / (2 * M_PI),
+                   sqrt(ev[19]) / (2 * M_PI));
+    }
+    st_bed_modes_free(m);
+    gsl_integration_workspace_free(w);
+    free(K);
+    free(M);
+    free(Ks);
+    free(Ms);
+    free(Kb);
+    free(Mb);
+    free(ev);
 }
 
 /* Relative difference of two receptance sets. */
@@ -492,10 +599,12 @@ static void test_input(void)
 
 int main(void)
 {
+    gsl_set_error_handler_off();
     test_two_mass(ST_BED_PLATE, ST_BASEPLATE_RIGID, 2.9);
     test_two_mass(ST_BED_PLATE, ST_BASEPLATE_ELASTIC, 2.5);
     test_two_mass(ST_BED_BEAM, ST_BASEPLATE_RIGID, 2.9);
     test_two_mass(ST_BED_BEAM, ST_BASEPLATE_ELASTIC, 2.5);
+    test_direct_ritz();
     test_euler_pairs();
     test_damping_note();
     test_stiff_limit(ST_BED_PLATE);
