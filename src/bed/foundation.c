@@ -168,18 +168,21 @@ static int free_with_quadrature(const st_case *c, const double *xy,
 
 /* Keep only the rigid-body modes (bounce, pitch, roll) of a free set and
  * their columns of the quadrature values qs (nq rows). */
-static void keep_rigid(st_bed_modes *m, double *qs, size_t nq)
+static int keep_rigid(st_bed_modes *m, double *qs, size_t nq, st_error *err)
 {
     size_t kept = 0, ng = m->n_grid, nn = m->n_nodes, n0 = m->n_modes;
     size_t *idx = malloc((n0 ? n0 : 1) * sizeof *idx);
-    if (!idx)
-        return;
+    double *mw = malloc((n0 ? n0 * n0 : 1) * sizeof *mw);
+    if (!idx || !mw) {
+        free(idx);
+        free(mw);
+        ST_ERROR(err, ST_ENOMEM, "foundation: out of memory (rigid baseplate)");
+    }
     for (size_t i = 0; i < n0; i++)
         if (!strcmp(m->label[i], "bounce") || !strcmp(m->label[i], "pitch") ||
             !strcmp(m->label[i], "roll"))
             idx[kept++] = i;
-    double *mw = malloc((kept ? kept * kept : 1) * sizeof *mw);
-    for (size_t a = 0; mw && a < kept; a++)
+    for (size_t a = 0; a < kept; a++)
         for (size_t b = 0; b < kept; b++)
             mw[a + b * kept] = m->mw[idx[a] + idx[b] * n0];
     for (size_t a = 0; a < kept; a++) {
@@ -192,11 +195,11 @@ static void keep_rigid(st_bed_modes *m, double *qs, size_t nq)
                 ng * sizeof *m->grid_shape);
         memmove(qs + a * nq, qs + i * nq, nq * sizeof *qs);
     }
-    if (mw)
-        memcpy(m->mw, mw, kept * kept * sizeof *mw);
+    memcpy(m->mw, mw, kept * kept * sizeof *mw);
     m->n_modes = kept;
     free(mw);
     free(idx);
+    return ST_OK;
 }
 
 /* out (na × nb) = Aᵀ diag(w) B for A (nq × na), B (nq × nb). */
@@ -227,9 +230,10 @@ static int make_base(const st_case *c, const double *bxy, size_t n_bpts,
     if (rc)
         return rc;
     if (c->foundation.baseplate == ST_BASEPLATE_RIGID)
-        keep_rigid(b, bq, nq);
+        rc = keep_rigid(b, bq, nq, err);
     st_section sec;
-    rc = st_section_eval(&cb.slab, &sec, err);
+    if (!rc)
+        rc = st_section_eval(&cb.slab, &sec, err);
     size_t nb = b->n_modes;
     st_bed_base *base = calloc(1, sizeof *base);
     if (!rc && base) {
