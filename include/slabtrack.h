@@ -647,6 +647,91 @@ void st_third_octave_edges(int k, double *lo, double *hi);
 double st_third_octave_nominal(int k);
 int st_third_octave_index(double f_hz);
 
+/* ------------------------------------------ response at fixed points */
+
+/* What an accelerometer on the track measures as the train passes
+ * (src/response/, docs/RESPONSE.md): the vertical response at a fixed
+ * point of the rail or the slab, from the moving formulation's contact
+ * forces of every roughness component, each the Floquet field of the
+ * moving loads at the point.  x from a slab start (m); y across the slab
+ * (m, left rail at +g/2; slab points only). */
+typedef enum { ST_AT_RAIL = 0, ST_AT_SLAB = 1 } st_at_kind;
+typedef struct {
+    int kind;    /* st_at_kind */
+    double x, y; /* m */
+} st_at;
+
+/* 0, or ST_EINVAL naming the first bad point ("point k (slab:x,y): ..."):
+ * a slab point off the slab, on the gap between slabs (x taken modulo the
+ * period L_u) or on a rigid bed; a point not finite. */
+int st_response_check(const st_case *c, const st_at *at, size_t n_at,
+                      st_error *err);
+
+/* The lattice sum behind st_response_compute, for given Hill forces:
+ * the one-sided energy spectral density (m² s/Hz, i.e. m²/Hz per passage)
+ * of the displacement at each point,
+ *     E(f) = Σ_k S_r(Ω_k) δ (|û_k(f)|² + |û_k(−f)|²),
+ *     û_k(ω) = (1/v) Σ_{n,j} F_{n,j}(Ω_k) e^{iκ_n X_j} U(x; κ_n, ω),
+ *     κ_n = (ω − Ω_k − n ω_L)/v,  |κ_n| ≤ kappa_max,
+ * U the response to the travelling load e^{−iκx} (st_wave_load_response);
+ * averaged over each output bin (the lattice is refined when the ring
+ * v/δ is shorter than 12 units, as for the Doppler correction). */
+typedef struct {
+    double speed;             /* m/s */
+    size_t n_wheels;
+    const double *wheel_x;    /* X_j at t = 0 (m) */
+    int harmonics;            /* N */
+    double delta;             /* Ω_k = (k + ½) δ (Hz) */
+    long ring;                /* f_L = ring δ */
+    size_t n_comp;            /* k < n_comp */
+    const st_complex *force;  /* n_comp × (2N+1) × n_wheels, N/m */
+    const double *sr;         /* n_comp: roughness PSD at Ω_k (m²/Hz) */
+    double kappa_max;         /* rad/m */
+    const st_at *at;
+    size_t n_at;
+    const double *slab_shape; /* slab points: supported shapes of the
+                               * track's bed, shape[k + i n_at] (mode i at
+                               * point k); NULL if every point is a rail's */
+    size_t i0, n_out;         /* output bins (i + ½) δ, i0 ≤ i < i0 + n_out */
+} st_response_lattice;
+
+/* esd[i n_at + k] for output bin i0 + i and point k. */
+int st_response_esd(const st_track *t, const st_response_lattice *in,
+                    double *esd, st_error *err);
+
+typedef struct {
+    double fmin, fmax, df; /* output band and the moving grid's step (Hz) */
+    double window_s;       /* passage window T_p (s); 0: the default,
+                            * (s_last + 2 L_u)/v, s_last the train's length
+                            * from its first to its last wheel */
+} st_response_opts;
+
+typedef struct {
+    size_t nf, n_at;
+    double *f;           /* nf bins (k + ½) δ in [fmin, fmax] */
+    double *esd;         /* nf × n_at: displacement ESD per passage, m² s/Hz */
+    double *disp, *vel, *accel; /* nf × n_at: PSD over the window = ESD/T_p
+                                 * (m²/Hz, (m/s)²/Hz, (m/s²)²/Hz) */
+    double window_s;     /* T_p */
+    double delta, fL, kappa_max;
+    int harmonics;
+    size_t n_wheels;
+} st_response;
+
+/* The fixed-point response of the case's train under its roughness (the
+ * moving formulation's forces, solver.harmonics, .doppler, .kappa_max).
+ * Points are checked (st_response_check) before anything is computed. */
+int st_response_compute(const st_case *c, const st_at *at, size_t n_at,
+                        const st_response_opts *o, st_response **out,
+                        st_error *err);
+void st_response_free(st_response *r);
+/* One-third-octave levels of point k over the bands whose edges lie in
+ * the result's band: band index b (st_third_octave_nominal(b) the label),
+ * acceleration in dB re 1e-6 m/s² (ISO 1683), velocity in dB re 1e-9 m/s,
+ * from the PSD over the window; returns the number of bands (≤ max). */
+size_t st_response_bands(const st_response *r, size_t k, int *band,
+                         double *accel_db, double *vel_db, size_t max);
+
 #include "slabtrack_end.h"
 
 /* The rest of the API (umbrella): coupled-mode eigen analysis

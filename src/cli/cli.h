@@ -114,5 +114,6 @@ int cmd_study(int argc, char **argv);
 int cmd_coupling_map(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
+int cmd_response(int argc, char **argv);
 
 #endif

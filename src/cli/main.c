@@ -44,6 +44,8 @@ static const struct {
     {"calibrate", cmd_calibrate, "fit track-bed keys to measured modes (model updating)",
      "calibrate cases/crts3_geotextile.ini --sensors cases/sensors_example.csv "
      "--modes cases/modes_example.csv --fit slab.slab_youngs_modulus,isolating_layer.k -o fitted.ini"},
+    {"response", cmd_response, "rail and slab response at fixed points as the train passes",
+     "response cases/crts3_damping.ini --at rail:3.115 --at slab:3.115,0 -o resp.csv --bands-out b.csv"},
     {"compare", cmd_compare, "a time-domain record beside the frequency-domain prediction",
      "compare cases/crts3_geotextile.ini --time-domain record.csv -o cmp.csv"},
 };
