@@ -28,7 +28,11 @@
 #include "st_impl.h"
 #include "../receptance/bed_point_map.h"
 
-#define RING_MIN 12 /* units, as DOPPLER_RING_MIN */
+/* The ring's least length: 12 units and 78 m, as the Doppler correction's
+ * (doppler.c: the slowest wave of the reference track decays by ≥ 55 dB
+ * over 12 units; the waves decay per metre, so short units need more). */
+#define RING_MIN 12
+#define RING_MIN_M 78.0
 
 typedef struct {
     st_rec_ws *ws;
@@ -164,8 +168,9 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
     if (n_rail < in->n_at && (!st_track_bed(t) || !in->slab_shape))
         ST_ERROR(err, ST_EINVAL, "fixed-point response: a slab point needs "
                  "a track bed and its shapes there");
+    double L = st_case_period(c);
     long r = 1;
-    while (r * in->ring < RING_MIN)
+    while (r * in->ring < RING_MIN || (double)(r * in->ring) * L < RING_MIN_M)
         r += 2; /* odd: the (k + ½) grid stays on the finer one */
     long off = (r - 1) / 2, M = in->ring * r;
     double dd = in->delta / (double)r, dk = 2.0 * M_PI * dd / in->speed;

@@ -1,0 +1,384 @@
+/* tests/test_response.c — the fixed-point response (src/response/):
+ *  - a single wheel of constant force on the smeared track (fasteners at
+ *    d/20, the continuous-support limit of tests/test_moving.c) against the
+ *    closed form of a moving harmonic load on a Timoshenko beam on an
+ *    elastic foundation: û(x, ω) = (1/v) G(κ, ω) e^{−iκx}, κ = (ω − Ω)/v,
+ *    so under a flat roughness the ESD is (1/v) ∫ dκ/2π |G(κ, ω)|²,
+ *    by GSL quadrature;
+ *  - v → 0: ESD·v equals the stationary response integrated over the
+ *    wheel's position, S_r ∫ dξ |α(x, ξ) F(ξ)|², F(ξ) the stationary
+ *    contact force with the wheel at ξ, α the stationary receptance
+ *    between the contact and the fixed point (rail and slab points);
+ *  - bad points refused before computing, with a message. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <gsl/gsl_integration.h>
+
+#include "slabtrack.h"
+#include "st_test.h"
+#include "../src/receptance/bed_point_map.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* ---- the smeared track against the closed form ---- */
+
+typedef struct {
+    double EI, kga, ra, ri, eta, kf, cf, w;
+    double complex f2; /* a second wheel's force, sep behind the first */
+    double sep, v, w_ref;
+} beam;
+
+/* G(κ, ω) = N/Δ of the Timoshenko beam on the continuous pads (signed ω:
+ * hysteretic damping follows its sign). */
+static double complex symbol(const beam *b, double k, double w)
+{
+    double sg = w >= 0 ? 1.0 : -1.0;
+    double complex EI = b->EI * (1 + I * b->eta * sg);
+    double complex kga = b->kga * (1 + I * b->eta * sg);
+    double complex kf = b->kf + I * w * b->cf;
+    double complex Nn = EI * k * k + kga - b->ri * w * w;
+    double complex D = (kga * k * k + kf - b->ra * w * w) * Nn - kga * kga * k * k;
+    return Nn / D;
+}
+
+static double g2(double k, void *p)
+{
+    const beam *b = p;
+    /* the second force grows with its frequency Ω = f − vκ/2π, so that the
+     * integrand is not even in κ (the phase's sign shows) */
+    double om = b->w - b->v * k;
+    double complex z = symbol(b, k, b->w) *
+                       (1.0 + b->f2 * om / b->w_ref * cexp(-I * k * b->sep));
+    return creal(z * conj(z));
+}
+
+static void test_closed_form(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_RIGID;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    double d = c.fastener.spacing / 20;
+    c.fastener.spacing = d;
+    c.fastener.stiffness /= 20;
+    c.fastener.damping /= 20;
+    c.slab.first_fastener = 0.5 * d;
+    c.slab.length = 9 * d;
+    c.slab.gap = 0.0;
+    c.vehicle.speed = 300 / 3.6;
+    c.solver.fmax = 2000.0;
+    st_track *t;
+    st_error e;
+    if (st_track_alloc(&c, &t, &e) != ST_OK) {
+        st_test_true(0, "smeared track: %s", e.msg);
+        return;
+    }
+    beam b;
+    double A = c.rail.mass / c.rail.density;
+    b.EI = c.rail.youngs_modulus * c.rail.second_moment;
+    b.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
+            (2 * (1 + c.rail.poisson_ratio)) * A;
+    b.ra = c.rail.mass;
+    b.ri = c.rail.density * c.rail.second_moment;
+    b.eta = c.rail.loss_factor;
+    b.kf = c.fastener.stiffness / d;
+    b.cf = c.fastener.damping / d;
+    double v = c.vehicle.speed, L = st_case_period(&c), fL = v / L;
+    long ring = (long)floor(fL / 2.0 + 0.5);
+    double delta = fL / (double)ring, kmax = ST_DOPPLER_KAPPA_MAX;
+    /* components Ω_k up to the highest output + v κ_max/2π, unit force,
+     * flat roughness */
+    size_t nk = (size_t)((1200.0 + v * kmax / (2 * M_PI)) / delta) + 2;
+    double complex *F = malloc(2 * nk * sizeof *F);
+    double *sr = malloc(nk * sizeof *sr);
+    gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
+    /* one wheel, then two: the second 2.5 m behind with force 0.5i Ω/500 Hz */
+    for (size_t nw = 1; nw <= 2; nw++) {
+        for (size_t k = 0; k < nk; k++) {
+            F[k * nw] = 1.0, sr[k] = 1.0;
+            if (nw == 2)
+                F[k * nw + 1] = 0.5 * I * (k + 0.5) * delta / 500.0;
+        }
+        b.f2 = nw == 2 ? 0.5 * I : 0.0;
+        b.sep = 2.5;
+        b.v = v;
+        b.w_ref = 2 * M_PI * 500.0;
+        double x0[2] = {0.3 * d, 0.3 * d - b.sep};
+        st_at at[2] = {{ST_AT_RAIL, 0.5 * d, 0}, {ST_AT_RAIL, 7.3, 0}};
+        static const double fo[4] = {200, 400, 800, 1200};
+        double worst = 0, fw = 0;
+        for (int q = 0; q < 4; q++) {
+            size_t i = (size_t)floor(fo[q] / delta);
+            st_response_lattice in = {
+                .speed = v, .n_wheels = nw, .wheel_x = x0, .harmonics = 0,
+                .delta = delta, .ring = ring, .n_comp = nk, .force = F,
+                .sr = sr, .kappa_max = kmax, .at = at, .n_at = 2, .i0 = i,
+                .n_out = 1};
+            double esd[2];
+            if (st_response_esd(t, &in, esd, &e) != ST_OK) {
+                st_test_true(0, "response lattice: %s", e.msg);
+                break;
+            }
+            /* (1/v) ∫ dκ/2π |G|² |Σ_j F_j e^{iκX_j}|² over |κ| ≤ κ_max:
+             * every κ there has its Ω = f − vκ/2π > 0 in the components */
+            b.w = 2 * M_PI * (i + 0.5) * delta;
+            gsl_function G = {g2, &b};
+            double res, err;
+            gsl_integration_qag(&G, -kmax, kmax, 0, 1e-10, w->limit,
+                                GSL_INTEG_GAUSS31, w, &res, &err);
+            double ref = res / (2 * M_PI * v);
+            for (int p = 0; p < 2; p++) {
+                double er = fabs(esd[p] - ref) / ref;
+                st_test_note("smeared track, %zu wheel(s), %.1f Hz, rail at x "
+                             "= %g m: ESD %.6e, closed form %.6e m^2 s/Hz, "
+                             "rel. error %.2e", nw, (i + 0.5) * delta, at[p].x,
+                             esd[p], ref, er);
+                if (er > worst)
+                    worst = er, fw = (i + 0.5) * delta;
+            }
+        }
+        st_test_le(worst, 1e-3, "%zu wheel(s) on the smeared track, 300 km/h: "
+                   "fixed-point ESD vs (1/v) int dk/2pi |G(k, w) sum_j F_j "
+                   "e^{ikX_j}|^2 of the Timoshenko beam on the pads, "
+                   "200-1200 Hz (worst at %.0f Hz)", nw, fw);
+    }
+    gsl_integration_workspace_free(w);
+    free(F), free(sr);
+    st_track_free(t);
+}
+
+/* ---- v → 0: the stationary response over the wheel's positions ----
+ *
+ * One wheel on the beam bed at v: ESD·v against
+ *     S_r ∫ dξ |α(x, ξ; f) F(ξ; f)|²,
+ * F(ξ) the stationary contact force with the wheel at ξ (a track per
+ * position over one period, as tests/test_moving.c), α the stationary
+ * receptance from the contact to the rail point (st_receptance_eval); a
+ * slab point reads the rail deflections at its unit's fasteners through
+ * the same bed map as the library (st_track_bed_point_map), so for it
+ * the check covers the Floquet sum, not the map. */
+#define VQ 54    /* positions per period */
+#define VUNITS 6 /* ξ within ± this many units of the point */
+
+static void stationary_reference(const st_case *c, const st_track *t,
+                                 const double *shape, double f,
+                                 const st_at *at, double *ref)
+{
+    double L = st_case_period(c);
+    double complex Fq[VQ];
+    st_error e;
+    for (int q = 0; q < VQ; q++) {
+        st_case cq = *c;
+        cq.vehicle.wheel_x = L * q / VQ;
+        st_track *tq;
+        if (st_track_alloc(&cq, &tq, &e) != ST_OK) {
+            st_test_true(0, "track: %s", e.msg);
+            return;
+        }
+        st_force_ws *ws = st_force_ws_alloc(tq, &e);
+        if (!ws || st_force_stationary(tq, ws, f, &Fq[q], NULL, &e) != ST_OK)
+            st_test_true(0, "stationary force: %s", e.msg);
+        st_force_ws_free(ws);
+        st_track_free(tq);
+    }
+    int nf = c->slab.fasteners;
+    size_t nx = (size_t)(2 * VUNITS * VQ);
+    st_point *fp = malloc(nx * sizeof *fp);
+    st_point resp[1 + 64];
+    double complex *a = malloc(nx * (1 + (size_t)nf) * sizeof *a);
+    st_rec_ws *ws = st_rec_ws_alloc(t, nx);
+    double complex G[128];
+    int ng = 0;
+    resp[0] = (st_point){at[0].x, ST_RAIL_LEFT};
+    for (int j = 0; j < nf; j++)
+        resp[1 + j] = (st_point){st_case_fastener_x(c, j), ST_RAIL_LEFT};
+    for (size_t m = 0; m < nx; m++)
+        fp[m] = (st_point){L * ((double)m / VQ - VUNITS), ST_RAIL_LEFT};
+    if (st_receptance_eval(t, f, ST_LOAD_SYMMETRIC, fp, nx, resp, 1 + (size_t)nf,
+                           ws, a, &e) != ST_OK ||
+        st_track_bed_point_map(t, f, ws, shape + 1, 2, 1, G, &ng, &e) != ST_OK)
+        st_test_true(0, "stationary receptance: %s", e.msg);
+    ref[0] = ref[1] = 0.0;
+    for (size_t m = 0; m < nx; m++) {
+        double complex F = Fq[m % VQ], ur = a[0 + m * (1 + nf)] * F, us = 0.0;
+        for (int j = 0; j < ng; j++)
+            us += G[j] * a[1 + j + m * (1 + nf)] * F;
+        ref[0] += creal(ur * conj(ur)) * L / VQ;
+        ref[1] += creal(us * conj(us)) * L / VQ;
+    }
+    st_rec_ws_free(ws);
+    free(fp), free(a);
+}
+
+static void test_low_speed(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_BEAM;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    c.vehicle.speed = 1.0;
+    c.solver.fmax = 400.0;
+    double L = st_case_period(&c), fL = c.vehicle.speed / L;
+    st_at at[2] = {{ST_AT_RAIL, 3.115, 0}, {ST_AT_SLAB, 2.0, 0.3}};
+    double xy[2] = {at[1].x, at[1].y};
+    st_bed_modes *bed = NULL;
+    st_track *t = NULL;
+    st_error e;
+    if (st_bed_modes_at(&c, 1, xy, 1, &bed, &e) != ST_OK ||
+        st_track_alloc_with_bed(&c, bed, &t, &e) != ST_OK) {
+        st_test_true(0, "beam bed: %s", e.msg);
+        st_bed_modes_free(bed);
+        return;
+    }
+    size_t nm = bed->n_modes;
+    double *shape = calloc(2 * nm, sizeof *shape);
+    for (size_t i = 0; i < nm; i++)
+        shape[1 + 2 * i] = bed->grid_shape[bed->n_grid - 1 + i * bed->n_grid];
+    static const double fo[2] = {40.0, 150.0};
+    int N = 12;
+    st_moving_opts o = {.harmonics = N, .quasi_static = 1};
+    st_moving *m = NULL;
+    if (st_moving_solve(t, &o, fo[1] + 3.0, fL, &m, &e) != ST_OK) {
+        st_test_true(0, "moving at 1 m/s: %s", e.msg);
+        goto done;
+    }
+    size_t nk = st_moving_n_freq(m), S = (size_t)(2 * N + 1);
+    double complex *F = malloc(nk * S * sizeof *F);
+    double *sr = malloc(nk * sizeof *sr);
+    for (size_t k = 0; k < nk; k++) {
+        sr[k] = 1.0;
+        for (int n = -N; n <= N; n++)
+            F[k * S + (size_t)(n + N)] = st_moving_force(m, k, n, 0);
+    }
+    double delta = st_moving_df(m), x0 = c.vehicle.wheel_x;
+    for (int q = 0; q < 2; q++) {
+        size_t i = (size_t)floor(fo[q] / delta);
+        st_response_lattice in = {
+            .speed = c.vehicle.speed, .n_wheels = 1, .wheel_x = &x0,
+            .harmonics = N, .delta = delta,
+            .ring = (long)floor(st_moving_passing_hz(m) / delta + 0.5),
+            .n_comp = nk, .force = F, .sr = sr,
+            .kappa_max = ST_DOPPLER_KAPPA_MAX, .at = at, .n_at = 2,
+            .slab_shape = shape, .i0 = i, .n_out = 1};
+        double esd[2], ref[2] = {0, 0};
+        if (st_response_esd(t, &in, esd, &e) != ST_OK) {
+            st_test_true(0, "response lattice: %s", e.msg);
+            break;
+        }
+        double f = (i + 0.5) * delta;
+        stationary_reference(&c, t, shape, f, at, ref);
+        for (int p = 0; p < 2; p++)
+            st_test_rel(esd[p] * c.vehicle.speed, ref[p], 2e-3,
+                        "v = 1 m/s, %.2f Hz, %s point: ESD*v vs the stationary "
+                        "response integrated over the wheel's position "
+                        "(m^2 s/Hz * m/s)", f, p ? "slab" : "rail");
+    }
+    free(F), free(sr);
+done:
+    st_moving_free(m);
+    free(shape);
+    st_bed_modes_free(bed);
+    st_track_free(t);
+}
+
+/* ---- bad points: refused before anything is computed ---- */
+
+static void expect_refused(const st_case *c, st_at p, const char *what,
+                           const char *needle)
+{
+    st_response_opts o = {.fmin = 20, .fmax = 200, .df = 1};
+    st_response *r = (st_response *)&o; /* must come back NULL */
+    st_error e;
+    int rc = st_response_compute(c, &p, 1, &o, &r, &e);
+    st_test_true(rc == ST_EINVAL && r == NULL && strstr(e.msg, needle),
+                 "%s refused (EINVAL, no result): \"%s\"", what,
+                 rc ? e.msg : "(accepted)");
+}
+
+static void test_bad_points(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    double L = c.slab.length, W = c.slab.slab.width;
+    expect_refused(&c, (st_at){ST_AT_SLAB, 2.0, 0.5 * W + 0.01},
+                   "slab point off the slab (y beyond the edge)", "outside the slab");
+    expect_refused(&c, (st_at){ST_AT_SLAB, L + 0.5 * c.slab.gap, 0.0},
+                   "slab point on the gap between slabs", "gap between slabs");
+    expect_refused(&c, (st_at){ST_AT_SLAB, 2.0 * L + c.slab.gap + 0.5 * c.slab.gap, 0.0},
+                   "slab point on the next gap (x modulo L_u)", "gap between slabs");
+    expect_refused(&c, (st_at){ST_AT_RAIL, NAN, 0.0}, "rail point not finite",
+                   "not finite");
+    st_case cr = c;
+    cr.slab.model = ST_BED_RIGID;
+    expect_refused(&cr, (st_at){ST_AT_SLAB, 2.0, 0.0}, "slab point on a rigid bed",
+                   "rigid");
+    st_error e;
+    st_at ok[2] = {{ST_AT_RAIL, -17.3, 0}, {ST_AT_SLAB, L + c.slab.gap + 1.0, 0.2}};
+    st_test_true(st_response_check(&c, ok, 2, &e) == ST_OK,
+                 "a rail point anywhere and a slab point on the next slab are "
+                 "accepted");
+}
+
+/* ---- the command line: bad points stop before computing, no output ---- */
+
+static void cli_refuses(const char *exe, const char *dir, const char *at,
+                        const char *needle)
+{
+    char cmd[2048], out[512], err[512], msg[1024] = "";
+    snprintf(out, sizeof out, "%s/out.csv", dir);
+    snprintf(err, sizeof err, "%s/err.txt", dir);
+    snprintf(cmd, sizeof cmd, "'%s' response cases/crts3_damping.ini --at "
+             "rail:1 --at '%s' -o '%s' --bands-out '%s/b.csv' 2> '%s'", exe,
+             at, out, dir, err);
+    int rc = system(cmd);
+    FILE *f = fopen(err, "r");
+    size_t n = f ? fread(msg, 1, sizeof msg - 1, f) : 0;
+    msg[n] = '\0';
+    if (f)
+        fclose(f);
+    char *nl = strchr(msg, '\n');
+    if (nl)
+        *nl = '\0';
+    int wrote = access(out, F_OK) == 0;
+    st_test_true(rc != 0 && strstr(msg, needle) && !wrote,
+                 "slabtrack response --at %s: non-zero exit, no output file, "
+                 "\"%s\"", at, msg);
+    remove(out);
+}
+
+static void test_cli(void)
+{
+    const char *build = getenv("ST_TEST_BUILD");
+    char exe[512], dir[] = "/tmp/st_test_response_XXXXXX";
+    snprintf(exe, sizeof exe, "%s/slabtrack", build && *build ? build : "build");
+    if (access(exe, X_OK) != 0 || !mkdtemp(dir)) {
+        st_test_true(0, "CLI binary %s and a temporary folder", exe);
+        return;
+    }
+    cli_refuses(exe, dir, "baseplate:1.0", "needs a [foundation]");
+    cli_refuses(exe, dir, "slab:5.64,0", "gap between slabs");
+    cli_refuses(exe, dir, "slab:2,3", "outside the slab");
+    cli_refuses(exe, dir, "slab:2", "slab:X,Y needs two numbers");
+    cli_refuses(exe, dir, "track:2", "must be rail:X, slab:X,Y");
+    char b[600];
+    snprintf(b, sizeof b, "%s/b.csv", dir);
+    remove(b);
+    snprintf(b, sizeof b, "%s/err.txt", dir);
+    remove(b);
+    rmdir(dir);
+}
+
+int main(void)
+{
+    test_closed_form();
+    test_low_speed();
+    test_bad_points();
+    test_cli();
+    return st_test_summary();
+}
