@@ -374,10 +374,112 @@ static void test_cli(void)
     rmdir(dir);
 }
 
+/* ---- energy: the layer's dissipation from the slab field = `power` ----
+ *
+ * With no modal damping (ζ = 0) the power flowing into the track bed is
+ * what the isolating layer dissipates, ω η_g k_g w² per area; one passage
+ * over a unit dissipates ∫_unit dA ω η_g k_g E_w(f) df (E_w the slab
+ * point's ESD), and v/L_u units pass per second, so per rail side
+ *     P_bed(f) = (v / 2L_u) ω η_g k_g ∫_unit E_w(x, y, f) dA,
+ * integrated here by Gauss–Legendre over the slab, against the moving
+ * track-bed power of `power` (st_moving_bed_psd: the fastener forces'
+ * work, from the rail deflections, another path). */
+static void test_energy(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    c.slab.damping_ratio = 0.0;
+    c.slab.f_max = 400.0;
+    c.solver.fmax = 900.0;
+    double L = c.slab.length, W = c.slab.slab.width, Lu = st_case_period(&c);
+    enum { NX = 16, NY = 6 };
+    gsl_integration_glfixed_table *gx = gsl_integration_glfixed_table_alloc(NX);
+    gsl_integration_glfixed_table *gy = gsl_integration_glfixed_table_alloc(NY);
+    double xy[2 * NX * NY], wq[NX * NY];
+    st_at at[NX * NY];
+    for (int i = 0; i < NX; i++)
+        for (int j = 0; j < NY; j++) {
+            double x, y, wx, wy;
+            gsl_integration_glfixed_point(0, L, (size_t)i, &x, &wx, gx);
+            gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)j, &y, &wy, gy);
+            int k = i * NY + j;
+            xy[2 * k] = x, xy[2 * k + 1] = y, wq[k] = wx * wy;
+            at[k] = (st_at){ST_AT_SLAB, x, y};
+        }
+    gsl_integration_glfixed_table_free(gx);
+    gsl_integration_glfixed_table_free(gy);
+    st_bed_modes *bed = NULL;
+    st_track *t = NULL;
+    st_moving *m = NULL;
+    st_error e;
+    size_t np = NX * NY;
+    if (st_bed_modes_at(&c, 1, xy, np, &bed, &e) != ST_OK ||
+        st_track_alloc_with_bed(&c, bed, &t, &e) != ST_OK) {
+        st_test_true(0, "plate bed: %s", e.msg);
+        goto done;
+    }
+    int N = 3;
+    st_moving_opts o = {.harmonics = N};
+    if (st_moving_solve(t, &o, 80.0, 2.0, &m, &e) != ST_OK) {
+        st_test_true(0, "moving: %s", e.msg);
+        goto done;
+    }
+    size_t nk = st_moving_n_freq(m), S = (size_t)(2 * N + 1), nm = bed->n_modes;
+    double *shape = malloc(np * nm * sizeof *shape);
+    double complex *F = malloc(nk * S * sizeof *F);
+    double *sr = malloc(nk * sizeof *sr), *pb = malloc(nk * sizeof *pb);
+    double *esd = malloc(nk * np * sizeof *esd);
+    for (size_t i = 0; i < nm; i++)
+        for (size_t k = 0; k < np; k++)
+            shape[k + i * np] = bed->grid_shape[bed->n_grid - np + k + i * bed->n_grid];
+    for (size_t k = 0; k < nk; k++) {
+        sr[k] = 1.0;
+        for (int n = -N; n <= N; n++)
+            F[k * S + (size_t)(n + N)] = st_moving_force(m, k, n, 0);
+    }
+    double delta = st_moving_df(m), x0 = c.vehicle.wheel_x, v = c.vehicle.speed;
+    st_response_lattice in = {
+        .speed = v, .n_wheels = 1, .wheel_x = &x0, .harmonics = N,
+        .delta = delta, .ring = (long)floor(st_moving_passing_hz(m) / delta + 0.5),
+        .n_comp = nk, .force = F, .sr = sr, .kappa_max = ST_DOPPLER_KAPPA_MAX,
+        .at = at, .n_at = np, .slab_shape = shape, .i0 = 0, .n_out = nk};
+    if (st_response_esd(t, &in, esd, &e) != ST_OK ||
+        st_moving_bed_psd(t, m, sr, 0.0, pb, &e) != ST_OK) {
+        st_test_true(0, "response / bed power: %s", e.msg);
+    } else {
+        double worst = 0, fw = 0, tot[2] = {0, 0};
+        for (size_t k = 0; k < nk; k++) {
+            double f = st_moving_freq(m, k), om = 2 * M_PI * f, sum = 0;
+            if (f < 10.0)
+                continue;
+            for (size_t q = 0; q < np; q++)
+                sum += wq[q] * esd[k * np + q];
+            double p = v / (2 * Lu) * om * c.isolating_layer.loss_factor *
+                       c.isolating_layer.k * sum;
+            double er = fabs(p - pb[k]) / pb[k];
+            tot[0] += p, tot[1] += pb[k];
+            if (er > worst)
+                worst = er, fw = f;
+        }
+        st_test_rel(tot[0], tot[1], 1e-2, "plate bed, 300 km/h, 10-80 Hz: the "
+                    "layer's dissipation from the slab field (%dx%d Gauss "
+                    "points) vs the moving track-bed power of `power` (W per "
+                    "unit roughness PSD, band total)", NX, NY);
+        st_test_le(worst, 1e-2, "... and in every bin (worst at %.1f Hz)", fw);
+    }
+    free(shape), free(F), free(sr), free(pb), free(esd);
+done:
+    st_moving_free(m);
+    st_bed_modes_free(bed);
+    st_track_free(t);
+}
+
 int main(void)
 {
     test_closed_form();
     test_low_speed();
+    test_energy();
     test_bad_points();
     test_cli();
     return st_test_summary();
