@@ -475,11 +475,69 @@ done:
     st_track_free(t);
 }
 
+/* ---- the command's result: PSD = ESD/T_p, its derivatives, bands ---- */
+static void test_compute(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_BEAM;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    c.solver.harmonics = 3;
+    st_at at[2] = {{ST_AT_RAIL, 3.115, 0}, {ST_AT_SLAB, 2.0, 0.0}};
+    st_response_opts o = {.fmin = 20, .fmax = 60, .df = 1};
+    st_response *r = NULL;
+    st_error e;
+    if (st_response_compute(&c, at, 2, &o, &r, &e) != ST_OK) {
+        st_test_true(0, "response: %s", e.msg);
+        return;
+    }
+    double Tp = 2 * st_case_period(&c) / c.vehicle.speed, worst = 0;
+    st_test_rel(r->window_s, Tp, 1e-12, "default passage window of one wheel: "
+                "(0 + 2 L_u)/v (s)");
+    for (size_t i = 0; i < r->nf; i++)
+        for (size_t k = 0; k < 2; k++) {
+            size_t z = i * 2 + k;
+            double w2 = pow(2 * M_PI * r->f[i], 2);
+            worst = fmax(worst, fabs(r->disp[z] * Tp - r->esd[z]) / r->esd[z]);
+            worst = fmax(worst, fabs(r->vel[z] - w2 * r->disp[z]) / r->vel[z]);
+            worst = fmax(worst, fabs(r->accel[z] - w2 * w2 * r->disp[z]) / r->accel[z]);
+        }
+    st_test_le(worst, 1e-12, "PSD = ESD/T_p, velocity w^2, acceleration w^4 "
+               "times the displacement PSD (%zu bins, 2 points)", r->nf);
+    int band[16];
+    double adb[16], vdb[16];
+    size_t nb = st_response_bands(r, 0, band, adb, vdb, 16);
+    /* 25, 31.5, 40 and 50 Hz lie inside 20-60 Hz (the 20 Hz band's lower
+     * edge, 17.8 Hz, does not) */
+    st_test_true(nb == 4 && st_third_octave_nominal(band[0]) == 25.0,
+                 "bands inside 20-60 Hz: %zu, first %g Hz", nb,
+                 nb ? st_third_octave_nominal(band[0]) : 0.0);
+    if (nb == 4) {
+        /* the 40 Hz band by hand: edges 35.5..44.7 Hz, trapezoidal */
+        double lo, hi, sa = 0;
+        st_third_octave_edges(band[2], &lo, &hi);
+        for (size_t i = 0; i + 1 < r->nf; i++) {
+            double a = fmax(r->f[i], lo), b = fmin(r->f[i + 1], hi);
+            if (b <= a)
+                continue;
+            double h = r->f[i + 1] - r->f[i];
+            double ya = r->accel[i * 2] + (r->accel[(i + 1) * 2] - r->accel[i * 2]) * (a - r->f[i]) / h;
+            double yb = r->accel[i * 2] + (r->accel[(i + 1) * 2] - r->accel[i * 2]) * (b - r->f[i]) / h;
+            sa += 0.5 * (ya + yb) * (b - a);
+        }
+        st_test_abs(adb[2], 10 * log10(sa / 1e-12), 1e-9, "40 Hz band "
+                    "acceleration level dB re 1e-6 m/s^2 vs the band "
+                    "integral by hand");
+    }
+    st_response_free(r);
+}
+
 int main(void)
 {
     test_closed_form();
     test_low_speed();
     test_energy();
+    test_compute();
     test_bad_points();
     test_cli();
     return st_test_summary();
