@@ -675,7 +675,7 @@ int st_response_check(const st_case *c, const st_at *at, size_t n_at,
  *     κ_n = (ω − Ω_k − n ω_L)/v,  |κ_n| ≤ kappa_max,
  * U the response to the travelling load e^{−iκx} (st_wave_load_response);
  * averaged over each output bin (the lattice is refined when the ring
- * v/δ is shorter than 12 units, as for the Doppler correction). */
+ * v/δ is shorter than 12 units or 78 m, as for the Doppler correction). */
 typedef struct {
     double speed;             /* m/s */
     size_t n_wheels;
@@ -693,6 +693,11 @@ typedef struct {
                                * track's bed, shape[k + i n_at] (mode i at
                                * point k); NULL if every point is a rail's */
     size_t i0, n_out;         /* output bins (i + ½) δ, i0 ≤ i < i0 + n_out */
+    const st_complex *par;    /* NULL, or the parametric excitation
+                               * (2N+1) × n_wheels of st_moving_parametric
+                               * (P_0 at n = 0: the moving static loads),
+                               * added as the deterministic transient's
+                               * ESD 2|û_par(f)|² */
 } st_response_lattice;
 
 /* esd[i n_at + k] for output bin i0 + i and point k. */
@@ -704,6 +709,9 @@ typedef struct {
     double window_s;       /* passage window T_p (s); 0: the default,
                             * (s_last + 2 L_u)/v, s_last the train's length
                             * from its first to its last wheel */
+    int roughness_only;    /* 1: without the parametric excitation (the
+                            * moving static loads and their slab- and
+                            * fastener-passing harmonics) */
 } st_response_opts;
 
 typedef struct {
@@ -715,11 +723,15 @@ typedef struct {
     double window_s;     /* T_p */
     double delta, fL, kappa_max;
     int harmonics;
+    int parametric;      /* 1 if the parametric excitation is included */
     size_t n_wheels;
 } st_response;
 
-/* The fixed-point response of the case's train under its roughness (the
- * moving formulation's forces, solver.harmonics, .doppler, .kappa_max).
+/* The fixed-point response of the case's train under its roughness and,
+ * unless roughness_only, the parametric excitation (st_moving_parametric:
+ * the static loads passing, with their harmonics), uncorrelated, so their
+ * ESDs add; the moving formulation's solver.harmonics, .doppler,
+ * .kappa_max.
  * Points are checked (st_response_check) before anything is computed. */
 int st_response_compute(const st_case *c, const st_at *at, size_t n_at,
                         const st_response_opts *o, st_response **out,

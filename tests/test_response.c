@@ -153,6 +153,88 @@ static void test_closed_form(void)
     st_track_free(t);
 }
 
+/* The parametric excitation's field: deterministic forces P_n e^{inω_L t}
+ * of one wheel (P_0 the static load) on a smeared track of 90 fine
+ * fasteners a unit (f_L = v/L_u = 28.5 Hz, so the lines' wavenumbers
+ * κ_n = (ω − nω_L)/v fall within κ_max), against the closed form
+ *     E = 2 |(1/v) Σ_n P_n e^{iκ_n X} G(κ_n, ω)|²,  |κ_n| ≤ κ_max. */
+static void test_parametric_closed_form(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_RIGID;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    double d = c.fastener.spacing / 20;
+    c.fastener.spacing = d;
+    c.fastener.stiffness /= 20;
+    c.fastener.damping /= 20;
+    c.slab.first_fastener = 0.5 * d;
+    c.slab.fasteners = 90;
+    c.slab.length = 90 * d;
+    c.slab.gap = 0.0;
+    c.vehicle.speed = 300 / 3.6;
+    c.solver.fmax = 2000.0;
+    st_track *t;
+    st_error e;
+    if (st_track_alloc(&c, &t, &e) != ST_OK) {
+        st_test_true(0, "smeared track: %s", e.msg);
+        return;
+    }
+    beam b;
+    double A = c.rail.mass / c.rail.density;
+    b.EI = c.rail.youngs_modulus * c.rail.second_moment;
+    b.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
+            (2 * (1 + c.rail.poisson_ratio)) * A;
+    b.ra = c.rail.mass;
+    b.ri = c.rail.density * c.rail.second_moment;
+    b.eta = c.rail.loss_factor;
+    b.kf = c.fastener.stiffness / d;
+    b.cf = c.fastener.damping / d;
+    double v = c.vehicle.speed, fL = v / st_case_period(&c);
+    long ring = (long)floor(fL / 1.0 + 0.5);
+    double delta = fL / (double)ring, kmax = ST_DOPPLER_KAPPA_MAX;
+    enum { NP = 2 };
+    double complex P[2 * NP + 1] = {0, 0, 1e5, 3e4 + 2e4 * I, 1e4 * I};
+    P[0] = conj(P[4]), P[1] = conj(P[3]);
+    size_t nk = 4;
+    double complex F[4 * (2 * NP + 1)] = {0};
+    double sr[4] = {0, 0, 0, 0}, x0 = 0.3 * d;
+    st_at at[1] = {{ST_AT_RAIL, 1.3, 0}};
+    static const double fo[4] = {20, 47, 100, 150};
+    double worst = 0, fw = 0;
+    for (int q = 0; q < 4; q++) {
+        size_t i = (size_t)floor(fo[q] / delta);
+        st_response_lattice in = {
+            .speed = v, .n_wheels = 1, .wheel_x = &x0, .harmonics = NP,
+            .delta = delta, .ring = ring, .n_comp = nk, .force = F, .sr = sr,
+            .kappa_max = kmax, .at = at, .n_at = 1, .i0 = i, .n_out = 1,
+            .par = P};
+        double esd;
+        if (st_response_esd(t, &in, &esd, &e) != ST_OK) {
+            st_test_true(0, "response lattice: %s", e.msg);
+            break;
+        }
+        double f = (i + 0.5) * delta, w = 2 * M_PI * f;
+        double complex u = 0;
+        for (int n = -NP; n <= NP; n++) {
+            double k = (w - 2 * M_PI * n * fL) / v;
+            if (fabs(k) <= kmax)
+                u += P[n + NP] * cexp(I * k * x0) * symbol(&b, k, w) *
+                     cexp(-I * k * at[0].x) / v;
+        }
+        double ref = 2 * creal(u * conj(u)), er = fabs(esd - ref) / ref;
+        st_test_note("parametric, smeared track, %.2f Hz: ESD %.6e, closed "
+                     "form %.6e m^2 s/Hz, rel. error %.2e", f, esd, ref, er);
+        if (er > worst)
+            worst = er, fw = f;
+    }
+    st_test_le(worst, 1e-3, "parametric forces of one wheel (static load and "
+               "two harmonics) on the smeared track: fixed-point ESD vs "
+               "2|(1/v) sum_n P_n e^{ik_nX} G(k_n, w)|^2, 20-150 Hz (worst at "
+               "%.1f Hz)", fw);
+    st_track_free(t);
+}
+
 /* ---- v → 0: the stationary response over the wheel's positions ----
  *
  * One wheel on the beam bed at v: ESD·v against
@@ -535,6 +617,7 @@ static void test_compute(void)
 int main(void)
 {
     test_closed_form();
+    test_parametric_closed_form();
     test_low_speed();
     test_energy();
     test_compute();

@@ -10,13 +10,16 @@
 
 static const char usage[] =
     "usage: slabtrack response CASE --at rail:X | slab:X,Y [--at ...]...\n"
-    "         [--window T] [--bands-out FILE.csv] [--set section.key=value]...\n"
+    "         [--window T] [--bands-out FILE.csv] [--roughness-only]\n"
+    "         [--set section.key=value]...\n"
     "         [--fmin F] [--fmax F] [--df F] [-o FILE.csv|-]\n"
     "The vertical response at fixed points of the track as the whole train\n"
     "passes at vehicle.speed under the case's roughness, from the moving\n"
     "formulation (solver.harmonics, solver.doppler, solver.kappa_max): the\n"
     "Floquet field of every wheel's force of every roughness component and\n"
-    "sideband at the point.  rail:X is the rail at X m from a slab start;\n"
+    "sideband at the point, and of the parametric excitation (the static\n"
+    "loads passing, with their slab- and fastener-passing harmonics; not\n"
+    "with --roughness-only).  rail:X is the rail at X m from a slab start;\n"
     "slab:X,Y the slab surface at X m from its start, Y m across (left rail\n"
     "at +g/2), from the track-bed modes there (baseplate:X needs a\n"
     "[foundation], not yet available).\n"
@@ -115,6 +118,18 @@ static void header(FILE *fp, const cli_args *a, const st_case *c,
                 "%g rad/m, bins of %.6g Hz\n",
             r->harmonics, r->fL, r->n_wheels, c->vehicle.speed, r->kappa_max,
             r->delta);
+    fprintf(fp, "# excitation: roughness (%s)%s\n", c->roughness.type,
+            r->parametric ? " + the parametric excitation (the static loads "
+                            "passing and their harmonics at n f_L), "
+                            "uncorrelated: their ESDs add"
+                          : " only (--roughness-only)");
+    /* docs/MOVING.md: the 2v/d and higher fastener lines are not converged */
+    double f2 = 2.0 * c->vehicle.speed / c->fastener.spacing;
+    if (r->parametric && r->harmonics * r->fL >= f2 * (1.0 - 1e-9))
+        fprintf(fp, "# parametric excitation: its lines at and above 2 v/d = "
+                    "%.4f Hz are NOT converged (they change by 10-50 %% with "
+                    "solver.df, solver.harmonics and solver.kappa_max; "
+                    "docs/MOVING.md)\n", f2);
     fprintf(fp, "# passage window T_p = %.6g s: PSD = ESD/T_p, ESD the "
                 "expected energy spectral density of one passage "
                 "(docs/RESPONSE.md)\n", r->window_s);
@@ -130,8 +145,9 @@ static void header(FILE *fp, const cli_args *a, const st_case *c,
 int cmd_response(int argc, char **argv)
 {
     static const char *const opts[] = {"--at", "--window", "--bands-out", NULL};
+    static const char *const flags[] = {"--roughness-only", NULL};
     cli_args a;
-    if (cli_parse(argc, argv, 2, opts, NULL, &a))
+    if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
     if (a.help) {
         fputs(usage, stdout);
@@ -151,7 +167,7 @@ int cmd_response(int argc, char **argv)
     if (n_at == 0)
         return cli_fail("response: give at least one --at rail:X or "
                         "--at slab:X,Y");
-    st_response_opts o = {0};
+    st_response_opts o = {.roughness_only = cli_opt(&a, "--roughness-only") != NULL};
     if (cli_opt_double(&a, "--window", &o.window_s, 0))
         return 1;
     if (cli_opt(&a, "--window") && !(o.window_s > 0.0 && o.window_s < 1e6))

@@ -170,6 +170,7 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
         r->delta = delta;
         r->fL = st_moving_passing_hz(m);
         r->harmonics = mo.harmonics;
+        r->parametric = !o->roughness_only;
         r->n_wheels = nw;
         r->kappa_max = c->solver.kappa_max > 0.0 ? c->solver.kappa_max
                                                  : ST_DOPPLER_KAPPA_MAX;
@@ -182,13 +183,26 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
         if (!r->f || !r->esd || !r->disp || !r->vel || !r->accel)
             rc = ST_ERROR_SET(err, ST_ENOMEM, "response: out of memory");
     }
+    /* the parametric excitation: P_0 at n = 0 and its harmonics */
+    double complex *par = NULL;
+    if (rc == ST_OK && !o->roughness_only) {
+        par = calloc((size_t)(2 * mo.harmonics + 1) * nw, sizeof *par);
+        if (!par)
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "response: out of memory");
+        else if (mo.harmonics > 0)
+            rc = st_moving_parametric(t, &mo, par, err);
+        else
+            for (size_t j = 0; j < nw; j++)
+                par[j] = st_vehicle_static_load(veh);
+    }
     if (rc == ST_OK) {
         st_response_lattice in = {
             .speed = c->vehicle.speed, .n_wheels = nw, .wheel_x = x0,
             .harmonics = mo.harmonics, .delta = delta,
             .ring = (long)floor(r->fL / delta + 0.5), .n_comp = nk,
             .force = F, .sr = sr, .kappa_max = r->kappa_max, .at = at,
-            .n_at = n_at, .slab_shape = shape, .i0 = i0, .n_out = n_out};
+            .n_at = n_at, .slab_shape = shape, .i0 = i0, .n_out = n_out,
+            .par = par};
         rc = st_response_esd(t, &in, r->esd, err);
     }
     if (rc == ST_OK)
@@ -205,7 +219,7 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
     st_moving_free(m);
     st_roughness_free(rough);
     st_vehicle_free(veh);
-    free(F), free(sr), free(x0);
+    free(F), free(sr), free(x0), free(par);
     return rc;
 }
 

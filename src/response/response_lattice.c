@@ -66,13 +66,14 @@ static int lat_alloc(const st_track *t, size_t np, size_t nk, size_t n_at,
     return ST_OK;
 }
 
-/* The field U(x_k; κ_q, f) at every point, q = −Q..Q (U[k + (q+Q) n_at]). */
+/* The field U(x_k; κ_q, f) at every point for κ_q = k0 + q dk, q < nk
+ * (U[k + q n_at]). */
 static int row_field(const st_track *t, const st_response_lattice *in,
-                     double f, int Q, double dk, size_t n_rail, lat_ws *w,
-                     st_error *err)
+                     double f, double k0, double dk, size_t nk,
+                     size_t n_rail, lat_ws *w, st_error *err)
 {
     const st_case *c = st_track_case(t);
-    size_t nk = (size_t)(2 * Q + 1), n_at = in->n_at;
+    size_t n_at = in->n_at;
     size_t nf = (size_t)c->slab.fasteners, R = 0, np = n_rail;
     size_t n_slab = n_at - n_rail;
     if (n_slab) {
@@ -89,12 +90,12 @@ static int row_field(const st_track *t, const st_response_lattice *in,
                     (st_point){st_case_fastener_x(c, (int)j), (int)r};
         np += R * nf;
     }
-    int rc = st_wave_load_periodic(t, f, -Q * dk, dk, nk, w->pts, np, w->ws,
+    int rc = st_wave_load_periodic(t, f, k0, dk, nk, w->pts, np, w->ws,
                                    w->p, w->scr, err);
     if (rc != ST_OK)
         return rc;
     for (size_t q = 0; q < nk; q++) {
-        double kap = ((double)q - Q) * dk;
+        double kap = k0 + (double)q * dk;
         const double complex *pq = w->p + q * np;
         double complex *Uq = w->U + q * n_at;
         size_t kr = 0;
@@ -152,6 +153,35 @@ static void row_sum(const st_response_lattice *in, const double complex *ex,
     }
 }
 
+/* The parametric excitation at fine row i: the deterministic forces
+ * P_{n,j} e^{i n ω_L t} (P_0 the static load at n = 0) have, at a fixed
+ * point, the transient û = (1/v) Σ_{n,j} P_{n,j} e^{iκ_n X_j} U(x; κ_n, ω),
+ * κ_n = (ω − nω_L)/v = (i + ½ − nM) dk (half a lattice step off the
+ * roughness columns: a batch of its own, spaced M dk), and a real signal's
+ * one-sided ESD 2|û|².  U must hold the 2N + 1 columns n = N, N − 1, …. */
+static void row_parametric(const st_response_lattice *in, double f,
+                           lat_ws *w, double *e)
+{
+    int N = in->harmonics;
+    size_t nw = in->n_wheels, n_at = in->n_at;
+    double fL = (double)in->ring * in->delta;
+    memset(w->acc, 0, n_at * sizeof *w->acc);
+    for (int q = 0; q <= 2 * N; q++) {
+        int n = N - q;
+        double kap = 2.0 * M_PI * (f - n * fL) / in->speed;
+        if (fabs(kap) > in->kappa_max)
+            continue;
+        double complex cf = 0.0;
+        for (size_t j = 0; j < nw; j++)
+            cf += in->par[(size_t)(n + N) * nw + j] * cexp(I * kap * in->wheel_x[j]);
+        const double complex *U = w->U + (size_t)q * n_at;
+        for (size_t a = 0; a < n_at; a++)
+            w->acc[a] += cf * U[a];
+    }
+    for (size_t a = 0; a < n_at; a++)
+        e[a] += 2.0 * creal(w->acc[a] * conj(w->acc[a])) / (in->speed * in->speed);
+}
+
 int st_response_esd(const st_track *t, const st_response_lattice *in,
                     double *esd, st_error *err)
 {
@@ -197,7 +227,7 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
     {
         lat_ws w;
         st_error e;
-        int rc = lat_alloc(t, np, nk, in->n_at, &w, &e);
+        int rc = lat_alloc(t, np, nk > (size_t)(2 * in->harmonics + 1) ? nk : (size_t)(2 * in->harmonics + 1), in->n_at, &w, &e);
         if (rc != ST_OK)
             st_first_error_set(&fail, 0, &e);
         for (size_t k = 0, kr = 0; rc == ST_OK && k < in->n_at; k++)
@@ -213,12 +243,23 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
             for (long s = 0; s < r; s++) {
                 long i = (long)(in->i0 + io) * r + s;
                 double f = ((double)i + 0.5) * dd;
-                if (row_field(t, in, f, Q, dk, n_rail, &w, &e) != ST_OK) {
+                if (row_field(t, in, f, -Q * dk, dk, nk, n_rail, &w, &e) != ST_OK) {
                     st_first_error_set(&fail, io, &e);
                     break;
                 }
                 row_sum(in, ex, i, r, off, M, Q, 0, &w, eo);
                 row_sum(in, ex, i, r, off, M, Q, 1, &w, eo);
+                if (!in->par)
+                    continue;
+                double fL = (double)in->ring * in->delta;
+                if (row_field(t, in, f, 2.0 * M_PI * (f - in->harmonics * fL) / in->speed,
+                              2.0 * M_PI * fL / in->speed,
+                              (size_t)(2 * in->harmonics + 1), n_rail, &w,
+                              &e) != ST_OK) {
+                    st_first_error_set(&fail, io, &e);
+                    break;
+                }
+                row_parametric(in, f, &w, eo);
             }
             for (size_t a = 0; a < in->n_at; a++)
                 eo[a] /= (double)r;
