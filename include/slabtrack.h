@@ -738,7 +738,7 @@ int st_response_compute(const st_case *c, const st_at *at, size_t n_at,
                         st_error *err);
 void st_response_free(st_response *r);
 /* One-third-octave levels of point k over the bands whose edges lie in
- * the result's band: band index b (st_third_octave_nominal(b) the label),
+ * [f[0], f[nf-1]] (and that receive energy): band index b (st_third_octave_nominal(b) the label),
  * acceleration in dB re 1e-6 m/s² (ISO 1683), velocity in dB re 1e-9 m/s,
  * from the PSD over the window; returns the number of bands (≤ max). */
 size_t st_response_bands(const st_response *r, size_t k, int *band,

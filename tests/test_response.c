@@ -591,6 +591,10 @@ static void test_compute(void)
     size_t nb = st_response_bands(r, 0, band, adb, vdb, 16);
     /* 25, 31.5, 40 and 50 Hz lie inside 20-60 Hz (the 20 Hz band's lower
      * edge, 17.8 Hz, does not) */
+    int finite = 1;
+    for (size_t q = 0; q < nb; q++)
+        finite = finite && isfinite(adb[q]) && isfinite(vdb[q]);
+    st_test_true(finite, "every band level is a number");
     st_test_true(nb == 4 && st_third_octave_nominal(band[0]) == 25.0,
                  "bands inside 20-60 Hz: %zu, first %g Hz", nb,
                  nb ? st_third_octave_nominal(band[0]) : 0.0);

@@ -103,6 +103,16 @@ static int build_track(const st_case *c, const st_at *at, size_t n_at,
     return rc;
 }
 
+static double kappa_max_of(const st_case *c)
+{
+    return c->solver.kappa_max > 0.0 ? c->solver.kappa_max : ST_DOPPLER_KAPPA_MAX;
+}
+
+static double component_margin(const st_case *c)
+{
+    return c->vehicle.speed * kappa_max_of(c) / (2.0 * M_PI);
+}
+
 static int compute(const st_track *t, const st_at *at, size_t n_at,
                    const double *shape, const st_response_opts *o,
                    st_response *r, st_error *err)
@@ -119,11 +129,12 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
     int rc = st_vehicle_alloc(c, &veh, err);
     if (rc == ST_OK)
         rc = st_roughness_alloc(c, &rough, err);
-    /* the components up to one f_L above the band: the field of a
-     * component spreads over ±v κ about its lines (docs/RESPONSE.md) */
-    double fL = c->vehicle.speed / st_case_period(c);
+    /* the components up to v κ_max/2π above the band: a component's field
+     * reaches the frequencies Ω + vκ/2π, |κ| ≤ κ_max, so every κ of the
+     * integral is then covered up to the band's top (docs/RESPONSE.md) */
     if (rc == ST_OK)
-        rc = st_moving_solve(t, &mo, o->fmax + fL, o->df, &m, err);
+        rc = st_moving_solve(t, &mo, o->fmax + component_margin(c), o->df, &m,
+                             err);
     size_t nk = 0, nw = 0, S = 0;
     if (rc == ST_OK) {
         nk = st_moving_n_freq(m);
@@ -172,8 +183,7 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
         r->harmonics = mo.harmonics;
         r->parametric = !o->roughness_only;
         r->n_wheels = nw;
-        r->kappa_max = c->solver.kappa_max > 0.0 ? c->solver.kappa_max
-                                                 : ST_DOPPLER_KAPPA_MAX;
+        r->kappa_max = kappa_max_of(c);
         size_t n = n_out * n_at;
         r->f = malloc(n_out * sizeof *r->f);
         r->esd = malloc(n * sizeof *r->esd);
@@ -238,8 +248,7 @@ int st_response_compute(const st_case *c0, const st_at *at, size_t n_at,
     if (!(c0->vehicle.speed > 0.0))
         ST_ERROR(err, ST_EINVAL, "response: vehicle.speed must be > 0");
     st_case c = *c0;
-    double fL = c.vehicle.speed / st_case_period(&c);
-    c.solver.fmax = st_moving_track_fmax(&c, o->fmax + fL);
+    c.solver.fmax = st_moving_track_fmax(&c, o->fmax + component_margin(&c));
     st_track *t = NULL;
     double *shape = NULL;
     st_response *r = calloc(1, sizeof *r);
@@ -278,10 +287,12 @@ size_t st_response_bands(const st_response *r, size_t k, int *band,
          b <= st_third_octave_index(f1) + 1 && nb < max; b++) {
         double lo, hi;
         st_third_octave_edges(b, &lo, &hi);
-        if (lo < f0 - 0.5 * r->delta || hi > f1 + 0.5 * r->delta)
+        if (lo < f0 || hi > f1)
             continue;
         double ea = st_band_integral(r->f, a, r->nf, lo, hi);
         double ev = st_band_integral(r->f, v, r->nf, lo, hi);
+        if (!(ea > 0.0) || !(ev > 0.0))
+            continue; /* nothing reaches the point: no level */
         band[nb] = b;
         accel_db[nb] = 10.0 * log10(ea / (A_REF * A_REF));
         vel_db[nb] = 10.0 * log10(ev / (V_REF * V_REF));

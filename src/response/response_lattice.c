@@ -33,6 +33,8 @@
  * over 12 units; the waves decay per metre, so short units need more). */
 #define RING_MIN 12
 #define RING_MIN_M 78.0
+/* parametric sub-frequencies per 1/(passage duration) */
+#define PAR_SUB_PER_SPAN 8.0
 
 typedef struct {
     st_rec_ws *ws;
@@ -41,13 +43,14 @@ typedef struct {
     double complex *U;         /* n_at × nk: the field at each point */
     double complex *G;         /* n_at × R N_f: slab point map */
     double complex *acc;       /* n_at: û_k at one point set */
+    double *par;               /* n_at: the bin's parametric ESD */
 } lat_ws;
 
 static void lat_free(lat_ws *w)
 {
     st_rec_ws_free(w->ws);
     free(w->pts), free(w->p), free(w->scr), free(w->U), free(w->G);
-    free(w->acc);
+    free(w->acc), free(w->par);
 }
 
 static int lat_alloc(const st_track *t, size_t np, size_t nk, size_t n_at,
@@ -61,7 +64,9 @@ static int lat_alloc(const st_track *t, size_t np, size_t nk, size_t n_at,
     w->U = malloc(n_at * nk * sizeof *w->U);
     w->G = malloc(n_at * 128 * sizeof *w->G);
     w->acc = malloc(n_at * sizeof *w->acc);
-    if (!w->ws || !w->pts || !w->p || !w->scr || !w->U || !w->G || !w->acc)
+    w->par = malloc(n_at * sizeof *w->par);
+    if (!w->ws || !w->pts || !w->p || !w->scr || !w->U || !w->G || !w->acc ||
+        !w->par)
         ST_ERROR(err, ST_ENOMEM, "fixed-point response: out of memory");
     return ST_OK;
 }
@@ -221,6 +226,19 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
         for (size_t j = 0; j < nw; j++)
             ex[(size_t)(q + Q) * nw + j] = cexp(I * q * dk * in->wheel_x[j]);
     memset(esd, 0, in->n_out * in->n_at * sizeof *esd);
+    /* The parametric ESD is a deterministic transient's: it varies on the
+     * scale of 1/(its duration), v/(train length + 2 L_u) (the axles'
+     * interference), far finer than a smooth roughness ESD; each bin takes
+     * the mean over n_sub frequencies, ≤ v/(8 (span + 2 L_u)) apart.  It
+     * reaches up to N f_L + v κ_max/2π only (|κ_n| ≤ κ_max). */
+    double fL = (double)in->ring * in->delta, xlo = in->wheel_x[0], xhi = xlo;
+    for (size_t j = 1; j < nw; j++)
+        xlo = fmin(xlo, in->wheel_x[j]), xhi = fmax(xhi, in->wheel_x[j]);
+    double step = in->speed / (PAR_SUB_PER_SPAN * (xhi - xlo + 2.0 * L));
+    long n_sub = (long)ceil(in->delta / step - 1e-9);
+    if (n_sub < 1)
+        n_sub = 1;
+    double par_reach = in->harmonics * fL + in->speed * in->kappa_max / (2.0 * M_PI);
     st_first_error fail;
     st_first_error_init(&fail);
 #pragma omp parallel
@@ -249,9 +267,18 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
                 }
                 row_sum(in, ex, i, r, off, M, Q, 0, &w, eo);
                 row_sum(in, ex, i, r, off, M, Q, 1, &w, eo);
-                if (!in->par)
-                    continue;
-                double fL = (double)in->ring * in->delta;
+            }
+            for (size_t a = 0; a < in->n_at; a++)
+                eo[a] /= (double)r;
+            double f_lo = (double)(in->i0 + io) * in->delta;
+            if (!in->par || f_lo > par_reach || !(rc == ST_OK) ||
+                st_first_error_skip(&fail, io))
+                continue;
+            /* the parametric ESD: the mean over n_sub frequencies of the bin */
+            for (size_t a = 0; a < in->n_at; a++)
+                w.par[a] = 0.0;
+            for (long s = 0; s < n_sub; s++) {
+                double f = f_lo + ((double)s + 0.5) * in->delta / (double)n_sub;
                 if (row_field(t, in, f, 2.0 * M_PI * (f - in->harmonics * fL) / in->speed,
                               2.0 * M_PI * fL / in->speed,
                               (size_t)(2 * in->harmonics + 1), n_rail, &w,
@@ -259,10 +286,10 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
                     st_first_error_set(&fail, io, &e);
                     break;
                 }
-                row_parametric(in, f, &w, eo);
+                row_parametric(in, f, &w, w.par);
             }
             for (size_t a = 0; a < in->n_at; a++)
-                eo[a] /= (double)r;
+                eo[a] += w.par[a] / (double)n_sub;
         }
         lat_free(&w);
     }
