@@ -95,6 +95,17 @@ static int write_bands(FILE *fp, const st_response *r)
     size_t nb = 0;
     for (size_t k = 0; k < r->n_at; k++)
         nb = st_response_bands(r, k, band, a[k], v[k], MAXB);
+    /* docs/RESPONSE.md, "Resolution": a band narrower than BAND_MIN_BINS
+     * bins of the grid is not converged (the passage spectrum has ~1 Hz
+     * features below 25 Hz: 2-3 dB at df = 1 Hz, against 0.44 dB from
+     * 25 Hz up) */
+    const double BAND_MIN_BINS = 5.0, rel_width = 0.2308; /* 10^.05 - 10^-.05 */
+    double f_ok = BAND_MIN_BINS * r->delta / rel_width;
+    if (nb && st_third_octave_centre(band[0]) < f_ok)
+        fprintf(fp, "# bands below %.4g Hz hold fewer than %.0f bins of %.4g "
+                    "Hz: their levels are NOT converged (up to 3 dB at df = 1 "
+                    "Hz); a smaller --df resolves them (docs/RESPONSE.md)\n",
+                f_ok, BAND_MIN_BINS, r->delta);
     fputs("band_hz", fp);
     for (size_t k = 0; k < r->n_at; k++)
         fprintf(fp, ",p%zu_accel_db,p%zu_vel_db", k + 1, k + 1);
