@@ -125,6 +125,33 @@ plot '$out/receptance_mid_rigid_support.csv' u 1:4 w l lw 2 dt 2 lc rgb '#444444
 GP
 fi
 
+# What an accelerometer measures as the train passes: rail and slab
+# acceleration levels at a fixed point, geotextile and damping mat
+# (docs/RESPONSE.md).
+echo "slabtrack: [7/8, $(( $(date +%s) - start )) s] fixed-point response, two track beds"
+for c in crts3_geotextile crts3_damping; do
+    "$exe" response cases/$c.ini --at rail:3.115 --at slab:3.115,0 \
+        --fmin 16 --fmax 1000 -o "$out/response_$c.csv" \
+        --bands-out "$out/response_bands_$c.csv"
+done
+if command -v gnuplot >/dev/null 2>&1; then
+gnuplot <<GP
+set terminal pngcairo size 1000,560 font 'Helvetica,11'
+set output '$out/response_levels.png'
+set datafile separator ','
+set grid
+set key top left
+set xtics rotate by -45
+set xlabel 'one-third-octave band (Hz)'
+set ylabel 'acceleration level (dB re 1e-6 m/s^2)'
+set title 'Fixed point x = 3.115 m as the train passes (300 km/h): rail and slab acceleration'
+plot '$out/response_bands_crts3_geotextile.csv' u 0:2:xtic(1) w lp lw 2 lc rgb '#1f4e9c' t 'rail, geotextile', \
+     '$out/response_bands_crts3_geotextile.csv' u 0:4 w lp lw 2 dt 2 lc rgb '#1f4e9c' t 'slab, geotextile', \
+     '$out/response_bands_crts3_damping.csv' u 0:2 w lp lw 2 lc rgb '#b03a2e' t 'rail, damping mat', \
+     '$out/response_bands_crts3_damping.csv' u 0:4 w lp lw 2 dt 2 lc rgb '#b03a2e' t 'slab, damping mat'
+GP
+fi
+
 # One-page summary.
 step 8 "summary"
 sum="$out/summary.md"
