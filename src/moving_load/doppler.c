@@ -126,7 +126,7 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
     size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
     double f = ((double)i + d->phi) * d->delta;
     if (f == 0.0)
-        f = ST_FREQ_STATIC_REL * d->delta; /* the static row, just above 0 */
+        f = st_freq_static(d->delta); /* the static row, just above 0 */
     int rc = st_wave_load_periodic(d->t, f, -d->Q * d->dk, d->dk, nk, w->pts,
                                    nx, w->ws, w->u, w->phase, err);
     if (rc != ST_OK)
@@ -165,33 +165,44 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
 
 /* Mirror and quasi-stationary terms of lattice row i (its p_m in c) into
  * buf (Ω from k0).  The quasi-stationary terms all go to Ω_i: one matrix
- * product over κ, (nu × nk)(nk × nm). */
-static void row_terms(const dop *d, size_t i, const double complex *c,
+ * product over κ, (nu × nk)(nk × nm).
+ *
+ * On the grid iδ, row 0 is ω = 0, where hysteretic damping changes sign:
+ * a moving term's integrand p_m(κ, Ω + vκ) jumps there, at a lattice node,
+ * and the trapezoidal sum takes the mean of its two sides, ½ p_m(κ, 0+)
+ * (the row, solved just above 0) + ½ p_m(κ, 0−) (its mirror).  Taking
+ * 0+ alone was an error of ½ dk times the jump (0.7 % of the correction
+ * at Ω = f_L on the rigid base, proportional to the κ step).  The row's
+ * own quasi-stationary terms (Ω = 0+, no jump) keep the full weight; c is
+ * halved afterwards for the moving terms of chunk_moving_terms. */
+static void row_terms(const dop *d, size_t i, double complex *c,
                       double complex *buf, long k0)
 {
-    size_t nm = nmh(d), nu = d->nu;
-    int half = d->phi != 0.0;
+    size_t nm = nmh(d), nu = d->nu, nk = (size_t)(2 * d->Q + 1);
+    int half = d->phi != 0.0, zero = !half && i == 0;
     for (int q = -d->Q; q <= d->Q; q++) {
         /* the row's mirror at −ω_i is row −i−1 (grid (i + ½)δ) or −i (grid
-         * iδ, where row 0 is its own mirror): its κ is −κ_q, and it is the
-         * moving term of Ω_k, k = mirror + q */
+         * iδ, where row 0 is its own mirror, the side 0−): its κ is −κ_q,
+         * and it is the moving term of Ω_k, k = mirror + q */
         long km = -(long)i - half + q * d->sk;
-        if ((half || i > 0) && km >= 0 && km < (long)d->ni)
-            add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm, 1.0, 1);
+        if (km >= 0 && km < (long)d->ni)
+            add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
+                     zero ? 0.5 : 1.0, 1);
     }
-    if (i >= d->ni)
-        return;
-    /* quasi-stationary term of Ω_i at κ_q, where its moving partner (row
-     * i + q sk) lies in the band: q sk < n_rows − i */
-    long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
-    if (nq > 2 * d->Q + 1)
-        nq = 2 * d->Q + 1;
-    if (nq <= 0)
-        return;
-    const double complex mone = -1.0, one = 1.0;
-    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
-                (int)nq, &mone, d->eq, (int)nu, c, (int)nm, &one,
-                buf + (size_t)((long)i - k0) * nm * nu, (int)nu);
+    if (i < d->ni) {
+        /* quasi-stationary term of Ω_i at κ_q, where its moving partner
+         * (row i + q sk) lies in the band: q sk < n_rows − i */
+        long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
+        if (nq > 2 * d->Q + 1)
+            nq = 2 * d->Q + 1;
+        const double complex mone = -1.0, one = 1.0;
+        if (nq > 0)
+            cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
+                        (int)nm, (int)nq, &mone, d->eq, (int)nu, c, (int)nm,
+                        &one, buf + (size_t)((long)i - k0) * nm * nu, (int)nu);
+    }
+    for (size_t z = 0; zero && z < nk * nm; z++)
+        c[z] *= 0.5;
 }
 
 /* Moving terms of the chunk's rows [i0, i1) (their p_m in cm, nk × nm

@@ -666,8 +666,7 @@ void st_moving_psd(const st_moving *m, const double *sr, double *psd)
  * vehicle's weight, so the n = 0 equation (the vehicle's static position)
  * is dropped and a_n(0) P_0 drives the others:
  *     (A_W(nω_L) + A_C) F_n + Σ_{n'≠0} a_{n−n'}(n'ω_L) F_n' = −a_n(0) P_0 1.
- * The static receptance a_n(0) is taken at FREQ_STATIC_REL f_L. */
-#define FREQ_STATIC_REL ST_FREQ_STATIC_REL
+ * The static receptance a_n(0) is taken at st_freq_static(f_L). */
 #define PARAMETRIC_RING_MIN 12
 
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
@@ -726,7 +725,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
         rc = ST_ERROR_SET(err, ST_EINVAL, "parametric excitation: FFTW could "
                           "not plan a transform of %d points", m.n_xi);
     for (size_t q = 0; rc == ST_OK && q < ncf; q++) {
-        double f = q == 0 ? FREQ_STATIC_REL * m.fL : (double)q * m.fL;
+        double f = q == 0 ? st_freq_static(m.fL) : (double)q * m.fL;
         rc = coefficients(t, &m, f, w.ws, NULL, w.pts, w.al, w.ft, plan,
                           coef + q * nm(&m) * n2, NULL, err);
         if (rc == ST_OK && q > 0)

@@ -99,7 +99,22 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          const double *sr, double kappa_max, double *psd,
                          double *in_psd, st_error *err);
 
-/* A static receptance is taken at this fraction of the grid step. */
-#define ST_FREQ_STATIC_REL 1e-6
+/* A static receptance (the ω = 0 row of a grid of step δ) is taken at
+ * st_freq_static(δ) = min(ST_FREQ_STATIC_HZ, ST_FREQ_STATIC_REL δ): just
+ * above 0 (hysteretic damping takes the sign of ω), far below the grid's
+ * next row, and not so low that the rail segments' exact stiffness loses
+ * its accuracy: their wave basis degenerates as ω → 0 (src/rail/
+ * timoshenko.c), the relative error of a 0.3 m segment's stiffness grows
+ * like 1/ω² (5.6e-8 at 1e-3 Hz, 4.1e-5 at 1.5e-5 Hz, 4.6e-3 at 3e-7 Hz),
+ * and at 1e-6 δ it made the parametric lines depend on the ring (docs/
+ * MOVING.md, "Convergence of the parametric lines"). */
+#define ST_FREQ_STATIC_HZ 1e-3
+#define ST_FREQ_STATIC_REL 1e-2
+
+static inline double st_freq_static(double delta)
+{
+    double f = ST_FREQ_STATIC_REL * delta;
+    return f < ST_FREQ_STATIC_HZ ? f : ST_FREQ_STATIC_HZ;
+}
 
 #endif /* MOVING_LOAD_IMPL_H */

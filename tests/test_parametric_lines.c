@@ -1,0 +1,304 @@
+/* tests/test_parametric_lines.c — the Doppler correction on the grid of
+ * the parametric excitation (st_moving_parametric: frequencies q f_L / M,
+ * phi = 0, the static load at Ω = 0 its first row):
+ *  - on the smeared track (fasteners at d/20, the continuous-support
+ *    limit of tests/test_moving.c), the receptance B_0(q f_L) = quasi-
+ *    stationary a_0 + the lattice's correction against the closed-form
+ *    moving-load receptance of the Timoshenko beam on the pads (GSL
+ *    wavenumber quadrature), q = 0 (the static load) to 4;
+ *  - the thinned κ lattice equals the full one (a guard);
+ *  - the correction of the static row does not depend on the ring M once
+ *    M is long enough (it grew with M when the static row was solved at
+ *    1e-6 δ, where the rail segments' stiffness loses its digits). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+
+#include "slabtrack.h"
+#include "st_test.h"
+#include "../src/moving_load/moving_load_impl.h"
+
+/* ---- the smeared track's closed form (as tests/test_moving.c) ---- */
+
+typedef struct {
+    double EI, kga, ra, ri, eta, kf, cf;
+    double Om, v;
+    int part;
+} smeared;
+
+/* N/Δ of the Timoshenko beam on a continuous foundation at wavenumber k,
+ * frequency w (signed: hysteretic damping follows the sign of w). */
+static double complex symbol(const smeared *s, double k, double w)
+{
+    double sg = w >= 0 ? 1.0 : -1.0;
+    double complex EI = s->EI * (1 + I * s->eta * sg);
+    double complex kga = s->kga * (1 + I * s->eta * sg);
+    double complex kf = s->kf + I * w * s->cf;
+    double complex Nn = EI * k * k + kga - s->ri * w * w;
+    double complex D = (kga * k * k + kf - s->ra * w * w) * Nn - kga * kga * k * k;
+    return Nn / D;
+}
+
+static double integrand(double k, void *p)
+{
+    const smeared *s = p;
+    double complex z = symbol(s, k, s->Om + k * s->v);
+    return s->part ? cimag(z) : creal(z);
+}
+
+/* (1/2π) ∫ N/Δ(k, Ω + kv) dk over the whole line; at Ω = 0 the hysteretic
+ * damping changes sign at k = 0, so each half line on its own. */
+static double complex moving_receptance(smeared *s, gsl_integration_workspace *w)
+{
+    gsl_function F = {integrand, s};
+    double res[2] = {0, 0};
+    for (int part = 0; part < 2; part++) {
+        s->part = part;
+        double a, b, err;
+        gsl_integration_qagiu(&F, 0.0, 0, 1e-11, w->limit, w, &a, &err);
+        gsl_integration_qagil(&F, 0.0, 0, 1e-11, w->limit, w, &b, &err);
+        res[part] = a + b;
+    }
+    return (res[0] + I * res[1]) / (2 * M_PI);
+}
+
+static st_track *track_of(st_case *c)
+{
+    st_track *t;
+    st_error e;
+    if (st_track_alloc(c, &t, &e) != ST_OK) {
+        st_test_true(0, "track: %s", e.msg);
+        return NULL;
+    }
+    return t;
+}
+
+/* The smeared track of tests/test_moving.c: 20 fasteners per span d. */
+static void smeared_case(st_case *c, smeared *s)
+{
+    st_case_reference(c);
+    c->slab.model = ST_BED_RIGID;
+    c->vehicle.model = ST_VEHICLE_WHEEL;
+    double d = c->fastener.spacing / 20;
+    c->fastener.spacing = d;
+    c->fastener.stiffness /= 20;
+    c->fastener.damping /= 20;
+    c->slab.first_fastener = 0.5 * d;
+    c->slab.length = 9 * d;
+    c->slab.gap = 0.0;
+    c->vehicle.wheel_x = c->slab.first_fastener + 0.5 * d;
+    c->vehicle.speed = 300 / 3.6;
+    c->solver.fmax = 2500.0;
+    double A = c->rail.mass / c->rail.density;
+    s->EI = c->rail.youngs_modulus * c->rail.second_moment;
+    s->kga = c->rail.shear_coefficient * c->rail.youngs_modulus /
+             (2 * (1 + c->rail.poisson_ratio)) * A;
+    s->ra = c->rail.mass;
+    s->ri = c->rail.density * c->rail.second_moment;
+    s->eta = c->rail.loss_factor;
+    s->kf = c->fastener.stiffness / d;
+    s->cf = c->fastener.damping / d;
+    s->v = c->vehicle.speed;
+}
+
+/* The quasi-stationary a_0 at f: the point receptance averaged over nx
+ * positions of the period (the m = 0 Fourier coefficient). */
+static int qs_a0(const st_track *t, double x0, double f, int nx,
+                 double complex *a0)
+{
+    double L = st_case_period(st_track_case(t));
+    st_rec_ws *ws = st_rec_ws_alloc(t, 1);
+    st_error e;
+    *a0 = 0.0;
+    for (int q = 0; q < nx; q++) {
+        st_point p = {x0 + L * q / nx, ST_RAIL_LEFT};
+        double complex a;
+        if (!ws || st_receptance_eval(t, f, ST_LOAD_SYMMETRIC, &p, 1, &p, 1, ws,
+                                      &a, &e) != ST_OK) {
+            st_rec_ws_free(ws);
+            return 1;
+        }
+        *a0 += a / nx;
+    }
+    st_rec_ws_free(ws);
+    return 0;
+}
+
+static void test_smeared_closed_form(void)
+{
+    st_case c;
+    smeared s;
+    smeared_case(&c, &s);
+    st_track *t = track_of(&c);
+    if (!t)
+        return;
+    double L = st_case_period(&c), fL = c.vehicle.speed / L;
+    /* ring of M units = 42 m, the ring of test_moving.c's closed-form
+     * check (df = 2 Hz there); N = 0, the point harmonic B_0 only */
+    int M = 147, nx = 64, nq = 5;
+    size_t ni = (size_t)(nq - 1) * (size_t)M + 1;
+    double complex *corr = calloc(ni, sizeof *corr);
+    double x0 = c.vehicle.wheel_x;
+    st_error e;
+    if (!corr || st_doppler_correct(t, c.vehicle.speed, &x0, 1, 0, nx, fL / M,
+                                    0.0, ni, 12.0, 0, corr, &e) != ST_OK) {
+        st_test_true(0, "Doppler correction on the q f_L / M grid: %s",
+                     corr ? e.msg : "out of memory");
+        free(corr), st_track_free(t);
+        return;
+    }
+    gsl_integration_workspace *w = gsl_integration_workspace_alloc(4000);
+    double worst = 0.0, err0 = 0.0, qs0 = 0.0;
+    for (int q = 0; q < nq; q++) {
+        /* the static load: the quasi-stationary receptance well above the
+         * rail segments' loss of digits (it is the same for any f this
+         * far below the first resonance) */
+        double f = q == 0 ? 0.01 : q * fL;
+        double complex a0;
+        if (qs_a0(t, x0, f, nx, &a0)) {
+            st_test_true(0, "quasi-stationary receptance at %g Hz", f);
+            break;
+        }
+        s.Om = 2 * M_PI * q * fL;
+        double complex ref = moving_receptance(&s, w);
+        double complex b = a0 + corr[(size_t)q * (size_t)M];
+        double err = cabs(b - ref) / cabs(ref), eq = cabs(a0 - ref) / cabs(ref);
+        st_test_note("smeared track, 300 km/h, Omega = %d f_L = %.1f Hz: "
+                     "|B_0| = %.5e m/N, closed form %.5e, rel. error %.2e "
+                     "(quasi-stationary %.2e)", q, q * fL, cabs(b), cabs(ref),
+                     err, eq);
+        worst = fmax(worst, err);
+        if (q == 0)
+            err0 = err, qs0 = eq;
+    }
+    /* 2e-3: test_moving.c's bound on the (k + ½) δ grid, the smearing */
+    st_test_le(worst, 2e-3, "smeared track, parametric grid q f_L / M "
+               "(phi = 0, M = %d, kappa_max 12 rad/m), Omega = 0 .. 4 f_L: "
+               "B_0 = a_0 + Doppler correction vs the closed-form moving-load "
+               "receptance, worst complex rel. error", M);
+    st_test_true(err0 < 0.2 * qs0, "at the static load (Omega = 0) the "
+                 "correction removes most of the quasi-stationary error "
+                 "(%.2e -> %.2e)", qs0, err0);
+    gsl_integration_workspace_free(w);
+    free(corr);
+    st_track_free(t);
+}
+
+/* The rigid-base track of cases/rigid_support.ini (the reference rail on
+ * its fasteners, a uniformly supported rail of period d), one wheel. */
+static st_track *rigid_track(st_case *c, double *x0)
+{
+    st_case_reference(c);
+    c->slab.model = ST_BED_RIGID;
+    c->vehicle.model = ST_VEHICLE_WHEEL;
+    c->vehicle.speed = 300 / 3.6;
+    c->solver.fmax = 2500.0;
+    *x0 = c->vehicle.wheel_x;
+    return track_of(c);
+}
+
+/* The static row (Ω = 0) continues the rows Ω = δ, 2δ, 3δ: B_m − a_m is
+ * continuous from above at Ω = 0 (a_m at 0+, the sign hysteretic damping
+ * takes), so row 0 equals the cubic extrapolation 3c_1 − 3c_2 + c_3 of the
+ * next three to O(δ³).  The harmonics of the fastener family, m = ±9, ±18,
+ * ±27, are those that drive the lines v/d, 2v/d, 3v/d.  With the static
+ * row solved at 1e-6 δ they were off by 2 % to 300 %. */
+static void test_static_row(void)
+{
+    st_case c;
+    double x0;
+    st_track *t = rigid_track(&c, &x0);
+    if (!t)
+        return;
+    int N = 14, M = 12, nx = 64; /* |m| <= 2N = 28 */
+    size_t nm = (size_t)(4 * N + 1), ni = 4;
+    double fL = c.vehicle.speed / st_case_period(&c);
+    double complex *corr = calloc(ni * nm, sizeof *corr);
+    st_error e;
+    if (!corr || st_doppler_correct(t, c.vehicle.speed, &x0, 1, N, nx, fL / M,
+                                    0.0, ni, 12.0, 0, corr, &e) != ST_OK) {
+        st_test_true(0, "Doppler correction: %s", corr ? e.msg : "no memory");
+        free(corr), st_track_free(t);
+        return;
+    }
+    static const int ms[7] = {0, 9, -9, 18, -18, 27, -27};
+    double worst = 0.0;
+    int wm = 0;
+    for (int z = 0; z < 7; z++) {
+        const double complex *c0 = corr + (size_t)(ms[z] + 2 * N);
+        double complex r[4];
+        for (int i = 0; i < 4; i++)
+            r[i] = c0[(size_t)i * nm];
+        double complex ex = 3.0 * r[1] - 3.0 * r[2] + r[3];
+        double big = fmax(cabs(r[1]), fmax(cabs(r[2]), cabs(r[3])));
+        double d = cabs(r[0] - ex) / big;
+        st_test_note("rigid base, 300 km/h, M = %d: correction of B_%d at "
+                     "Omega = 0: |row 0 - extrapolation of rows 1-3| / max "
+                     "|rows 1-3| = %.2e", M, ms[z], d);
+        if (d > worst)
+            worst = d, wm = ms[z];
+    }
+    st_test_le(worst, 5e-3, "the static row of the parametric grid continues "
+               "the rows delta, 2 delta, 3 delta (worst harmonic m = %d)", wm);
+    free(corr);
+    st_track_free(t);
+}
+
+/* Guard: on the parametric grid (phi = 0, the static row its own mirror)
+ * the thinned κ lattice (sk = 3: a ring of 42 units thinned to 14) equals
+ * the full one.  Their difference is the images of a 79 m ring. */
+static void test_thinning_guard(void)
+{
+    st_case c;
+    double x0;
+    st_track *t = rigid_track(&c, &x0);
+    if (!t)
+        return;
+    int N = 5, M = 42, nx = 64; /* |m| <= 10: the v/d harmonic 9 */
+    size_t nm = (size_t)(4 * N + 1), ni = (size_t)M + 1;
+    double fL = c.vehicle.speed / st_case_period(&c);
+    double complex *a = calloc(ni * nm, sizeof *a), *b = calloc(ni * nm, sizeof *b);
+    st_error e;
+    int rc = !a || !b;
+    for (int thin = 0; !rc && thin < 2; thin++)
+        rc = st_doppler_correct(t, c.vehicle.speed, &x0, 1, N, nx, fL / M,
+                                0.0, ni, 6.0, thin, thin ? b : a, &e);
+    if (rc) {
+        st_test_true(0, "Doppler correction: %s", a && b ? e.msg : "no memory");
+    } else {
+        double worst = 0.0, all = 0.0;
+        for (size_t i = 0; i < ni; i++) {
+            double big = 0.0, d = 0.0;
+            for (size_t z = 0; z < nm; z++) {
+                big = fmax(big, cabs(a[i * nm + z]));
+                d = fmax(d, cabs(a[i * nm + z] - b[i * nm + z]));
+            }
+            all = fmax(all, d / big);
+            if (i % (size_t)M == 0)
+                worst = fmax(worst, d / big);
+        }
+        /* between the multiples of sk the thinned lattice's nodes miss
+         * ω = 0, where hysteretic damping jumps: an O(dk) error there, on
+         * rows the parametric excitation does not use */
+        st_test_note("thinned vs full lattice, every row 0..M: %.2e", all);
+        st_test_le(worst, 2e-3, "parametric grid, rigid base, 300 km/h, M = "
+                   "%d, kappa_max 6: thinned lattice (sk = 3) vs the full "
+                   "one at Omega = 0 and f_L (the rows q M the parametric "
+                   "excitation uses): max_m |diff| / max_m |corr|", M);
+    }
+    free(a), free(b);
+    st_track_free(t);
+}
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    test_smeared_closed_form();
+    test_static_row();
+    test_thinning_guard();
+    return st_test_summary();
+}
