@@ -597,6 +597,13 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
  * 2|F_n|; the fastener-passing family is n = L_u/d, 2L_u/d, … */
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err);
+/* How many fastener-passing lines v/d, 2v/d, … of st_moving_parametric N
+ * harmonics and kappa_max (0: ST_DOPPLER_KAPPA_MAX) converge to 1 %
+ * (docs/MOVING.md, "Convergence of the parametric lines"); *f_hz the
+ * highest of them (0 if none), *kappa_next and *n_next the kappa_max and
+ * N the next line needs. */
+int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
+                              double *f_hz, double *kappa_next, int *n_next);
 
 /* Time histories consistent with spectra (src/moving_load/time_history.c):
  * bins f_k = (k0 + k)/T, k = 0..nk−1, roughness PSD sr[k] (m²/Hz), force

@@ -189,8 +189,8 @@ static void check_power_option(const char *exe, const char *what,
 /* The moving force's parametric lines say where they stop being converged
  * (docs/MOVING.md, "Convergence of the parametric lines"): with N f_L
  * reaching 2 v/d (N = 20 on the 5.67 m period, 2 v/d = 18 f_L at
- * 300 km/h) the CSV says so; with N = 10 (only v/d, converged to 1 %) it
- * does not. */
+ * 300 km/h) and the default kappa_max of 12 rad/m (2 v/d needs 21.9) the
+ * CSV says so; with N = 10 (only v/d, converged to 1 %) it does not. */
 static void check_parametric_note(const char *exe, const char *harm,
                                   int want)
 {

@@ -105,6 +105,12 @@ static void smeared_case(st_case *c, smeared *s)
     s->v = c->vehicle.speed;
 }
 
+static st_track *smeared_track(st_case *c, smeared *s)
+{
+    smeared_case(c, s);
+    return track_of(c);
+}
+
 /* The quasi-stationary a_0 at f: the point receptance averaged over nx
  * positions of the period (the m = 0 Fourier coefficient). */
 static int qs_a0(const st_track *t, double x0, double f, int nx,
@@ -132,8 +138,7 @@ static void test_smeared_closed_form(void)
 {
     st_case c;
     smeared s;
-    smeared_case(&c, &s);
-    st_track *t = track_of(&c);
+    st_track *t = smeared_track(&c, &s);
     if (!t)
         return;
     double L = st_case_period(&c), fL = c.vehicle.speed / L;
@@ -294,11 +299,69 @@ static void test_thinning_guard(void)
     st_track_free(t);
 }
 
+/* Decay (dB/m) of the slowest wave of the smeared track at f: the roots
+ * K = k² of the Timoshenko beam on the pads, D(k, ω) = 0 (symbol above),
+ * a quadratic in K; the slowest wave has the smallest |Im k|. */
+static double smeared_decay(const smeared *s, double f)
+{
+    double w = 2 * M_PI * f;
+    double complex EI = s->EI * (1 + I * s->eta), kga = s->kga * (1 + I * s->eta);
+    double complex kf = s->kf + I * w * s->cf;
+    double complex A = kga * EI;
+    double complex B = kga * (kga - s->ri * w * w) + EI * (kf - s->ra * w * w) - kga * kga;
+    double complex C = (kf - s->ra * w * w) * (kga - s->ri * w * w);
+    double complex sq = csqrt(B * B - 4 * A * C);
+    double complex K[2] = {(-B + sq) / (2 * A), (-B - sq) / (2 * A)};
+    double slow = INFINITY;
+    for (int j = 0; j < 2; j++)
+        slow = fmin(slow, fabs(cimag(csqrt(K[j]))));
+    return 20 * log10(exp(1.0)) * slow;
+}
+
+/* The ring's decay rate on the smeared track against the slowest wave of
+ * the continuous beam on the pads (closed form, the same 2 % frequency
+ * grid from 1 Hz), and the ring it gives. */
+static void test_ring_decay(void)
+{
+    st_case c;
+    smeared s;
+    st_track *t = smeared_track(&c, &s);
+    if (!t)
+        return;
+    double x0 = c.vehicle.wheel_x, f_top = 1200.0, ref = INFINITY, fref = 0;
+    for (double f = 1.0; f < f_top * 1.02; f *= 1.02) {
+        double fe = fmin(f, f_top), dd = smeared_decay(&s, fe);
+        if (dd < ref)
+            ref = dd, fref = fe;
+    }
+    st_moving_ring ring;
+    st_error e;
+    if (st_moving_parametric_ring(t, &x0, 1, f_top, &ring, &e) != ST_OK) {
+        st_test_true(0, "parametric ring: %s", e.msg);
+        st_track_free(t);
+        return;
+    }
+    double L = st_case_period(&c);
+    st_test_note("smeared track, 1-%g Hz: slowest wave %.4f dB/m at %.1f Hz "
+                 "(closed form %.4f dB/m at %.1f Hz); ring %d units = %.1f m",
+                 f_top, ring.decay_db_m, ring.decay_hz, ref, fref, ring.units,
+                 ring.units * L);
+    st_test_rel(ring.decay_db_m, ref, 0.05, "parametric ring: decay rate of "
+                "the slowest wave (point receptance's fall over 3-6 m) vs the "
+                "beam on the pads (dB/m)");
+    st_test_true(ring.units * L * ring.decay_db_m >= 60.0 &&
+                 (ring.units - 1) * L * ring.decay_db_m < 60.0,
+                 "the ring (%d units) is the least with >= 60 dB of decay",
+                 ring.units);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     test_smeared_closed_form();
     test_static_row();
     test_thinning_guard();
+    test_ring_decay();
     return st_test_summary();
 }

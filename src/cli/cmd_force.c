@@ -276,16 +276,17 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
         fprintf(o.fp, "# parametric excitation, smooth rail, static load: line "
                       "at n f_L (Hz): amplitude 2|F_n| of wheel 1 .. %zu (N)\n",
                 r->nw);
-        /* docs/MOVING.md, "Convergence of the parametric lines": the 2v/d
-         * and higher fastener lines move by 10-50 % with the Doppler
-         * ring (solver.df), N and kappa_max; v/d and the slab lines do
-         * not. */
-        double f2 = 2.0 * c->vehicle.speed / c->fastener.spacing;
-        if (r->N * r->fL >= f2 * (1.0 - 1e-9))
-            fprintf(o.fp, "# parametric excitation: the lines at and above "
-                          "2 v/d = %.4f Hz are NOT converged (they change by "
-                          "10-50 %% with solver.df, solver.harmonics and "
-                          "solver.kappa_max; docs/MOVING.md)\n", f2);
+        /* docs/MOVING.md, "Convergence of the parametric lines": the
+         * n-th fastener line needs kappa_max and N above it */
+        double fc, kn, fd = c->vehicle.speed / c->fastener.spacing;
+        int nn, nc = st_moving_lines_converged(c, r->N, c->solver.kappa_max,
+                                               &fc, &kn, &nn);
+        if (r->N * r->fL >= (nc + 1) * fd * (1.0 - 1e-9))
+            fprintf(o.fp, "# parametric excitation: the fastener lines at and "
+                          "above %d v/d = %.4f Hz are NOT converged to 1 %% "
+                          "(that line needs solver.kappa_max >= %.4g rad/m and "
+                          "solver.harmonics >= %d; docs/MOVING.md)\n", nc + 1,
+                    (nc + 1) * fd, kn, nn);
         for (int n = 1; n <= r->N; n++) {
             fprintf(o.fp, "# parametric: %.4f", n * r->fL);
             for (size_t j = 0; j < r->nw; j++)

@@ -667,7 +667,94 @@ void st_moving_psd(const st_moving *m, const double *sr, double *psd)
  * is dropped and a_n(0) P_0 drives the others:
  *     (A_W(nω_L) + A_C) F_n + Σ_{n'≠0} a_{n−n'}(n'ω_L) F_n' = −a_n(0) P_0 1.
  * The static receptance a_n(0) is taken at st_freq_static(f_L). */
+/* The Doppler correction's ring for the parametric excitation (docs/
+ * MOVING.md, "The parametric ring"): its lattice on the grid q f_L / M is
+ * a ring of M units, so the nearest image of a wheel pair Δ apart lies
+ * M L_u − Δ away.  M is the least number of units over which the slowest
+ * wave of the track below the lattice's top row, measured as the fall of
+ * the point receptance between na and 2 na units (na ≥ 4 and ≥ 3 m: far
+ * enough for the faster waves to have gone), has decayed by
+ * PARAMETRIC_RING_DB beyond the largest wheel separation.  A fall of more
+ * than DECAY_FLOOR_DB over that span is counted as that (the solver's
+ * rounding floor); at least PARAMETRIC_RING_MIN units, and a track needing
+ * more than PARAMETRIC_RING_MAX is refused. */
+#define PARAMETRIC_RING_DB 60.0
 #define PARAMETRIC_RING_MIN 12
+#define PARAMETRIC_RING_MAX 240
+#define DECAY_FLOOR_DB 240.0
+#define DECAY_STEP 1.02 /* the frequency grid of the decay, 1 Hz .. f_top */
+
+int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
+                              double f_top, st_moving_ring *ring,
+                              st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    double L = st_case_period(c), lo = x0[0], hi = x0[0];
+    for (size_t j = 1; j < nw; j++)
+        lo = fmin(lo, x0[j]), hi = fmax(hi, x0[j]);
+    int na = (int)ceil(fmax(4.0 * L, 3.0) / L - 1e-9), nb = 2 * na;
+    double span = (double)(nb - na) * L;
+    st_point f = {x0[0], ST_RAIL_LEFT};
+    st_point r[2] = {{x0[0] + na * L, ST_RAIL_LEFT}, {x0[0] + nb * L, ST_RAIL_LEFT}};
+    st_rec_ws *ws = st_rec_ws_alloc(t, 2);
+    if (!ws)
+        ST_ERROR(err, ST_ENOMEM, "parametric excitation: out of memory");
+    ring->sep_m = hi - lo;
+    ring->decay_db_m = INFINITY;
+    ring->decay_hz = 0.0;
+    int rc = ST_OK;
+    for (double fr = 1.0; rc == ST_OK && fr < f_top * DECAY_STEP; fr *= DECAY_STEP) {
+        double fe = fmin(fr, f_top), db = DECAY_FLOOR_DB;
+        double complex a[2];
+        rc = st_receptance_eval(t, fe, ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, a, err);
+        if (rc == ST_OK && cabs(a[1]) > 0.0)
+            db = fmin(db, 20.0 * log10(cabs(a[0]) / cabs(a[1])));
+        if (rc == ST_OK && db / span < ring->decay_db_m)
+            ring->decay_db_m = db / span, ring->decay_hz = fe;
+    }
+    st_rec_ws_free(ws);
+    if (rc != ST_OK)
+        return rc;
+    double need = ring->decay_db_m > 0.0
+                      ? (ring->sep_m + PARAMETRIC_RING_DB / ring->decay_db_m) / L
+                      : INFINITY;
+    if (!(need <= PARAMETRIC_RING_MAX))
+        ST_ERROR(err, ST_EINVAL, "parametric excitation: the slowest wave of "
+                 "the track decays by only %.3g dB/m (at %.4g Hz): a Doppler "
+                 "ring of more than %d units would be needed for %g dB beyond "
+                 "the wheels' %.3g m; use solver.doppler = quasi-static",
+                 ring->decay_db_m, ring->decay_hz, PARAMETRIC_RING_MAX,
+                 PARAMETRIC_RING_DB, ring->sep_m);
+    ring->units = (int)ceil(need - 1e-9);
+    if (ring->units < PARAMETRIC_RING_MIN)
+        ring->units = PARAMETRIC_RING_MIN;
+    return ST_OK;
+}
+
+/* The fastener-passing lines n v/d of st_moving_parametric that N and
+ * κ_max converge to 1 % (docs/MOVING.md, "Convergence of the parametric
+ * lines", measured on the rigid base at 300 km/h): line n needs κ_max ≥
+ * 2π n/d + LINE_KAPPA_SPARE (the wavenumbers of its harmonic and of the
+ * slab-passing ones around it) and N f_L ≥ n v/d + LINE_N_SPARE f_L. */
+#define LINE_KAPPA_SPARE 2.0
+#define LINE_N_SPARE 1.0
+
+int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
+                              double *f_hz, double *kappa_next, int *n_next)
+{
+    double d = c->fastener.spacing, v = c->vehicle.speed;
+    double fL = v / st_case_period(c), kmax = kappa_max > 0.0 ? kappa_max
+                                                              : ST_DOPPLER_KAPPA_MAX;
+    int n = 0;
+    for (;; n++) {
+        *kappa_next = 2.0 * M_PI * (n + 1) / d + LINE_KAPPA_SPARE;
+        *n_next = (int)ceil(((n + 1) * v / d) / fL + LINE_N_SPARE - 1e-9);
+        if (kmax * (1.0 + 1e-12) < *kappa_next || N < *n_next)
+            break;
+    }
+    *f_hz = n * v / d;
+    return n;
+}
 
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err)
@@ -732,24 +819,25 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
             rc = st_vehicle_receptance(veh, f, aw + q * n2, err);
     }
     if (rc == ST_OK && !o->quasi_static) {
-        /* The Doppler correction on the grid q f_L / M: its lattice is a
-         * ring of M units, so M must be large enough for the track's
-         * waves to die out over M units (docs/MOVING.md). */
-        int M = (int)floor(m.fL / c->solver.df + 0.5);
-        if (M < PARAMETRIC_RING_MIN)
-            M = PARAMETRIC_RING_MIN;
+        /* The Doppler correction on the grid q f_L / M, its lattice a ring
+         * of M units sized from the track's wave decay; not thinned (the
+         * thinning's 78 m ignores the wheels' separations). */
+        double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
+        double f_top = fmin(2.0 * m.N * m.fL + m.speed * kmax / (2.0 * M_PI),
+                            design_band(c));
+        st_moving_ring ring;
+        rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
+        int M = ring.units;
         size_t ni = (size_t)(2 * m.N) * (size_t)M + 1;
-        double complex *corr = calloc(ni * nm(&m) * n2, sizeof *corr);
-        if (!corr)
+        double complex *corr = rc == ST_OK ? calloc(ni * nm(&m) * n2, sizeof *corr)
+                                           : NULL;
+        if (rc == ST_OK && !corr)
             rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of "
                               "memory");
-        else
+        else if (rc == ST_OK)
             rc = st_doppler_correct(t, m.speed, x0, nw, m.N,
                                     o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N),
-                                    m.fL / M, 0.0, ni,
-                                    o->kappa_max > 0.0 ? o->kappa_max
-                                                       : ST_DOPPLER_KAPPA_MAX,
-                                    !o->reference, corr, err);
+                                    m.fL / M, 0.0, ni, kmax, 0, corr, err);
         for (size_t q = 0; rc == ST_OK && q < ncf; q++)
             for (size_t z = 0; z < nm(&m) * n2; z++)
                 coef[q * nm(&m) * n2 + z] += corr[q * (size_t)M * nm(&m) * n2 + z];

@@ -99,6 +99,19 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          const double *sr, double kappa_max, double *psd,
                          double *in_psd, st_error *err);
 
+/* moving.c: the ring (in units) of the parametric excitation's Doppler
+ * lattice for wheels at x0[0..nw-1] and lattice rows up to f_top (Hz):
+ * the slowest wave of the track below f_top (decay_db_m, dB/m, at
+ * decay_hz) decays by 60 dB over the ring beyond the largest wheel
+ * separation sep_m.  ST_EINVAL if that needs more than 240 units. */
+typedef struct {
+    int units;
+    double decay_db_m, decay_hz, sep_m;
+} st_moving_ring;
+int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
+                              double f_top, st_moving_ring *ring,
+                              st_error *err);
+
 /* A static receptance (the ω = 0 row of a grid of step δ) is taken at
  * st_freq_static(δ) = min(ST_FREQ_STATIC_HZ, ST_FREQ_STATIC_REL δ): just
  * above 0 (hysteretic damping takes the sign of ω), far below the grid's
