@@ -349,9 +349,9 @@ static void test_ring_decay(void)
     st_test_rel(ring.decay_db_m, ref, 0.05, "parametric ring: decay rate of "
                 "the slowest wave (point receptance's fall over 3-6 m) vs the "
                 "beam on the pads (dB/m)");
-    st_test_true(ring.units * L * ring.decay_db_m >= 60.0 &&
-                 (ring.units - 1) * L * ring.decay_db_m < 60.0,
-                 "the ring (%d units) is the least with >= 60 dB of decay",
+    st_test_true(ring.units * L * ring.decay_db_m >= 80.0 &&
+                 (ring.units - 1) * L * ring.decay_db_m < 80.0,
+                 "the ring (%d units) is the least with >= 80 dB of decay",
                  ring.units);
     st_track_free(t);
 }

@@ -678,7 +678,7 @@ void st_moving_psd(const st_moving *m, const double *sr, double *psd)
  * than DECAY_FLOOR_DB over that span is counted as that (the solver's
  * rounding floor); at least PARAMETRIC_RING_MIN units, and a track needing
  * more than PARAMETRIC_RING_MAX is refused. */
-#define PARAMETRIC_RING_DB 60.0
+#define PARAMETRIC_RING_DB 80.0
 #define PARAMETRIC_RING_MIN 12
 #define PARAMETRIC_RING_MAX 240
 #define DECAY_FLOOR_DB 240.0

@@ -102,7 +102,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
 /* moving.c: the ring (in units) of the parametric excitation's Doppler
  * lattice for wheels at x0[0..nw-1] and lattice rows up to f_top (Hz):
  * the slowest wave of the track below f_top (decay_db_m, dB/m, at
- * decay_hz) decays by 60 dB over the ring beyond the largest wheel
+ * decay_hz) decays by 80 dB over the ring beyond the largest wheel
  * separation sep_m.  ST_EINVAL if that needs more than 240 units. */
 typedef struct {
     int units;
