@@ -254,9 +254,25 @@ sum="$out/summary.md"
     grep '^[0-9]* of [0-9]* designs lie' "$out/study_isolating_layer.md" | sed 's/^/Band to avoid: /'
     echo "Map: study_isolating_layer.png; table: study_isolating_layer.md."
     echo
+    echo "## What an accelerometer at a fixed point measures (moving formulation)"
+    echo
+    echo "Rail at x = 3.115 m and slab surface below it, the whole train passing"
+    echo "(roughness + parametric excitation), one-third-octave acceleration levels,"
+    echo "dB re 1e-6 m/s² (response_levels.png; docs/RESPONSE.md):"
+    echo
+    echo "| band (Hz) | rail, geotextile | slab, geotextile | rail, damping mat | slab, damping mat |"
+    echo "|---|---|---|---|---|"
+    for c in crts3_geotextile crts3_damping; do
+        grep '^[0-9]' "$out/response_bands_$c.csv" | cut -d, -f1,2,4 > "$out/.levels_$c"
+    done
+    # the same bands in both files (the same --fmin/--fmax)
+    paste -d, "$out/.levels_crts3_geotextile" "$out/.levels_crts3_damping" | \
+        awk -F, '$1 == $4 && ($1 == 31.5 || $1 == 63 || $1 == 125 || $1 == 250 || $1 == 630) {printf "| %s | %.1f | %.1f | %.1f | %.1f |\n", $1, $2, $3, $5, $6}'
+    rm -f "$out/.levels_crts3_geotextile" "$out/.levels_crts3_damping"
+    echo
     echo "Figures: receptance_isolating_layers.png, receptance_mid.png, slab_modes.png,"
     echo "force_stationary.png, force_moving.png, force_moving_damping.png, doppler_damping.png, modes_geotextile.png, modes_damping.png,"
     echo "power.png, power_vs_damping.png, power_moving_damping.png, coupling_map.png, sweep_isolating_layer.png,"
-    echo "study_isolating_layer.png."
+    echo "study_isolating_layer.png, response_levels.png."
 } > "$sum"
 echo "slabtrack: wrote $(ls "$out" | wc -l) files in $(( $(date +%s) - start )) s; summary in $sum"
