@@ -623,6 +623,14 @@ double complex st_moving_force(const st_moving *m, size_t k, int n, size_t j);
 /* Force PSD per wheel at the Ω_k (nk × nw), every sideband of every
  * roughness component summed, from the roughness PSD sr[k] at Ω_k. */
 void st_moving_psd(const st_moving *m, const double *sr, double *psd);
+/* PSD of the rail deflection under each moving wheel (m²/Hz, nk × nw, the
+ * same grid and sideband sum as st_moving_psd).  The interaction equations
+ * (A_W + A_C + A_R) F = r e give the deflection A_R F at the contact
+ * without another track solve: at harmonic n of a roughness component Ω_k
+ *     u_n,j = e_j δ_n0 − (A_W(Ω_k + n f_L) F_n)_j − F_n,j / k_H
+ * per unit roughness, e_j = exp(−iΩ_k s_j / v) (docs/MOVING.md). */
+void st_moving_deflection_psd(const st_moving *m, const double *sr,
+                              double *psd);
 /* Track-bed power under the moving formulation: one-sided PSD (W/Hz, one
  * rail side, like st_track_power) at the Ω_k of the power flowing into
  * the track bed + isolating layer over the whole infinite track, from the

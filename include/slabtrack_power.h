@@ -157,6 +157,8 @@ typedef struct {
     double fL;           /* Hz, slab-passing frequency v / L_u */
     int harmonics;       /* N */
     double complex *par; /* (2N + 1) × nw parametric excitation or NULL */
+    double *defl_psd;    /* nf × nw, rail deflection under each wheel,
+                          * every sideband (m²/Hz; st_moving_deflection_psd) */
 } st_moving_spectra;
 
 /* The moving formulation of case c on the grid f[0..nf-1] (its first,

@@ -369,6 +369,44 @@ static void test_moving(void)
     st_study_free(s);
 }
 
+/* The rail deflection under the moving wheels comes from the interaction
+ * equations, u = r e − (A_W + A_C) F (st_moving_deflection_psd); the
+ * stationary one from the track's receptances, u = A_R F.  On the
+ * geotextile at 300 km/h, 5–500 Hz, where the moving formulation differs
+ * from the stationary by under 2 % (docs/MOVING.md: 1.7 % on the smeared
+ * track), the largest RMS deflection over the wheels must agree within 2 %;
+ * the time-domain tests check the same identity band by band (rail
+ * acceleration under the contact, tests/test_timedomain.c). */
+static void test_moving_deflection(void)
+{
+    const char *extra[6] = {"solver.points=0", "solver.log=0", "solver.fmin=5",
+                            "solver.fmax=500", "solver.df=2",
+                            "isolating_layer.k=600MPa/m"};
+    st_case c;
+    if (load(extra, 6, &c))
+        return;
+    const char *keys[1] = {"isolating_layer.loss_factor"};
+    double v = c.isolating_layer.loss_factor, d[2] = {0, 0};
+    for (int form = 0; form < 2; form++) {
+        st_study *s = study(&c, keys, 1, form ? ST_STUDY_MOVING
+                                              : ST_STUDY_STATIONARY, 0, 1,
+                            NULL, 0);
+        collected out = {0};
+        if (!s || run(s, &v, 1, &out)) {
+            st_study_free(s);
+            return;
+        }
+        d[form] = out.m[0].defl_rms_max;
+        free(out.m);
+        st_study_free(s);
+    }
+    st_test_true(isfinite(d[1]) && d[1] > 0, "moving: defl_rms_max_m is "
+                 "given (%.6e m; was NaN)", d[1]);
+    st_test_le(fabs(d[1] / d[0] - 1), 0.02, "moving vs stationary RMS rail "
+               "deflection under the wheels, geotextile 600 MPa/m, 300 km/h, "
+               "5-500 Hz: %.6e vs %.6e m", d[1], d[0]);
+}
+
 /* Every key's values in their range, and the bin counts of key k. */
 static int bins_one_each(const double *v, size_t n, size_t nk, size_t k,
                          const st_design_axis *a, size_t nbins)
@@ -481,5 +519,6 @@ int main(void)
     test_threads();
     test_against_sweep();
     test_moving();
+    test_moving_deflection();
     return st_test_summary();
 }

@@ -84,7 +84,8 @@ class StMovingSpectra(ctypes.Structure):
                 ("pt_wheel", c_double_p), ("bed", c_double_p),
                 ("wheel_x", c_double_p), ("p0", ctypes.c_double),
                 ("fL", ctypes.c_double), ("harmonics", ctypes.c_int),
-                ("par", c_double_p)]  # double complex *
+                ("par", c_double_p),  # double complex *
+                ("defl_psd", c_double_p)]
 
 
 ST_SWEEP_MAX_P2 = 8            # include/slabtrack_power.h

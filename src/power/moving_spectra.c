@@ -21,6 +21,7 @@ void st_moving_spectra_free(st_moving_spectra *s)
         return;
     free(s->f), free(s->sr), free(s->F), free(s->fpsd), free(s->pt);
     free(s->pt_wheel), free(s->bed), free(s->wheel_x), free(s->par);
+    free(s->defl_psd);
     free(s);
 }
 
@@ -81,13 +82,15 @@ static int compute(const st_track *t, const st_roughness *rough,
         s->sr = malloc(nk * sizeof *s->sr);
         s->F = malloc(nk * nw * sizeof *s->F);
         s->fpsd = malloc(nk * nw * sizeof *s->fpsd);
+        s->defl_psd = malloc(nk * nw * sizeof *s->defl_psd);
         s->wheel_x = malloc(nw * sizeof *s->wheel_x);
         if (power) {
             s->pt = malloc(nk * sizeof *s->pt);
             s->pt_wheel = malloc(nk * nw * sizeof *s->pt_wheel);
             s->bed = malloc(nk * sizeof *s->bed);
         }
-        if (!s->f || !s->sr || !s->F || !s->fpsd || !s->wheel_x ||
+        if (!s->f || !s->sr || !s->F || !s->fpsd || !s->defl_psd ||
+            !s->wheel_x ||
             (power && (!s->pt || !s->pt_wheel || !s->bed)))
             rc = ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of "
                               "memory (%zu frequencies)", nk);
@@ -106,6 +109,7 @@ static int compute(const st_track *t, const st_roughness *rough,
                 s->F[k * nw + j] = st_moving_force(m, k, 0, j);
         }
         st_moving_psd(m, s->sr, s->fpsd);
+        st_moving_deflection_psd(m, s->sr, s->defl_psd);
         if (power) {
             step(sp, "impact and track-bed power");
             rc = st_moving_power_psd(t, m, s->sr, c->solver.kappa_max, s->bed,
@@ -124,6 +128,7 @@ static int compute(const st_track *t, const st_roughness *rough,
     drop_rows(s->sr, k0, nk, 1, sizeof *s->sr);
     drop_rows(s->F, k0, nk, nw, sizeof *s->F);
     drop_rows(s->fpsd, k0, nk, nw, sizeof *s->fpsd);
+    drop_rows(s->defl_psd, k0, nk, nw, sizeof *s->defl_psd);
     drop_rows(s->pt, k0, nk, 1, sizeof *s->pt);
     drop_rows(s->pt_wheel, k0, nk, nw, sizeof *s->pt_wheel);
     drop_rows(s->bed, k0, nk, 1, sizeof *s->bed);

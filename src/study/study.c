@@ -291,13 +291,15 @@ static int moving(const st_study *s, const st_case *c, const st_bed_modes *bed,
     m->bed = st_band_integral(p->f, p->bed, n, lo, hi);
     m->tl_db = st_power_tl_db(m->pt, m->bed);
     m->rail = m->fastener = m->bed_near = m->balance = NAN;
-    m->defl_rms_max = NAN;
+    m->defl_rms_max = 0.0;
     m->force_rms_max = 0.0;
     for (size_t j = 0; j < nw; j++) {
         double r = column_rms(p->f, p->fpsd, n, nw, j, col);
         if (j == 0)
             m->force_rms = r;
         m->force_rms_max = fmax(m->force_rms_max, r);
+        m->defl_rms_max = fmax(m->defl_rms_max,
+                               column_rms(p->f, p->defl_psd, n, nw, j, col));
     }
     size_t k = st_power_top_peak(p->pt, n);
     m->peak_pt_hz = k < n ? p->f[k] : NAN;

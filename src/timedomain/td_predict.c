@@ -2,13 +2,9 @@
  * time-domain record is set beside (slabtrack compare).
  *
  * The force PSD is the moving formulation's (st_moving_psd: every sideband
- * of every roughness component).  The rail deflection under the moving
- * contact follows from the same harmonics without another track solve:
- * the interaction equations (A_W + A_C + A_R) F = r e say that the rail
- * deflection at the contact, A_R F, is r e − (A_W + A_C) F, so at harmonic
- * n of a roughness component Ω_k
- *     u_n = r e_j δ_n0 − (A_W(Ω_k + n f_L) F_n)_j − F_n,j / k_H,
- * and its PSD sums |u_n|² S_r(Ω_k) at |Ω_k + n f_L| like the force.  The
+ * of every roughness component), the rail deflection under the moving
+ * contact st_moving_deflection_psd's (from the same harmonics, without
+ * another track solve).  The
  * acceleration is (2πf)² times the deflection: d²/dt² of the rail
  * deflection under the wheel, which is what a time-domain code that
  * records the rail under the contact gives. */
@@ -40,41 +36,21 @@ static int wheel_rec(st_vehicle *v, double f, size_t nw, double complex *A,
     return st;
 }
 
-static int accel_psd(const st_case *c, const st_moving *m, st_vehicle *veh,
-                     const double *sr, size_t j, double kh, double *out,
-                     double complex *A, double complex *F, st_error *err)
+/* The rail acceleration PSD under wheel j: (2πf)^4 times the deflection
+ * PSD of st_moving_deflection_psd. */
+static int accel_psd(const st_moving *m, const double *sr, size_t j,
+                     double *out, st_error *err)
 {
     size_t nk = st_moving_n_freq(m), nw = st_moving_n_wheels(m);
-    int N = c->solver.harmonics;
-    double fL = st_moving_passing_hz(m);
-    long msub = lround(fL / st_moving_df(m));
-    double sj = st_vehicle_wheel_offsets(veh)[j], v = c->vehicle.speed;
-    memset(out, 0, nk * sizeof *out);
-    for (size_t k = 0; k < nk; k++) {
-        if (!(sr[k] > 0.0))
-            continue;
-        double fk = st_moving_freq(m, k);
-        for (int n = -N; n <= N; n++) {
-            long o = (long)k + (long)n * msub;
-            if (o < 0)
-                o = -o - 1;
-            if (o >= (long)nk)
-                continue;
-            double f = fk + n * fL;
-            int st = wheel_rec(veh, f, nw, A, err);
-            if (st != ST_OK)
-                return st;
-            for (size_t l = 0; l < nw; l++)
-                F[l] = st_moving_force(m, k, n, l);
-            double complex u = -F[j] / kh;
-            if (n == 0)
-                u += cexp(-2.0 * M_PI * I * fk * sj / v);
-            for (size_t l = 0; l < nw; l++)
-                u -= A[j + l * nw] * F[l];
-            double w2 = pow(2.0 * M_PI * f, 2);
-            out[o] += creal(u * conj(u)) * sr[k] * w2 * w2;
-        }
+    double *all = malloc(nk * nw * sizeof *all);
+    if (!all)
+        ST_ERROR(err, ST_ENOMEM, "prediction: out of memory");
+    st_moving_deflection_psd(m, sr, all);
+    for (size_t o = 0; o < nk; o++) {
+        double w2 = pow(2.0 * M_PI * st_moving_freq(m, o), 2);
+        out[o] = all[o * nw + j] * w2 * w2;
     }
+    free(all);
     return ST_OK;
 }
 
@@ -114,8 +90,6 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     if (N < 1)
         ST_ERROR(err, ST_EINVAL, "prediction: solver.harmonics = %d: need "
                  ">= 1 for the moving formulation", N);
-    st_case cn = *c;
-    cn.solver.harmonics = N;
     st_vehicle *veh = NULL;
     st_roughness *rg = NULL;
     st_moving *m = NULL;
@@ -138,7 +112,7 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     }
     size_t nk = m ? st_moving_n_freq(m) : 0, nw = veh ? st_vehicle_n_wheels(veh) : 0;
     double *sr = NULL, *all = NULL;
-    double complex *A = NULL, *F = NULL;
+    double complex *A = NULL;
     if (st == ST_OK) {
         p->n = nk;
         p->n_lines = (size_t)N;
@@ -154,9 +128,8 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
         sr = malloc(nk * sizeof *sr);
         all = malloc(nk * nw * sizeof *all);
         A = malloc(nw * nw * sizeof *A);
-        F = malloc(nw * sizeof *F);
         if (!p->f || !p->force_psd || !p->accel_psd || !p->line_f ||
-            !p->line_force || !p->line_accel || !sr || !all || !A || !F) {
+            !p->line_force || !p->line_accel || !sr || !all || !A) {
             ST_ERROR_SET(err, ST_ENOMEM, "prediction: out of memory");
             st = ST_ENOMEM;
         }
@@ -173,7 +146,7 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
         st_moving_psd(m, sr, all);
         for (size_t k = 0; k < nk; k++)
             p->force_psd[k] = all[k * nw + wheel];
-        st = accel_psd(&cn, m, veh, sr, wheel, p->k_h, p->accel_psd, A, F, err);
+        st = accel_psd(m, sr, wheel, p->accel_psd, err);
     }
     if (st == ST_OK && c->solver.doppler) {
         double *bed = malloc(nk * sizeof *bed), *imp = malloc(nk * nw * sizeof *imp);
@@ -194,7 +167,7 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     }
     if (st == ST_OK)
         st = lines(t, veh, N, wheel, p->k_h, p->f_pass, p, A, err);
-    free(sr), free(all), free(A), free(F);
+    free(sr), free(all), free(A);
     st_moving_free(m);
     st_roughness_free(rg);
     st_vehicle_free(veh);
