@@ -21,6 +21,7 @@
 
 #include "long_fe.h"
 #include "slabtrack.h"
+#include "smeared_track.h"
 #include "st_test.h"
 
 #ifndef M_PI
@@ -223,28 +224,15 @@ static void test_parametric_rigid(void)
 /* ---- Doppler: the smeared track, exact moving-load receptance ---- */
 
 typedef struct {
-    double EI, kga, ra, ri, eta, kf, cf;
+    st_smeared_beam b; /* tests/support/smeared_track.h */
     double Om, v;
     int part;
 } smeared;
 
-/* N/Δ of the Timoshenko beam on a continuous foundation at wavenumber k,
- * frequency w (signed: hysteretic damping follows the sign of w). */
-static double complex symbol(const smeared *s, double k, double w)
-{
-    double sg = w >= 0 ? 1.0 : -1.0;
-    double complex EI = s->EI * (1 + I * s->eta * sg);
-    double complex kga = s->kga * (1 + I * s->eta * sg);
-    double complex kf = s->kf + I * w * s->cf;
-    double complex Nn = EI * k * k + kga - s->ri * w * w;
-    double complex D = (kga * k * k + kf - s->ra * w * w) * Nn - kga * kga * k * k;
-    return Nn / D;
-}
-
 static double integrand(double k, void *p)
 {
     const smeared *s = p;
-    double complex z = symbol(s, k, s->Om + k * s->v);
+    double complex z = st_smeared_symbol(&s->b, k, s->Om + k * s->v);
     return s->part ? cimag(z) : creal(z);
 }
 
@@ -264,15 +252,7 @@ static void test_doppler(void)
     st_case c;
     st_case_reference(&c);
     smeared s;
-    double A = c.rail.mass / c.rail.density;
-    s.EI = c.rail.youngs_modulus * c.rail.second_moment;
-    s.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
-            (2 * (1 + c.rail.poisson_ratio)) * A;
-    s.ra = c.rail.mass;
-    s.ri = c.rail.density * c.rail.second_moment;
-    s.eta = c.rail.loss_factor;
-    s.kf = c.fastener.stiffness / c.fastener.spacing;
-    s.cf = c.fastener.damping / c.fastener.spacing;
+    st_smeared_beam_of(&c, &s.b);
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
     static const double kmh[5] = {100, 200, 300, 400, 500};
     double worst[5];
@@ -311,16 +291,7 @@ static void test_doppler(void)
 static void test_doppler_exact(void)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = ST_BED_RIGID;
-    c.vehicle.model = ST_VEHICLE_WHEEL;
-    double d = c.fastener.spacing / 20;
-    c.fastener.spacing = d;
-    c.fastener.stiffness /= 20;
-    c.fastener.damping /= 20;
-    c.slab.first_fastener = 0.5 * d;
-    c.slab.length = 9 * d;
-    c.slab.gap = 0.0;
+    double d = st_smeared_case(&c, 9);
     c.vehicle.wheel_x = c.slab.first_fastener + 0.5 * d;
     c.vehicle.speed = 300 / 3.6;
     c.solver.fmax = 2000.0;
@@ -328,15 +299,7 @@ static void test_doppler_exact(void)
     if (!t)
         return;
     smeared s;
-    double A = c.rail.mass / c.rail.density;
-    s.EI = c.rail.youngs_modulus * c.rail.second_moment;
-    s.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
-            (2 * (1 + c.rail.poisson_ratio)) * A;
-    s.ra = c.rail.mass;
-    s.ri = c.rail.density * c.rail.second_moment;
-    s.eta = c.rail.loss_factor;
-    s.kf = c.fastener.stiffness / d;
-    s.cf = c.fastener.damping / d;
+    st_smeared_beam_of(&c, &s.b);
     s.v = c.vehicle.speed;
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
     double worst[2] = {0, 0}, fw[2] = {0, 0};

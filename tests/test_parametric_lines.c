@@ -19,34 +19,22 @@
 #include <gsl/gsl_integration.h>
 
 #include "slabtrack.h"
+#include "smeared_track.h"
 #include "st_test.h"
 #include "../src/moving_load/moving_load_impl.h"
 
 /* ---- the smeared track's closed form (as tests/test_moving.c) ---- */
 
 typedef struct {
-    double EI, kga, ra, ri, eta, kf, cf;
+    st_smeared_beam b; /* tests/support/smeared_track.h */
     double Om, v;
     int part;
 } smeared;
 
-/* N/Δ of the Timoshenko beam on a continuous foundation at wavenumber k,
- * frequency w (signed: hysteretic damping follows the sign of w). */
-static double complex symbol(const smeared *s, double k, double w)
-{
-    double sg = w >= 0 ? 1.0 : -1.0;
-    double complex EI = s->EI * (1 + I * s->eta * sg);
-    double complex kga = s->kga * (1 + I * s->eta * sg);
-    double complex kf = s->kf + I * w * s->cf;
-    double complex Nn = EI * k * k + kga - s->ri * w * w;
-    double complex D = (kga * k * k + kf - s->ra * w * w) * Nn - kga * kga * k * k;
-    return Nn / D;
-}
-
 static double integrand(double k, void *p)
 {
     const smeared *s = p;
-    double complex z = symbol(s, k, s->Om + k * s->v);
+    double complex z = st_smeared_symbol(&s->b, k, s->Om + k * s->v);
     return s->part ? cimag(z) : creal(z);
 }
 
@@ -80,28 +68,11 @@ static st_track *track_of(st_case *c)
 /* The smeared track of tests/test_moving.c: 20 fasteners per span d. */
 static void smeared_case(st_case *c, smeared *s)
 {
-    st_case_reference(c);
-    c->slab.model = ST_BED_RIGID;
-    c->vehicle.model = ST_VEHICLE_WHEEL;
-    double d = c->fastener.spacing / 20;
-    c->fastener.spacing = d;
-    c->fastener.stiffness /= 20;
-    c->fastener.damping /= 20;
-    c->slab.first_fastener = 0.5 * d;
-    c->slab.length = 9 * d;
-    c->slab.gap = 0.0;
+    double d = st_smeared_case(c, 9);
     c->vehicle.wheel_x = c->slab.first_fastener + 0.5 * d;
     c->vehicle.speed = 300 / 3.6;
     c->solver.fmax = 2500.0;
-    double A = c->rail.mass / c->rail.density;
-    s->EI = c->rail.youngs_modulus * c->rail.second_moment;
-    s->kga = c->rail.shear_coefficient * c->rail.youngs_modulus /
-             (2 * (1 + c->rail.poisson_ratio)) * A;
-    s->ra = c->rail.mass;
-    s->ri = c->rail.density * c->rail.second_moment;
-    s->eta = c->rail.loss_factor;
-    s->kf = c->fastener.stiffness / d;
-    s->cf = c->fastener.damping / d;
+    st_smeared_beam_of(c, &s->b);
     s->v = c->vehicle.speed;
 }
 
@@ -300,10 +271,11 @@ static void test_thinning_guard(void)
 }
 
 /* Decay (dB/m) of the slowest wave of the smeared track at f: the roots
- * K = k² of the Timoshenko beam on the pads, D(k, ω) = 0 (symbol above),
+ * K = k² of the Timoshenko beam on the pads, D(k, ω) = 0 (st_smeared_symbol),
  * a quadratic in K; the slowest wave has the smallest |Im k|. */
-static double smeared_decay(const smeared *s, double f)
+static double smeared_decay(const smeared *sm, double f)
 {
+    const st_smeared_beam *s = &sm->b;
     double w = 2 * M_PI * f;
     double complex EI = s->EI * (1 + I * s->eta), kga = s->kga * (1 + I * s->eta);
     double complex kf = s->kf + I * w * s->cf;

@@ -19,6 +19,7 @@
 #include <gsl/gsl_integration.h>
 
 #include "slabtrack.h"
+#include "smeared_track.h"
 #include "st_test.h"
 #include "../src/receptance/bed_point_map.h"
 
@@ -29,23 +30,11 @@
 /* ---- the smeared track against the closed form ---- */
 
 typedef struct {
-    double EI, kga, ra, ri, eta, kf, cf, w;
+    st_smeared_beam sb; /* tests/support/smeared_track.h */
+    double w;
     double complex f2; /* a second wheel's force, sep behind the first */
     double sep, v, w_ref;
 } beam;
-
-/* G(κ, ω) = N/Δ of the Timoshenko beam on the continuous pads (signed ω:
- * hysteretic damping follows its sign). */
-static double complex symbol(const beam *b, double k, double w)
-{
-    double sg = w >= 0 ? 1.0 : -1.0;
-    double complex EI = b->EI * (1 + I * b->eta * sg);
-    double complex kga = b->kga * (1 + I * b->eta * sg);
-    double complex kf = b->kf + I * w * b->cf;
-    double complex Nn = EI * k * k + kga - b->ri * w * w;
-    double complex D = (kga * k * k + kf - b->ra * w * w) * Nn - kga * kga * k * k;
-    return Nn / D;
-}
 
 static double g2(double k, void *p)
 {
@@ -53,7 +42,7 @@ static double g2(double k, void *p)
     /* the second force grows with its frequency Ω = f − vκ/2π, so that the
      * integrand is not even in κ (the phase's sign shows) */
     double om = b->w - b->v * k;
-    double complex z = symbol(b, k, b->w) *
+    double complex z = st_smeared_symbol(&b->sb, k, b->w) *
                        (1.0 + b->f2 * om / b->w_ref * cexp(-I * k * b->sep));
     return creal(z * conj(z));
 }
@@ -61,16 +50,7 @@ static double g2(double k, void *p)
 static void test_closed_form(void)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = ST_BED_RIGID;
-    c.vehicle.model = ST_VEHICLE_WHEEL;
-    double d = c.fastener.spacing / 20;
-    c.fastener.spacing = d;
-    c.fastener.stiffness /= 20;
-    c.fastener.damping /= 20;
-    c.slab.first_fastener = 0.5 * d;
-    c.slab.length = 9 * d;
-    c.slab.gap = 0.0;
+    double d = st_smeared_case(&c, 9);
     c.vehicle.speed = 300 / 3.6;
     c.solver.fmax = 2000.0;
     st_track *t;
@@ -80,15 +60,7 @@ static void test_closed_form(void)
         return;
     }
     beam b;
-    double A = c.rail.mass / c.rail.density;
-    b.EI = c.rail.youngs_modulus * c.rail.second_moment;
-    b.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
-            (2 * (1 + c.rail.poisson_ratio)) * A;
-    b.ra = c.rail.mass;
-    b.ri = c.rail.density * c.rail.second_moment;
-    b.eta = c.rail.loss_factor;
-    b.kf = c.fastener.stiffness / d;
-    b.cf = c.fastener.damping / d;
+    st_smeared_beam_of(&c, &b.sb);
     double v = c.vehicle.speed, L = st_case_period(&c), fL = v / L;
     long ring = (long)floor(fL / 2.0 + 0.5);
     double delta = fL / (double)ring, kmax = ST_DOPPLER_KAPPA_MAX;
@@ -161,17 +133,7 @@ static void test_closed_form(void)
 static void test_parametric_closed_form(void)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = ST_BED_RIGID;
-    c.vehicle.model = ST_VEHICLE_WHEEL;
-    double d = c.fastener.spacing / 20;
-    c.fastener.spacing = d;
-    c.fastener.stiffness /= 20;
-    c.fastener.damping /= 20;
-    c.slab.first_fastener = 0.5 * d;
-    c.slab.fasteners = 90;
-    c.slab.length = 90 * d;
-    c.slab.gap = 0.0;
+    double d = st_smeared_case(&c, 90);
     c.vehicle.speed = 300 / 3.6;
     c.solver.fmax = 2000.0;
     st_track *t;
@@ -181,15 +143,7 @@ static void test_parametric_closed_form(void)
         return;
     }
     beam b;
-    double A = c.rail.mass / c.rail.density;
-    b.EI = c.rail.youngs_modulus * c.rail.second_moment;
-    b.kga = c.rail.shear_coefficient * c.rail.youngs_modulus /
-            (2 * (1 + c.rail.poisson_ratio)) * A;
-    b.ra = c.rail.mass;
-    b.ri = c.rail.density * c.rail.second_moment;
-    b.eta = c.rail.loss_factor;
-    b.kf = c.fastener.stiffness / d;
-    b.cf = c.fastener.damping / d;
+    st_smeared_beam_of(&c, &b.sb);
     double v = c.vehicle.speed, fL = v / st_case_period(&c);
     long ring = (long)floor(fL / 1.0 + 0.5);
     double delta = fL / (double)ring, kmax = ST_DOPPLER_KAPPA_MAX;
@@ -219,7 +173,7 @@ static void test_parametric_closed_form(void)
         for (int n = -NP; n <= NP; n++) {
             double k = (w - 2 * M_PI * n * fL) / v;
             if (fabs(k) <= kmax)
-                u += P[n + NP] * cexp(I * k * x0) * symbol(&b, k, w) *
+                u += P[n + NP] * cexp(I * k * x0) * st_smeared_symbol(&b.sb, k, w) *
                      cexp(-I * k * at[0].x) / v;
         }
         double ref = 2 * creal(u * conj(u)), er = fabs(esd - ref) / ref;
