@@ -226,25 +226,11 @@ static void test_parametric_rigid(void)
 typedef struct {
     st_smeared_beam b; /* tests/support/smeared_track.h */
     double Om, v;
-    int part;
 } smeared;
-
-static double integrand(double k, void *p)
-{
-    const smeared *s = p;
-    double complex z = st_smeared_symbol(&s->b, k, s->Om + k * s->v);
-    return s->part ? cimag(z) : creal(z);
-}
 
 static double complex moving_receptance(smeared *s, gsl_integration_workspace *w)
 {
-    gsl_function F = {integrand, s};
-    double res[2], err;
-    for (int part = 0; part < 2; part++) {
-        s->part = part;
-        gsl_integration_qagi(&F, 0, 1e-10, w->limit, w, &res[part], &err);
-    }
-    return (res[0] + I * res[1]) / (2 * M_PI);
+    return st_smeared_moving_receptance(&s->b, s->Om, s->v, w);
 }
 
 static void test_doppler(void)

@@ -28,30 +28,11 @@
 typedef struct {
     st_smeared_beam b; /* tests/support/smeared_track.h */
     double Om, v;
-    int part;
 } smeared;
 
-static double integrand(double k, void *p)
-{
-    const smeared *s = p;
-    double complex z = st_smeared_symbol(&s->b, k, s->Om + k * s->v);
-    return s->part ? cimag(z) : creal(z);
-}
-
-/* (1/2π) ∫ N/Δ(k, Ω + kv) dk over the whole line; at Ω = 0 the hysteretic
- * damping changes sign at k = 0, so each half line on its own. */
 static double complex moving_receptance(smeared *s, gsl_integration_workspace *w)
 {
-    gsl_function F = {integrand, s};
-    double res[2] = {0, 0};
-    for (int part = 0; part < 2; part++) {
-        s->part = part;
-        double a, b, err;
-        gsl_integration_qagiu(&F, 0.0, 0, 1e-11, w->limit, w, &a, &err);
-        gsl_integration_qagil(&F, 0.0, 0, 1e-11, w->limit, w, &b, &err);
-        res[part] = a + b;
-    }
-    return (res[0] + I * res[1]) / (2 * M_PI);
+    return st_smeared_moving_receptance(&s->b, s->Om, s->v, w);
 }
 
 static st_track *track_of(st_case *c)

@@ -1,4 +1,6 @@
 /* tests/support/smeared_track.c — see smeared_track.h. */
+#include <math.h>
+
 #include "smeared_track.h"
 
 double st_smeared_case(st_case *c, int n_fast)
@@ -41,4 +43,33 @@ double complex st_smeared_symbol(const st_smeared_beam *b, double k, double w)
     double complex Nn = EI * k * k + kga - b->ri * w * w;
     double complex D = (kga * k * k + kf - b->ra * w * w) * Nn - kga * kga * k * k;
     return Nn / D;
+}
+
+typedef struct {
+    const st_smeared_beam *b;
+    double Om, v;
+    int part;
+} moving_arg;
+
+static double moving_integrand(double k, void *p)
+{
+    const moving_arg *a = p;
+    double complex z = st_smeared_symbol(a->b, k, a->Om + k * a->v);
+    return a->part ? cimag(z) : creal(z);
+}
+
+double complex st_smeared_moving_receptance(const st_smeared_beam *b,
+                                            double Om, double v,
+                                            gsl_integration_workspace *w)
+{
+    moving_arg a = {b, Om, v, 0};
+    gsl_function F = {moving_integrand, &a};
+    double res[2] = {0, 0};
+    for (a.part = 0; a.part < 2; a.part++) {
+        double lo, hi, err;
+        gsl_integration_qagiu(&F, 0.0, 0, 1e-11, w->limit, w, &hi, &err);
+        gsl_integration_qagil(&F, 0.0, 0, 1e-11, w->limit, w, &lo, &err);
+        res[a.part] = lo + hi;
+    }
+    return (res[0] + I * res[1]) / (2 * M_PI);
 }

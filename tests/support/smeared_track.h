@@ -12,6 +12,8 @@
 
 #include <complex.h>
 
+#include <gsl/gsl_integration.h>
+
 #include "slabtrack.h"
 
 typedef struct {
@@ -30,5 +32,13 @@ void st_smeared_beam_of(const st_case *c, st_smeared_beam *b);
 /* N/Δ at wavenumber k (rad/m), frequency w (rad/s, signed: hysteretic
  * damping follows the sign of w). */
 double complex st_smeared_symbol(const st_smeared_beam *b, double k, double w);
+/* The moving-load receptance of the beam, a unit force e^{iΩt} riding at
+ * speed v seen from the force: (1/2π) ∫ N/Δ(k, Ω + kv) dk over the whole
+ * line by GSL adaptive quadrature, each half line on its own (at Ω = 0
+ * the hysteretic damping changes sign at k = 0); v = 0 gives the
+ * stationary point receptance. */
+double complex st_smeared_moving_receptance(const st_smeared_beam *b,
+                                            double Om, double v,
+                                            gsl_integration_workspace *w);
 
 #endif
