@@ -139,6 +139,11 @@ typedef struct {
     int n_threads;             /* OpenMP threads over the values, 0 = default */
     int full_rebuild;          /* 1: the re-read path for every key, also
                                 * isolating_layer.k (a check of the fast one) */
+    /* optional, NULL: none.  Called in the calling thread after each block
+     * of values: values done so far, of n_values, and what is computed,
+     * for a progress line (the library prints nothing). */
+    void (*progress)(int done, int n_values, const char *what, void *ctx);
+    void *progress_ctx;
 } st_cmap_opts;
 
 /* Defaults: f_max 200 Hz, mac_min 0.3, threshold 0.5, default model. */

@@ -244,6 +244,35 @@ static void check_progress(const char *exe, int with)
     remove(casepath), remove(errpath), remove(outpath);
 }
 
+/* coupling-map --progress: a line per block of values on stderr, none in
+ * the CSV; without it (stderr not a terminal) none at all. */
+static void check_cmap_progress(const char *exe, int with)
+{
+    char casepath[512], outpath[512], errpath[512], out[65536], err[4096];
+    snprintf(casepath, sizeof casepath, "%s/good_cmap.ini", tmpdir);
+    snprintf(outpath, sizeof outpath, "%s/out_cmap.csv", tmpdir);
+    snprintf(errpath, sizeof errpath, "%s/stderr_cmap.txt", tmpdir);
+    write_variant(casepath, -1, "");
+    char *argv[] = {(char *)"slabtrack", (char *)"coupling-map", casepath,
+                    (char *)"--param", (char *)"fastener.stiffness",
+                    (char *)"--from", (char *)"20MN/m", (char *)"--to",
+                    (char *)"40MN/m", (char *)"--n", (char *)"3",
+                    (char *)"-o", outpath,
+                    with ? (char *)"--progress" : NULL, NULL};
+    int code = run_cli(exe, argv, errpath);
+    slurp(outpath, out, sizeof out);
+    slurp(errpath, err, sizeof err);
+    int steps = strstr(err, "coupling-map: step 3/3: undamped coupled modes "
+                            "of the values\n") != NULL;
+    st_test_true(code == 0 && steps == with && !strstr(err, "step") == !with &&
+                 !strstr(out, "step"),
+                 "cli coupling-map%s: exit %d, step lines on stderr %s (want "
+                 "%s), none in the CSV; stderr \"%s\"",
+                 with ? " --progress" : "", code, steps ? "present" : "absent",
+                 with ? "present" : "absent", err);
+    remove(casepath), remove(errpath), remove(outpath);
+}
+
 int main(void)
 {
     const char *build = getenv("ST_TEST_BUILD");
@@ -281,6 +310,8 @@ int main(void)
     check_parametric_note(exe, "10", 0);
     check_progress(exe, 1);
     check_progress(exe, 0);
+    check_cmap_progress(exe, 1);
+    check_cmap_progress(exe, 0);
     rmdir(tmpdir);
     return st_test_summary();
 }

@@ -16,6 +16,7 @@ static const char usage[] =
     "         --n N [--log] [--fmax F] [--threshold T] [--mac-min M]\n"
     "         [--units U] [--elements-per-span E] [--threads P]\n"
     "         [--set section.key=value]... [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
+    "         [--progress]\n"
     "The undamped coupled modes (as `slabtrack modes --undamped`) up to F\n"
     "(default 200 Hz) at N values of the key from A to B (unit suffixes as in\n"
     "the case file; --log: log-spaced), tracked across the sweep by the modal\n"
@@ -226,8 +227,9 @@ int cmd_coupling_map(int argc, char **argv)
     static const char *const opts[] = {"--param", "--from", "--to", "--n",
                                        "--threshold", "--mac-min", "--units",
                                        "--elements-per-span", "--threads", NULL};
+    static const char *const flags[] = {"--progress", NULL};
     cli_args a;
-    if (cli_parse(argc, argv, 2, opts, NULL, &a))
+    if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
     if (a.help) {
         fputs(usage, stdout);
@@ -256,7 +258,14 @@ int cmd_coupling_map(int argc, char **argv)
     o.n_values = (size_t)n;
     st_error err;
     st_cmap *m = NULL;
-    if (st_cmap_solve(&c, &o, &m, &err) != ST_OK) {
+    cli_progress pr;
+    if (cli_progress_init(&pr, &a)) {
+        o.progress = cli_progress_step;
+        o.progress_ctx = &pr;
+    }
+    int solved = st_cmap_solve(&c, &o, &m, &err);
+    cli_progress_end(&pr);
+    if (solved != ST_OK) {
         free(v);
         return cli_fail("%s", err.msg);
     }

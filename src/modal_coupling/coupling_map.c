@@ -397,6 +397,9 @@ static int run(const shared *sh, st_cmap *m, int nt, st_error *err)
         }
         for (size_t i = 0; sl && i < ST_CMAP_CHUNK; i++)
             slot_clear(&sl[i]);
+        if (!rc && o->progress)
+            o->progress((int)i1, (int)o->n_values, "undamped coupled modes "
+                        "of the values", o->progress_ctx);
     }
     for (int k = 0; w && k < nt; k++) {
         st_cmodel_free(w[k].cm);
