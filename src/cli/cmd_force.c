@@ -95,8 +95,11 @@ static int compute_moving(const cli_args *a, const st_case *c, cli_freqs *g,
     r->bed = s->bed;
     r->imp = s->pt_wheel;
     r->x = s->wheel_x;
-    free(s->pt);
-    free(s);
+    /* what was taken over is no longer the result's; the rest (the total
+     * impact power, the deflection PSD, ...) is freed with it */
+    s->f = s->fpsd = s->sr = s->bed = s->pt_wheel = s->wheel_x = NULL;
+    s->F = s->par = NULL;
+    st_moving_spectra_free(s);
     return 0;
 }
 
