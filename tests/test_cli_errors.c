@@ -214,63 +214,59 @@ static void check_parametric_note(const char *exe, const char *harm,
     remove(casepath), remove(errpath), remove(outpath);
 }
 
-/* The moving force's steps on stderr with --progress (stderr a file
- * here, not a terminal), none without it, none in the CSV. */
-static void check_progress(const char *exe, int with)
+/* A long command's steps on stderr with --progress (stderr a file here,
+ * not a terminal), none without it, none in the CSV: cmd[0] the command,
+ * then its options (up to 16, NULL-ended); every line of want[] (NULL-
+ * ended) must be on stderr. */
+static void check_progress(const char *exe, const char *const *cmd,
+                           const char *const *want, int with)
 {
     char casepath[512], outpath[512], errpath[512], out[65536], err[4096];
     snprintf(casepath, sizeof casepath, "%s/good_prog.ini", tmpdir);
     snprintf(outpath, sizeof outpath, "%s/out_prog.csv", tmpdir);
     snprintf(errpath, sizeof errpath, "%s/stderr_prog.txt", tmpdir);
     write_variant(casepath, -1, "");
-    char *argv[] = {(char *)"slabtrack", (char *)"force", casepath,
-                    (char *)"--formulation", (char *)"moving",
-                    (char *)"--fmin", (char *)"1", (char *)"--fmax",
-                    (char *)"20", (char *)"--df", (char *)"5", (char *)"--set",
-                    (char *)"solver.harmonics=10", (char *)"-o", outpath,
-                    with ? (char *)"--progress" : NULL, NULL};
+    char *argv[24] = {(char *)"slabtrack", (char *)cmd[0], casepath};
+    int n = 3;
+    for (int i = 1; cmd[i] && n < 19; i++)
+        argv[n++] = (char *)cmd[i];
+    argv[n++] = (char *)"-o";
+    argv[n++] = outpath;
+    argv[n++] = with ? (char *)"--progress" : NULL;
+    argv[n] = NULL;
     int code = run_cli(exe, argv, errpath);
     slurp(outpath, out, sizeof out);
     slurp(errpath, err, sizeof err);
-    int steps = strstr(err, "force: step 1/") &&
-                strstr(err, "track, vehicle and roughness\n") &&
-                strstr(err, "contact forces of the moving train\n");
+    int steps = 1;
+    for (int i = 0; want[i]; i++)
+        steps &= strstr(err, want[i]) != NULL;
     st_test_true(code == 0 && steps == with && !strstr(err, "step") == !with &&
                  !strstr(out, "step"),
-                 "cli force --formulation moving%s: exit %d, step lines on "
-                 "stderr %s (want %s), none in the CSV; stderr \"%s\"",
-                 with ? " --progress" : "", code, steps ? "present" : "absent",
+                 "cli %s%s: exit %d, step lines on stderr %s (want %s), none "
+                 "in the CSV; stderr \"%s\"", cmd[0], with ? " --progress" : "",
+                 code, steps ? "present" : "absent",
                  with ? "present" : "absent", err);
     remove(casepath), remove(errpath), remove(outpath);
 }
 
-/* coupling-map --progress: a line per block of values on stderr, none in
- * the CSV; without it (stderr not a terminal) none at all. */
-static void check_cmap_progress(const char *exe, int with)
+static void check_progress_both(const char *exe)
 {
-    char casepath[512], outpath[512], errpath[512], out[65536], err[4096];
-    snprintf(casepath, sizeof casepath, "%s/good_cmap.ini", tmpdir);
-    snprintf(outpath, sizeof outpath, "%s/out_cmap.csv", tmpdir);
-    snprintf(errpath, sizeof errpath, "%s/stderr_cmap.txt", tmpdir);
-    write_variant(casepath, -1, "");
-    char *argv[] = {(char *)"slabtrack", (char *)"coupling-map", casepath,
-                    (char *)"--param", (char *)"fastener.stiffness",
-                    (char *)"--from", (char *)"20MN/m", (char *)"--to",
-                    (char *)"40MN/m", (char *)"--n", (char *)"3",
-                    (char *)"-o", outpath,
-                    with ? (char *)"--progress" : NULL, NULL};
-    int code = run_cli(exe, argv, errpath);
-    slurp(outpath, out, sizeof out);
-    slurp(errpath, err, sizeof err);
-    int steps = strstr(err, "coupling-map: step 3/3: undamped coupled modes "
-                            "of the values\n") != NULL;
-    st_test_true(code == 0 && steps == with && !strstr(err, "step") == !with &&
-                 !strstr(out, "step"),
-                 "cli coupling-map%s: exit %d, step lines on stderr %s (want "
-                 "%s), none in the CSV; stderr \"%s\"",
-                 with ? " --progress" : "", code, steps ? "present" : "absent",
-                 with ? "present" : "absent", err);
-    remove(casepath), remove(errpath), remove(outpath);
+    static const char *const force[] = {
+        "force", "--formulation", "moving", "--fmin", "1", "--fmax", "20",
+        "--df", "5", "--set", "solver.harmonics=10", NULL};
+    static const char *const force_want[] = {
+        "force: step 1/", "track, vehicle and roughness\n",
+        "contact forces of the moving train\n", NULL};
+    static const char *const cmap[] = {
+        "coupling-map", "--param", "fastener.stiffness", "--from", "20MN/m",
+        "--to", "40MN/m", "--n", "3", NULL};
+    static const char *const cmap_want[] = {
+        "coupling-map: step 3/3: undamped coupled modes of the values\n",
+        NULL};
+    for (int with = 1; with >= 0; with--) {
+        check_progress(exe, force, force_want, with);
+        check_progress(exe, cmap, cmap_want, with);
+    }
 }
 
 int main(void)
@@ -308,10 +304,7 @@ int main(void)
                        "needs the moving-load Green's function");
     check_parametric_note(exe, "20", 1);
     check_parametric_note(exe, "10", 0);
-    check_progress(exe, 1);
-    check_progress(exe, 0);
-    check_cmap_progress(exe, 1);
-    check_cmap_progress(exe, 0);
+    check_progress_both(exe);
     rmdir(tmpdir);
     return st_test_summary();
 }

@@ -279,8 +279,6 @@ static void test_doppler_exact(void)
     st_case c;
     double d = st_smeared_case(&c, 9);
     c.vehicle.wheel_x = c.slab.first_fastener + 0.5 * d;
-    c.vehicle.speed = 300 / 3.6;
-    c.solver.fmax = 2000.0;
     st_track *t = track_of(&c);
     if (!t)
         return;

@@ -51,7 +51,6 @@ static void smeared_case(st_case *c, smeared *s)
 {
     double d = st_smeared_case(c, 9);
     c->vehicle.wheel_x = c->slab.first_fastener + 0.5 * d;
-    c->vehicle.speed = 300 / 3.6;
     c->solver.fmax = 2500.0;
     st_smeared_beam_of(c, &s->b);
     s->v = c->vehicle.speed;

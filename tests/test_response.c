@@ -51,8 +51,6 @@ static void test_closed_form(void)
 {
     st_case c;
     double d = st_smeared_case(&c, 9);
-    c.vehicle.speed = 300 / 3.6;
-    c.solver.fmax = 2000.0;
     st_track *t;
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {
@@ -134,8 +132,6 @@ static void test_parametric_closed_form(void)
 {
     st_case c;
     double d = st_smeared_case(&c, 90);
-    c.vehicle.speed = 300 / 3.6;
-    c.solver.fmax = 2000.0;
     st_track *t;
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {

@@ -664,34 +664,29 @@ void st_moving_psd(const st_moving *m, const double *sr, double *psd)
 void st_moving_deflection_psd(const st_moving *m, const double *sr,
                               double *psd)
 {
-    size_t nw = m->nw, n2 = nw * nw;
-    double complex *aw = malloc(n2 * sizeof *aw);
+    size_t nw = m->nw, n2 = nw * nw, S = nw * (size_t)(2 * m->N + 1);
     memset(psd, 0, m->nk * nw * sizeof *psd);
-    if (!aw) { /* a few bytes: mark the result unusable */
-        for (size_t q = 0; q < m->nk * nw; q++)
-            psd[q] = NAN;
-        return;
-    }
     for (size_t k = 0; k < m->nk; k++) {
         double om = 2.0 * M_PI * st_moving_freq(m, k);
         for (int n = -m->N; n <= m->N; n++) {
             long ib = (long)k + (long)n * m->m_sub; /* Ω_k + n f_L */
-            long o = ib < 0 ? -ib - 1 : ib; /* shown at |f| */
+            long o = ib < 0 ? -ib - 1 : ib;        /* shown at |f| */
             if (o >= (long)m->nk)
                 continue;
-            aw_at(m, ib, aw); /* A_W at the signed frequency, as the Hill
-                               * system has it */
+            /* A_W at the signed frequency, as aw_at gives it to the Hill
+             * system: α(−ω) = conj α(ω) */
+            const double complex *aw = m->aw + (size_t)o * n2;
+            const double complex *F = m->F + k * S + (size_t)(n + m->N) * nw;
             for (size_t j = 0; j < nw; j++) {
-                double complex u = -st_moving_force(m, k, n, j) / m->kc;
+                double complex u = -F[j] / m->kc;
                 if (n == 0)
                     u += cexp(-I * om * m->s[j] / m->speed);
                 for (size_t l = 0; l < nw; l++)
-                    u -= aw[j + l * nw] * st_moving_force(m, k, n, l);
+                    u -= (ib < 0 ? conj(aw[j + l * nw]) : aw[j + l * nw]) * F[l];
                 psd[(size_t)o * nw + j] += creal(u * conj(u)) * sr[k];
             }
         }
     }
-    free(aw);
 }
 
 /* Parametric excitation: a smooth rail, the static load P_0 on every wheel.
