@@ -593,7 +593,7 @@ typedef struct {
 
 #define ST_DOPPLER_KAPPA_MAX 12.0
 
-/* The moving formulation of the case's train (src/moving_load/moving.c):
+/* The moving formulation of the case's train (src/force/moving.c):
  * Ω_k = (k + ½) δ, δ = f_L/round(f_L/df), f_L = v/L_u, for Ω_k ≤ fmax.
  * The track must have been built for fmax + N f_L (solver.fmax). */
 typedef struct st_moving st_moving;
@@ -659,7 +659,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
 int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
                               double *f_hz, double *kappa_next, int *n_next);
 
-/* Time histories consistent with spectra (src/moving_load/time_history.c):
+/* Time histories consistent with spectra (src/force/time_history.c):
  * bins f_k = (k0 + k)/T, k = 0..nk−1, roughness PSD sr[k] (m²/Hz), force
  * transfer functions H[k nw + j] (N/m); nt samples at dt = T/nt (nt ≥
  * 2(k0 + nk) + 2).  Writes r[nt] (m) and F[j nt + n] (N), the dynamic force
@@ -822,7 +822,7 @@ size_t st_response_bands(const st_response *r, size_t k, int *band,
 #include "slabtrack_end.h"
 
 /* The rest of the API (umbrella): coupled-mode eigen analysis
- * (src/modal_coupling), power flow and sweeps (src/power), the time-domain
+ * (src/modes), power flow and sweeps (src/power), the time-domain
  * reference solution (src/timedomain). */
 #include "slabtrack_modal.h"
 #include "slabtrack_power.h"

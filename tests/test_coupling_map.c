@@ -19,7 +19,7 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "../src/modal_coupling/modal_coupling_impl.h"
+#include "../src/modes/modes_impl.h"
 #include "st_test.h"
 
 /* ------------------------------------------------------- 2-DOF tracking */

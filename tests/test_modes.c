@@ -1,4 +1,4 @@
-/* tests/test_modes.c — the coupled-mode eigen analysis (src/modal_coupling,
+/* tests/test_modes.c — the coupled-mode eigen analysis (src/modes,
  * MODEL.md §8, docs/MODES.md) against independent references:
  *  - the eigen machinery on 1-, 2- and 3-DOF systems with closed-form
  *    undamped and (proportionally) damped roots;
@@ -25,7 +25,7 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "../src/modal_coupling/modal_coupling_impl.h"
+#include "../src/modes/modes_impl.h"
 #include "st_test.h"
 
 /* ------------------------------------------------ small closed-form systems */

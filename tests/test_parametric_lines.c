@@ -21,7 +21,7 @@
 #include "slabtrack.h"
 #include "smeared_track.h"
 #include "st_test.h"
-#include "../src/moving_load/moving_load_impl.h"
+#include "../src/force/force_impl.h"
 
 /* ---- the smeared track's closed form (as tests/test_moving.c) ---- */
 

@@ -23,6 +23,7 @@
 #include "long_fe.h"
 #include "slabtrack.h"
 #include "st_impl.h"
+#include "../src/power/power_impl.h"
 #include "st_test.h"
 
 #ifndef M_PI

@@ -3,7 +3,7 @@
  *
  * Two independent methods for the same linear model: src/timedomain
  * integrates the finite window in time (Newmark, rail elements, modal bed,
- * moving wheel); src/moving_load solves the Hill system of the infinite
+ * moving wheel); src/force solves the Hill system of the infinite
  * periodic track in the frequency domain (exact rail segments, cyclic
  * reduction).  They share only the case data and the supported bed modes.
  *

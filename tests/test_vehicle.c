@@ -22,7 +22,7 @@
 
 #include "slabtrack.h"
 #include "st_test.h"
-#include "../src/receptance/vehicle_impl.h"
+#include "../src/vehicle/vehicle_impl.h"
 
 #define NW_MAX 16
 #define G_ACC 9.81

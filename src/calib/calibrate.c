@@ -31,7 +31,7 @@
 
 #include "calib_impl.h"
 #include "gsl_scope.h"
-#include "../modal_coupling/modal_coupling_impl.h"
+#include "../modes/modes_impl.h"
 
 #define H_FIT 1e-6   /* forward-difference step in u */
 #define H_STAT 1e-4  /* central-difference step in θ = ln p */

@@ -1,7 +1,7 @@
 /* src/cli/cmd_coupling_map.c — `slabtrack coupling-map`: the coupled modes
  * of the finite model over a sweep of one case key, tracked by MAC, the
  * intermodulation index and the band of the key to avoid (docs/MODES.md,
- * st_cmap_solve in src/modal_coupling/coupling_map.c). */
+ * st_cmap_solve in src/study/coupling_map.c). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

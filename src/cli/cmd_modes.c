@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "../modal_coupling/modal_coupling_impl.h"
+#include "../modes/modes_impl.h"
 
 static const char usage[] =
     "usage: slabtrack modes CASE [--n N] [--fmax F] [--units U]\n"

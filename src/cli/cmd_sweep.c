@@ -1,6 +1,6 @@
 /* src/cli/cmd_sweep.c — `slabtrack sweep`: the design screening.  One row
  * per value of any numeric case key with the summary figures of force,
- * power and modes (st_power_sweep, src/power/sweep.c; docs/POWER.md). */
+ * power and modes (st_power_sweep, src/study/sweep.c; docs/POWER.md). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

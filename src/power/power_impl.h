@@ -24,4 +24,11 @@ double st_power_force_peak(const double *f, const double complex *F,
  * grid, peaks, balance; P2 = the |F/r| peak).  row->value is left alone. */
 void st_power_row_fill(const st_power_spectra *s, st_sweep_row *row);
 
+/* power_flow_reference.c: st_track_power as it was before
+ * issue 10 (1 to 64 forces), the refactoring guard's reference. */
+int st_track_power_reference(const st_track *t, double f_hz,
+                             const st_point *pts, const double complex *F,
+                             size_t n, double near_dist, st_rec_ws *ws,
+                             st_power_parts *out, st_error *err);
+
 #endif /* ST_POWER_IMPL_H */

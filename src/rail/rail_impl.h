@@ -10,4 +10,10 @@
 void st_timo_element(double ei, double kga, double rho_a, double rho_i,
                      double h, double K[16], double M[16]);
 
+/* pinned_pinned.c */
+/* Lowest natural frequency (Hz) of a simply supported (pinned–pinned)
+ * uniform Timoshenko beam of length len, closed form (the rail's
+ * pinned–pinned frequency for len = d).  Real moduli. */
+double st_timo_pinned_freq(const st_rail_params *r, double len);
+
 #endif /* ST_RAIL_IMPL_H */

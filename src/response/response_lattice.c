@@ -26,7 +26,8 @@
 
 #include "first_error.h"
 #include "st_impl.h"
-#include "../receptance/bed_point_map.h"
+#include "../track/bed_point_map.h"
+#include "../track/track_impl.h"
 
 /* The ring's least length: 12 units and 78 m, as the Doppler correction's
  * (doppler.c: the slowest wave of the reference track decays by ≥ 55 dB

@@ -6,7 +6,7 @@
  * with rotary inertia; our own copy of the element of tests/support), n_el
  * per fastener span.  The track bed of every unit enters through its
  * supported modes, each a modal coordinate q_i of the unit.  Symmetric
- * loading folds the two rails as H_LL + H_LR (src/receptance/bed_stiffness.c):
+ * loading folds the two rails as H_LL + H_LR (src/track/bed_stiffness.c):
  * a mode that is mirror-symmetric across the track (φ_R = φ_L) is driven by
  * both rails, Σ (φ_L + φ_R) f = 2 Σ φ_L f, which for one rail is the same
  * mode with half its modal mass, stiffness and damping and the left-rail

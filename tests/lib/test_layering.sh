@@ -60,6 +60,6 @@ check "the table records no known cycle (the receptance <-> moving_load one went
 with_object roughness '#include "slabtrack.h"
 void zz_up(void);
 void zz_up(void) { st_track_free(0); }'
-expect_fail "a back-edge roughness -> receptance (the old cycle coming back)" \
-    'edge roughness receptance .*NOT ALLOWED' $table
+expect_fail "a back-edge roughness -> track (the old cycle coming back)" \
+    'edge roughness track .*NOT ALLOWED' $table
 summary

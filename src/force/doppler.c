@@ -1,0 +1,652 @@
+/* src/force/doppler.c — the moving-load Green's function of the
+ * periodic track (after Sheng, Jones & Thompson 2005): the Doppler
+ * correction of the moving formulation's receptance harmonics.
+ *
+ * A force e^{iΩt} riding at x = X_j + vt is, at frequency ω, the travelling
+ * wave (1/v) e^{−iκ(x − X_j)}, κ = (ω − Ω)/v, whose response is
+ * e^{−iκx} p(x; κ, ω), p periodic in x (st_wave_load_response).  Seen from
+ * wheel k riding at X_k + vt the response is
+ *     Σ_m e^{i(Ω + mω_L)t} B^{kj}_m(Ω),
+ *     B^{kj}_m(Ω) = (1/2π) ∫ dκ e^{−iκ(X_k − X_j)} e^{i2πmX_k/L} p_m(κ, Ω + vκ),
+ * p_m the Fourier coefficients of p over the period.  At ω = Ω (no Doppler
+ * shift) the integral is the quasi-stationary a_m(Ω) that moving.c computes
+ * exactly from point receptances, so only the difference is integrated here:
+ *     B_m = a_m + (1/2π) ∫ dκ e^{..} [p_m(κ, Ω + vκ) − p_m(κ, Ω)].
+ * Its integrand falls off faster than either term (the free rail's
+ * κ^{-2} tail cancels), and is cut at |κ| ≤ κ_max (docs/MOVING.md gives the
+ * convergence).
+ *
+ * The κ-integral is a trapezoidal sum on the frequency grid itself:
+ * ω_i = (i + ½)δ and κ_q = (ω_i − Ω_k)/v = q·2πδ/v, so every lattice point
+ * (q, i) is one travelling-wave solve at a grid frequency, used once for
+ * the moving term of Ω_{i−q} and once for the quasi-stationary term of Ω_i.
+ * The sum's error is that of a ring of v/δ = m_sub·L_u: the load's images
+ * m_sub units away, which the track's waves reach damped by m_sub times
+ * their decay per unit (≥ 4.6 dB per unit on the reference track: 70 dB).
+ *
+ * Rows of the lattice are solved in fixed chunks, in parallel; each chunk
+ * accumulates into its own buffer, added to the result in chunk order: the
+ * same sums in the same order whatever the number of threads. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <complex.h>
+#include <cblas.h>
+#include <fftw3.h>
+
+#include "first_error.h"
+#include "force_impl.h"
+#include "../track/track_impl.h"
+
+#define CHUNK 16 /* lattice rows per chunk */
+/* The lattice's ring, in units: its images are this far away, where the
+ * slowest wave of the reference track has decayed by ≥ 55 dB (4.6 dB per
+ * unit near the pinned–pinned frequency, docs/MOVING.md). */
+#define DOPPLER_RING_MIN 12
+/* ... and in metres, for thinning a longer ring: 12 units of the
+ * reference track (6.5 m); the track's waves decay per metre, and a track
+ * of short units (the smeared track of tests/test_moving.c, 0.29 m) needs
+ * far more than 12 of them. */
+#define DOPPLER_RING_MIN_M 78.0
+
+typedef struct {
+    const st_track *t;
+    double speed, delta, dk, period, phi;
+    const double *x0;
+    size_t nw, ni, n_rows;
+    int N, n_xi, Q;
+    long sk;            /* lattice rows per κ step (the ring thinned) */
+    double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
+    size_t nu;          /* distinct wheel separations X_a − X_b */
+    int *pair;          /* nw²: the separation of pair (a, b) */
+    double complex *eq; /* nk × nu: (δ/v) e^{−iκ_q Δ_u} */
+} dop;
+
+static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
+
+/* Per-thread resources: the samples' travelling-wave responses and their
+ * Fourier coefficients over the period. */
+typedef struct {
+    st_rec_ws *ws;
+    st_point *pts;
+    double *kap;
+    double complex *u, *ft; /* n_xi × nk */
+    double complex *phase;  /* 6 n_xi */
+    double complex *cm;     /* CHUNK × nk × nm: p_m of the chunk's rows */
+    double complex *buf;    /* (CHUNK + 2Q) × nm × nw² */
+    fftw_plan plan;
+} dop_ws;
+
+static void ws_free(dop_ws *w)
+{
+    st_rec_ws_free(w->ws);
+    free(w->pts), free(w->kap), free(w->cm), free(w->buf), free(w->phase);
+    if (w->plan) {
+#pragma omp critical(st_fftw_planner)
+        fftw_destroy_plan(w->plan);
+    }
+    fftw_free(w->u), fftw_free(w->ft);
+}
+
+static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
+{
+    size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
+    memset(w, 0, sizeof *w);
+    w->ws = st_rec_ws_alloc(d->t, nx);
+    w->pts = malloc(nx * sizeof *w->pts);
+    w->kap = malloc(nk * sizeof *w->kap);
+    w->phase = malloc(st_wave_load_scratch(d->t, nx, nk) * sizeof *w->phase);
+    w->u = fftw_malloc(nx * nk * sizeof *w->u);
+    w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
+    w->cm = malloc(CHUNK * nk * nmh(d) * sizeof *w->cm);
+    w->buf = malloc((CHUNK + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
+                    d->nu * sizeof *w->buf);
+    if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
+        !w->phase)
+        return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: out of memory");
+    int n = d->n_xi;
+#pragma omp critical(st_fftw_planner)
+    w->plan = fftw_plan_many_dft(1, &n, (int)nk, (fftw_complex *)w->u, NULL, 1,
+                                 n, (fftw_complex *)w->ft, NULL, 1, n,
+                                 FFTW_FORWARD, FFTW_ESTIMATE);
+    if (!w->plan)
+        return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
+                            "not plan a transform of %d points", n);
+    for (int q = 0; q < n; q++)
+        w->pts[q] = (st_point){d->period * q / n, ST_RAIL_LEFT};
+    for (int q = -d->Q; q <= d->Q; q++)
+        w->kap[q + d->Q] = q * d->dk;
+    return ST_OK;
+}
+
+/* p_m(κ_q, ω_i) for every q and |m| ≤ 2N into cm (nk × nm), origin x = 0. */
+static int row_coefficients(const dop *d, dop_ws *w, size_t i,
+                            double complex *cm, st_error *err)
+{
+    size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
+    double f = ((double)i + d->phi) * d->delta;
+    if (f == 0.0)
+        f = st_freq_static(d->delta); /* the static row, just above 0 */
+    int rc = st_wave_load_periodic(d->t, f, -d->Q * d->dk, d->dk, nk, w->pts,
+                                   nx, w->ws, w->u, w->phase, err);
+    if (rc != ST_OK)
+        return rc;
+    fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
+    for (size_t q = 0; q < nk; q++)
+        for (int m = -2 * d->N; m <= 2 * d->N; m++) {
+            size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
+            cm[q * nmh(d) + (size_t)(m + 2 * d->N)] =
+                w->ft[row + q * nx] / (double)nx;
+        }
+    return ST_OK;
+}
+
+/* buf[k − k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
+ * κ = −κ_q with neg (a mirrored row at negative frequency, where
+ * p_m(−κ, −ω) = conj p_{−m}(κ, ω)).  The wheel factor e^{i2πmX_a/L} is
+ * common to every term and applied once at the end. */
+static void add_term(const dop *d, double complex *buf, long k0, long k,
+                     int q, const double complex *c, double sign, int neg)
+{
+    size_t nu = d->nu, nm = nmh(d);
+    const double complex *e = d->eq + (size_t)(q + d->Q) * nu;
+    double *out = (double *)(buf + (size_t)(k - k0) * nm * nu);
+    for (size_t mi = 0; mi < nm; mi++) {
+        double complex cv = sign * (neg ? conj(c[nm - 1 - mi]) : c[mi]);
+        double cr = creal(cv), ci = cimag(cv), sg = neg ? -1.0 : 1.0;
+        double *o = out + 2 * mi * nu;
+        for (size_t u = 0; u < nu; u++) {
+            double er = creal(e[u]), ei = sg * cimag(e[u]);
+            o[2 * u] += cr * er - ci * ei;
+            o[2 * u + 1] += cr * ei + ci * er;
+        }
+    }
+}
+
+/* Mirror and quasi-stationary terms of lattice row i (its p_m in c) into
+ * buf (Ω from k0).  The quasi-stationary terms all go to Ω_i: one matrix
+ * product over κ, (nu × nk)(nk × nm).
+ *
+ * On the grid iδ, row 0 is ω = 0, where hysteretic damping changes sign:
+ * a moving term's integrand p_m(κ, Ω + vκ) jumps there, at a lattice node,
+ * and the trapezoidal sum takes the mean of its two sides, ½ p_m(κ, 0+)
+ * (the row, solved just above 0) + ½ p_m(κ, 0−) (its mirror).  Taking
+ * 0+ alone was an error of ½ dk times the jump (0.7 % of the correction
+ * at Ω = f_L on the rigid base, proportional to the κ step).  The row's
+ * own quasi-stationary terms (Ω = 0+, no jump) keep the full weight; c is
+ * halved afterwards for the moving terms of chunk_moving_terms. */
+static void row_terms(const dop *d, size_t i, double complex *c,
+                      double complex *buf, long k0)
+{
+    size_t nm = nmh(d), nu = d->nu, nk = (size_t)(2 * d->Q + 1);
+    int half = d->phi != 0.0, zero = !half && i == 0;
+    for (int q = -d->Q; q <= d->Q; q++) {
+        /* the row's mirror at −ω_i is row −i−1 (grid (i + ½)δ) or −i (grid
+         * iδ, where row 0 is its own mirror, the side 0−): its κ is −κ_q,
+         * and it is the moving term of Ω_k, k = mirror + q */
+        long km = -(long)i - half + q * d->sk;
+        if (km >= 0 && km < (long)d->ni)
+            add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
+                     zero ? 0.5 : 1.0, 1);
+    }
+    if (i < d->ni) {
+        /* quasi-stationary term of Ω_i at κ_q, where its moving partner
+         * (row i + q sk) lies in the band: q sk < n_rows − i */
+        long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
+        if (nq > 2 * d->Q + 1)
+            nq = 2 * d->Q + 1;
+        const double complex mone = -1.0, one = 1.0;
+        if (nq > 0)
+            cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
+                        (int)nm, (int)nq, &mone, d->eq, (int)nu, c, (int)nm,
+                        &one, buf + (size_t)((long)i - k0) * nm * nu, (int)nu);
+    }
+    for (size_t z = 0; zero && z < nk * nm; z++)
+        c[z] *= 0.5;
+}
+
+/* Moving terms of the chunk's rows [i0, i1) (their p_m in cm, nk × nm
+ * each): Ω_k receives row i at κ_q, q = i − k.  Per target one matrix
+ * product, (nu × n)(n × nm) over its n ≤ CHUNK terms: consecutive rows
+ * i hold their column q = i − k at the constant stride (nk + 1) nm, and
+ * the factors e^{−iκ_q Δ_u} of consecutive q are contiguous. */
+static long floor_div(long a, long b)
+{
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
+                               const double complex *cm, double complex *buf,
+                               long k0)
+{
+    size_t nm = nmh(d), nu = d->nu, nk = (size_t)(2 * d->Q + 1);
+    long sk = d->sk, reach = (long)d->Q * sk;
+    long klo = (long)i0 - reach, khi = (long)i1 + reach;
+    if (klo < 0)
+        klo = 0;
+    if (khi > (long)d->ni)
+        khi = (long)d->ni;
+    const double complex one = 1.0;
+    for (long k = klo; k < khi; k++) {
+        /* rows i = k + q sk of the chunk, |q| ≤ Q */
+        long qa = -floor_div(k - (long)i0, sk); /* ceil((i0 − k)/sk) */
+        long qb = floor_div((long)i1 - 1 - k, sk);
+        if (qa < -d->Q)
+            qa = -d->Q;
+        if (qb > d->Q)
+            qb = d->Q;
+        if (qb < qa)
+            continue;
+        long ia = k + qa * sk;
+        const double complex *c =
+            cm + ((size_t)(ia - (long)i0) * nk + (size_t)(qa + d->Q)) * nm;
+        const double complex *e = d->eq + (size_t)(qa + d->Q) * nu;
+        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
+                    (int)(qb - qa + 1), &one, e, (int)nu, c,
+                    (int)(((size_t)sk * nk + 1) * nm), &one,
+                    buf + (size_t)(k - k0) * nm * nu, (int)nu);
+    }
+}
+
+/* The lattice is a ring of v/δ (m_sub units, *ring); when the output grid
+ * is too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
+ * only every r-th Ω (offset *off) is kept: r odd keeps the (k + ½) grid
+ * (phi = ½) on the finer one. */
+static long lattice_refinement(double speed, double delta, double L,
+                               double phi, long *ring, long *off)
+{
+    *ring = (long)floor(speed / (delta * L) + 0.5);
+    if (*ring < 1)
+        *ring = 1;
+    long r = 1;
+    while (r * *ring < DOPPLER_RING_MIN)
+        r += phi != 0.0 ? 2 : 1;
+    *off = phi != 0.0 ? (r - 1) / 2 : 0;
+    return r;
+}
+
+int st_doppler_correct(const st_track *t, double speed, const double *x0,
+                       size_t nw, int N, int n_xi, double delta, double phi,
+                       size_t ni, double kappa_max, int thin,
+                       double complex *coef, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0) ||
+        (phi != 0.0 && phi != 0.5))
+        ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
+                 "speed > 0 and kappa_max > 0");
+    double L = st_case_period(c);
+    long ring, off, r = lattice_refinement(speed, delta, L, phi, &ring, &off);
+    double dd = delta / (double)r;
+    size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
+    /* a ring far longer than needed (a fine output grid): the κ step is
+     * widened so that the ring keeps ≥ DOPPLER_RING_MIN units and
+     * ≥ DOPPLER_RING_MIN_M metres, each row then serving the Ω sk rows
+     * apart */
+    long sk = 1;
+    if (thin && r == 1) {
+        double need = fmax(DOPPLER_RING_MIN * L, DOPPLER_RING_MIN_M);
+        sk = (long)floor((double)ring * L / need);
+        if (sk < 1)
+            sk = 1;
+    }
+    dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
+             nw, ni_in, 0, N, n_xi, 0, sk, NULL, 0, NULL, NULL};
+    d.Q = (int)floor(kappa_max / d.dk);
+    if (d.Q < 1)
+        d.Q = 1;
+    d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
+    d.pair = malloc(nw * nw * sizeof *d.pair);
+    double *sep = malloc(nw * nw * sizeof *sep);
+    if (!d.ph || !d.pair || !sep) {
+        free(d.ph), free(d.pair), free(sep);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    /* the integrand depends on a wheel pair through X_a − X_b only */
+    for (size_t a = 0; a < nw; a++)
+        for (size_t b = 0; b < nw; b++) {
+            double s = x0[a] - x0[b];
+            size_t u = 0;
+            while (u < d.nu && fabs(sep[u] - s) > 1e-9 * d.period)
+                u++;
+            if (u == d.nu)
+                sep[d.nu++] = s;
+            d.pair[a + b * nw] = (int)u;
+        }
+    d.eq = malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq);
+    if (!d.eq) {
+        free(d.ph), free(d.pair), free(sep);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    for (int m = -2 * N; m <= 2 * N; m++)
+        for (size_t a = 0; a < nw; a++)
+            d.ph[(size_t)(m + 2 * N) * nw + a] =
+                cexp(I * 2.0 * M_PI * m * x0[a] / d.period);
+    for (int q = -d.Q; q <= d.Q; q++)
+        for (size_t u = 0; u < d.nu; u++)
+            d.eq[(size_t)(q + d.Q) * d.nu + u] =
+                dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
+    free(sep);
+    double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
+    d.n_rows = (size_t)floor(flim / dd - phi) + 1;
+    if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
+        d.n_rows = ni_in + (size_t)d.Q * (size_t)sk; /* no Ω_k < ni reaches
+                                                        * further */
+    size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1), nu = d.nu;
+    size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
+    size_t span = CHUNK + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
+                                                          * chunk */
+    st_first_error fail;
+    st_first_error_init(&fail);
+    /* BLAS threads are the caller's (the CLI runs BLAS on one thread under
+     * these OpenMP loops, docs/LIBRARY.md): the library does not set them */
+#pragma omp parallel
+    {
+        dop_ws w;
+        st_error e;
+        int rc = ws_alloc(&d, &w, &e);
+        if (rc != ST_OK)
+            st_first_error_set(&fail, 0, &e);
+#pragma omp for ordered schedule(static, 1)
+        for (size_t ch = 0; ch < n_chunks; ch++) {
+            size_t i0 = ch * CHUNK, i1 = i0 + CHUNK < d.n_rows ? i0 + CHUNK : d.n_rows;
+            long k0 = (long)i0 - (long)d.Q * sk;
+            int ok = rc == ST_OK && !st_first_error_skip(&fail, ch);
+            if (ok) {
+                memset(w.buf, 0, span * nm * nu * sizeof *w.buf);
+                for (size_t i = i0; ok && i < i1; i++) {
+                    double complex *cm = w.cm + (i - i0) * nk * nm;
+                    ok = row_coefficients(&d, &w, i, cm, &e) == ST_OK;
+                    if (ok)
+                        row_terms(&d, i, cm, w.buf, k0);
+                    else
+                        st_first_error_set(&fail, ch, &e);
+                }
+                if (ok)
+                    chunk_moving_terms(&d, i0, i1, w.cm, w.buf, k0);
+            }
+#pragma omp ordered
+            {
+                if (ok && !st_first_error_skip(&fail, ch)) {
+                    /* mirrored rows reach Ω_k below k0 only from the first
+                     * chunks; the buffer covers [k0, k0 + span) */
+                    for (size_t s = 0; s < span; s++) {
+                        long k = k0 + (long)s;
+                        if (k < off || k >= (long)ni_in || (k - off) % r)
+                            continue;
+                        double complex *dst =
+                            coef + (size_t)((k - off) / r) * nm * n2;
+                        const double complex *src = w.buf + s * nm * nu;
+                        for (size_t mi = 0; mi < nm; mi++)
+                            for (size_t z = 0; z < n2; z++)
+                                dst[mi * n2 + z] += d.ph[mi * nw + z % nw] *
+                                                    src[mi * nu + (size_t)d.pair[z]];
+                    }
+                }
+            }
+        }
+        ws_free(&w);
+    }
+    free(d.ph), free(d.eq), free(d.pair);
+    return st_first_error_raise(&fail, err);
+}
+
+/* ---- Track-bed power under the moving formulation ----
+ *
+ * One roughness component Ω_k (unit complex amplitude) makes the wheels'
+ * forces F_{n,j} at Ω_k + nω_L; at frequency ω = Ω_k + vκ their field is
+ * the single Floquet wave of the load Σ_{n,j} F_{n,j} e^{iκ_n X_j}
+ * e^{−iκ_n x} / v, κ_n = κ − 2πn/L_u (all harmonics share λ = e^{−iκL_u}).
+ * Every cell sees the train pass once and takes in the energy
+ *     E = (1/4πv) ∫ dκ Π(κ),  Π = Re Σ_f f_s* iω u_s  (load without 1/v),
+ * so the mean bed power is (v/L_u) E times the roughness component's
+ * mean square 2 S_r δ: P = (S_r δ / 2π L_u) ∫ dκ Π, and the power lands at
+ * the bed's frequency ω.  The κ-integral is the same lattice as the
+ * Doppler correction (rows ω_i, columns κ_q), truncated at κ_max: the bed
+ * takes little from short waves.  A negative ω (rows mirrored through
+ * U(−κ, −ω) = conj U(κ, ω)) counts at |ω|. */
+int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
+                         size_t nw, int N, int n_xi, double delta,
+                         size_t nk_out, const double complex *F,
+                         const double *sr, double kappa_max, double *psd,
+                         double *in_psd, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
+        ST_ERROR(err, ST_EINVAL, "moving bed power: need <= 64 wheels, speed "
+                 "> 0 and kappa_max > 0");
+    double L = st_case_period(c);
+    long ring, off, r = lattice_refinement(speed, delta, L, 0.5, &ring, &off);
+    long Mh = ring * r; /* harmonic spacing, in rows */
+    double dd = delta / (double)r, dk = 2.0 * M_PI * dd / speed;
+    int Q = (int)floor(kappa_max / dk);
+    if (Q < 1)
+        Q = 1;
+    size_t nk = (size_t)(2 * Q + 1), n_rows = (size_t)r * nk_out;
+    double flim = fmax(c->solver.fmax, 2500.0);
+    if ((double)n_rows * dd > flim)
+        ST_ERROR(err, ST_EINVAL, "moving bed power: %g Hz is above the band "
+                 "the track was built for", (double)n_rows * dd);
+    int nf = c->slab.fasteners;
+    size_t S = nw * (size_t)(2 * N + 1);
+    double *prow = calloc(n_rows, sizeof *prow);
+    /* impact power by the force's own (wheel-frame) frequency Ω_k + h f_L:
+     * the frame the contact force and a time-domain F(t) v(t) are in */
+    double *pin = calloc(nk_out * nw, sizeof *pin);
+    size_t nm = (size_t)(4 * N + 1);
+    /* e^{iκ_q X_j} for every lattice column and wheel */
+    double complex *ex = malloc(nk * nw * sizeof *ex);
+    if (n_xi < 4 * N + 1) {
+        free(prow), free(ex), free(pin);
+        ST_ERROR(err, ST_EINVAL, "moving bed power: need n_xi >= 4N + 1 "
+                 "(N = %d, n_xi = %d)", N, n_xi);
+    }
+    if (!prow || !ex || !pin) {
+        free(prow), free(ex), free(pin);
+        ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    }
+    for (long q = -Q; q <= Q; q++)
+        for (size_t j = 0; j < nw; j++)
+            ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]);
+    st_first_error fail;
+    st_first_error_init(&fail);
+#pragma omp parallel
+    {
+        st_error e;
+        int rc = ST_OK;
+        /* the fasteners (both rails at most), then n_xi positions over the
+         * period for the Fourier coefficients p_m of the input power */
+        size_t np = 2 * (size_t)nf + (size_t)n_xi;
+        st_rec_ws *ws = st_rec_ws_alloc(t, np);
+        st_point *pts = malloc(np * sizeof *pts);
+        double complex *p = fftw_malloc(np * nk * sizeof *p);
+        double complex *ur = malloc(np * nk * sizeof *ur);
+        double complex *ft = fftw_malloc((size_t)n_xi * nk * sizeof *ft);
+        double complex *pm = malloc(nm * nk * sizeof *pm);
+        double complex *scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *scr);
+        double complex *M = malloc(2048 * sizeof *M), uc[128];
+        size_t nh = (size_t)(2 * N + 1);
+        double complex *ch = malloc(nh * sizeof *ch);
+        double complex *chj = malloc(nh * nw * sizeof *chj);
+        double complex *vh = malloc(nh * sizeof *vh);
+        fftw_plan plan = NULL;
+        double *cb = malloc(nk_out * nw * sizeof *cb);
+        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M || !cb ||
+            !ch || !chj || !vh)
+            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
+        if (rc != ST_OK)
+            st_first_error_set(&fail, 0, &e);
+        size_t n_chunks = (n_rows + CHUNK - 1) / CHUNK;
+#pragma omp for ordered schedule(static, 1)
+        for (size_t chk = 0; chk < n_chunks; chk++) {
+          if (cb)
+              memset(cb, 0, nk_out * nw * sizeof *cb);
+          size_t i_end = (chk + 1) * CHUNK < n_rows ? (chk + 1) * CHUNK : n_rows;
+          int ok = rc == ST_OK && !st_first_error_skip(&fail, chk);
+          for (size_t i = chk * CHUNK; ok && i < i_end; i++) {
+            /* a failure below ends the chunk: it is recorded at chk */
+            ok = 0;
+            double f = ((double)i + 0.5) * dd;
+            int n = 0;
+            if (st_track_bed_form(t, f, ws, M, &n, &e) != ST_OK) {
+                st_first_error_set(&fail, chk, &e);
+                continue;
+            }
+            int R = n / nf;
+            size_t nr = (size_t)n + (size_t)n_xi; /* response points */
+            for (int rr = 0; rr < R; rr++)
+                for (int j = 0; j < nf; j++)
+                    pts[rr * nf + j] = (st_point){st_case_fastener_x(c, j), rr};
+            for (int z = 0; z < n_xi; z++)
+                pts[n + z] = (st_point){L * z / n_xi, ST_RAIL_LEFT};
+            if (st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, nr, ws, p,
+                                      scr, &e) != ST_OK) {
+                st_first_error_set(&fail, chk, &e);
+                continue;
+            }
+            if (!plan) {
+                int len = n_xi;
+#pragma omp critical(st_fftw_planner)
+                plan = fftw_plan_many_dft(1, &len, (int)nk,
+                                          (fftw_complex *)(p + n), NULL, 1,
+                                          (int)nr, (fftw_complex *)ft, NULL, 1,
+                                          n_xi, FFTW_FORWARD,
+                                          FFTW_ESTIMATE | FFTW_UNALIGNED);
+                if (!plan) {
+                    ST_ERROR_SET(&e, ST_EINVAL, "moving bed power: FFTW could "
+                                 "not plan a transform of %d points", n_xi);
+                    st_first_error_set(&fail, chk, &e);
+                    continue;
+                }
+            }
+            fftw_execute_dft(plan, (fftw_complex *)(p + n), (fftw_complex *)ft);
+            for (size_t q = 0; q < nk; q++)
+                for (int mm = -2 * N; mm <= 2 * N; mm++)
+                    pm[q * nm + (size_t)(mm + 2 * N)] =
+                        ft[q * (size_t)n_xi +
+                           (size_t)(((mm % n_xi) + n_xi) % n_xi)] / n_xi;
+            for (size_t q = 0; q < nk; q++)
+                for (int z = 0; z < n; z++)
+                    ur[q * (size_t)n + (size_t)z] =
+                        cexp(-I * (double)((long)q - Q) * dk * pts[z].x) *
+                        p[(size_t)z + q * nr];
+            double acc = 0.0;
+            for (int mirror = 0; mirror < 2; mirror++) {
+                /* components k = r k_out + off reaching row i */
+                long span = Q + (long)N * Mh;
+                long kmin = mirror ? 0 : (long)i - span;
+                long kmax = mirror ? span - (long)i - 1 : (long)i + span;
+                for (long ko = 0; ko < (long)nk_out; ko++) {
+                    long k = r * ko + off;
+                    if (k < kmin || k > kmax || sr[ko] == 0.0)
+                        continue;
+                    for (int z = 0; z < n; z++)
+                        uc[z] = 0.0;
+                    int any = 0;
+                    for (int h = -N; h <= N; h++) {
+                        ch[h + N] = 0.0;
+                        for (size_t j = 0; j < nw; j++)
+                            chj[(size_t)(h + N) * nw + j] = 0.0;
+                        /* κ_h in lattice steps: direct (ω_i − Ω_k)/v − hMh;
+                         * mirrored (−ω_i − Ω_k)/v − hMh, from conj of
+                         * column −that */
+                        long qh = mirror ? (long)i + k + 1 + h * Mh
+                                         : (long)i - k - h * Mh;
+                        if (qh < -Q || qh > Q)
+                            continue;
+                        /* e^{iκX_j}, κ = ±q_h dk */
+                        const double complex *ej = ex + (size_t)(qh + Q) * nw;
+                        double complex cf = 0.0;
+                        const double complex *Fk = F + (size_t)ko * S +
+                                                   (size_t)(h + N) * nw;
+                        for (size_t j = 0; j < nw; j++) {
+                            double complex cj = Fk[j] * (mirror ? conj(ej[j]) : ej[j]);
+                            chj[(size_t)(h + N) * nw + j] = cj;
+                            cf += cj;
+                        }
+                        ch[h + N] = cf;
+                        const double complex *u = ur + (size_t)(qh + Q) * (size_t)n;
+                        for (int z = 0; z < n; z++)
+                            uc[z] += cf * (mirror ? conj(u[z]) : u[z]);
+                        any = 1;
+                    }
+                    if (!any)
+                        continue;
+                    double complex form = 0.0;
+                    for (int zq = 0; zq < n; zq++) {
+                        double complex s = 0.0;
+                        for (int zp = 0; zp < n; zp++) {
+                            double complex mv = M[zp + zq * n];
+                            s += conj(uc[zp]) * (mirror ? conj(mv) : mv);
+                        }
+                        form += s * uc[zq];
+                    }
+                    acc += sr[ko] * creal(form);
+                    /* input power of each wheel's load over the cell:
+                     * Re iω L Σ_h c_hj* Σ_h' c_h' p_{h−h'}(κ_h'), the field
+                     * of a mirrored row at −ω: p_m(−κ, −ω) = conj p_{−m} */
+                    for (int h = -N; h <= N; h++) {
+                        double complex v = 0.0;
+                        for (int h2 = -N; h2 <= N; h2++) {
+                            long q2 = mirror ? (long)i + k + 1 + h2 * Mh
+                                             : (long)i - k - h2 * Mh;
+                            if (q2 < -Q || q2 > Q || ch[h2 + N] == 0.0)
+                                continue;
+                            int mm = h - h2;
+                            const double complex *pq = pm + (size_t)(q2 + Q) * nm;
+                            double complex pv = mirror ? conj(pq[(size_t)(-mm + 2 * N)])
+                                                       : pq[(size_t)(mm + 2 * N)];
+                            v += ch[h2 + N] * pv;
+                        }
+                        vh[h + N] = v;
+                    }
+                    double om = 2.0 * M_PI * f * (mirror ? -1.0 : 1.0);
+                    for (size_t j = 0; j < nw; j++) {
+                        for (int h = -N; h <= N; h++) {
+                            long b = ko + (long)h * ring; /* Ω_k + h f_L */
+                            if (b < 0)
+                                b = -b - 1; /* at |f| */
+                            if (b >= (long)nk_out)
+                                continue;
+                            double complex sj =
+                                conj(chj[(size_t)(h + N) * nw + j]) * vh[h + N];
+                            cb[(size_t)b * nw + j] +=
+                                sr[ko] * creal(I * om * L * sj) * delta * dd /
+                                (L * speed);
+                        }
+                    }
+                }
+            }
+            prow[i] = acc * delta * dd / (L * speed);
+            ok = 1;
+          }
+#pragma omp ordered
+          {
+              if (ok && !st_first_error_skip(&fail, chk))
+                  for (size_t z = 0; z < nk_out * nw; z++)
+                      pin[z] += cb[z];
+          }
+        }
+        free(cb), free(ch), free(chj), free(vh);
+        st_rec_ws_free(ws);
+        free(pts), fftw_free(p), free(ur), fftw_free(ft), free(pm), free(scr);
+        free(M);
+        if (plan) {
+#pragma omp critical(st_fftw_planner)
+            fftw_destroy_plan(plan);
+        }
+    }
+    int rc = st_first_error_raise(&fail, err);
+    if (rc == ST_OK)
+        for (size_t ko = 0; ko < nk_out; ko++) {
+            double s = 0.0;
+            for (long q = 0; q < r; q++)
+                s += prow[(size_t)(r * (long)ko + q)];
+            psd[ko] = s / delta;
+            for (size_t j = 0; in_psd && j < nw; j++)
+                in_psd[(size_t)ko * nw + j] = pin[(size_t)ko * nw + j] / delta;
+        }
+    free(prow), free(ex), free(pin);
+    return rc;
+}

@@ -1,0 +1,62 @@
+/* src/force/force_impl.h — internals of the moving-load module:
+ * the moving-load Green's function (doppler.c) as moving.c uses it. */
+#ifndef MOVING_LOAD_IMPL_H
+#define MOVING_LOAD_IMPL_H
+
+#include "st_impl.h"
+
+/* doppler.c: add to the quasi-stationary receptance harmonics coef
+ * (ni × (4N+1) × nw², as moving.c keeps them, at (i + phi)δ, phi = ½ or 0)
+ * the Doppler correction of the moving-load Green's function, wavenumbers
+ * |κ| ≤ kappa_max (rad/m), positions x0 of the wheels at t = 0; thin: a
+ * lattice ring longer than twice the minimum is thinned to it (0: the
+ * full lattice of before issue 10, the regression guard's reference). */
+int st_doppler_correct(const st_track *t, double speed, const double *x0,
+                       size_t nw, int N, int n_xi, double delta, double phi,
+                       size_t ni, double kappa_max, int thin,
+                       double complex *coef, st_error *err);
+
+/* doppler.c: the one-sided PSDs (W/Hz, one rail side) at the moving
+ * formulation's frequencies (k + ½)δ, k < nk_out, of the track-bed power
+ * (psd) and of the power each wheel puts into the track (in_psd, nk_out ×
+ * nw, may be NULL), from its Hill forces F (nk_out × (2N+1) × nw, per unit
+ * roughness) and the roughness PSD sr (m²/Hz at the same frequencies);
+ * n_xi positions per period for the Fourier coefficients (≥ 4N + 1). */
+int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
+                         size_t nw, int N, int n_xi, double delta,
+                         size_t nk_out, const double complex *F,
+                         const double *sr, double kappa_max, double *psd,
+                         double *in_psd, st_error *err);
+
+/* moving.c: the ring (in units) of the parametric excitation's Doppler
+ * lattice for wheels at x0[0..nw-1] and lattice rows up to f_top (Hz):
+ * the slowest wave of the track below f_top (decay_db_m, dB/m, at
+ * decay_hz) decays by 80 dB over the ring beyond the largest wheel
+ * separation sep_m.  ST_EINVAL if that needs more than 240 units. */
+typedef struct {
+    int units;
+    double decay_db_m, decay_hz, sep_m;
+} st_moving_ring;
+int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
+                              double f_top, st_moving_ring *ring,
+                              st_error *err);
+
+/* A static receptance (the ω = 0 row of a grid of step δ) is taken at
+ * st_freq_static(δ) = min(ST_FREQ_STATIC_HZ, ST_FREQ_STATIC_REL δ): just
+ * above 0 (hysteretic damping takes the sign of ω), far below the grid's
+ * next row, and not so low that the rail segments' exact stiffness loses
+ * its accuracy: their wave basis degenerates as ω → 0 (src/rail/
+ * timoshenko.c), the relative error of a 0.3 m segment's stiffness grows
+ * like 1/ω² (5.6e-8 at 1e-3 Hz, 4.1e-5 at 1.5e-5 Hz, 4.6e-3 at 3e-7 Hz),
+ * and at 1e-6 δ it made the parametric lines depend on the ring (docs/
+ * MOVING.md, "Convergence of the parametric lines"). */
+#define ST_FREQ_STATIC_HZ 1e-3
+#define ST_FREQ_STATIC_REL 1e-2
+
+static inline double st_freq_static(double delta)
+{
+    double f = ST_FREQ_STATIC_REL * delta;
+    return f < ST_FREQ_STATIC_HZ ? f : ST_FREQ_STATIC_HZ;
+}
+
+#endif /* MOVING_LOAD_IMPL_H */

@@ -1,0 +1,935 @@
+/* src/force/moving.c — the moving formulation (MODEL.md §6): the
+ * wheels travel at v over the periodic track, so the receptance matrix
+ * between the contact points is periodic in time with the slab-passing
+ * frequency f_L = v/L_u:
+ *     A_R(t; ω) = Σ_m a_m(ω) e^{i m ω_L t},
+ * a_m the Fourier coefficients over the common shift ξ = vt of the
+ * stationary receptances α(X_j + ξ, X_k + ξ; ω) (FFTW over n_xi positions;
+ * the fastener-passing family v/d is the harmonic L_u/d of ω_L).  A force
+ * component at Ω then drives the rail at Ω + mω_L and the contact forces
+ * at the harmonics Ω_n = Ω + nω_L, n = −N..N, solve the truncated Hill
+ * system
+ *     (A_W(Ω_n) + A_C) F_n + Σ_n' a_{n−n'}(Ω_n') F_n' = r e δ_n0.
+ * The receptance is taken at the frequency of the force that drives it
+ * (quasi-stationary: no Doppler shift of the track's waves; see
+ * docs/MOVING.md for the speed range this holds in).
+ *
+ * Frequencies live on the grid (k + ½) δ, δ = f_L / m_sub, so that every
+ * Ω_n is a grid point and none is zero; negative ones follow from
+ * α(−ω) = conj α(ω), hence a_m(−ω) = conj a_{−m}(ω). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <complex.h>
+#include <float.h>
+
+#include <cblas.h>
+#include <fftw3.h>
+#include <lapacke.h>
+
+#include "first_error.h"
+#include "force_impl.h"
+#include "../track/track_impl.h"
+
+struct st_moving {
+    size_t nw;
+    int N, m_sub, n_xi;
+    double fL, delta, speed, kc;
+    size_t nk;            /* Ω_k = (k + ½) δ, k < nk */
+    size_t ni;            /* coefficient frequencies (i + ½) δ, i < ni */
+    double complex *coef; /* ni × (4N+1) × nw², a_m at +(i+½)δ */
+    double complex *aw;   /* ni × nw², A_W at +(i+½)δ */
+    double complex *F;    /* nk × (2N+1) × nw */
+    double *s;            /* wheel offsets behind the leading wheel */
+    /* the receptance between wheels i, j depends on x_lo = min(x_i, x_j)
+     * and the separation |x_i − x_j| only (reciprocity), so the sweep
+     * samples one force and the nu distinct separations per position */
+    size_t nu;            /* distinct separations ≥ 0 */
+    double *sep;          /* nu of them */
+    int *pair;            /* nw²: separation of pair (i, j) */
+    double complex *ph;   /* (4N+1) × nw²: e^{i2πm(x_lo − η0)/L} */
+    double eta0;          /* the sample grid η0 + qL/n_xi */
+    int reference;        /* opts.reference: square groups of every pair */
+    double *x0;           /* the wheels at t = 0 */
+};
+
+static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
+
+/* a_m (nw × nw) at the signed grid index i (frequency (i + ½) δ). */
+static void coef_at(const st_moving *m, long i, int mm, double complex *out)
+{
+    size_t n2 = m->nw * m->nw;
+    if (i >= 0) {
+        memcpy(out, m->coef + ((size_t)i * nm(m) + (size_t)(mm + 2 * m->N)) * n2,
+               n2 * sizeof *out);
+    } else {
+        const double complex *src =
+            m->coef + ((size_t)(-i - 1) * nm(m) + (size_t)(-mm + 2 * m->N)) * n2;
+        for (size_t q = 0; q < n2; q++)
+            out[q] = conj(src[q]);
+    }
+}
+
+static void aw_at(const st_moving *m, long i, double complex *out)
+{
+    size_t n2 = m->nw * m->nw;
+    const double complex *src = m->aw + (size_t)(i >= 0 ? i : -i - 1) * n2;
+    for (size_t q = 0; q < n2; q++)
+        out[q] = i >= 0 ? src[q] : conj(src[q]);
+}
+
+/* The wheels' separations: m->sep, m->pair and the phases m->ph of the
+ * shift from the sample grid η0 + qL/n_xi to each pair's lower wheel:
+ *     a^{ij}_m = e^{i2πm(x_lo − η0)/L} ĝ_m(|x_i − x_j|),
+ * ĝ_m the coefficients of g(η, s) = α(η + s, η) sampled on the grid (a
+ * shift of the samples, so the two differ by the aliasing of both). */
+static int separations(st_moving *m, const double *x0, double L,
+                       st_error *err)
+{
+    size_t nw = m->nw, n2 = nw * nw, nmm = nm(m);
+    m->sep = malloc(n2 * sizeof *m->sep);
+    m->pair = malloc(n2 * sizeof *m->pair);
+    m->ph = malloc(nmm * n2 * sizeof *m->ph);
+    if (!m->sep || !m->pair || !m->ph)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    m->eta0 = x0[0];
+    m->x0 = malloc(nw * sizeof *m->x0);
+    if (!m->x0)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    memcpy(m->x0, x0, nw * sizeof *x0);
+    m->nu = 0;
+    for (size_t j = 0; j < nw; j++)
+        for (size_t i = 0; i < nw; i++) {
+            double sv = fabs(x0[i] - x0[j]), lo = fmin(x0[i], x0[j]);
+            size_t u = 0;
+            while (u < m->nu && fabs(m->sep[u] - sv) > 1e-9 * L)
+                u++;
+            if (u == m->nu)
+                m->sep[m->nu++] = sv;
+            m->pair[i + j * nw] = (int)u;
+            for (int mm = -2 * m->N; mm <= 2 * m->N; mm++)
+                m->ph[(size_t)(mm + 2 * m->N) * n2 + i + j * nw] =
+                    cexp(I * 2.0 * M_PI * mm * (lo - m->eta0) / L);
+        }
+    return ST_OK;
+}
+
+/* The reference path (opts.reference): the receptance matrix between the
+ * wheels x0[j] + Lq/n_xi as square groups, every pair sampled. */
+static int coefficients_groups(const st_track *t, const st_moving *m,
+                               double f_hz, st_rec_ws *ws, st_point *pts,
+                               double complex *al, double complex *ft,
+                               double complex *coef, st_error *err)
+{
+    size_t nw = m->nw, n2 = nw * nw, nx = (size_t)m->n_xi;
+    double L = st_case_period(st_track_case(t));
+    for (size_t q = 0; q < nx; q++)
+        for (size_t j = 0; j < nw; j++)
+            pts[q * nw + j] =
+                (st_point){m->x0[j] + L * (double)q / (double)nx, ST_RAIL_LEFT};
+    int rc = st_receptance_eval_groups(t, f_hz, ST_LOAD_SYMMETRIC, pts, nw, nx,
+                                       ws, al, err);
+    if (rc != ST_OK)
+        return rc;
+    fftw_complex *in = fftw_alloc_complex(nx), *out = fftw_alloc_complex(nx);
+    fftw_plan p = NULL;
+    if (in && out) {
+        int n = (int)nx;
+#pragma omp critical(st_fftw_planner)
+        p = fftw_plan_dft_1d(n, in, out, FFTW_FORWARD, FFTW_ESTIMATE);
+    }
+    if (!p) {
+        fftw_free(in), fftw_free(out);
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    }
+    for (size_t z = 0; z < n2; z++) {
+        for (size_t q = 0; q < nx; q++)
+            memcpy(&in[q], &al[q * n2 + z], sizeof in[q]);
+        fftw_execute(p);
+        for (int mm = -2 * m->N; mm <= 2 * m->N; mm++) {
+            size_t row = (size_t)(((mm % m->n_xi) + m->n_xi) % m->n_xi);
+            memcpy(&coef[(size_t)(mm + 2 * m->N) * n2 + z], &out[row],
+                   sizeof out[row]);
+            coef[(size_t)(mm + 2 * m->N) * n2 + z] /= (double)nx;
+        }
+    }
+#pragma omp critical(st_fftw_planner)
+    fftw_destroy_plan(p);
+    fftw_free(in), fftw_free(out);
+    (void)ft;
+    return ST_OK;
+}
+
+/* Fourier coefficients over ξ of the receptance matrix between the wheels
+ * at f_hz, into coef (nm × nw²), and the vehicle receptance into aw: one
+ * fan (a force at η_q, responses at η_q + s_u) per position. */
+static int coefficients(const st_track *t, const st_moving *m, double f_hz,
+                        st_rec_ws *ws, st_vehicle *veh, st_point *pts,
+                        double complex *al, double complex *ft,
+                        const fftw_plan plan, double complex *coef,
+                        double complex *aw, st_error *err)
+{
+    size_t n2 = m->nw * m->nw, nu = m->nu, nx = (size_t)m->n_xi;
+    double L = st_case_period(st_track_case(t));
+    if (m->reference) {
+        int rc = coefficients_groups(t, m, f_hz, ws, pts, al, ft, coef, err);
+        if (rc != ST_OK)
+            return rc;
+        return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
+    }
+    st_point *force = pts, *resp = pts + nx;
+    for (size_t q = 0; q < nx; q++) {
+        double eta = m->eta0 + L * (double)q / (double)nx;
+        force[q] = (st_point){eta, ST_RAIL_LEFT};
+        for (size_t u = 0; u < nu; u++)
+            resp[q * nu + u] = (st_point){eta + m->sep[u], ST_RAIL_LEFT};
+    }
+    int rc = st_receptance_eval_fans(t, f_hz, ST_LOAD_SYMMETRIC, force, resp,
+                                     nu, nx, ws, al, err);
+    if (rc != ST_OK)
+        return rc;
+    fftw_execute_dft(plan, (fftw_complex *)al, (fftw_complex *)ft);
+    for (int mm = -2 * m->N; mm <= 2 * m->N; mm++) {
+        size_t row = (size_t)(((mm % m->n_xi) + m->n_xi) % m->n_xi);
+        const double complex *g = ft + row * nu;
+        const double complex *ph = m->ph + (size_t)(mm + 2 * m->N) * n2;
+        double complex *dst = coef + (size_t)(mm + 2 * m->N) * n2;
+        for (size_t q = 0; q < n2; q++)
+            dst[q] = ph[q] * g[m->pair[q]] / (double)nx;
+    }
+    return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
+}
+
+/* Per-thread buffers of the Hill solves. */
+typedef struct {
+    double complex *H, *blk, *rhs, *r;
+    float complex *Hs, *rs;
+    int *piv;
+} hill_ws;
+
+static void hill_ws_free(hill_ws *h)
+{
+    free(h->H), free(h->blk), free(h->rhs), free(h->r), free(h->Hs);
+    free(h->rs), free(h->piv);
+}
+
+static int hill_ws_alloc(hill_ws *h, size_t S, size_t nw, st_error *err)
+{
+    h->H = malloc(S * S * sizeof *h->H);
+    h->blk = malloc(2 * nw * nw * sizeof *h->blk);
+    h->rhs = malloc(S * sizeof *h->rhs);
+    h->r = malloc(S * sizeof *h->r);
+    h->Hs = malloc(S * S * sizeof *h->Hs);
+    h->rs = malloc(S * sizeof *h->rs);
+    h->piv = malloc(S * sizeof *h->piv);
+    if (!h->H || !h->blk || !h->rhs || !h->r || !h->Hs || !h->rs || !h->piv)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    return ST_OK;
+}
+
+static double norm1_max(const double complex *v, size_t n)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++)
+        s = fmax(s, fabs(creal(v[i])) + fabs(cimag(v[i])));
+    return s;
+}
+
+/* Refinement steps of the single-precision Hill solve before it gives up
+ * and factorises in double. */
+#define HILL_REFINE_MAX 6
+
+/* Solve H x = h->rhs (S unknowns; H intact) by a single-precision LU and
+ * iterative refinement with double residuals (LAPACK cgetrf/cgetrs, BLAS
+ * zgemv), to the backward error of a double solve: ‖r‖ ≤ √S ε ‖H‖ ‖x‖
+ * (the test of LAPACK's zcgesv, with the norm |re| + |im|, which needs no
+ * square roots).  Falls back to zgesv when the refinement stalls.  0 or
+ * the LAPACK info of the double solve. */
+static lapack_int hill_mixed(hill_ws *h, size_t S, double anrm,
+                             double complex *x)
+{
+    lapack_int n = (lapack_int)S;
+    for (size_t q = 0; q < S * S; q++)
+        h->Hs[q] = (float complex)h->H[q];
+    int ok = LAPACKE_cgetrf_work(LAPACK_COL_MAJOR, n, n, h->Hs, n, h->piv) == 0;
+    memset(x, 0, S * sizeof *x);
+    memcpy(h->r, h->rhs, S * sizeof *h->r);
+    double tol = sqrt((double)S) * DBL_EPSILON * anrm;
+    const double complex one = 1.0, mone = -1.0;
+    for (int it = 0; ok && it < HILL_REFINE_MAX; it++) {
+        for (size_t i = 0; i < S; i++)
+            h->rs[i] = (float complex)h->r[i];
+        if (LAPACKE_cgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, h->Hs, n, h->piv,
+                                h->rs, n) != 0)
+            break;
+        for (size_t i = 0; i < S; i++)
+            x[i] += (double complex)h->rs[i];
+        memcpy(h->r, h->rhs, S * sizeof *h->r);
+        cblas_zgemv(CblasColMajor, CblasNoTrans, n, n, &mone, h->H, n, x, 1,
+                    &one, h->r, 1);
+        if (!isfinite(norm1_max(x, S)))
+            break;
+        if (norm1_max(h->r, S) <= tol * norm1_max(x, S))
+            return 0;
+    }
+    memcpy(x, h->rhs, S * sizeof *x);
+    return LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, h->H, n, h->piv, x, n);
+}
+
+/* Assemble and solve the Hill system of Ω_k with right-hand side h->rhs
+ * (S = nw(2N+1) entries) into x. */
+static int hill_solve(const st_moving *m, size_t k, hill_ws *h,
+                      double complex *x, st_error *err)
+{
+    size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
+    double complex *H = h->H, *blk = h->blk;
+    for (size_t b = 0; b < nh; b++) {     /* column block n' */
+        long ib = (long)k + ((long)b - m->N) * m->m_sub;
+        for (size_t a = 0; a < nh; a++) { /* row block n */
+            coef_at(m, ib, (int)a - (int)b, blk);
+            if (a == b) {
+                double complex *aw = blk + nw * nw;
+                aw_at(m, ib, aw);
+                for (size_t q = 0; q < nw * nw; q++)
+                    blk[q] += aw[q];
+                for (size_t j = 0; j < nw; j++)
+                    blk[j + j * nw] += 1.0 / m->kc;
+            }
+            for (size_t j = 0; j < nw; j++)
+                for (size_t i = 0; i < nw; i++)
+                    H[(a * nw + i) + (b * nw + j) * S] = blk[i + j * nw];
+        }
+    }
+    lapack_int n = (lapack_int)S, info;
+    if (m->reference) {
+        memcpy(x, h->rhs, S * sizeof *x);
+        info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, H, n, h->piv, x, n);
+    } else {
+        /* ‖H‖∞ in the |re| + |im| norm */
+        double anrm = 0.0;
+        for (size_t i = 0; i < S; i++) {
+            double rs = 0.0;
+            for (size_t j = 0; j < S; j++)
+                rs += fabs(creal(H[i + j * S])) + fabs(cimag(H[i + j * S]));
+            anrm = fmax(anrm, rs);
+        }
+        info = hill_mixed(h, S, anrm, x);
+    }
+    if (info != 0)
+        ST_ERROR(err, ST_ESING, "moving formulation: Hill system singular at "
+                 "%g Hz", (k + 0.5) * m->delta);
+    return ST_OK;
+}
+
+/* Positions per period: a multiple of the segments per period, so that
+ * (1) each wheel meets the same few places within a segment again and
+ * again (their shape functions are computed once per frequency), and
+ * (2) the fastener-passing family, whose coefficients decay only like
+ * 1/m² (the receptance has a kink over each fastener), aliases onto
+ * itself and never onto the slab-passing lines. */
+#define N_XI_MIN 192
+
+/* Positions per period for the Doppler correction: the same rule with a
+ * lower floor, since only the correction (a few per cent of the
+ * receptance) carries its aliasing (docs/MOVING.md). */
+#define N_XI_DOPPLER_MIN 64
+
+static int auto_n_xi_doppler(const st_track *t, int N)
+{
+    int nseg = (int)st_track_n_segments(t);
+    int want = 4 * N + 1 > N_XI_DOPPLER_MIN ? 4 * N + 1 : N_XI_DOPPLER_MIN;
+    return nseg * ((want + nseg - 1) / nseg);
+}
+
+static int auto_n_xi(const st_track *t, int N)
+{
+    int nseg = (int)st_track_n_segments(t);
+    int want = 4 * N + 1 > N_XI_MIN ? 4 * N + 1 : N_XI_MIN;
+    return nseg * ((want + nseg - 1) / nseg);
+}
+
+/* Per-thread resources of the coefficient sweep. */
+typedef struct {
+    st_rec_ws *ws;
+    st_vehicle *veh;
+    st_point *pts;
+    double complex *al, *ft;
+} sweep_ws;
+
+static void sweep_free(sweep_ws *w)
+{
+    st_rec_ws_free(w->ws);
+    st_vehicle_free(w->veh);
+    free(w->pts);
+    fftw_free(w->al);
+    fftw_free(w->ft);
+}
+
+static int sweep_alloc(const st_track *t, const st_moving *m, sweep_ws *w,
+                       int with_vehicle, st_error *err)
+{
+    size_t nx = (size_t)m->n_xi, nw = m->nw;
+    size_t n = m->reference ? nx * nw * nw : nx * m->nu;
+    memset(w, 0, sizeof *w);
+    w->ws = m->reference ? st_rec_ws_alloc_groups(t, nw, nx)
+                         : st_rec_ws_alloc_groups(t, m->nu, nx);
+    w->pts = malloc(nx * (m->reference ? nw : 1 + m->nu) * sizeof *w->pts);
+    w->al = fftw_malloc(n * sizeof *w->al);
+    w->ft = fftw_malloc(n * sizeof *w->ft);
+    int rc = (w->ws && w->pts && w->al && w->ft) ? ST_OK
+             : ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of memory");
+    if (rc == ST_OK && with_vehicle)
+        rc = st_vehicle_alloc(st_track_case(t), &w->veh, err);
+    return rc;
+}
+
+static fftw_plan make_plan(const st_moving *m, double complex *in,
+                           double complex *out)
+{
+    int n = m->n_xi, nu = (int)m->nu;
+    fftw_plan p;
+#pragma omp critical(st_fftw_planner)
+    p = fftw_plan_many_dft(1, &n, nu, (fftw_complex *)in, NULL, nu, 1,
+                           (fftw_complex *)out, NULL, nu, 1, FFTW_FORWARD,
+                           FFTW_ESTIMATE);
+    return p;
+}
+
+/* Fill m->coef and m->aw at (i + ½) δ, i < m->ni, in parallel. */
+static int sweep(const st_track *t, st_moving *m, st_error *err)
+{
+    st_first_error fail;
+    st_first_error_init(&fail);
+    size_t n2 = m->nw * m->nw;
+#pragma omp parallel
+    {
+        sweep_ws w;
+        st_error e;
+        int rc = sweep_alloc(t, m, &w, 1, &e);
+        fftw_plan plan = rc == ST_OK ? make_plan(m, w.al, w.ft) : NULL;
+        if (rc == ST_OK && !plan)
+            rc = ST_ERROR_SET(&e, ST_EINVAL, "moving formulation: FFTW could "
+                              "not plan a transform of %d points", m->n_xi);
+        if (rc != ST_OK)
+            st_first_error_set(&fail, 0, &e);
+#pragma omp for schedule(dynamic, 8)
+        for (size_t i = 0; i < m->ni; i++) {
+            if (rc != ST_OK || st_first_error_skip(&fail, i))
+                continue;
+            double f = ((double)i + 0.5) * m->delta;
+            if (coefficients(t, m, f, w.ws, w.veh, w.pts, w.al, w.ft, plan,
+                             m->coef + i * nm(m) * n2, m->aw + i * n2,
+                             &e) != ST_OK)
+                st_first_error_set(&fail, i, &e);
+        }
+        if (plan) {
+#pragma omp critical(st_fftw_planner)
+            fftw_destroy_plan(plan);
+        }
+        sweep_free(&w);
+    }
+    return st_first_error_raise(&fail, err);
+}
+
+/* The Hill systems: single-precision LU refined to double (hill_mixed),
+ * the same answer at about half the cost of the double LU. */
+static int hill_all(st_moving *m, st_error *err)
+{
+    size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
+    st_first_error fail;
+    st_first_error_init(&fail);
+#pragma omp parallel
+    {
+        st_error e;
+        hill_ws h;
+        int rc = hill_ws_alloc(&h, S, nw, &e);
+        if (rc != ST_OK)
+            st_first_error_set(&fail, 0, &e);
+#pragma omp for schedule(dynamic, 8)
+        for (size_t k = 0; k < m->nk; k++) {
+            if (rc != ST_OK || st_first_error_skip(&fail, k))
+                continue;
+            double complex *rhs = m->F + k * S;
+            double om = 2.0 * M_PI * ((double)k + 0.5) * m->delta;
+            memset(h.rhs, 0, S * sizeof *h.rhs);
+            for (size_t j = 0; j < nw; j++)
+                h.rhs[(size_t)m->N * nw + j] = cexp(-I * om * m->s[j] / m->speed);
+            if (hill_solve(m, k, &h, rhs, &e) != ST_OK)
+                st_first_error_set(&fail, k, &e);
+        }
+        hill_ws_free(&h);
+    }
+    return st_first_error_raise(&fail, err);
+}
+
+double st_moving_track_fmax(const st_case *c, double fmax_out)
+{
+    double fL = c->vehicle.speed / st_case_period(c);
+    int N = c->solver.harmonics;
+    double top = fmax(fmax_out + (N + 1) * fL, 2.0 * N * fL);
+    if (c->solver.doppler)
+        top += c->vehicle.speed *
+               (c->solver.kappa_max > 0.0 ? c->solver.kappa_max
+                                          : ST_DOPPLER_KAPPA_MAX) /
+               (2.0 * M_PI);
+    return top;
+}
+
+/* The band the track was built for (st_rec_begin's limit). */
+static double design_band(const st_case *c)
+{
+    return fmax(c->solver.fmax, 2500.0);
+}
+
+/* Refuse, before computing, a band the track was not built for: the
+ * receptance harmonics reach f_top (+ v κ_max / 2π for the moving-load
+ * Green's function's lattice rows). */
+static int check_band(const st_case *c, const char *what, int N, double f_top,
+                      int quasi_static, double kappa_max, st_error *err)
+{
+    double reach = f_top + (quasi_static ? 0.0
+                            : c->vehicle.speed * kappa_max / (2.0 * M_PI));
+    if (reach > design_band(c) * (1.0 + 1e-12))
+        ST_ERROR(err, ST_EINVAL, "%s: %d harmonics of f_L = %g Hz%s reach "
+                 "%.6g Hz, above the band the track was built for "
+                 "(max(solver.fmax, 2500 Hz) = %g Hz): raise solver.fmax to "
+                 "at least %.6g or lower solver.harmonics", what, N,
+                 c->vehicle.speed / st_case_period(c),
+                 quasi_static ? "" : " and the moving-load lattice "
+                                     "(v kappa_max / 2 pi)",
+                 reach, design_band(c), reach);
+    return ST_OK;
+}
+
+int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
+                    double df, st_moving **out, st_error *err)
+{
+    *out = NULL;
+    const st_case *c = st_track_case(t);
+    int n_xi = o->n_xi ? o->n_xi : auto_n_xi(t, o->harmonics);
+    if (o->harmonics < 0 || o->harmonics > 200 || n_xi < 4 * o->harmonics + 1
+        || !(df > 0.0) || !(fmax > df))
+        ST_ERROR(err, ST_EINVAL, "moving formulation: need 0 <= N <= 200, "
+                 "n_xi >= 4N + 1 (N = %d, n_xi = %d), 0 < df < fmax",
+                 o->harmonics, n_xi);
+    if (!(c->vehicle.speed > 0.0))
+        ST_ERROR(err, ST_EINVAL, "moving formulation: vehicle.speed must be > 0");
+    double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
+    int rc0 = check_band(c, "moving formulation", o->harmonics,
+                         fmax + o->harmonics * c->vehicle.speed /
+                                    st_case_period(c),
+                         o->quasi_static, kmax, err);
+    if (rc0 != ST_OK)
+        return rc0;
+    st_moving *m = calloc(1, sizeof *m);
+    if (!m)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    st_vehicle *veh = NULL;
+    int rc = st_vehicle_alloc(c, &veh, err);
+    if (rc != ST_OK) {
+        free(m);
+        return rc;
+    }
+    m->nw = st_vehicle_n_wheels(veh);
+    m->N = o->harmonics;
+    m->reference = o->reference;
+    m->n_xi = n_xi;
+    m->speed = c->vehicle.speed;
+    m->fL = m->speed / st_case_period(c);
+    m->m_sub = (int)floor(m->fL / df + 0.5);
+    if (m->m_sub < 1)
+        m->m_sub = 1;
+    m->delta = m->fL / m->m_sub;
+    m->kc = st_contact_stiffness(c, st_vehicle_static_load(veh));
+    m->nk = (size_t)floor(fmax / m->delta - 0.5) + 1;
+    m->ni = m->nk + (size_t)m->N * (size_t)m->m_sub;
+    size_t n2 = m->nw * m->nw, S = m->nw * (size_t)(2 * m->N + 1);
+    m->s = malloc(m->nw * sizeof *m->s);
+    double *x0 = malloc(m->nw * sizeof *x0);
+    m->coef = malloc(m->ni * nm(m) * n2 * sizeof *m->coef);
+    m->aw = malloc(m->ni * n2 * sizeof *m->aw);
+    m->F = malloc(m->nk * S * sizeof *m->F);
+    if (!m->s || !x0 || !m->coef || !m->aw || !m->F) {
+        size_t ni = m->ni;
+        free(x0);
+        st_vehicle_free(veh);
+        st_moving_free(m);
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory for %zu "
+                 "frequencies", ni);
+    }
+    memcpy(m->s, st_vehicle_wheel_offsets(veh), m->nw * sizeof *m->s);
+    for (size_t j = 0; j < m->nw; j++)
+        x0[j] = c->vehicle.wheel_x - m->s[j];
+    st_vehicle_free(veh);
+    rc = separations(m, x0, st_case_period(c), err);
+    if (rc == ST_OK)
+        rc = sweep(t, m, err);
+    if (rc == ST_OK && !o->quasi_static)
+        rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N,
+                                o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
+                                m->delta, 0.5, m->ni, o->kappa_max > 0.0 ? o->kappa_max
+                                                          : ST_DOPPLER_KAPPA_MAX,
+                                !o->reference, m->coef, err);
+    free(x0);
+    if (rc == ST_OK)
+        rc = hill_all(m, err);
+    if (rc != ST_OK) {
+        st_moving_free(m);
+        return rc;
+    }
+    *out = m;
+    return ST_OK;
+}
+
+void st_moving_free(st_moving *m)
+{
+    if (!m)
+        return;
+    free(m->coef), free(m->aw), free(m->F), free(m->s);
+    free(m->sep), free(m->pair), free(m->ph), free(m->x0);
+    free(m);
+}
+
+size_t st_moving_n_freq(const st_moving *m) { return m->nk; }
+size_t st_moving_n_wheels(const st_moving *m) { return m->nw; }
+double st_moving_df(const st_moving *m) { return m->delta; }
+double st_moving_passing_hz(const st_moving *m) { return m->fL; }
+
+double st_moving_freq(const st_moving *m, size_t k)
+{
+    return ((double)k + 0.5) * m->delta;
+}
+
+double complex st_moving_receptance(const st_moving *m, size_t k, int mm,
+                                    size_t a, size_t b)
+{
+    if (mm < -2 * m->N || mm > 2 * m->N || k >= m->ni)
+        return 0.0;
+    size_t n2 = m->nw * m->nw;
+    return m->coef[(k * nm(m) + (size_t)(mm + 2 * m->N)) * n2 + a + b * m->nw];
+}
+
+double complex st_moving_force(const st_moving *m, size_t k, int n, size_t j)
+{
+    if (n < -m->N || n > m->N)
+        return 0.0;
+    size_t S = m->nw * (size_t)(2 * m->N + 1);
+    return m->F[k * S + (size_t)(n + m->N) * m->nw + j];
+}
+
+int st_moving_power_psd(const st_track *t, const st_moving *m,
+                        const double *sr, double kappa_max, double *bed,
+                        double *impact, st_error *err)
+{
+    double *x0 = malloc(m->nw * sizeof *x0);
+    if (!x0)
+        ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    for (size_t j = 0; j < m->nw; j++)
+        x0[j] = st_track_case(t)->vehicle.wheel_x - m->s[j];
+    int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
+                                  auto_n_xi_doppler(t, m->N), m->delta, m->nk,
+                                  m->F, sr,
+                                  kappa_max > 0.0 ? kappa_max
+                                                  : ST_DOPPLER_KAPPA_MAX,
+                                  bed, impact, err);
+    free(x0);
+    return rc;
+}
+
+int st_moving_bed_psd(const st_track *t, const st_moving *m,
+                      const double *sr, double kappa_max, double *psd,
+                      st_error *err)
+{
+    return st_moving_power_psd(t, m, sr, kappa_max, psd, NULL, err);
+}
+
+void st_moving_psd(const st_moving *m, const double *sr, double *psd)
+{
+    size_t nw = m->nw;
+    memset(psd, 0, m->nk * nw * sizeof *psd);
+    for (size_t k = 0; k < m->nk; k++)
+        for (int n = -m->N; n <= m->N; n++) {
+            long o = (long)k + (long)n * m->m_sub; /* Ω_k + n f_L */
+            if (o < 0)
+                o = -o - 1; /* a negative frequency shows at |f| */
+            if (o >= (long)m->nk)
+                continue;
+            for (size_t j = 0; j < nw; j++) {
+                double complex F = st_moving_force(m, k, n, j);
+                psd[(size_t)o * nw + j] += creal(F * conj(F)) * sr[k];
+            }
+        }
+}
+
+void st_moving_deflection_psd(const st_moving *m, const double *sr,
+                              double *psd)
+{
+    size_t nw = m->nw, n2 = nw * nw, S = nw * (size_t)(2 * m->N + 1);
+    memset(psd, 0, m->nk * nw * sizeof *psd);
+    for (size_t k = 0; k < m->nk; k++) {
+        double om = 2.0 * M_PI * st_moving_freq(m, k);
+        for (int n = -m->N; n <= m->N; n++) {
+            long ib = (long)k + (long)n * m->m_sub; /* Ω_k + n f_L */
+            long o = ib < 0 ? -ib - 1 : ib;        /* shown at |f| */
+            if (o >= (long)m->nk)
+                continue;
+            /* A_W at the signed frequency, as aw_at gives it to the Hill
+             * system: α(−ω) = conj α(ω) */
+            const double complex *aw = m->aw + (size_t)o * n2;
+            const double complex *F = m->F + k * S + (size_t)(n + m->N) * nw;
+            for (size_t j = 0; j < nw; j++) {
+                double complex u = -F[j] / m->kc;
+                if (n == 0)
+                    u += cexp(-I * om * m->s[j] / m->speed);
+                for (size_t l = 0; l < nw; l++)
+                    u -= (ib < 0 ? conj(aw[j + l * nw]) : aw[j + l * nw]) * F[l];
+                psd[(size_t)o * nw + j] += creal(u * conj(u)) * sr[k];
+            }
+        }
+    }
+}
+
+/* Parametric excitation: a smooth rail, the static load P_0 on every wheel.
+ * The force is P_0 + Σ_{n≠0} F_n e^{i n ω_L t}; the mean is fixed by the
+ * vehicle's weight, so the n = 0 equation (the vehicle's static position)
+ * is dropped and a_n(0) P_0 drives the others:
+ *     (A_W(nω_L) + A_C) F_n + Σ_{n'≠0} a_{n−n'}(n'ω_L) F_n' = −a_n(0) P_0 1.
+ * The static receptance a_n(0) is taken at st_freq_static(f_L). */
+/* The Doppler correction's ring for the parametric excitation (docs/
+ * MOVING.md, "The parametric ring"): its lattice on the grid q f_L / M is
+ * a ring of M units, so the nearest image of a wheel pair Δ apart lies
+ * M L_u − Δ away.  M is the least number of units over which the slowest
+ * wave of the track below the lattice's top row, measured as the fall of
+ * the point receptance between na and 2 na units (na ≥ 4 and ≥ 3 m: far
+ * enough for the faster waves to have gone), has decayed by
+ * PARAMETRIC_RING_DB beyond the largest wheel separation.  A fall of more
+ * than DECAY_FLOOR_DB over that span is counted as that (the solver's
+ * rounding floor); at least PARAMETRIC_RING_MIN units, and a track needing
+ * more than PARAMETRIC_RING_MAX is refused. */
+#define PARAMETRIC_RING_DB 80.0
+#define PARAMETRIC_RING_MIN 12
+#define PARAMETRIC_RING_MAX 240
+#define DECAY_FLOOR_DB 240.0
+#define DECAY_STEP 1.02 /* the frequency grid of the decay, 1 Hz .. f_top */
+
+int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
+                              double f_top, st_moving_ring *ring,
+                              st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    double L = st_case_period(c), lo = x0[0], hi = x0[0];
+    for (size_t j = 1; j < nw; j++)
+        lo = fmin(lo, x0[j]), hi = fmax(hi, x0[j]);
+    int na = (int)ceil(fmax(4.0 * L, 3.0) / L - 1e-9), nb = 2 * na;
+    double span = (double)(nb - na) * L;
+    st_point f = {x0[0], ST_RAIL_LEFT};
+    st_point r[2] = {{x0[0] + na * L, ST_RAIL_LEFT}, {x0[0] + nb * L, ST_RAIL_LEFT}};
+    st_rec_ws *ws = st_rec_ws_alloc(t, 2);
+    if (!ws)
+        ST_ERROR(err, ST_ENOMEM, "parametric excitation: out of memory");
+    ring->sep_m = hi - lo;
+    ring->decay_db_m = INFINITY;
+    ring->decay_hz = 0.0;
+    int rc = ST_OK;
+    for (double fr = 1.0; rc == ST_OK && fr < f_top * DECAY_STEP; fr *= DECAY_STEP) {
+        double fe = fmin(fr, f_top), db = DECAY_FLOOR_DB;
+        double complex a[2];
+        rc = st_receptance_eval(t, fe, ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, a, err);
+        if (rc == ST_OK && cabs(a[1]) > 0.0)
+            db = fmin(db, 20.0 * log10(cabs(a[0]) / cabs(a[1])));
+        if (rc == ST_OK && db / span < ring->decay_db_m)
+            ring->decay_db_m = db / span, ring->decay_hz = fe;
+    }
+    st_rec_ws_free(ws);
+    if (rc != ST_OK)
+        return rc;
+    double need = ring->decay_db_m > 0.0
+                      ? (ring->sep_m + PARAMETRIC_RING_DB / ring->decay_db_m) / L
+                      : INFINITY;
+    if (!(need <= PARAMETRIC_RING_MAX))
+        ST_ERROR(err, ST_EINVAL, "parametric excitation: the slowest wave of "
+                 "the track decays by only %.3g dB/m (at %.4g Hz): a Doppler "
+                 "ring of more than %d units would be needed for %g dB beyond "
+                 "the wheels' %.3g m; use solver.doppler = quasi-static",
+                 ring->decay_db_m, ring->decay_hz, PARAMETRIC_RING_MAX,
+                 PARAMETRIC_RING_DB, ring->sep_m);
+    ring->units = (int)ceil(need - 1e-9);
+    if (ring->units < PARAMETRIC_RING_MIN)
+        ring->units = PARAMETRIC_RING_MIN;
+    return ST_OK;
+}
+
+/* The fastener-passing lines n v/d of st_moving_parametric that N and
+ * κ_max converge to 1 % (docs/MOVING.md, "Convergence of the parametric
+ * lines", measured on the rigid base at 300 km/h): line n needs κ_max ≥
+ * 2π n/d + LINE_KAPPA_SPARE (the wavenumbers of its harmonic and of the
+ * slab-passing ones around it) and N f_L ≥ n v/d + LINE_N_SPARE f_L. */
+#define LINE_KAPPA_SPARE 2.0
+#define LINE_N_SPARE 1.0
+
+int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
+                              double *f_hz, double *kappa_next, int *n_next)
+{
+    double d = c->fastener.spacing, v = c->vehicle.speed;
+    double fL = v / st_case_period(c), kmax = kappa_max > 0.0 ? kappa_max
+                                                              : ST_DOPPLER_KAPPA_MAX;
+    int n = 0;
+    for (;; n++) {
+        *kappa_next = 2.0 * M_PI * (n + 1) / d + LINE_KAPPA_SPARE;
+        *n_next = (int)ceil(((n + 1) * v / d) / fL + LINE_N_SPARE - 1e-9);
+        if (kmax * (1.0 + 1e-12) < *kappa_next || N < *n_next)
+            break;
+    }
+    *f_hz = n * v / d;
+    return n;
+}
+
+int st_moving_parametric(const st_track *t, const st_moving_opts *o,
+                         double complex *Fn, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    int n_xi = o->n_xi ? o->n_xi : auto_n_xi(t, o->harmonics);
+    if (o->harmonics < 1 || o->harmonics > 200 || n_xi < 4 * o->harmonics + 1)
+        ST_ERROR(err, ST_EINVAL, "parametric excitation: need 1 <= N <= 200 "
+                 "and n_xi >= 4N + 1 (N = %d, n_xi = %d)", o->harmonics, n_xi);
+    if (!(c->vehicle.speed > 0.0))
+        ST_ERROR(err, ST_EINVAL, "parametric excitation: vehicle.speed must "
+                 "be > 0");
+    /* the coefficients at q f_L, q ≤ 2N */
+    int rc = check_band(c, "parametric excitation", o->harmonics,
+                        2.0 * o->harmonics * c->vehicle.speed /
+                            st_case_period(c),
+                        o->quasi_static,
+                        o->kappa_max > 0.0 ? o->kappa_max
+                                           : ST_DOPPLER_KAPPA_MAX, err);
+    if (rc != ST_OK)
+        return rc;
+    st_moving m = {0};
+    st_vehicle *veh = NULL;
+    rc = st_vehicle_alloc(c, &veh, err);
+    if (rc != ST_OK)
+        return rc;
+    m.nw = st_vehicle_n_wheels(veh);
+    m.N = o->harmonics;
+    m.reference = o->reference;
+    m.n_xi = n_xi;
+    m.speed = c->vehicle.speed;
+    m.fL = m.speed / st_case_period(c);
+    double p0 = st_vehicle_static_load(veh);
+    m.kc = st_contact_stiffness(c, p0);
+    size_t nw = m.nw, n2 = nw * nw, nh = (size_t)(2 * m.N), S = nw * nh;
+    size_t ncf = (size_t)(2 * m.N + 1); /* frequencies n' f_L, n' = 0..2N */
+    double *x0 = malloc(nw * sizeof *x0);
+    double complex *coef = malloc(ncf * nm(&m) * n2 * sizeof *coef);
+    double complex *aw = malloc(ncf * n2 * sizeof *aw);
+    double complex *H = malloc(S * S * sizeof *H);
+    double complex *blk = malloc(n2 * sizeof *blk);
+    int *piv = malloc(S * sizeof *piv);
+    sweep_ws w = {0};
+    const double *s = st_vehicle_wheel_offsets(veh);
+    if (!x0 || !coef || !aw || !H || !blk || !piv)
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of memory");
+    for (size_t j = 0; rc == ST_OK && j < nw; j++)
+        x0[j] = c->vehicle.wheel_x - s[j];
+    if (rc == ST_OK)
+        rc = separations(&m, x0, st_case_period(c), err);
+    if (rc == ST_OK)
+        rc = sweep_alloc(t, &m, &w, 0, err);
+    fftw_plan plan = rc == ST_OK ? make_plan(&m, w.al, w.ft) : NULL;
+    if (rc == ST_OK && !plan)
+        rc = ST_ERROR_SET(err, ST_EINVAL, "parametric excitation: FFTW could "
+                          "not plan a transform of %d points", m.n_xi);
+    for (size_t q = 0; rc == ST_OK && q < ncf; q++) {
+        double f = q == 0 ? st_freq_static(m.fL) : (double)q * m.fL;
+        rc = coefficients(t, &m, f, w.ws, NULL, w.pts, w.al, w.ft, plan,
+                          coef + q * nm(&m) * n2, NULL, err);
+        if (rc == ST_OK && q > 0)
+            rc = st_vehicle_receptance(veh, f, aw + q * n2, err);
+    }
+    if (rc == ST_OK && !o->quasi_static) {
+        /* The Doppler correction on the grid q f_L / M, its lattice a ring
+         * of M units sized from the track's wave decay; not thinned (the
+         * thinning's 78 m ignores the wheels' separations). */
+        double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
+        double f_top = fmin(2.0 * m.N * m.fL + m.speed * kmax / (2.0 * M_PI),
+                            design_band(c));
+        st_moving_ring ring;
+        rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
+        int M = ring.units;
+        size_t ni = (size_t)(2 * m.N) * (size_t)M + 1;
+        double complex *corr = rc == ST_OK ? calloc(ni * nm(&m) * n2, sizeof *corr)
+                                           : NULL;
+        if (rc == ST_OK && !corr)
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of "
+                              "memory");
+        else if (rc == ST_OK)
+            rc = st_doppler_correct(t, m.speed, x0, nw, m.N,
+                                    o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N),
+                                    m.fL / M, 0.0, ni, kmax, 0, corr, err);
+        for (size_t q = 0; rc == ST_OK && q < ncf; q++)
+            for (size_t z = 0; z < nm(&m) * n2; z++)
+                coef[q * nm(&m) * n2 + z] += corr[q * (size_t)M * nm(&m) * n2 + z];
+        free(corr);
+    }
+    /* a_m at the signed multiple q of f_L */
+#define COEF(q, mm) (coef + ((size_t)((q) < 0 ? -(q) : (q)) * nm(&m) + \
+                     (size_t)(((q) < 0 ? -(mm) : (mm)) + 2 * m.N)) * n2)
+    int idx[2 * 200];
+    for (int n = -m.N, k = 0; n <= m.N; n++)
+        if (n != 0)
+            idx[k++] = n;
+    for (size_t b = 0; rc == ST_OK && b < nh; b++) {
+        int nb = idx[b];
+        for (size_t a = 0; a < nh; a++) {
+            int na = idx[a];
+            const double complex *src = COEF(nb, na - nb);
+            for (size_t q = 0; q < n2; q++)
+                blk[q] = nb < 0 ? conj(src[q]) : src[q];
+            if (a == b) {
+                const double complex *sw = aw + (size_t)(nb < 0 ? -nb : nb) * n2;
+                for (size_t q = 0; q < n2; q++)
+                    blk[q] += nb < 0 ? conj(sw[q]) : sw[q];
+                for (size_t j = 0; j < nw; j++)
+                    blk[j + j * nw] += 1.0 / m.kc;
+            }
+            for (size_t j = 0; j < nw; j++)
+                for (size_t i = 0; i < nw; i++)
+                    H[(a * nw + i) + (b * nw + j) * S] = blk[i + j * nw];
+        }
+    }
+    double complex *rhs = malloc(S * sizeof *rhs);
+    if (rc == ST_OK && !rhs)
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of memory");
+    for (size_t a = 0; rc == ST_OK && a < nh; a++) {
+        const double complex *a0 = COEF(0, idx[a]); /* a_n(0) */
+        for (size_t i = 0; i < nw; i++) {
+            double complex v = 0.0;
+            for (size_t j = 0; j < nw; j++)
+                v += a0[i + j * nw];
+            rhs[a * nw + i] = -v * p0;
+        }
+    }
+#undef COEF
+    if (rc == ST_OK &&
+        LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)S, 1, H, (lapack_int)S,
+                           piv, rhs, (lapack_int)S) != 0)
+        rc = ST_ERROR_SET(err, ST_ESING, "parametric excitation: Hill system "
+                          "singular");
+    for (size_t a = 0, k = 0; rc == ST_OK && a < (size_t)(2 * m.N + 1); a++) {
+        int n = (int)a - m.N;
+        for (size_t j = 0; j < nw; j++)
+            Fn[a * nw + j] = n == 0 ? p0 : rhs[k * nw + j];
+        if (n != 0)
+            k++;
+    }
+    if (plan) {
+#pragma omp critical(st_fftw_planner)
+        fftw_destroy_plan(plan);
+    }
+    sweep_free(&w);
+    free(x0), free(coef), free(aw), free(H), free(blk), free(piv), free(rhs);
+    free(m.sep), free(m.pair), free(m.ph), free(m.x0);
+    st_vehicle_free(veh);
+    return rc;
+}
