@@ -121,15 +121,14 @@ void st_bed_shift_free(st_bed_shift *b);
 
 /* A sweep of one case key.  For isolating_layer.k the free–free track-bed
  * modes are solved once and re-supported per value (st_bed_support) and
- * the model is re-assembled in place (st_cmodel_set_bed); any other key is
- * applied by re-reading the case file c->path with the overrides sets[]
- * plus "key=value" (st_case_load) and a full rebuild. */
+ * the model is re-assembled in place (st_cmodel_set_bed); any other
+ * numeric key is set on a copy of the caller's case, which is validated
+ * again (as re-reading the file with one more override would), and the
+ * model rebuilt.  No file is read. */
 typedef struct {
     const char *key;           /* "section.key" */
     const double *values;      /* n_values values, SI, in sweep order */
     size_t n_values;
-    const char *const *sets;   /* overrides the case was loaded with */
-    size_t n_sets;
     double f_max;              /* Hz, undamped modes tracked up to this */
     double mac_min;            /* a branch continues only with MAC >= this */
     double threshold;          /* band to avoid: index > threshold */

@@ -194,8 +194,6 @@ typedef struct {
     const char *key;          /* "section.key" */
     const double *values;     /* n_values values, SI */
     size_t n_values;
-    const char *const *sets;  /* overrides the case is loaded with */
-    size_t n_sets;
     double near_dist;         /* m, as st_power_opts */
     int n_threads;            /* OpenMP threads over the values, 0 default */
     int modes;                /* 1: P2 frequencies from st_cmap_solve */
@@ -223,16 +221,19 @@ int st_power_case_row(const st_case *c, double near_dist, st_sweep_row *row,
 int st_power_case_row_bed(const st_case *c, const st_bed_modes *bed,
                           double near_dist, st_sweep_row *row, st_error *err);
 
-/* The sweep of case file path over o->values: each value re-reads the
- * case with o->sets plus "key=value" (so any numeric key works) and runs
- * st_power_case_row; rows do not depend on o->n_threads.  A sweep of
+/* The sweep of the loaded case c over o->values: each value is c with the
+ * numeric key o->key set and validated again (any numeric key; what
+ * re-reading the file with one more override "key=value" gives, without
+ * the file) and runs st_power_case_row; rows do not depend on
+ * o->n_threads.  A sweep of
  * isolating_layer.k or .loss_factor on a plate or beam bed solves the
  * free–free track-bed modes once and re-supports them per value.  With o->modes
  * the P2 family comes from st_cmap_solve over the same values (if that
  * fails, e.g. isolating_layer.k on a rigid base, the fallback is the
- * |F/r| peak and the reason is in note).  Errors: ST_EINVAL, those of
- * st_case_load (the first failing value). */
-int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
+ * |F/r| peak and the reason is in note).  Errors: ST_EINVAL (a key that
+ * is not numeric, a value out of its range or failing the case's
+ * validation: the first failing value). */
+int st_power_sweep(const st_case *c, const st_sweep_opts *o, st_sweep **out,
                    st_error *err);
 void st_sweep_free(st_sweep *s);
 

@@ -7,7 +7,7 @@
  *    branches keep their identity and swap frequency order;
  *  - the intermodulation index and the band edges against hand values;
  *  - the re-supported isolating_layer.k sweep against the full rebuild
- *    (case re-read with --set k=value, plate solved again), identical;
+ *    (the case copied with k = value, plate solved again), identical;
  *  - 1 thread = 2 threads, bit for bit;
  *  - the band to avoid contains the vibration-damping mat (25 MPa/m) and
  *    not the geotextile (900 MPa/m), by the index;
@@ -240,7 +240,7 @@ static void test_rebuild(void)
         return;
     }
     st_test_true(fast->resupported && !full->resupported, "paths: re-supported "
-                 "(%d) and re-read (%d)", fast->resupported, full->resupported);
+                 "(%d) and rebuilt (%d)", fast->resupported, full->resupported);
     st_test_true(fast->n_points == full->n_points, "same mode count (%zu, %zu)",
                  fast->n_points, full->n_points);
     double df = 0, de = 0, di = 0;

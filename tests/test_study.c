@@ -234,15 +234,13 @@ static void test_against_sweep(void)
     so.key = "isolating_layer.k";
     so.values = kg;
     so.n_values = N;
-    so.sets = base_sets;
-    so.n_sets = N_BASE;
     so.near_dist = 5.67;
     so.n_threads = 2;
     so.modes = 1;
     so.log_spacing = 1;
     st_sweep *sw = NULL;
     st_error e;
-    if (st_power_sweep(PATH, &so, &sw, &e) != ST_OK) {
+    if (st_power_sweep(&c, &so, &sw, &e) != ST_OK) {
         st_test_true(0, "sweep: %s", e.msg);
         return;
     }

@@ -36,14 +36,17 @@ static st_sweep *run(const char *key, const double *v, size_t n, int nt,
     o.key = key;
     o.values = v;
     o.n_values = n;
-    o.sets = sets;
-    o.n_sets = n_sets;
     o.near_dist = 5.67;
     o.n_threads = nt;
     o.modes = modes;
     st_sweep *s = NULL;
     st_error e;
-    if (st_power_sweep(PATH, &o, &s, &e) != ST_OK) {
+    st_case c;
+    if (st_case_load(PATH, sets, n_sets, &c, &e) != ST_OK) {
+        st_test_true(0, "%s: %s", PATH, e.msg);
+        return NULL;
+    }
+    if (st_power_sweep(&c, &o, &s, &e) != ST_OK) {
         st_test_true(0, "sweep %s: %s", key, e.msg);
         return NULL;
     }
@@ -175,11 +178,12 @@ static void test_fallback(void)
     o.key = "isolating_layer.kk";
     o.values = kg;
     o.n_values = 2;
-    o.sets = base_sets;
-    o.n_sets = N_BASE;
     st_error e;
     st_sweep *bad = NULL;
-    int rc = st_power_sweep(PATH, &o, &bad, &e);
+    st_case c;
+    int rc = st_case_load(PATH, base_sets, N_BASE, &c, &e);
+    if (rc == ST_OK)
+        rc = st_power_sweep(&c, &o, &bad, &e);
     st_test_true(rc != ST_OK && !bad, "unknown key refused: %s",
                  rc ? e.msg : "accepted");
 }

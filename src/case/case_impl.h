@@ -125,5 +125,11 @@ int st_case_key_by_name(const char *name, const st_case_key **key,
 int st_case_numeric_key(const char *name, const st_case_key **key,
                         st_error *err);
 int st_case_set_number(st_case *c, const char *name, double v, st_error *err);
+/* *out = *base with the numeric key name set to v (SI) and the whole case
+ * validated (st_case_validate): what re-reading the case file with one more
+ * override "name=v" gives, without the file (a sweep, a study design, the
+ * coupling map's values).  On error *out is unspecified. */
+int st_case_with_number(const st_case *base, const char *name, double v,
+                        st_case *out, st_error *err);
 
 #endif /* CASE_IMPL_H */

@@ -67,3 +67,16 @@ int st_case_set_number(st_case *c, const char *name, double v, st_error *err)
     memcpy(base, &v, sizeof v);
     return ST_OK;
 }
+
+int st_case_with_number(const st_case *base, const char *name, double v,
+                        st_case *out, st_error *err)
+{
+    *out = *base;
+    int rc = st_case_set_number(out, name, v, err);
+    if (rc != ST_OK)
+        return rc;
+    st_error e;
+    if (st_case_validate(out, &e) != ST_OK)
+        ST_ERROR(err, e.code ? e.code : ST_EINVAL, "%s", e.msg);
+    return ST_OK;
+}

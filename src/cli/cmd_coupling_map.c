@@ -215,8 +215,6 @@ static int options(int argc, char **argv, const cli_args *a, const st_case *c,
     *unit = st_case_kind_si(key->kind);
     o->log_spacing = lg;
     o->n_threads = nt;
-    o->sets = a->sets;
-    o->n_sets = a->n_sets;
     if (fmax_given)
         o->f_max = c->solver.fmax;
     return 0;

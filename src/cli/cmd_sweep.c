@@ -234,8 +234,6 @@ int cmd_sweep(int argc, char **argv)
     o.key = cli_opt(&a, "--param");
     o.values = v;
     o.n_values = (size_t)n;
-    o.sets = a.sets;
-    o.n_sets = a.n_sets;
     o.near_dist = near;
     o.n_threads = nt;
     o.modes = !cli_opt(&a, "--no-modes");
@@ -245,7 +243,7 @@ int cmd_sweep(int argc, char **argv)
     st_sweep *s = NULL;
     st_error e;
     int rc = 0;
-    if (st_power_sweep(c.path, &o, &s, &e) != ST_OK)
+    if (st_power_sweep(&c, &o, &s, &e) != ST_OK)
         rc = cli_fail("sweep: %s", e.msg);
     else
         rc = write_csv(&a, &c, &o, st_case_kind_si(key->kind), s);

@@ -11,8 +11,8 @@
  *    DOF map and storage).  This is exactly what a rebuild computes (the
  *    free–free modes do not depend on k_g), only without the plate solve
  *    and the layout;
- *  - any other key: the case file re-read with the caller's overrides plus
- *    "key=value" (st_case_load, which validates it) and a full rebuild.
+ *  - any other key: the caller's case with key = value
+ *    (st_case_with_number, which validates it) and a full rebuild.
  *
  * MAC coordinates.  The DOFs of the model are not comparable from value to
  * value: the bed DOFs are the modal coordinates of the *supported* modes,
@@ -184,21 +184,12 @@ static int model_fast(const shared *sh, double v, worker *w, st_error *err)
     return ST_OK;
 }
 
-/* Re-read path: the case with one more override, a full rebuild. */
+/* Full path: the case with key = v, a full rebuild. */
 static int model_full(const shared *sh, double v, worker *w, st_case *cv,
                       st_error *err)
 {
     const st_cmap_opts *o = sh->o;
-    char set[256];
-    snprintf(set, sizeof set, "%s=%.17g", o->key, v);
-    const char **sets = malloc((o->n_sets + 1) * sizeof *sets);
-    if (!sets)
-        ST_ERROR(err, ST_ENOMEM, "coupling map: out of memory");
-    for (size_t i = 0; i < o->n_sets; i++)
-        sets[i] = o->sets[i];
-    sets[o->n_sets] = set;
-    int rc = st_case_load(sh->c->path, sets, o->n_sets + 1, cv, err);
-    free(sets);
+    int rc = st_case_with_number(sh->c, o->key, v, cv, err);
     st_cmodel_free(w->cm);
     st_bed_modes_free(w->bed);
     w->cm = NULL;
@@ -255,12 +246,8 @@ static int setup(const st_case *c, const st_cmap_opts *o, shared *sh,
                  "(%g Hz) and 0 <= mac_min <= 1 (%g)", o->n_values, o->f_max,
                  o->mac_min);
     sh->fast = strcmp(o->key, KEY_K) == 0 && !o->full_rebuild;
-    if (!sh->fast) {
-        if (!c->path[0])
-            ST_ERROR(err, ST_EINVAL, "coupling map: --param %s: the case has "
-                     "no file to re-read", o->key);
+    if (!sh->fast)
         return ST_OK;
-    }
     if (c->slab.model == ST_BED_RIGID)
         ST_ERROR(err, ST_EINVAL, "coupling map: %s: the track bed is rigid "
                  "(slab.model = rigid): isolating_layer.k has no effect",

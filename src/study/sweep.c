@@ -16,6 +16,7 @@
 
 #include <omp.h>
 
+#include "../case/case_impl.h"
 #include "first_error.h"
 #include "../power/power_impl.h"
 #include "slabtrack_modal.h"
@@ -94,18 +95,15 @@ int st_power_case_row_bed(const st_case *c, const st_bed_modes *bed,
     return rc;
 }
 
-/* Row i: the case re-read with the overrides plus key=value; with free
+/* Row i: the case with key = values[i] (st_case_with_number); with free
  * (free–free bed modes of a sweep over the isolating layer) the bed is
  * re-supported in its modal basis instead of solved again. */
-static int one_value(const char *path, const st_sweep_opts *o, size_t i,
-                     const char **sets, char *kv, size_t kv_len,
+static int one_value(const st_case *base, const st_sweep_opts *o, size_t i,
                      const st_bed_modes *free_modes, st_sweep_row *row,
                      st_error *err)
 {
-    snprintf(kv, kv_len, "%s=%.17g", o->key, o->values[i]);
-    sets[o->n_sets] = kv;
     st_case c;
-    int rc = st_case_load(path, sets, o->n_sets + 1, &c, err);
+    int rc = st_case_with_number(base, o->key, o->values[i], &c, err);
     if (rc != ST_OK)
         return rc;
     memset(row, 0, sizeof *row);
@@ -127,43 +125,34 @@ static int one_value(const char *path, const st_sweep_opts *o, size_t i,
 }
 
 /* Free–free bed modes to reuse, when only the isolating layer changes. */
-static st_bed_modes *reusable_bed(const char *path, const st_sweep_opts *o)
+static st_bed_modes *reusable_bed(const st_case *c, const st_sweep_opts *o)
 {
     if (strcmp(o->key, "isolating_layer.k") != 0 &&
         strcmp(o->key, "isolating_layer.loss_factor") != 0)
         return NULL;
-    st_case c;
     st_error e;
     st_bed_modes *m = NULL;
-    if (st_case_load(path, o->sets, o->n_sets, &c, &e) != ST_OK ||
-        (c.slab.model != ST_BED_PLATE && c.slab.model != ST_BED_BEAM))
+    if (c->slab.model != ST_BED_PLATE && c->slab.model != ST_BED_BEAM)
         return NULL;
-    if (st_bed_modes_for_case(&c, 0, &m, &e) != ST_OK)
+    if (st_bed_modes_for_case(c, 0, &m, &e) != ST_OK)
         return NULL;
     return m;
 }
 
 /* The P2 family and the band to avoid from the coupling map; on failure
  * the rows keep the |F/r| peak and s->note says why. */
-static void modes(const char *path, const st_sweep_opts *o, st_sweep *s)
+static void modes(const st_case *c, const st_sweep_opts *o, st_sweep *s)
 {
-    st_case c;
     st_error e;
     st_cmap *m = NULL;
-    if (st_case_load(path, o->sets, o->n_sets, &c, &e) != ST_OK) {
-        snprintf(s->note, sizeof s->note, "coupling map: %s", e.msg);
-        return;
-    }
     st_cmap_opts co;
     st_cmap_opts_default(&co);
     co.key = o->key;
     co.values = o->values;
     co.n_values = o->n_values;
-    co.sets = o->sets;
-    co.n_sets = o->n_sets;
     co.log_spacing = o->log_spacing;
     co.n_threads = o->n_threads;
-    if (st_cmap_solve(&c, &co, &m, &e) != ST_OK) {
+    if (st_cmap_solve(c, &co, &m, &e) != ST_OK) {
         snprintf(s->note, sizeof s->note, "coupling map not used (P2 = peak "
                  "of |F/r| of wheel 1 in %g-%g Hz): %s", ST_P2_LO_HZ,
                  ST_P2_HI_HZ, e.msg);
@@ -195,7 +184,7 @@ void st_sweep_free(st_sweep *s)
     free(s);
 }
 
-int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
+int st_power_sweep(const st_case *c, const st_sweep_opts *o, st_sweep **out,
                    st_error *err)
 {
     *out = NULL;
@@ -207,24 +196,18 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
         ST_ERROR(err, ST_ENOMEM, "sweep: out of memory");
     }
     s->n = o->n_values;
-    st_bed_modes *free_modes = reusable_bed(path, o);
+    st_bed_modes *free_modes = reusable_bed(c, o);
     int nt = o->n_threads > 0 ? o->n_threads : omp_get_max_threads();
     size_t done = 0;
     st_first_error fe;
     st_first_error_init(&fe);
 #pragma omp parallel num_threads(nt) if (nt > 1)
     {
-        const char **sets = malloc((o->n_sets + 1) * sizeof *sets);
-        char kv[512];
         st_error e = {0};
-        if (sets && o->n_sets)
-            memcpy(sets, o->sets, o->n_sets * sizeof *sets);
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < s->n; i++) {
             int rc = st_first_error_skip(&fe, i) ? ST_OK
-                     : sets ? one_value(path, o, i, sets, kv, sizeof kv,
-                                        free_modes, &s->row[i], &e)
-                            : ST_ERROR_SET(&e, ST_ENOMEM, "sweep: out of memory");
+                     : one_value(c, o, i, free_modes, &s->row[i], &e);
             if (rc != ST_OK)
                 st_first_error_set(&fe, i, &e);
 #pragma omp critical(st_sweep_done)
@@ -234,7 +217,6 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
                     o->progress(done, s->n, o->ctx);
             }
         }
-        free(sets);
     }
     st_bed_modes_free(free_modes);
     if (st_first_error_failed(&fe)) {
@@ -242,7 +224,7 @@ int st_power_sweep(const char *path, const st_sweep_opts *o, st_sweep **out,
         return st_first_error_raise(&fe, err);
     }
     if (o->modes)
-        modes(path, o, s);
+        modes(c, o, s);
     *out = s;
     return ST_OK;
 }
