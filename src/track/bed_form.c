@@ -30,10 +30,9 @@ int st_track_bed_form(const st_track *t, double f_hz, st_rec_ws *ws,
         memset(M, 0, (size_t)(nk * nk) * sizeof *M);
         return ST_OK;
     }
-    double complex a, b, c, S[128 * 128 / 8], T[128 * 128 / 8];
-    if (nk * nk > 128 * 128 / 8)
-        ST_ERROR(err, ST_EINVAL, "bed power form: %d fasteners per unit is "
-                 "too many", nk);
+    /* S and T in the workspace's small dense scratch (2nf × 2nf each, so
+     * any number of fasteners; prepare_lines is done with it) */
+    double complex a, b, c, *S = ws->sm1, *T = ws->sm2;
     st_fastener_port(&t->c.fastener, omega, &a, &b, &c);
     for (int q = 0; q < nk; q++)
         for (int p = 0; p < nk; p++) {

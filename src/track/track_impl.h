@@ -178,7 +178,9 @@ int st_receptance_eval_fans(const st_track *t, double f_hz,
 
 /* track/bed_form.c: Re Σ f_s* iω u_s of a cell = Re(u_rᴴ M u_r)
  * for the rail deflections u_r at its fasteners (rail-major, *n values;
- * M is *n × *n, at most 2048 entries), symmetric loading, one rail side. */
+ * M is *n × *n with *n = R nf ≤ 2 nf: the caller gives (2 nf)² entries,
+ * nf = t->nf), symmetric loading, one rail side.  No
+ * cap of its own: its scratch is the workspace's (sm1, sm2). */
 int st_track_bed_form(const st_track *t, double f_hz, st_rec_ws *ws,
                       double complex *M, int *n, st_error *err);
 
