@@ -347,9 +347,9 @@ void st_bed_modes_free(st_bed_modes *m);
 
 /* Free–free modes of the unit as a Mindlin plate (Rayleigh–Ritz, Legendre
  * basis of degree slab.basis_order per direction), up to slab.f_max. */
-int st_bed_plate_free(const st_case *c, st_bed_modes **out, st_error *err);
+int st_bed_plate_free_modes(const st_case *c, st_bed_modes **out, st_error *err);
 /* Free–free modes of the unit as a Timoshenko beam (exact roots). */
-int st_bed_beam_free(const st_case *c, st_bed_modes **out, st_error *err);
+int st_bed_beam_free_modes(const st_case *c, st_bed_modes **out, st_error *err);
 /* Modes read from slab.modes_file.  *support_included tells whether the
  * file's frequencies already include the isolating layer. */
 int st_bed_file_read(const st_case *c, st_bed_modes **out,

@@ -7,7 +7,7 @@
  *     slab beam, converging to the exact roots;
  * (c) orthonormality and the Rayleigh quotient of the analytic shapes by
  *     adaptive quadrature (not the code's Gauss–Legendre rule), and the
- *     sampling of st_bed_beam_free (nodes, grid, M_w);
+ *     sampling of st_bed_beam_free_modes (nodes, grid, M_w);
  * (d) the supported modes of st_bed_support from the free–free basis
  *     against the exact roots of the beam on the Winkler foundation. */
 #include <math.h>
@@ -85,9 +85,9 @@ static void test_euler_public(void)
     double scale = sqrt(s.bending_ei / s.mu) / (L * L);
     c.slab.f_max = 18.5 * 18.5 * scale / (2.0 * M_PI);
     st_bed_modes *m = NULL;
-    int rc = st_bed_beam_free(&c, &m, &err);
+    int rc = st_bed_beam_free_modes(&c, &m, &err);
     st_test_true(rc == ST_OK && m && m->n_modes == 7,
-                 "thin slab: st_bed_beam_free gives 2 rigid + 5 flexible");
+                 "thin slab: st_bed_beam_free_modes gives 2 rigid + 5 flexible");
     if (rc || !m)
         return;
     st_test_abs(m->omega2[0] + m->omega2[1], 0.0, 0.0, "rigid modes at 0");
@@ -328,14 +328,14 @@ static void test_shapes(void)
     st_bed_modes *m = NULL;
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    int rc = st_bed_beam_free(&c, &m, &err);
+    int rc = st_bed_beam_free_modes(&c, &m, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     double ms = 1e3 * (t1.tv_sec - t0.tv_sec) + 1e-6 * (t1.tv_nsec - t0.tv_nsec);
     st_test_true(rc == ST_OK && m && m->n_modes == n && m->n_nodes == 18,
-                 "st_bed_beam_free: %zu modes, 18 nodes", n);
+                 "st_bed_beam_free_modes: %zu modes, 18 nodes", n);
     if (rc || !m)
         goto done;
-    st_test_le(ms, 50.0, "st_bed_beam_free time (ms)");
+    st_test_le(ms, 50.0, "st_bed_beam_free_modes time (ms)");
     double e_node = 0.0, e_grid = 0.0, e_mw = 0.0, e_om = 0.0, w, psi;
     for (size_t i = 0; i < n; i++) {
         e_om = fmax(e_om, fabs(sqrt(m->omega2[i]) - bm[i].omega));
@@ -431,7 +431,7 @@ static void test_supported(double k_g)
         c.slab.f_max = fcut[k];
         e[k] = INFINITY;
         kept[k] = 0;
-        if (st_bed_beam_free(&c, &fr[k], &err) ||
+        if (st_bed_beam_free_modes(&c, &fr[k], &err) ||
             st_bed_support(fr[k], k_g, 0.1, s.mu, 0.02, &sup[k], &err)) {
             st_test_true(0, "k_g = %.0f MPa/m, f_max = %.0f: %s", k_g / 1e6,
                          fcut[k], err.msg);

@@ -58,7 +58,7 @@ static int free_set(double f_max, st_case *c, st_bed_modes **m)
     st_error e;
     ref_case(c);
     c->slab.f_max = f_max;
-    if (st_bed_plate_free(c, m, &e)) {
+    if (st_bed_plate_free_modes(c, m, &e)) {
         st_test_true(0, "free plate (f_max %g Hz): %s", f_max, e.msg);
         return 1;
     }
@@ -163,7 +163,7 @@ static double shift_deficit(st_case *c, double k_g, int print, double *eta_ok)
     st_error e;
     st_section sec;
     st_bed_modes *f = NULL, *s = NULL;
-    if (st_section_eval(&c->slab, &sec, &e) || st_bed_plate_free(c, &f, &e) ||
+    if (st_section_eval(&c->slab, &sec, &e) || st_bed_plate_free_modes(c, &f, &e) ||
         st_bed_support(f, k_g, 0.1, sec.mu, 0.02, &s, &e)) {
         st_test_true(0, "plate on the layer: %s", e.msg);
         st_bed_modes_free(f);

@@ -138,8 +138,8 @@ static void modes(st_bed_model model, double f_max, const char *what)
     c.slab.f_max = f_max;
     st_bed_modes *m = NULL;
     st_error e = {0};
-    int rc = model == ST_BED_BEAM ? st_bed_beam_free(&c, &m, &e)
-                                  : st_bed_plate_free(&c, &m, &e);
+    int rc = model == ST_BED_BEAM ? st_bed_beam_free_modes(&c, &m, &e)
+                                  : st_bed_plate_free_modes(&c, &m, &e);
     st_test_true(rc == ST_OK || e.msg[0], "%s, f_max %g Hz, default GSL "
                  "handler: returned (%s)", what, f_max,
                  rc == ST_OK ? "ok" : e.msg);
@@ -152,8 +152,8 @@ static int call_modes(void *ctx)
     const st_case *c = ctx;
     st_bed_modes *m = NULL;
     st_error e = {0};
-    int rc = c->slab.model == ST_BED_BEAM ? st_bed_beam_free(c, &m, &e)
-                                          : st_bed_plate_free(c, &m, &e);
+    int rc = c->slab.model == ST_BED_BEAM ? st_bed_beam_free_modes(c, &m, &e)
+                                          : st_bed_plate_free_modes(c, &m, &e);
     st_bed_modes_free(m);
     return rc;
 }

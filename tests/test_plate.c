@@ -246,7 +246,7 @@ static void test_reference(void)
     st_case_reference(&c);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    int rc = st_bed_plate_free(&c, &m, &e);
+    int rc = st_bed_plate_free_modes(&c, &m, &e);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     if (!st_test_true(rc == ST_OK, "reference plate solves (%s)",
                       rc ? e.msg : "ok"))
@@ -284,11 +284,11 @@ static void test_errors(void)
     st_bed_modes *m = NULL;
     st_case_reference(&c);
     c.slab.basis_order = 1;
-    st_test_true(st_bed_plate_free(&c, &m, &e) == ST_EINVAL && !m,
+    st_test_true(st_bed_plate_free_modes(&c, &m, &e) == ST_EINVAL && !m,
                  "basis order 1 refused: %s", e.msg);
     st_case_reference(&c);
     c.rail.centre_distance = 3.0;
-    st_test_true(st_bed_plate_free(&c, &m, &e) == ST_EINVAL && !m,
+    st_test_true(st_bed_plate_free_modes(&c, &m, &e) == ST_EINVAL && !m,
                  "rails outside the slab refused: %s", e.msg);
 }
 

@@ -557,7 +557,7 @@ static int beam_fill(const st_case *c, const st_beam *b,
     return ST_OK;
 }
 
-int st_bed_beam_free(const st_case *c, st_bed_modes **out, st_error *err)
+int st_bed_beam_free_modes(const st_case *c, st_bed_modes **out, st_error *err)
 {
     return st_bed_beam_free_at(c, NULL, 0, out, err);
 }

@@ -56,7 +56,7 @@ static int build(const st_case *c, int supported, const double *xy,
         rc = st_bed_beam_free_at(c, xy, n_pts, &free_modes, err);
         break;
     case ST_BED_PLATE:
-        rc = st_bed_plate_free_at(c, xy, n_pts, &free_modes, err);
+        rc = st_bed_plate_free_modes_at(c, xy, n_pts, &free_modes, err);
         break;
     case ST_BED_FILE:
         rc = st_bed_file_read(c, &free_modes, &included, err);

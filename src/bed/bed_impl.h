@@ -120,11 +120,11 @@ void st_beam_mode_eval(const st_beam *b, const st_beam_mode *m, double x,
  *
  * Extra points (x from the slab start, y across) ride at the end of a
  * set's sampling grid: st_bed_support carries them over exactly like the
- * grid.  The generators below are st_bed_plate_free / st_bed_beam_free
+ * grid.  The generators below are st_bed_plate_free_modes / st_bed_beam_free_modes
  * with n_pts points xy[2k], xy[2k+1] appended (the beam ignores y). */
 int st_bed_grid_extend(st_bed_modes *m, const double *xy, size_t n_pts,
                        st_error *err);
-int st_bed_plate_free_at(const st_case *c, const double *xy, size_t n_pts,
+int st_bed_plate_free_modes_at(const st_case *c, const double *xy, size_t n_pts,
                          st_bed_modes **out, st_error *err);
 int st_bed_beam_free_at(const st_case *c, const double *xy, size_t n_pts,
                         st_bed_modes **out, st_error *err);

@@ -141,7 +141,7 @@ static int free_with_quadrature(const st_case *c, const double *xy,
     memcpy(pts + 2 * n_pts, q, 2 * nq * sizeof *pts);
     st_bed_modes *m = NULL;
     int rc = c->slab.model == ST_BED_PLATE
-                 ? st_bed_plate_free_at(c, pts, np, &m, err)
+                 ? st_bed_plate_free_modes_at(c, pts, np, &m, err)
                  : st_bed_beam_free_at(c, pts, np, &m, err);
     free(pts);
     if (rc)

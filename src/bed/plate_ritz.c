@@ -422,9 +422,9 @@ done:
     return rc;
 }
 
-int st_bed_plate_free(const st_case *c, st_bed_modes **out, st_error *err)
+int st_bed_plate_free_modes(const st_case *c, st_bed_modes **out, st_error *err)
 {
-    return st_bed_plate_free_at(c, NULL, 0, out, err);
+    return st_bed_plate_free_modes_at(c, NULL, 0, out, err);
 }
 
 /* w of every mode of r at the n_pts points appended to m's grid. */
@@ -443,7 +443,7 @@ static int sample_points(const st_plate_ritz *r, const double *xy,
     return ST_OK;
 }
 
-int st_bed_plate_free_at(const st_case *c, const double *xy, size_t n_pts,
+int st_bed_plate_free_modes_at(const st_case *c, const double *xy, size_t n_pts,
                          st_bed_modes **out, st_error *err)
 {
     *out = NULL;
