@@ -258,6 +258,11 @@ int st_case_get_text(const st_case *c, const char *key, char *buf,
 
 /* Period of the track L_u = slab.length + slab.gap (m). */
 double st_case_period(const st_case *c);
+/* The frequency grid of the case's [solver] section: solver.points > 0
+ * points from fmin to fmax (log-spaced with solver.log), else fmin, fmin +
+ * df, ... up to fmax.  *f is malloc'ed (the caller frees it), *n its
+ * length; ST_EINVAL for an empty grid or more than 1e7 points. */
+int st_case_freq_grid(const st_case *c, double **f, size_t *n, st_error *err);
 /* Position of fastener j of a unit, from the slab start (m). */
 double st_case_fastener_x(const st_case *c, int j);
 

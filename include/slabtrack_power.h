@@ -64,11 +64,6 @@ int st_power_spectra_compute(const st_track *t, const st_roughness *rough,
                              st_error *err);
 void st_power_spectra_free(st_power_spectra *s);
 
-/* The frequency grid of a case's [solver] section (fmin, fmax, df, or
- * points [log]): the grid `slabtrack power` uses.  *f is malloc'ed. */
-int st_power_freq_grid(const st_case *c, double **f, size_t *n,
-                       st_error *err);
-
 /* ---------------------------------------------------------- indicators */
 
 /* E_VL = 10 lg(p / 1e-12 W); −INFINITY for p = 0 (rigid base). */

@@ -680,6 +680,54 @@ static void test_sets(void)
     }
 }
 
+/* st_case_freq_grid against the grids written out by hand: a df grid
+ * (fmin + i df, the last point the largest not above fmax), a linear and
+ * a log points grid (ends exactly fmin and fmax, a constant step or
+ * ratio), and an empty grid refused. */
+static void test_freq_grid(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.solver.points = 0;
+    c.solver.fmin = 2.0;
+    c.solver.fmax = 10.3;
+    c.solver.df = 0.5;
+    double *f = NULL;
+    size_t n = 0;
+    st_error e;
+    int rc = st_case_freq_grid(&c, &f, &n, &e);
+    double worst = 0.0;
+    for (size_t i = 0; rc == ST_OK && i < n; i++)
+        worst = fmax(worst, fabs(f[i] - (2.0 + 0.5 * (double)i)));
+    st_test_true(rc == ST_OK && n == 17 && worst == 0.0,
+                 "df grid 2..10.3 Hz every 0.5 Hz: %zu points (17), last %g "
+                 "(10), worst |f_i - (2 + 0.5 i)| = %g", n, n ? f[n - 1] : 0.0,
+                 worst);
+    free(f);
+    c.solver.points = 40;
+    c.solver.fmax = 2000.0;
+    for (int lg = 0; lg <= 1; lg++) {
+        c.solver.log_spacing = lg;
+        rc = st_case_freq_grid(&c, &f, &n, &e);
+        worst = 0.0;
+        for (size_t i = 1; rc == ST_OK && i < n; i++) {
+            double step = lg ? log(f[i] / f[i - 1]) - log(1000.0) / 39.0
+                             : (f[i] - f[i - 1]) - 1998.0 / 39.0;
+            worst = fmax(worst, fabs(step));
+        }
+        st_test_true(rc == ST_OK && n == 40 && f[0] == 2.0 && f[39] == 2000.0 &&
+                     worst < 1e-12, "%s grid of 40 points 2..2000 Hz: ends "
+                     "%g, %g; worst step error %.2g", lg ? "log" : "linear",
+                     n ? f[0] : 0.0, n ? f[n - 1] : 0.0, worst);
+        free(f);
+    }
+    c.solver.points = 0;
+    c.solver.fmax = 1.0;
+    rc = st_case_freq_grid(&c, &f, &n, &e);
+    st_test_true(rc == ST_EINVAL && !f && n == 0, "fmax < fmin: refused (%s)",
+                 rc ? e.msg : "accepted");
+}
+
 int main(void)
 {
     snprintf(tmpdir, sizeof tmpdir, "/tmp/st_test_case_XXXXXX");
@@ -695,6 +743,7 @@ int main(void)
     test_cross_keys();
     test_sets();
     test_hostile_bytes();
+    test_freq_grid();
     char path[600];
     for (int i = 1; i <= n_files; i++) {
         snprintf(path, sizeof path, "%s/case%02d.ini", tmpdir, i);

@@ -70,7 +70,7 @@ static void single(const char *key, double v, const st_sweep_row *row)
     size_t nf;
     st_power_opts o = {5.67, 2};
     if (st_case_load(PATH, sets, N_BASE + 1, &c, &e) ||
-        st_power_freq_grid(&c, &f, &nf, &e) || st_track_alloc(&c, &t, &e) ||
+        st_case_freq_grid(&c, &f, &nf, &e) || st_track_alloc(&c, &t, &e) ||
         st_roughness_alloc(&c, &r, &e) ||
         st_power_spectra_compute(t, r, f, nf, &o, &s, &e)) {
         st_test_true(0, "single run %s: %s", kv, e.msg);

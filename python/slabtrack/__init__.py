@@ -164,7 +164,7 @@ class Case:
         err = _lib.StError()
         p = _lib.c_double_p()
         n = ctypes.c_size_t()
-        _check(lib.st_power_freq_grid(self._ptr, ctypes.byref(p),
+        _check(lib.st_case_freq_grid(self._ptr, ctypes.byref(p),
                                       ctypes.byref(n), ctypes.byref(err)),
                err)
         try:
@@ -227,20 +227,15 @@ class Case:
                                                            ctypes.byref(err)))
             if not ws.ptr:
                 _check(err.code or 2, err)
+            nw = lib.st_force_n_wheels(ws.ptr)
             _check(lib.st_roughness_alloc(self._ptr, ctypes.byref(rough.ptr),
                                           ctypes.byref(err)), err)
-            wi = _lib.StWheelInput()
-            _check(lib.st_wheel_input_init(
-                self._ptr, rough.ptr, lib.st_force_static_load(ws.ptr),
-                ctypes.byref(wi), ctypes.byref(err)), err)
-            nw = lib.st_force_n_wheels(ws.ptr)
+            # one library call, the frequencies on the library's threads
             F = np.empty((f.size, nw), dtype=complex)
             sr = np.empty(f.size)
-            for i, fi in enumerate(f):
-                row = F[i]
-                _check(lib.st_force_stationary(t.ptr, ws.ptr, fi, _dptr(row),
-                                               None, ctypes.byref(err)), err)
-                sr[i] = lib.st_wheel_input_psd(ctypes.byref(wi), fi)
+            _check(lib.st_force_spectrum(t.ptr, rough.ptr, _dptr(f), f.size,
+                                         0, _dptr(F), _dptr(sr), None,
+                                         ctypes.byref(err)), err)
         out = {"freq_hz": f}
         for j in range(nw):
             out["w%d_re" % (j + 1)] = F[:, j].real.copy()

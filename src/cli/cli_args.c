@@ -183,28 +183,9 @@ int cli_load_case(const cli_args *a, st_case *c)
 
 int cli_freq_grid(const st_case *c, cli_freqs *g)
 {
-    const st_solver_params *s = &c->solver;
-    size_t n;
-    if (s->points > 0)
-        n = (size_t)s->points;
-    else
-        n = (size_t)floor((s->fmax - s->fmin) / s->df + 1e-9) + 1;
-    if (n < 1 || n > 10000000)
-        return cli_fail("%s: %zu frequencies: check solver.fmin, fmax, df",
-                        c->path, n);
-    g->n = n;
-    g->f = malloc(n * sizeof *g->f);
-    if (!g->f)
-        return cli_fail("out of memory for %zu frequencies", n);
-    for (size_t i = 0; i < n; i++) {
-        double u = n > 1 ? (double)i / (double)(n - 1) : 0.0;
-        if (s->points > 0 && s->log_spacing)
-            g->f[i] = s->fmin * pow(s->fmax / s->fmin, u);
-        else if (s->points > 0)
-            g->f[i] = s->fmin + (s->fmax - s->fmin) * u;
-        else
-            g->f[i] = s->fmin + (double)i * s->df;
-    }
+    st_error e;
+    if (st_case_freq_grid(c, &g->f, &g->n, &e) != ST_OK)
+        return cli_fail("%s", e.msg);
     return 0;
 }
 

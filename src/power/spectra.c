@@ -222,33 +222,3 @@ int st_power_spectra_compute(const st_track *t, const st_roughness *rough,
     *out = s;
     return ST_OK;
 }
-
-int st_power_freq_grid(const st_case *c, double **f, size_t *n, st_error *err)
-{
-    const st_solver_params *sp = &c->solver;
-    size_t m;
-    if (sp->points > 0)
-        m = (size_t)sp->points;
-    else if (sp->df > 0.0 && sp->fmax >= sp->fmin)
-        m = (size_t)floor((sp->fmax - sp->fmin) / sp->df + 1e-9) + 1;
-    else
-        m = 0;
-    if (m < 1 || m > 10000000)
-        ST_ERROR(err, ST_EINVAL, "%s: %zu frequencies: check solver.fmin, "
-                 "fmax, df", c->path, m);
-    *f = malloc(m * sizeof **f);
-    if (!*f)
-        ST_ERROR(err, ST_ENOMEM, "out of memory for %zu frequencies", m);
-    /* the same formulas as the CLI's grid (src/cli/cli_args.c) */
-    for (size_t i = 0; i < m; i++) {
-        double u = m > 1 ? (double)i / (double)(m - 1) : 0.0;
-        if (sp->points > 0 && sp->log_spacing)
-            (*f)[i] = sp->fmin * pow(sp->fmax / sp->fmin, u);
-        else if (sp->points > 0)
-            (*f)[i] = sp->fmin + (sp->fmax - sp->fmin) * u;
-        else
-            (*f)[i] = sp->fmin + (double)i * sp->df;
-    }
-    *n = m;
-    return ST_OK;
-}

@@ -134,7 +134,7 @@ int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
     }
     s->o.bands = NULL; /* the copy above is used */
     if (rc == ST_OK)
-        rc = st_power_freq_grid(c, &s->f, &s->nf, err);
+        rc = st_case_freq_grid(c, &s->f, &s->nf, err);
     if (rc == ST_OK)
         thirds(s);
     if (rc == ST_OK && !varies_section(s, "roughness"))

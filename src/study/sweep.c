@@ -78,7 +78,7 @@ int st_power_case_row_bed(const st_case *c, const st_bed_modes *bed,
     st_track *t = NULL;
     st_power_spectra *s = NULL;
     st_power_opts o = {near_dist, 1};
-    int rc = st_power_freq_grid(c, &f, &nf, err);
+    int rc = st_case_freq_grid(c, &f, &nf, err);
     if (rc == ST_OK)
         rc = st_roughness_alloc(c, &rough, err);
     if (rc == ST_OK)

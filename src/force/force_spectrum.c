@@ -1,4 +1,4 @@
-/* src/power/force_spectra.c — the stationary contact-force spectrum of
+/* src/force/force_spectrum.c — the stationary contact-force spectrum of
  * every wheel under the case's roughness (MODEL.md §6): the force per unit
  * roughness st_force_stationary at each frequency and its PSD |F|² S_r.
  * Frequencies are independent, one force workspace per OpenMP thread, so
@@ -9,7 +9,7 @@
 
 #include <omp.h>
 
-#include "power_impl.h"
+#include "st_impl.h"
 
 int st_force_spectrum(const st_track *t, const st_roughness *rough,
                       const double *f, size_t nf, int n_threads,
