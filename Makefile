@@ -98,7 +98,7 @@ $(BUILD)/bench/%: $(BUILD)/bench/%.o $(TSUP_OBJ) $(LIB)
 # Annex G inf/NaN recovery, which costs a branch per product); both files
 # check their results for non-finite values.
 CX_LIMITED ?= -fcx-limited-range
-$(BUILD)/src/receptance/wave_load.o $(BUILD)/src/moving_load/doppler.o: CFLAGS += $(CX_LIMITED)
+$(BUILD)/src/track/wave_load.o $(BUILD)/src/force/doppler.o: CFLAGS += $(CX_LIMITED)
 $(BUILD)/tests/%.o: CFLAGS += -Itests/support
 $(BUILD)/tests/support/%.o: CFLAGS += -Itests/support
 $(BUILD)/bench/%.o: CFLAGS += -Itests/support

@@ -62,4 +62,18 @@ void zz_up(void);
 void zz_up(void) { st_track_free(0); }'
 expect_fail "a back-edge roughness -> track (the old cycle coming back)" \
     'edge roughness track .*NOT ALLOWED' $table
+# Per-object rules of the Makefile (e.g. the lattice's -fcx-limited-range)
+# must name objects that exist: after the session-5 folder move they named
+# the old paths, the flag silently stopped applying and the moving results
+# changed in the 10th digit.
+missing=""
+for o in $(sed -n 's/^\(\$(BUILD)\/src\/[^:]*\):.*CFLAGS.*/\1/p' Makefile); do
+    for f in $o; do
+        src=$(echo "$f" | sed 's|^\$(BUILD)/||; s|\.o$|.c|')
+        test -f "$src" || missing="$missing $src"
+    done
+done
+echo "  per-object CFLAGS rules: $(sed -n 's/^\(\$(BUILD)\/src\/[^:]*\):.*CFLAGS.*/\1/p' Makefile | tr '\n' ' ')"
+check "every per-object CFLAGS rule of the Makefile names an existing source (missing:${missing:- none})" \
+    test -z "$missing"
 summary
