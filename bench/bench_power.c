@@ -53,7 +53,7 @@ static int bench_power(void)
     st_power_spectra *s = NULL;
     double *f = NULL;
     size_t nf;
-    if (st_case_load(PATH, NULL, 0, &c, &e) || st_power_freq_grid(&c, &f, &nf, &e) ||
+    if (st_case_load(PATH, NULL, 0, &c, &e) || st_case_freq_grid(&c, &f, &nf, &e) ||
         st_roughness_alloc(&c, &r, &e) || st_track_alloc(&c, &t, &e))
         return fail("reference case", &e);
     double t1 = now();
@@ -120,16 +120,16 @@ static int bench_sweep(size_t n, const char *const *sets, size_t n_sets,
     o.key = "isolating_layer.k";
     o.values = v;
     o.n_values = n;
-    o.sets = sets;
-    o.n_sets = n_sets;
     o.near_dist = 5.67;
     o.n_threads = 2;
     o.modes = 1;
     o.log_spacing = 1;
     st_sweep *s = NULL;
     st_error e;
+    st_case c;
     double t0 = now();
-    if (st_power_sweep(PATH, &o, &s, &e) != ST_OK) {
+    if (st_case_load(PATH, sets, n_sets, &c, &e) != ST_OK ||
+        st_power_sweep(&c, &o, &s, &e) != ST_OK) {
         free(v);
         return fail("sweep", &e);
     }

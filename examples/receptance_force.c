@@ -35,7 +35,7 @@ int main(int argc, char **argv)
         return fail(&err);
     double *f;
     size_t nf;
-    if (st_power_freq_grid(&c, &f, &nf, &err) != ST_OK)
+    if (st_case_freq_grid(&c, &f, &nf, &err) != ST_OK)
         return fail(&err);
 
     st_track *t = NULL;
