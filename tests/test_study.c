@@ -110,7 +110,7 @@ static void single(double k, double eta, const st_design_metrics *m)
     double *f = NULL;
     size_t nf;
     st_power_opts o = {5.67, 2};
-    if (st_power_freq_grid(&c, &f, &nf, &e) || st_track_alloc(&c, &t, &e) ||
+    if (st_case_freq_grid(&c, &f, &nf, &e) || st_track_alloc(&c, &t, &e) ||
         st_roughness_alloc(&c, &r, &e) ||
         st_power_spectra_compute(t, r, f, nf, &o, &s, &e)) {
         st_test_true(0, "single run %s %s: %s", a, b, e.msg);
@@ -345,7 +345,7 @@ static void test_moving(void)
     size_t nf;
     st_moving_spectra *p = NULL;
     st_error e;
-    if (load(extra2, 6, &c2) || st_power_freq_grid(&c2, &f, &nf, &e) ||
+    if (load(extra2, 6, &c2) || st_case_freq_grid(&c2, &f, &nf, &e) ||
         st_moving_spectra_compute(&c2, f, nf, &(st_moving_spectra_opts){.power
                                   = 1}, &p, &e)) {
         st_test_true(0, "moving single run: %s", e.msg);
