@@ -729,8 +729,12 @@ int st_third_octave_index(double f_hz);
  * point of the rail or the slab, from the moving formulation's contact
  * forces of every roughness component, each the Floquet field of the
  * moving loads at the point.  x from a slab start (m); y across the slab
- * (m, left rail at +g/2; slab points only). */
-typedef enum { ST_AT_RAIL = 0, ST_AT_SLAB = 1 } st_at_kind;
+ * or the baseplate (m, left rail at +g/2; slab and baseplate points).  A
+ * baseplate point needs a [foundation] (without one the baseplate is the
+ * rigid ground); it reads the same bed modal coordinates as the slab's,
+ * through the baseplate part of the coupled modes
+ * (st_bed_modes_at_baseplate). */
+typedef enum { ST_AT_RAIL = 0, ST_AT_SLAB = 1, ST_AT_BASEPLATE = 2 } st_at_kind;
 typedef struct {
     int kind;    /* st_at_kind */
     double x, y; /* m */
@@ -738,7 +742,8 @@ typedef struct {
 
 /* 0, or ST_EINVAL naming the first bad point ("point k (slab:x,y): ..."):
  * a slab point off the slab, on the gap between slabs (x taken modulo the
- * period L_u) or on a rigid bed; a point not finite. */
+ * period L_u) or on a rigid bed; a baseplate point off the baseplate, on
+ * the gap, or in a case without a [foundation]; a point not finite. */
 int st_response_check(const st_case *c, const st_at *at, size_t n_at,
                       st_error *err);
 
@@ -764,9 +769,11 @@ typedef struct {
     double kappa_max;         /* rad/m */
     const st_at *at;
     size_t n_at;
-    const double *slab_shape; /* slab points: supported shapes of the
-                               * track's bed, shape[k + i n_at] (mode i at
-                               * point k); NULL if every point is a rail's */
+    const double *slab_shape; /* slab and baseplate points: supported
+                               * shapes of the track's bed, shape[k + i n_at]
+                               * (mode i at point k; the baseplate part of
+                               * the coupled modes at a baseplate point);
+                               * NULL if every point is a rail's */
     size_t i0, n_out;         /* output bins (i + ½) δ, i0 ≤ i < i0 + n_out */
     const st_complex *par;    /* NULL, or the parametric excitation
                                * (2N+1) × n_wheels of st_moving_parametric

@@ -393,11 +393,11 @@ static void test_cli(void)
         st_test_true(0, "CLI binary %s and a temporary folder", exe);
         return;
     }
-    cli_refuses(exe, dir, "baseplate:1.0", "needs a [foundation]");
+    cli_refuses(exe, dir, "baseplate:1.0", "no [foundation]");
     cli_refuses(exe, dir, "slab:5.64,0", "gap between slabs");
     cli_refuses(exe, dir, "slab:2,3", "outside the slab");
     cli_refuses(exe, dir, "slab:2", "slab:X,Y needs two numbers");
-    cli_refuses(exe, dir, "track:2", "must be rail:X, slab:X,Y");
+    cli_refuses(exe, dir, "track:2", "must be rail:X, slab:X,Y or baseplate");
     char b[600];
     snprintf(b, sizeof b, "%s/b.csv", dir);
     remove(b);

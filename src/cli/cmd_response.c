@@ -9,7 +9,8 @@
 #include "cli.h"
 
 static const char usage[] =
-    "usage: slabtrack response CASE --at rail:X | slab:X,Y [--at ...]...\n"
+    "usage: slabtrack response CASE --at rail:X | slab:X,Y | baseplate:X[,Y]\n"
+    "         [--at ...]...\n"
     "         [--window T] [--bands-out FILE.csv] [--roughness-only]\n"
     "         [--set section.key=value]...\n"
     "         [--fmin F] [--fmax F] [--df F] [-o FILE.csv|-]\n"
@@ -21,8 +22,10 @@ static const char usage[] =
     "loads passing, with their slab- and fastener-passing harmonics; not\n"
     "with --roughness-only).  rail:X is the rail at X m from a slab start;\n"
     "slab:X,Y the slab surface at X m from its start, Y m across (left rail\n"
-    "at +g/2), from the track-bed modes there (baseplate:X needs a\n"
-    "[foundation], not yet available).\n"
+    "at +g/2), from the track-bed modes there; baseplate:X[,Y] the baseplate\n"
+    "(Y = 0 by default) of a case with a [foundation], from the baseplate\n"
+    "part of the same coupled modes (without one the baseplate is the\n"
+    "rigid ground and does not move: refused).\n"
     "The response is a transient (each wheel comes and goes); the columns\n"
     "are its PSD over the passage window T_p = ESD/T_p (default T_p = (train\n"
     "length + 2 L_u)/v, stated in the header), which is what the Welch\n"
@@ -58,11 +61,24 @@ static int parse_at(const char *s, st_at *p)
             return cli_fail("--at %s: slab:X,Y needs two numbers (m)", s);
         return 0;
     }
-    if (strncmp(s, "baseplate:", 10) == 0)
-        return cli_fail("--at %s: a baseplate point needs a [foundation] (the "
-                        "baseplate on an elastic foundation); without one the "
-                        "baseplate is the rigid ground and does not move", s);
-    return cli_fail("--at %s: must be rail:X, slab:X,Y or baseplate:X", s);
+    if (strncmp(s, "baseplate:", 10) == 0) {
+        /* baseplate:X on its centre line, or baseplate:X,Y */
+        p->kind = ST_AT_BASEPLATE;
+        p->x = strtod(s + 10, &end);
+        p->y = 0.0;
+        if (end != s + 10 && *end == ',') {
+            const char *ys = end + 1;
+            p->y = strtod(ys, &end);
+            if (end == ys)
+                end = (char *)s; /* fails below */
+        }
+        if (end == s + 10 || end == s || *end != '\0' || !isfinite(p->x) ||
+            !isfinite(p->y))
+            return cli_fail("--at %s: baseplate:X or baseplate:X,Y needs "
+                            "numbers (m)", s);
+        return 0;
+    }
+    return cli_fail("--at %s: must be rail:X, slab:X,Y or baseplate:X[,Y]", s);
 }
 
 static void write_spectra(FILE *fp, const st_response *r)
@@ -148,8 +164,9 @@ static void header(FILE *fp, const cli_args *a, const st_case *c,
         if (at[k].kind == ST_AT_RAIL)
             fprintf(fp, "# p%zu: rail at x = %g m\n", k + 1, at[k].x);
         else
-            fprintf(fp, "# p%zu: slab at x = %g m, y = %g m\n", k + 1,
-                    at[k].x, at[k].y);
+            fprintf(fp, "# p%zu: %s at x = %g m, y = %g m\n", k + 1,
+                    at[k].kind == ST_AT_SLAB ? "slab" : "baseplate", at[k].x,
+                    at[k].y);
     }
 }
 
@@ -176,8 +193,8 @@ int cmd_response(int argc, char **argv)
         n_at++;
     }
     if (n_at == 0)
-        return cli_fail("response: give at least one --at rail:X or "
-                        "--at slab:X,Y");
+        return cli_fail("response: give at least one --at rail:X, "
+                        "slab:X,Y or baseplate:X[,Y]");
     st_response_opts o = {.roughness_only = cli_opt(&a, "--roughness-only") != NULL};
     if (cli_opt_double(&a, "--window", &o.window_s, 0))
         return 1;

@@ -17,6 +17,31 @@
 #define A_REF 1e-6 /* m/s², ISO 1683 */
 #define V_REF 1e-9 /* m/s */
 
+/* A baseplate point: a [foundation], on the baseplate of its unit (x
+ * modulo L_u, the baseplate as long as the slab), not on the gap. */
+static int check_baseplate(const st_case *c, size_t k, const st_at *a,
+                           double L, st_error *err)
+{
+    if (!isfinite(a->x) || !isfinite(a->y))
+        ST_ERROR(err, ST_EINVAL, "point %zu (baseplate:%g,%g): not finite",
+                 k + 1, a->x, a->y);
+    if (!(c->foundation.stiffness > 0.0))
+        ST_ERROR(err, ST_EINVAL, "point %zu (baseplate:%g,%g): the case has "
+                 "no [foundation]: the baseplate is the rigid ground, its "
+                 "displacement and acceleration are identically zero",
+                 k + 1, a->x, a->y);
+    double xs = a->x - L * floor(a->x / L);
+    if (xs > c->slab.length + 1e-9)
+        ST_ERROR(err, ST_EINVAL, "point %zu (baseplate:%g,%g): x is on the gap "
+                 "between baseplates (%g..%g m from a slab start)", k + 1,
+                 a->x, a->y, c->slab.length, L);
+    char why[256];
+    if (st_bed_baseplate_point_check(c, xs, a->y, why, sizeof why) != ST_OK)
+        ST_ERROR(err, ST_EINVAL, "point %zu (baseplate:%g,%g): %s", k + 1,
+                 a->x, a->y, why);
+    return ST_OK;
+}
+
 int st_response_check(const st_case *c, const st_at *at, size_t n_at,
                       st_error *err)
 {
@@ -29,6 +54,11 @@ int st_response_check(const st_case *c, const st_at *at, size_t n_at,
             if (!isfinite(a->x))
                 ST_ERROR(err, ST_EINVAL, "point %zu (rail:%g): x is not "
                          "finite", k + 1, a->x);
+            continue;
+        }
+        if (a->kind == ST_AT_BASEPLATE) {
+            if (check_baseplate(c, k, a, L, err) != ST_OK)
+                return ST_EINVAL;
             continue;
         }
         if (a->kind != ST_AT_SLAB)
@@ -62,42 +92,49 @@ void st_response_free(st_response *r)
     free(r);
 }
 
-/* Supported shapes at the slab points (n_at × n_modes, rail rows 0) and
- * the track built on the same modes. */
+/* Supported shapes at the slab and baseplate points (n_at × n_modes, rail
+ * rows 0: the slab's grid rows at a slab point, the baseplate part of the
+ * coupled modes at a baseplate point, so both read the same modal
+ * coordinates) and the track built on the same modes. */
 static int build_track(const st_case *c, const st_at *at, size_t n_at,
                        st_track **t, double **shape, st_error *err)
 {
-    size_t ns = 0;
+    size_t ns = 0, nb = 0;
     double L = st_case_period(c);
-    double *xy = malloc(2 * n_at * sizeof *xy);
+    double *xy = malloc(4 * n_at * sizeof *xy), *bxy = xy + 2 * n_at;
     if (!xy)
         ST_ERROR(err, ST_ENOMEM, "response: out of memory");
-    for (size_t k = 0; k < n_at; k++)
-        if (at[k].kind == ST_AT_SLAB) {
-            xy[2 * ns] = at[k].x - L * floor(at[k].x / L);
-            xy[2 * ns + 1] = at[k].y;
-            ns++;
-        }
+    for (size_t k = 0; k < n_at; k++) {
+        if (at[k].kind == ST_AT_RAIL)
+            continue;
+        double *p = at[k].kind == ST_AT_SLAB ? xy + 2 * ns++ : bxy + 2 * nb++;
+        p[0] = at[k].x - L * floor(at[k].x / L);
+        p[1] = at[k].y;
+    }
     *shape = NULL;
-    if (!ns) {
+    if (!ns && !nb) {
         free(xy);
         return st_track_alloc(c, t, err);
     }
     st_bed_modes *bed = NULL;
-    int rc = st_bed_modes_at(c, 1, xy, ns, &bed, err);
+    int rc = nb ? st_bed_modes_at_baseplate(c, xy, ns, bxy, nb, &bed, err)
+                : st_bed_modes_at(c, 1, xy, ns, &bed, err);
     free(xy);
     if (rc == ST_OK)
         rc = st_track_alloc_with_bed(c, bed, t, err);
     if (rc == ST_OK) {
-        size_t nm = bed->n_modes, g0 = bed->n_grid - ns;
+        size_t nm = bed->n_modes, g0 = bed->n_grid - ns, b0 = bed->n_base - nb;
         *shape = calloc(n_at * (nm ? nm : 1), sizeof **shape);
         if (!*shape)
             rc = ST_ERROR_SET(err, ST_ENOMEM, "response: out of memory");
         for (size_t i = 0; *shape && i < nm; i++)
-            for (size_t k = 0, s = 0; k < n_at; k++)
+            for (size_t k = 0, s = 0, b = 0; k < n_at; k++) {
+                double *dst = &(*shape)[k + i * n_at];
                 if (at[k].kind == ST_AT_SLAB)
-                    (*shape)[k + i * n_at] =
-                        bed->grid_shape[g0 + s++ + i * bed->n_grid];
+                    *dst = bed->grid_shape[g0 + s++ + i * bed->n_grid];
+                else if (at[k].kind == ST_AT_BASEPLATE)
+                    *dst = bed->base_shape[b0 + b++ + i * bed->n_base];
+            }
     }
     st_bed_modes_free(bed);
     return rc;
