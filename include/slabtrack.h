@@ -780,11 +780,24 @@ typedef struct {
                                * (P_0 at n = 0: the moving static loads),
                                * added as the deterministic transient's
                                * ESD 2|û_par(f)|² */
+    /* A synthesised passage (st_response_rows, docs/RESPONSE.md "Time
+     * history"): NULL, or the roughness components' complex amplitudes
+     * c_k = sqrt(2 S_r δ) e^{iφ_k} (m), n_comp of them; then spec (rows ×
+     * n_at, rows = (i0 + n_out) r of st_response_rows) receives the
+     * passage's Fourier transform X(f_i) at every lattice row f_i =
+     * (i + ½) δ/r, i < rows: ½ Σ_k [c_k û_k(f_i) + conj(c_k û_k(−f_i))] +
+     * û_par(f_i) (m s).  The lattice is refined until its ring holds
+     * span_m + the field's decay length (the record does not wrap). */
+    const st_complex *amp;
+    double span_m;            /* the train and the points' spread (m) */
+    st_complex *spec;
 } st_response_lattice;
 
 /* esd[i n_at + k] for output bin i0 + i and point k. */
 int st_response_esd(const st_track *t, const st_response_lattice *in,
                     double *esd, st_error *err);
+/* Lattice rows per output bin (r, odd) st_response_esd uses for in. */
+long st_response_rows(const st_track *t, const st_response_lattice *in);
 
 typedef struct {
     double fmin, fmax, df; /* output band and the moving grid's step (Hz) */
@@ -794,6 +807,8 @@ typedef struct {
     int roughness_only;    /* 1: without the parametric excitation (the
                             * moving static loads and their slab- and
                             * fastener-passing harmonics) */
+    int time_history;      /* 1: also synthesise a passage (below) */
+    unsigned long seed;    /* its roughness phases (GSL mt19937) */
 } st_response_opts;
 
 typedef struct {
@@ -807,6 +822,18 @@ typedef struct {
     int harmonics;
     int parametric;      /* 1 if the parametric excitation is included */
     size_t n_wheels;
+    /* The synthesised passage (time_history; nt = 0 without): one
+     * realisation of the roughness (random phases from the seed, the exact
+     * ESD amplitudes) plus the deterministic static loads passing, at
+     * t = t0 + n dt, n < nt, band-limited to 0..fmax; the first wheel is
+     * lead_m before the first point at n = 0 and the last lead_m past the
+     * last point at the end (docs/RESPONSE.md "Time history"). */
+    size_t nt;
+    double dt, t0, lead_m;
+    double *th_disp, *th_vel, *th_accel; /* nt × n_at: [n n_at + k], SI */
+    double rms_window_s;                 /* 1 s, linear (ISO 2631-1 MTVV) */
+    double *rms_accel_max, *rms_vel_max; /* n_at: running-RMS maxima */
+    double *peak_disp, *peak_vel, *peak_accel; /* n_at: max |.| */
 } st_response;
 
 /* The fixed-point response of the case's train under its roughness and,

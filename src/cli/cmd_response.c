@@ -12,6 +12,7 @@ static const char usage[] =
     "usage: slabtrack response CASE --at rail:X | slab:X,Y | baseplate:X[,Y]\n"
     "         [--at ...]...\n"
     "         [--window T] [--bands-out FILE.csv] [--roughness-only]\n"
+    "         [--time-history FILE.csv [--seed S]]\n"
     "         [--set section.key=value]...\n"
     "         [--fmin F] [--fmax F] [--df F] [-o FILE.csv|-]\n"
     "The vertical response at fixed points of the track as the whole train\n"
@@ -33,7 +34,14 @@ static const char usage[] =
     "Columns: freq_hz, then pK_disp_psd (m^2/Hz), pK_vel_psd ((m/s)^2/Hz),\n"
     "pK_accel_psd ((m/s^2)^2/Hz) for every --at point K = 1, 2, ... in order.\n"
     "--bands-out: band_hz (nominal one-third-octave centre), then pK_accel_db\n"
-    "(dB re 1e-6 m/s^2, ISO 1683) and pK_vel_db (dB re 1e-9 m/s).\n";
+    "(dB re 1e-6 m/s^2, ISO 1683) and pK_vel_db (dB re 1e-9 m/s).\n"
+    "--time-history: one synthesised passage, the train entering and leaving\n"
+    "(the static loads' deflection bowls passing, plus one roughness\n"
+    "realisation with random phases from --seed, default 1: the same seed\n"
+    "gives the same file), band-limited to 0..fmax: t_s, then pK_disp_m,\n"
+    "pK_vel_m_s, pK_accel_m_s2; the header and stdout give each point's\n"
+    "peaks and running-RMS maxima (unweighted, linear over the last 1 s:\n"
+    "ISO 2631-1's MTVV).\n";
 
 #define MAX_AT 16
 
@@ -170,9 +178,49 @@ static void header(FILE *fp, const cli_args *a, const st_case *c,
     }
 }
 
+static void history_stats(FILE *fp, const char *lead, const st_response *r)
+{
+    for (size_t k = 0; k < r->n_at; k++)
+        fprintf(fp, "%sp%zu: peak %.4e m, %.4e m/s, %.4e m/s^2; running RMS "
+                    "(%g s, linear) max %.4e m/s, %.4e m/s^2\n", lead, k + 1,
+                r->peak_disp[k], r->peak_vel[k], r->peak_accel[k],
+                r->rms_window_s, r->rms_vel_max[k], r->rms_accel_max[k]);
+}
+
+static int write_history(const cli_args *a, const st_case *c, const st_at *at,
+                         const st_response *r, unsigned long seed, cli_out *o)
+{
+    FILE *fp = o->fp;
+    header(fp, a, c, at, r);
+    fprintf(fp, "# time history: one passage, seed %lu (roughness phases; the "
+                "static loads' part is deterministic), %s, band 0..%.6g Hz, "
+                "dt = %.6g s, %zu samples; the first wheel %.4g m before the "
+                "first point at the start, the last %.4g m past the last at "
+                "the end; t_s from the start\n", seed,
+            r->parametric ? "roughness + the static loads passing" : "roughness only",
+            r->f[r->nf - 1] + 0.5 * r->delta, r->dt, r->nt, r->lead_m, r->lead_m);
+    history_stats(fp, "# ", r);
+    fputs("t_s", fp);
+    for (size_t k = 0; k < r->n_at; k++)
+        fprintf(fp, ",p%zu_disp_m,p%zu_vel_m_s,p%zu_accel_m_s2", k + 1, k + 1,
+                k + 1);
+    fputc('\n', fp);
+    for (size_t n = 0; n < r->nt; n++) {
+        fprintf(fp, "%.8g", (double)n * r->dt);
+        for (size_t k = 0; k < r->n_at; k++) {
+            size_t z = n * r->n_at + k;
+            fprintf(fp, ",%.8e,%.8e,%.8e", r->th_disp[z], r->th_vel[z],
+                    r->th_accel[z]);
+        }
+        fputc('\n', fp);
+    }
+    return 0;
+}
+
 int cmd_response(int argc, char **argv)
 {
-    static const char *const opts[] = {"--at", "--window", "--bands-out", NULL};
+    static const char *const opts[] = {"--at", "--window", "--bands-out",
+                                       "--time-history", "--seed", NULL};
     static const char *const flags[] = {"--roughness-only", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))
@@ -201,6 +249,16 @@ int cmd_response(int argc, char **argv)
     if (cli_opt(&a, "--window") && !(o.window_s > 0.0 && o.window_s < 1e6))
         return cli_fail("--window %s: must be a duration > 0 s",
                         cli_opt(&a, "--window"));
+    const char *thp = cli_opt(&a, "--time-history");
+    double seed_d = 1.0;
+    if (!thp && cli_opt(&a, "--seed"))
+        return cli_fail("--seed: only with --time-history");
+    if (cli_opt_double(&a, "--seed", &seed_d, 0))
+        return 1;
+    if (!(seed_d >= 0.0) || seed_d != floor(seed_d) || seed_d > 4294967295.0)
+        return cli_fail("--seed %g: must be an integer >= 0", seed_d);
+    o.time_history = thp != NULL;
+    o.seed = (unsigned long)seed_d;
     st_case c;
     if (cli_load_case(&a, &c))
         return 1;
@@ -217,11 +275,18 @@ int cmd_response(int argc, char **argv)
     st_response *r = NULL;
     if (st_response_compute(&c, at, n_at, &o, &r, &e) != ST_OK)
         return cli_fail("%s: %s", c.name, e.msg);
-    cli_out out, bo;
+    cli_out out, bo, ho;
     int rc = cli_out_open(&out, a.out);
     const char *bp = cli_opt(&a, "--bands-out");
     if (rc == 0 && bp && (rc = cli_out_open_as(&bo, "--bands-out", bp)) != 0)
         cli_out_abort(&out);
+    if (rc == 0 && thp && (rc = cli_out_open_as(&ho, "--time-history", thp)) != 0) {
+        if (bp)
+            cli_out_abort(&bo);
+        cli_out_abort(&out);
+    }
+    if (rc == 0 && thp)
+        write_history(&a, &c, at, r, o.seed, &ho);
     if (rc == 0) {
         header(out.fp, &a, &c, at, r);
         write_spectra(out.fp, r);
@@ -230,13 +295,22 @@ int cmd_response(int argc, char **argv)
             if ((rc = write_bands(bo.fp, r)) != 0) {
                 cli_out_abort(&bo);
                 cli_out_abort(&out);
+                if (thp)
+                    cli_out_abort(&ho);
             }
         }
+    }
+    if (rc == 0 && thp && (rc = cli_out_commit(&ho)) != 0) {
+        if (bp)
+            cli_out_abort(&bo);
+        cli_out_abort(&out);
     }
     if (rc == 0 && bp && (rc = cli_out_commit(&bo)) != 0)
         cli_out_abort(&out);
     if (rc == 0)
         rc = cli_out_commit(&out);
+    if (rc == 0 && thp)
+        history_stats(out.to_stdout ? stderr : stdout, "time history ", r);
     st_response_free(r);
     return rc;
 }

@@ -12,6 +12,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_rng.h>
+
+#include "gsl_scope.h"
+#include "response_history.h"
 #include "st_impl.h"
 
 #define A_REF 1e-6 /* m/s², ISO 1683 */
@@ -89,6 +93,9 @@ void st_response_free(st_response *r)
     if (!r)
         return;
     free(r->f), free(r->esd), free(r->disp), free(r->vel), free(r->accel);
+    free(r->th_disp), free(r->th_vel), free(r->th_accel);
+    free(r->rms_accel_max), free(r->rms_vel_max);
+    free(r->peak_disp), free(r->peak_vel), free(r->peak_accel);
     free(r);
 }
 
@@ -148,6 +155,71 @@ static double kappa_max_of(const st_case *c)
 static double component_margin(const st_case *c)
 {
     return c->vehicle.speed * kappa_max_of(c) / (2.0 * M_PI);
+}
+
+/* The response's own time (the point's x as given): the lattice reads a
+ * slab or baseplate point in the unit at x mod L_u, which sees the train
+ * (x − x mod L_u)/v earlier than the point itself. */
+static double delay_of(const st_at *a, double L, double v)
+{
+    return a->kind == ST_AT_RAIL ? 0.0 : L * floor(a->x / L) / v;
+}
+
+/* The ESD and a synthesised passage in one lattice pass: the roughness
+ * components' amplitudes c_k = sqrt(2 S_r δ) e^{iφ_k} (phases from the
+ * seed, GSL mt19937 as st_time_history), the rows from 0 Hz (the static
+ * bowl's spectrum reaches down to 0), the lattice's ring long enough to
+ * hold the train, the points' spread and the field's decay; the record
+ * starts with the first wheel lead_m before the first point. */
+static int passage(const st_track *t, const st_response_lattice *in0,
+                   unsigned long seed, st_response *r, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    st_response_lattice in = *in0;
+    size_t n_at = in.n_at, nw = in.n_wheels, nb = in.i0 + in.n_out;
+    double v = in.speed, L = st_case_period(c);
+    double xf = in.wheel_x[0], xb = xf, plo = INFINITY, phi = -INFINITY;
+    for (size_t j = 1; j < nw; j++)
+        xf = fmax(xf, in.wheel_x[j]), xb = fmin(xb, in.wheel_x[j]);
+    for (size_t k = 0; k < n_at; k++) {
+        double xe = in.at[k].x;
+        plo = fmin(plo, xe), phi = fmax(phi, xe);
+    }
+    in.span_m = (xf - xb) + (phi - plo);
+    in.i0 = 0;
+    in.n_out = nb;
+    double complex *amp = malloc(in.n_comp * sizeof *amp);
+    double *esd = malloc(nb * n_at * sizeof *esd);
+    double *shift = malloc(n_at * sizeof *shift);
+    gsl_rng *rng = st_gsl_rng_alloc(gsl_rng_mt19937);
+    in.amp = amp; /* a synthesis: the ring holds the record */
+    long rr = st_response_rows(t, &in);
+    size_t rows = nb * (size_t)rr;
+    double complex *spec = malloc(rows * n_at * sizeof *spec);
+    int rc = ST_OK;
+    if (!amp || !esd || !shift || !rng || !spec)
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "time history: out of memory");
+    if (rc == ST_OK) {
+        gsl_rng_set(rng, seed);
+        for (size_t k = 0; k < in.n_comp; k++)
+            amp[k] = sqrt(2.0 * in.sr[k] * in.delta) *
+                     cexp(I * 2.0 * M_PI * gsl_rng_uniform(rng));
+        in.spec = spec;
+        rc = st_response_esd(t, &in, esd, err);
+    }
+    if (rc == ST_OK) {
+        double drow = in.delta / (double)rr, P = 1.0 / drow;
+        r->lead_m = 0.5 * (P * v - in.span_m);
+        /* the first wheel X_f + v t0 = plo − lead */
+        r->t0 = (plo - r->lead_m - xf) / v;
+        for (size_t k = 0; k < n_at; k++)
+            shift[k] = r->t0 - delay_of(&in.at[k], L, v);
+        memcpy(r->esd, esd + in0->i0 * n_at, in0->n_out * n_at * sizeof *esd);
+        rc = st_response_records(spec, rows, n_at, drow, shift, r, err);
+    }
+    gsl_rng_free(rng);
+    free(amp), free(esd), free(shift), free(spec);
+    return rc;
 }
 
 static int compute(const st_track *t, const st_at *at, size_t n_at,
@@ -250,7 +322,8 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
             .force = F, .sr = sr, .kappa_max = r->kappa_max, .at = at,
             .n_at = n_at, .slab_shape = shape, .i0 = i0, .n_out = n_out,
             .par = par};
-        rc = st_response_esd(t, &in, r->esd, err);
+        rc = o->time_history ? passage(t, &in, o->seed, r, err)
+                             : st_response_esd(t, &in, r->esd, err);
     }
     if (rc == ST_OK)
         for (size_t i = 0; i < n_out; i++) {

@@ -121,10 +121,12 @@ static int row_field(const st_track *t, const st_response_lattice *in,
     return ST_OK;
 }
 
-/* Σ_k S_r δ |û_k|² at fine row i (mirror: at −ω_i), added to e[n_at]. */
+/* Σ_k S_r δ |û_k|² at fine row i (mirror: at −ω_i), added to e[n_at];
+ * with a synthesis also ½ Σ_k c_k û_k(ω_i) (mirror: ½ conj(c_k û_k(−ω_i)))
+ * added to x[n_at]. */
 static void row_sum(const st_response_lattice *in, const double complex *ex,
                     long i, long r, long off, long M, int Q, int mirror,
-                    lat_ws *w, double *e)
+                    lat_ws *w, double *e, double complex *x)
 {
     size_t nw = in->n_wheels, n_at = in->n_at, S = nw * (size_t)(2 * in->harmonics + 1);
     int N = in->harmonics;
@@ -155,6 +157,11 @@ static void row_sum(const st_response_lattice *in, const double complex *ex,
             continue;
         for (size_t a = 0; a < n_at; a++)
             e[a] += in->sr[ko] * scale * creal(w->acc[a] * conj(w->acc[a]));
+        if (!x)
+            continue;
+        double complex c = 0.5 * in->amp[ko] / in->speed;
+        for (size_t a = 0; a < n_at; a++)
+            x[a] += mirror ? conj(c * w->acc[a]) : c * w->acc[a];
     }
 }
 
@@ -165,7 +172,7 @@ static void row_sum(const st_response_lattice *in, const double complex *ex,
  * roughness columns: a batch of its own, spaced M dk), and a real signal's
  * one-sided ESD 2|û|².  U must hold the 2N + 1 columns n = N, N − 1, …. */
 static void row_parametric(const st_response_lattice *in, double f,
-                           lat_ws *w, double *e)
+                           lat_ws *w)
 {
     int N = in->harmonics;
     size_t nw = in->n_wheels, n_at = in->n_at;
@@ -183,8 +190,38 @@ static void row_parametric(const st_response_lattice *in, double f,
         for (size_t a = 0; a < n_at; a++)
             w->acc[a] += cf * U[a];
     }
-    for (size_t a = 0; a < n_at; a++)
-        e[a] += 2.0 * creal(w->acc[a] * conj(w->acc[a])) / (in->speed * in->speed);
+}
+
+/* The batch of the parametric wavenumbers κ_n = (ω − nω_L)/v, n = N..−N,
+ * at f, and their field summed into w->acc (v û_par). */
+static int parametric_at(const st_track *t, const st_response_lattice *in,
+                         double f, size_t n_rail, lat_ws *w, st_error *err)
+{
+    double fL = (double)in->ring * in->delta;
+    int rc = row_field(t, in, f, 2.0 * M_PI * (f - in->harmonics * fL) / in->speed,
+                       2.0 * M_PI * fL / in->speed,
+                       (size_t)(2 * in->harmonics + 1), n_rail, w, err);
+    if (rc == ST_OK)
+        row_parametric(in, f, w);
+    return rc;
+}
+
+/* Refinement r (odd) and the field's least ring in metres. */
+static long refinement(const st_track *t, const st_response_lattice *in)
+{
+    double L = st_case_period(st_track_case(t));
+    double ring_m = RING_MIN_M;
+    if (in->amp) /* the record holds the train, the points and the decay */
+        ring_m = fmax(RING_MIN_M, RING_MIN * L) + fmax(in->span_m, 0.0);
+    long r = 1;
+    while (r * in->ring < RING_MIN || (double)(r * in->ring) * L < ring_m)
+        r += 2; /* odd: the (k + ½) grid stays on the finer one */
+    return r;
+}
+
+long st_response_rows(const st_track *t, const st_response_lattice *in)
+{
+    return in->ring >= 1 ? refinement(t, in) : 1;
 }
 
 int st_response_esd(const st_track *t, const st_response_lattice *in,
@@ -203,10 +240,11 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
     if (n_rail < in->n_at && (!st_track_bed(t) || !in->slab_shape))
         ST_ERROR(err, ST_EINVAL, "fixed-point response: a slab point needs "
                  "a track bed and its shapes there");
+    if (in->amp && !in->spec)
+        ST_ERROR(err, ST_EINVAL, "fixed-point response: a synthesis needs "
+                 "its output");
     double L = st_case_period(c);
-    long r = 1;
-    while (r * in->ring < RING_MIN || (double)(r * in->ring) * L < RING_MIN_M)
-        r += 2; /* odd: the (k + ½) grid stays on the finer one */
+    long r = refinement(t, in);
     long off = (r - 1) / 2, M = in->ring * r;
     double dd = in->delta / (double)r, dk = 2.0 * M_PI * dd / in->speed;
     int Q = (int)floor(in->kappa_max / dk);
@@ -261,12 +299,24 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
             for (long s = 0; s < r; s++) {
                 long i = (long)(in->i0 + io) * r + s;
                 double f = ((double)i + 0.5) * dd;
+                double complex *x = in->amp ? in->spec + (size_t)i * in->n_at : NULL;
+                if (x)
+                    memset(x, 0, in->n_at * sizeof *x);
                 if (row_field(t, in, f, -Q * dk, dk, nk, n_rail, &w, &e) != ST_OK) {
                     st_first_error_set(&fail, io, &e);
                     break;
                 }
-                row_sum(in, ex, i, r, off, M, Q, 0, &w, eo);
-                row_sum(in, ex, i, r, off, M, Q, 1, &w, eo);
+                row_sum(in, ex, i, r, off, M, Q, 0, &w, eo, x);
+                row_sum(in, ex, i, r, off, M, Q, 1, &w, eo, x);
+                if (!x || !in->par || f > par_reach)
+                    continue;
+                /* the synthesis: the static loads' transient at the row */
+                if (parametric_at(t, in, f, n_rail, &w, &e) != ST_OK) {
+                    st_first_error_set(&fail, io, &e);
+                    break;
+                }
+                for (size_t a = 0; a < in->n_at; a++)
+                    x[a] += w.acc[a] / in->speed;
             }
             for (size_t a = 0; a < in->n_at; a++)
                 eo[a] /= (double)r;
@@ -279,14 +329,13 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
                 w.par[a] = 0.0;
             for (long s = 0; s < n_sub; s++) {
                 double f = f_lo + ((double)s + 0.5) * in->delta / (double)n_sub;
-                if (row_field(t, in, f, 2.0 * M_PI * (f - in->harmonics * fL) / in->speed,
-                              2.0 * M_PI * fL / in->speed,
-                              (size_t)(2 * in->harmonics + 1), n_rail, &w,
-                              &e) != ST_OK) {
+                if (parametric_at(t, in, f, n_rail, &w, &e) != ST_OK) {
                     st_first_error_set(&fail, io, &e);
                     break;
                 }
-                row_parametric(in, f, &w, w.par);
+                for (size_t a = 0; a < in->n_at; a++)
+                    w.par[a] += 2.0 * creal(w.acc[a] * conj(w.acc[a])) /
+                                (in->speed * in->speed);
             }
             for (size_t a = 0; a < in->n_at; a++)
                 eo[a] += w.par[a] / (double)n_sub;
