@@ -71,15 +71,14 @@ static void test_static_bowl(void)
     size_t rows = nb * (size_t)r;
     double complex *spec = malloc(rows * sizeof *spec);
     double *esd = malloc(nb * sizeof *esd);
-    st_response rec;
-    memset(&rec, 0, sizeof rec);
+    st_response *rec = calloc(1, sizeof *rec); /* st_response_free frees it */
     in.spec = spec;
     double drow = delta / (double)r, Pd = 1.0 / drow;
     /* the wheel passes x in the middle of the record: X_0 = x − v P/2 */
     x0 = x - 0.5 * v * Pd;
     double shift = 0.0;
     if (st_response_esd(t, &in, esd, &e) != ST_OK ||
-        st_response_records(spec, rows, 1, drow, &shift, &rec, &e) != ST_OK) {
+        st_response_records(spec, rows, 1, drow, &shift, rec, &e) != ST_OK) {
         st_test_true(0, "static load passing: %s", e.msg);
         goto done;
     }
@@ -87,12 +86,12 @@ static void test_static_bowl(void)
     gsl_function G = {bowl_integrand, &b};
     double worst = 0, peak = 0, wink = 0;
     double k = b.sb.kf, beta = pow(k / (4 * b.sb.EI), 0.25);
-    for (size_t n = 0; n < rec.nt; n += 3) {
-        b.xi = x - x0 - v * (double)n * rec.dt;
+    for (size_t n = 0; n < rec->nt; n += 3) {
+        b.xi = x - x0 - v * (double)n * rec->dt;
         double res, er;
         gsl_integration_qag(&G, 0.0, kmax, 1e-16, 1e-10, w->limit,
                             GSL_INTEG_GAUSS31, w, &res, &er);
-        double ref = P0 * res / M_PI, got = rec.th_disp[n];
+        double ref = P0 * res / M_PI, got = rec->th_disp[n];
         worst = fmax(worst, fabs(got - ref));
         peak = fmax(peak, fabs(ref));
         double xa = fabs(b.xi);
@@ -102,8 +101,8 @@ static void test_static_bowl(void)
     gsl_integration_workspace_free(w);
     st_test_note("static load passing at 300 km/h: peak %.6e m (closed form "
                  "%.6e m), Winkler static bowl P beta/2k = %.6e m; record "
-                 "%.3f s, %zu samples, the images %.0f m apart", rec.peak_disp[0],
-                 peak, P0 * beta / (2 * k), Pd, rec.nt, v * Pd);
+                 "%.3f s, %zu samples, the images %.0f m apart", rec->peak_disp[0],
+                 peak, P0 * beta / (2 * k), Pd, rec->nt, v * Pd);
     st_test_le(worst / peak, 5e-5, "smeared track, a constant 100 kN passing "
                "at 300 km/h: the record vs (P0/pi) int_0^kmax Re[G(k, kv) "
                "e^{-ik xi}] dk (max error / peak)");
@@ -113,9 +112,7 @@ static void test_static_bowl(void)
                "e^{-beta|x|}(cos + sin) (max error / peak)");
 done:
     free(spec), free(esd);
-    free(rec.th_disp), free(rec.th_vel), free(rec.th_accel);
-    free(rec.rms_accel_max), free(rec.rms_vel_max);
-    free(rec.peak_disp), free(rec.peak_vel), free(rec.peak_accel);
+    st_response_free(rec);
     st_track_free(t);
 }
 
@@ -176,11 +173,10 @@ static void test_parseval_exact(void)
     size_t rows = nb * (size_t)r;
     double complex *spec = malloc(rows * sizeof *spec);
     double *esd = malloc(nb * sizeof *esd);
-    st_response rec;
-    memset(&rec, 0, sizeof rec);
+    st_response *rec = calloc(1, sizeof *rec);
     in.spec = spec;
     if (st_response_esd(t, &in, esd, &e) != ST_OK ||
-        st_response_records(spec, rows, 1, delta / (double)r, &shift, &rec, &e) != ST_OK) {
+        st_response_records(spec, rows, 1, delta / (double)r, &shift, rec, &e) != ST_OK) {
         st_test_true(0, "one component: %s", e.msg);
     } else {
         static const double bands[3][2] = {{150, 250}, {250, 350}, {350, 460}};
@@ -189,7 +185,7 @@ static void test_parseval_exact(void)
             double ref = 0;
             for (size_t i = lo; i < hi; i++)
                 ref += esd[i] * delta;
-            double got = band_energy(rec.th_disp, rec.nt, 1, rec.dt, lo * (size_t)r,
+            double got = band_energy(rec->th_disp, rec->nt, 1, rec->dt, lo * (size_t)r,
                                      hi * (size_t)r);
             st_test_rel(got, ref, 1e-9, "one roughness component at %.1f Hz on the "
                         "smeared track: the record's energy in %g-%g Hz (FFT of "
@@ -198,9 +194,7 @@ static void test_parseval_exact(void)
         }
     }
     free(F), free(amp), free(sr), free(spec), free(esd);
-    free(rec.th_disp), free(rec.th_vel), free(rec.th_accel);
-    free(rec.rms_accel_max), free(rec.rms_vel_max);
-    free(rec.peak_disp), free(rec.peak_vel), free(rec.peak_accel);
+    st_response_free(rec);
     st_track_free(t);
 }
 
