@@ -290,6 +290,35 @@ static int run(const char *exe, const char *dir, const char *name, int seed)
     return system(cmd);
 }
 
+/* a bad option stops the command before computing: exit 1, the message,
+ * no output file */
+static void refused(const char *exe, const char *dir, const char *opts,
+                    const char *needle)
+{
+    char cmd[2048], th[600], err[600], msg[1024] = "";
+    snprintf(th, sizeof th, "%s/bad.csv", dir);
+    snprintf(err, sizeof err, "%s/err.txt", dir);
+    snprintf(cmd, sizeof cmd, "'%s' response cases/crts3_damping.ini %s -o "
+             "'%s/bad_o.csv' 2> '%s'", exe, opts, dir, err);
+    char full[2600];
+    snprintf(full, sizeof full, cmd, th);
+    int rc = system(full);
+    FILE *f = fopen(err, "r");
+    size_t n = f ? fread(msg, 1, sizeof msg - 1, f) : 0;
+    msg[n] = '\0';
+    if (f)
+        fclose(f);
+    char *nl = strchr(msg, '\n');
+    if (nl)
+        *nl = '\0';
+    char o[700];
+    snprintf(o, sizeof o, "%s/bad_o.csv", dir);
+    int wrote = access(th, F_OK) == 0 || access(o, F_OK) == 0;
+    st_test_true(rc != 0 && strstr(msg, needle) && !wrote, "slabtrack response "
+                 "%s: non-zero exit, no output, \"%s\"", opts, msg);
+    remove(th), remove(o), remove(err);
+}
+
 static int same_file(const char *a, const char *b)
 {
     FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
@@ -328,6 +357,13 @@ static void test_cli(void)
     st_test_true(rc == 0, "slabtrack response --time-history ran three times");
     st_test_true(same_file(p[0], p[1]), "--seed 7 twice: byte-identical files");
     st_test_true(!same_file(p[0], p[2]), "--seed 7 and --seed 8: the files differ");
+    refused(exe, dir, "--at rail:1 --seed 3", "only with --time-history");
+    refused(exe, dir, "--at rail:1 --time-history '%s' --seed -1",
+            "must be an integer >= 0");
+    refused(exe, dir, "--at rail:1 --time-history '%s' --seed 2.5",
+            "must be an integer >= 0");
+    refused(exe, dir, "--at slab:5.64,0 --time-history '%s'",
+            "gap between slabs");
     char q[700];
     for (int i = 0; i < 3; i++)
         remove(p[i]);
