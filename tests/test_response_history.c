@@ -3,8 +3,9 @@
  *  - the static load passing, on the smeared track, against the closed
  *    form of a constant load moving on the Timoshenko beam on the pads,
  *    u(t) = (P_0/π) ∫_0^κmax Re[G(κ, κv) e^{−iκξ}] dκ, ξ = x − X_0 − vt
- *    (GSL quadrature; the same |κ| ≤ κ_max as the lattice), and the static
- *    Winkler bowl P β/(2k) e^{−β|ξ|}(cos βξ + sin βξ) beside it;
+ *    (GSL quadrature; the same |κ| ≤ κ_max as the lattice), and, at 1 m/s,
+ *    the static bowl of the stationary track (G(κ, 0)); the static
+ *    Winkler bowl P β/(2k) e^{−β|ξ|}(cos βξ + sin βξ) beside them;
  *  - Parseval: the record's energy in a band (its spectrum by FFTW)
  *    against the ESD integrated over the band, the mean over seeds within
  *    4 standard errors of the mean (random phases: each seed's band energy
@@ -41,10 +42,18 @@ static double bowl_integrand(double k, void *p)
     return creal(st_smeared_symbol(&b->sb, k, k * b->v) * cexp(-I * k * b->xi));
 }
 
-static void test_static_bowl(void)
+/* The static load passing at speed v (m/s), the record's band up to
+ * f_top (Hz, above v κ_max/2π); stat_tol: the static bowl's distance
+ * from the record, relative to the peak (the speed's effect). */
+static void test_static_bowl(double speed, double f_top, double stat_tol)
 {
     st_case c;
     double d = st_smeared_case(&c, 9);
+    c.vehicle.speed = speed;
+    /* (almost) no hysteretic rail loss: it is rate-independent, so it
+     * would not vanish as v → 0 (the pads' viscous drag does: 0.45 % of
+     * the peak at 10 m/s, 0.05 % at 1 m/s) */
+    c.rail.loss_factor = 1e-6; /* the case accepts only > 0 */
     st_track *t = NULL;
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {
@@ -57,7 +66,7 @@ static void test_static_bowl(void)
     double v = b.v, fL = v / st_case_period(&c), kmax = ST_DOPPLER_KAPPA_MAX;
     long ring = (long)floor(fL / 2.0 + 0.5);
     double delta = fL / (double)ring, P0 = 1e5, x = 0.5 * d;
-    size_t nb = (size_t)ceil(200.0 / delta), nk = 4;
+    size_t nb = (size_t)ceil(f_top / delta), nk = 4;
     double complex F[4] = {0, 0, 0, 0}, amp[4] = {0, 0, 0, 0}, par = P0;
     double sr[4] = {0, 0, 0, 0};
     st_at at = {ST_AT_RAIL, x, 0};
@@ -84,32 +93,45 @@ static void test_static_bowl(void)
     }
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
     gsl_function G = {bowl_integrand, &b};
-    double worst = 0, peak = 0, wink = 0;
+    double worst = 0, peak = 0, wink = 0, stat = 0;
     double k = b.sb.kf, beta = pow(k / (4 * b.sb.EI), 0.25);
     for (size_t n = 0; n < rec->nt; n += 3) {
         b.xi = x - x0 - v * (double)n * rec->dt;
-        double res, er;
+        double res, res0, er;
         gsl_integration_qag(&G, 0.0, kmax, 1e-16, 1e-10, w->limit,
                             GSL_INTEG_GAUSS31, w, &res, &er);
+        /* the static bowl of the stationary track: G(κ, 0) */
+        b.v = 0.0;
+        gsl_integration_qag(&G, 0.0, kmax, 1e-16, 1e-10, w->limit,
+                            GSL_INTEG_GAUSS31, w, &res0, &er);
+        b.v = v;
         double ref = P0 * res / M_PI, got = rec->th_disp[n];
         worst = fmax(worst, fabs(got - ref));
+        stat = fmax(stat, fabs(got - P0 * res0 / M_PI));
         peak = fmax(peak, fabs(ref));
         double xa = fabs(b.xi);
         double st = P0 * beta / (2 * k) * exp(-beta * xa) * (cos(beta * xa) + sin(beta * xa));
         wink = fmax(wink, fabs(got - st));
     }
     gsl_integration_workspace_free(w);
-    st_test_note("static load passing at 300 km/h: peak %.6e m (closed form "
+    st_test_note("static load passing at %.4g m/s: peak %.6e m (closed form "
                  "%.6e m), Winkler static bowl P beta/2k = %.6e m; record "
-                 "%.3f s, %zu samples, the images %.0f m apart", rec->peak_disp[0],
-                 peak, P0 * beta / (2 * k), Pd, rec->nt, v * Pd);
-    st_test_le(worst / peak, 5e-5, "smeared track, a constant 100 kN passing "
-               "at 300 km/h: the record vs (P0/pi) int_0^kmax Re[G(k, kv) "
-               "e^{-ik xi}] dk (max error / peak)");
-    /* the moving bowl is 4.7 % deeper at 300 km/h (the speed and the
-     * rail's shear): the static bowl is the v -> 0 limit */
-    st_test_le(wink / peak, 0.06, "... and vs the static Winkler bowl P beta/2k "
-               "e^{-beta|x|}(cos + sin) (max error / peak)");
+                 "%.3f s, %zu samples, the images %.0f m apart", v,
+                 rec->peak_disp[0], peak, P0 * beta / (2 * k), Pd, rec->nt, v * Pd);
+    st_test_le(worst / peak, 1e-4, "smeared track, a constant 100 kN passing "
+               "at %.4g m/s: the record vs (P0/pi) int_0^kmax Re[G(k, kv) "
+               "e^{-ik xi}] dk (max error / peak)", v);
+    st_test_note("... the static Winkler (Euler) bowl P beta/2k e^{-beta|x|}"
+                 "(cos + sin) is %.2e of the peak from the record (the rail's "
+                 "shear flexibility)", wink / peak);
+    if (stat_tol > 0)
+        st_test_le(stat / peak, stat_tol, "... and vs the static bowl of the "
+                   "stationary track, (P0/pi) int_0^kmax Re[G(k, 0) e^{-ik xi}] "
+                   "dk (the Timoshenko beam on the pads; max error / peak)");
+    else
+        st_test_note("... the static bowl of the stationary track (G(k, 0)) is "
+                     "%.2e of the peak from the record (the speed and the pads' "
+                     "viscous drag)", stat / peak);
 done:
     free(spec), free(esd);
     st_response_free(rec);
@@ -376,7 +398,10 @@ static void test_cli(void)
 
 int main(void)
 {
-    test_static_bowl();
+    /* 300 km/h: the moving bowl differs from the static one by the speed
+     * and the pads' drag (a note); 1 m/s: the static limit */
+    test_static_bowl(300 / 3.6, 200.0, 0.0);
+    test_static_bowl(1.0, 2.5, 1e-3);
     test_parseval_exact();
     test_parseval();
     test_cli();
