@@ -325,6 +325,11 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
         rc = o->time_history ? passage(t, &in, o->seed, r, err)
                              : st_response_esd(t, &in, r->esd, err);
     }
+    for (size_t z = 0; rc == ST_OK && z < n_out * n_at; z++)
+        if (!isfinite(r->esd[z]))
+            rc = ST_ERROR_SET(err, ST_ENAN, "response: the ESD of point %zu at "
+                              "%g Hz is not finite", z % n_at + 1,
+                              st_moving_freq(m, i0 + z / n_at));
     if (rc == ST_OK)
         for (size_t i = 0; i < n_out; i++) {
             double f = st_moving_freq(m, i0 + i), w2 = pow(2.0 * M_PI * f, 2);

@@ -92,6 +92,11 @@ int st_response_records(const double complex *spec, size_t rows, size_t n_at,
     if (!ok)
         ST_ERROR(err, ST_ENOMEM, "time history: out of memory for %zu samples",
                  nt);
+    for (size_t z = 0; z < n; z++)
+        if (!isfinite(r->th_disp[z]) || !isfinite(r->th_vel[z]) ||
+            !isfinite(r->th_accel[z]))
+            ST_ERROR(err, ST_ENAN, "time history: point %zu at t = %g s is "
+                     "not finite", z % n_at + 1, (double)(z / n_at) * dt);
     for (size_t k = 0; k < n_at; k++) {
         double dummy;
         record_stats(r->th_disp + k, nt, n_at, dt, &r->peak_disp[k], &dummy);
