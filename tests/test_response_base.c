@@ -21,7 +21,7 @@
 
 #include "slabtrack.h"
 #include "st_test.h"
-#include "../src/receptance/bed_point_map.h"
+#include "../src/track/bed_point_map.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
