@@ -3,10 +3,10 @@
  *
  * An independent second method for the moving formulation: the same finite
  * linear model (one Timoshenko rail under symmetric loading, fasteners, the
- * modal track bed of every slab unit, one wheel on its primary suspension,
- * a linear contact spring) integrated in time by Newmark's average
- * acceleration rule, with the wheel moving at the case's speed over a
- * sliding window of slab units.  It shares no code with the frequency-domain
+ * modal track bed of every slab unit, every wheel of the case's train on
+ * its own primary suspension, a linear contact spring each) integrated in
+ * time by Newmark's average acceleration rule, with the train moving at the
+ * case's speed over a sliding window of slab units.  It shares no code with the frequency-domain
  * solvers: only the case data and the supported track-bed modes.
  *
  * Damping in the time domain is viscous.  Hysteretic terms of the case are
@@ -40,18 +40,34 @@ typedef struct {
                          * of the whole window, dense band products), kept
                          * as the refactoring guard's reference; 0: the
                          * condensed Cholesky solver (docs/TIMEDOMAIN.md) */
+    /* Fixed points (issue 13): rail:X or slab:X,Y (st_at, X from a slab
+     * start, the same point in every unit).  Every unit that passes
+     * through the whole window is one passage of the train over the
+     * point; the run returns the energy spectral densities of each
+     * passage and the time histories of the first n_histories. */
+    const st_at *at;
+    size_t n_at;
+    double esd_fmax;    /* Hz, top of the passage ESDs (0: 0.4/dt) */
+    int n_histories;    /* passages whose time histories are kept */
 } st_td_opts;
 
 /* dt 5e-5 s, 6 elements per span, 13 units, 3 absorbing units at each end
  * with α = 400/s, run-in 0.25 s, 2 s recorded, f_ref 500 Hz, roughness
- * 2–1500 Hz, seed 1, static load applied. */
+ * 2–1500 Hz, seed 1, static load applied; no fixed points, ESDs to
+ * 2000 Hz, one history kept.  A train's window is n_units plus the units
+ * its length s_last spans (ceil(s_last/L_u)): the decay zones ahead of the
+ * first and behind the last wheel are those of one wheel. */
 st_td_opts st_td_defaults(void);
 
-/* One recorded run, n samples at dt from the end of the run-in.  The
- * contact force is the total (static + dynamic) compression force (N); the
- * rail displacement is that of the rail under the moving contact (m, down),
- * the track-bed displacement that of the bed under the fastener nearest to
- * the contact (m, down; 0 for a rigid bed), the roughness r(x_w(t)). */
+/* One recorded run, n samples at dt from the end of the run-in, for each
+ * of the n_wheels wheels, wheel-major: wheel j's sample i at [j n + i]
+ * (wheel 0 the leading one, so the first n values are those of one
+ * wheel's run).  The contact force is the total (static + dynamic)
+ * compression force (N); the rail displacement is that of the rail under
+ * the moving contact (m, down), the track-bed displacement that of the bed
+ * under the fastener nearest to the contact (m, down; 0 for a rigid bed),
+ * the roughness r(x_j(t)) under wheel j (one profile: wheel j sees the
+ * leading wheel's roughness s_j/v later). */
 typedef struct {
     size_t n;
     double dt;
@@ -70,11 +86,34 @@ typedef struct {
      * v/L_u.  n_bed = 0 for a rigid bed or too short a record. */
     size_t n_bed, bed_units;
     double *bed_f, *bed_psd;
+    size_t n_wheels;
+    double *wheel_s;   /* n_wheels: distance behind the leading wheel (m) */
+    /* Fixed points (opts.at): n_pass whole passages of a unit through the
+     * window, each recorded from the step the unit enters the window
+     * ahead of the train to the step it leaves behind it.  Passage p,
+     * point k, quantity q (0 displacement m, 1 velocity m/s, 2
+     * acceleration m/s², down): the one-sided energy spectral density
+     * esd[((p n_at + k) 3 + q) n_esd + i] at f = i esd_df (units² s/Hz,
+     * 2 Δt² |Σ x e^{−iωt}|²), i < n_esd; the time histories of the first
+     * n_hist passages hist[((h n_at + k) 3 + q) hist_cap + i], i <
+     * hist_len[h], with the leading wheel over the point at sample
+     * hist_lead[h]. */
+    size_t n_at, n_pass, n_esd;
+    double esd_df;
+    double *esd;
+    size_t n_hist, hist_cap;
+    size_t *hist_len, *hist_lead;
+    double *hist;
 } st_td_result;
 
-/* Run the case (vehicle.model must be wheel, fastener.baseplate_mass 0, a
- * bed whose modes are mirror-symmetric or antisymmetric across the track).
- * ST_EINVAL for unsupported cases or options, ST_ENOMEM, ST_ESING. */
+/* Run the case (fastener.baseplate_mass 0, a bed whose modes are
+ * mirror-symmetric or antisymmetric across the track).  vehicle.model =
+ * wheel: the one wheel; train: every wheel at its offset s_j, each its
+ * unsprung mass M_w/2 on its primary suspension k_1, c_1 to a bogie held
+ * fixed (the sprung masses above are left out: the train of the frequency
+ * domain with very heavy bogies is the same model).  Fixed points are
+ * checked as st_response_check does.  ST_EINVAL for unsupported cases or
+ * options, ST_ENOMEM, ST_ESING. */
 int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
               st_error *err);
 void st_td_result_free(st_td_result *r);

@@ -128,7 +128,9 @@ class StTdOpts(ctypes.Structure):
                 ("rough_fmin", ctypes.c_double),
                 ("rough_fmax", ctypes.c_double),
                 ("seed", ctypes.c_ulong), ("dynamic_only", ctypes.c_int),
-                ("reference", ctypes.c_int)]
+                ("reference", ctypes.c_int), ("at", ctypes.c_void_p),
+                ("n_at", ctypes.c_size_t), ("esd_fmax", ctypes.c_double),
+                ("n_histories", ctypes.c_int)]
 
 
 class StTdResult(ctypes.Structure):
@@ -140,7 +142,13 @@ class StTdResult(ctypes.Structure):
                 ("n_dof", ctypes.c_size_t), ("kl", ctypes.c_size_t),
                 ("seconds", ctypes.c_double), ("n_bed", ctypes.c_size_t),
                 ("bed_units", ctypes.c_size_t), ("bed_f", c_double_p),
-                ("bed_psd", c_double_p)]
+                ("bed_psd", c_double_p), ("n_wheels", ctypes.c_size_t),
+                ("wheel_s", c_double_p), ("n_at", ctypes.c_size_t),
+                ("n_pass", ctypes.c_size_t), ("n_esd", ctypes.c_size_t),
+                ("esd_df", ctypes.c_double), ("esd", c_double_p),
+                ("n_hist", ctypes.c_size_t), ("hist_cap", ctypes.c_size_t),
+                ("hist_len", ctypes.c_void_p), ("hist_lead", ctypes.c_void_p),
+                ("hist", c_double_p)]
 
 
 MIRRORS = {"st_error": StError, "st_point": StPoint,

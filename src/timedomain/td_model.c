@@ -156,7 +156,8 @@ static int take_modes(td_model *m, const st_bed_modes *bed, double w_ref,
     m->mm = malloc((nm + 1) * sizeof *m->mm);
     m->mk = malloc((nm + 1) * sizeof *m->mk);
     m->mc = malloc((nm + 1) * sizeof *m->mc);
-    if (!m->phi || !m->mm || !m->mk || !m->mc)
+    m->kept = malloc((nm + 1) * sizeof *m->kept);
+    if (!m->phi || !m->mm || !m->mk || !m->mc || !m->kept)
         ST_ERROR(err, ST_ENOMEM, "time domain: out of memory (bed modes)");
     size_t keep = 0;
     for (size_t i = 0; i < nm; i++) {
@@ -185,6 +186,7 @@ static int take_modes(td_model *m, const st_bed_modes *bed, double w_ref,
         }
         if (da <= 1e-6 * amax)
             continue;
+        m->kept[keep] = i;
         for (int j = 0; j < m->nf; j++)
             m->phi[(size_t)j * m->n_modes + keep] = s[j];
         keep++;
@@ -277,7 +279,7 @@ void td_model_free(td_model *m)
     if (!m)
         return;
     free(m->xn), free(m->dof), free(m->fnode), free(m->phi);
-    free(m->mm), free(m->mk), free(m->mc);
+    free(m->mm), free(m->mk), free(m->mc), free(m->kept);
     free(m->K), free(m->M), free(m->C), free(m->Cr);
     memset(m, 0, sizeof *m);
 }

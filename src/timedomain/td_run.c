@@ -22,6 +22,7 @@
  * by the shift, so the factorisation and the flexibility columns stay
  * valid; the record can be as long as wanted on a window of fixed size. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -36,7 +37,8 @@ st_td_opts st_td_defaults(void)
     return (st_td_opts){.dt = 5e-5, .n_el = 6, .n_units = 13, .end_units = 3,
                         .end_alpha = 400.0, .run_in = 0.25, .duration = 2.0,
                         .f_ref = 500.0, .rough_fmin = 2.0, .rough_fmax = 1500.0,
-                        .seed = 1, .dynamic_only = 0};
+                        .seed = 1, .dynamic_only = 0, .esd_fmax = 2000.0,
+                        .n_histories = 1};
 }
 
 void st_td_result_free(st_td_result *r)
@@ -45,15 +47,13 @@ void st_td_result_free(st_td_result *r)
         return;
     free(r->force), free(r->rail_u), free(r->wheel_u), free(r->bed_u);
     free(r->bed_f), free(r->bed_psd), free(r->rail_v);
-    free(r->roughness);
+    free(r->roughness), free(r->wheel_s);
+    free(r->esd), free(r->hist), free(r->hist_len), free(r->hist_lead);
     free(r);
 }
 
 static int check(const st_case *c, const st_td_opts *o, st_error *err)
 {
-    if (c->vehicle.model != ST_VEHICLE_WHEEL)
-        ST_ERROR(err, ST_EINVAL, "time domain: vehicle.model must be wheel "
-                 "(one wheel on its primary suspension) in this version");
     if (c->fastener.baseplate_mass > 0.0)
         ST_ERROR(err, ST_EINVAL, "time domain: fastener.baseplate_mass is not "
                  "supported (massless pads only)");
@@ -72,14 +72,26 @@ static int check(const st_case *c, const st_td_opts *o, st_error *err)
         ST_ERROR(err, ST_EINVAL, "time domain: roughness band %g-%g Hz must "
                  "lie in (0, 0.4/dt = %g Hz)", o->rough_fmin, o->rough_fmax,
                  0.4 / o->dt);
-    return ST_OK;
+    if (o->n_at > 0 && !o->at)
+        ST_ERROR(err, ST_EINVAL, "time domain: %zu fixed points but no list",
+                 o->n_at);
+    if (o->n_at > 0 && (!(o->esd_fmax >= 0.0) || o->n_histories < 0))
+        ST_ERROR(err, ST_EINVAL, "time domain: bad fixed-point options "
+                 "(esd_fmax %g Hz, n_histories %d)", o->esd_fmax,
+                 o->n_histories);
+    return o->n_at > 0 ? st_response_check(c, o->at, o->n_at, err) : ST_OK;
 }
 
-/* The roughness r(x_w(t_n)) at the n_s steps (zero for a smooth rail). */
+/* The roughness under every wheel at the n_s steps, r[j ns + n] (zero for
+ * a smooth rail): one realisation of the profile, wheel j s_j behind the
+ * leading one sees it s_j/v later, r_j(t) = r_0(t − s_j/v) — a phase
+ * e^{−iω s_j/v} on every bin of the synthesis, exact for the periodic
+ * profile of length vT. */
 static int roughness(const st_case *c, const st_td_opts *o, double p0,
-                     size_t ns, double *r, st_error *err)
+                     size_t ns, size_t nw, const double *s_w, double *r,
+                     st_error *err)
 {
-    memset(r, 0, ns * sizeof *r);
+    memset(r, 0, nw * ns * sizeof *r);
     if (!(o->rough_fmax > 0.0))
         return ST_OK;
     double T = (double)ns * o->dt;
@@ -89,21 +101,26 @@ static int roughness(const st_case *c, const st_td_opts *o, double p0,
                  o->rough_fmin, o->rough_fmax);
     size_t nk = k1 - k0 + 1;
     st_roughness *rg = NULL;
-    double *sr = malloc(nk * sizeof *sr), *F = malloc(ns * sizeof *F);
-    double complex *H = calloc(nk, sizeof *H);
-    int st = (sr && F && H) ? st_roughness_alloc(c, &rg, err) : ST_ENOMEM;
+    double *sr = malloc(nk * sizeof *sr), *r0 = malloc(ns * sizeof *r0);
+    double complex *H = calloc(nk * nw, sizeof *H);
+    int st = (sr && r0 && H) ? st_roughness_alloc(c, &rg, err) : ST_ENOMEM;
     st_wheel_input wi;
     if (st == ST_OK)
         st = st_wheel_input_init(c, rg, p0, &wi, err);
     if (st == ST_OK) {
-        for (size_t k = 0; k < nk; k++)
-            sr[k] = st_wheel_input_psd(&wi, (double)(k0 + k) / T);
-        st = st_time_history(T, k0, nk, sr, H, 1, o->seed, ns, r, F, err);
+        for (size_t k = 0; k < nk; k++) {
+            double f = (double)(k0 + k) / T;
+            sr[k] = st_wheel_input_psd(&wi, f);
+            for (size_t j = 0; j < nw; j++)
+                H[k * nw + j] = cexp(-2.0 * M_PI * I * f * s_w[j] /
+                                     c->vehicle.speed);
+        }
+        st = st_time_history(T, k0, nk, sr, H, nw, o->seed, ns, r0, r, err);
     } else if (st == ST_ENOMEM) {
         ST_ERROR_SET(err, st, "time domain: out of memory (roughness)");
     }
     st_roughness_free(rg);
-    free(sr), free(F), free(H);
+    free(sr), free(r0), free(H);
     return st;
 }
 
@@ -114,9 +131,17 @@ typedef struct {
     lapack_int *ipiv, *ipiv_s;
     td_solver se, ss;          /* K_eff and K, condensed Cholesky */
     td_csr mc;                 /* M and C without the pads, sparse rows */
-    double *G;                 /* ncol columns of K_eff⁻¹ */
-    size_t ncol, gb;           /* columns, first equation of the wheel block */
+    double *G;                 /* ncol columns of K_eff⁻¹ per wheel block */
+    size_t ncol;               /* columns of one block: 2 (nodes + 1) */
+    size_t gl, gmin;           /* the leading wheel's block, the lowest block
+                                * a wheel can be in (gl − ceil(s_last/L_u)) */
     double *u, *v, *a, *t1, *t2, *rhs, *r;
+    /* the train: wheel j at s[j] behind the leading wheel, in block
+     * blk[j], element el[j], shape functions N[4j..4j+3] */
+    size_t nw;
+    const double *s;
+    size_t *blk, *el;
+    double *xl, *N, *z, *zv, *za, *fw, *wf, *rw, *A, *P;
 } td_work;
 
 static void work_free(td_work *w)
@@ -125,6 +150,8 @@ static void work_free(td_work *w)
     free(w->ab), free(w->abs_), free(w->ipiv), free(w->ipiv_s), free(w->G);
     free(w->u), free(w->v), free(w->a), free(w->t1), free(w->t2);
     free(w->rhs), free(w->r);
+    free(w->blk), free(w->el), free(w->xl), free(w->N), free(w->z), free(w->zv);
+    free(w->za), free(w->fw), free(w->wf), free(w->rw), free(w->A), free(w->P);
 }
 
 /* Band storage for dgbtrf of s_k K + s_c C + s_m M. */
@@ -145,30 +172,46 @@ static int factor(const td_model *m, const st_td_opts *o, td_work *w,
     size_t n = m->n, kl = m->kl, ld = 3 * kl + 1;
     w->reference = o->reference;
     w->ncol = 2 * (m->nodes + 1);
-    w->gb = (size_t)(m->n_units / 2) * m->block;
+    size_t nblk = w->gl - w->gmin + 1, ncg = nblk * w->ncol;
     if (w->reference) {
         w->ab = calloc(ld * n, sizeof *w->ab);
         w->abs_ = calloc(ld * n, sizeof *w->abs_);
         w->ipiv = malloc(n * sizeof *w->ipiv);
         w->ipiv_s = malloc(n * sizeof *w->ipiv_s);
     }
-    w->G = calloc(w->ncol * n, sizeof *w->G);
+    w->G = calloc(ncg * n, sizeof *w->G);
     w->u = calloc(n, sizeof *w->u);
     w->v = calloc(n, sizeof *w->v);
     w->a = calloc(n, sizeof *w->a);
     w->t1 = malloc(n * sizeof *w->t1);
     w->t2 = malloc(n * sizeof *w->t2);
     w->rhs = malloc(n * sizeof *w->rhs);
-    w->r = malloc(nrec * sizeof *w->r);
+    w->r = malloc(nrec * w->nw * sizeof *w->r);
+    size_t nw = w->nw;
+    w->blk = calloc(nw, sizeof *w->blk);
+    w->el = calloc(nw, sizeof *w->el);
+    w->N = calloc(4 * nw, sizeof *w->N);
+    w->xl = calloc(nw, sizeof *w->xl);
+    w->z = calloc(nw, sizeof *w->z);
+    w->zv = calloc(nw, sizeof *w->zv);
+    w->za = calloc(nw, sizeof *w->za);
+    w->fw = calloc(nw, sizeof *w->fw);
+    w->wf = calloc(nw, sizeof *w->wf);
+    w->rw = calloc(nw, sizeof *w->rw);
+    w->A = calloc(nw * nw, sizeof *w->A);
+    w->P = calloc(nw, sizeof *w->P);
     if ((w->reference && (!w->ab || !w->abs_ || !w->ipiv || !w->ipiv_s)) ||
         !w->G || !w->u || !w->v || !w->a || !w->t1 || !w->t2 || !w->rhs ||
-        !w->r)
+        !w->r || !w->blk || !w->el || !w->xl || !w->N || !w->z || !w->zv || !w->za ||
+        !w->fw || !w->wf || !w->rw || !w->A || !w->P)
         ST_ERROR(err, ST_ENOMEM, "time domain: out of memory (%zu equations, "
                  "band %zu)", n, kl);
     double dt = o->dt;
-    for (size_t k = 0; k <= m->nodes; k++)
-        for (size_t d = 0; d < 2; d++)
-            w->G[(2 * k + d) * n + w->gb + m->dof[k] + d] = 1.0;
+    for (size_t b = 0; b < nblk; b++)
+        for (size_t k = 0; k <= m->nodes; k++)
+            for (size_t d = 0; d < 2; d++)
+                w->G[(b * w->ncol + 2 * k + d) * n + (w->gmin + b) * m->block +
+                     m->dof[k] + d] = 1.0;
     if (!w->reference) {
         int st = td_solver_build(m, 1.0, 2.0 / dt, 4.0 / (dt * dt), &w->se, err);
         if (st == ST_OK)
@@ -176,7 +219,7 @@ static int factor(const td_model *m, const st_td_opts *o, td_work *w,
         if (st == ST_OK && td_csr_build(m, m->M, m->Cr, &w->mc) != ST_OK)
             ST_ERROR(err, ST_ENOMEM, "time domain: out of memory (%zu "
                      "equations)", n);
-        for (size_t k = 0; st == ST_OK && k < w->ncol; k++)
+        for (size_t k = 0; st == ST_OK && k < ncg; k++)
             td_solver_solve(&w->se, w->G + k * n);
         return st;
     }
@@ -187,23 +230,60 @@ static int factor(const td_model *m, const st_td_opts *o, td_work *w,
         LAPACKE_dgbtrf(LAPACK_COL_MAJOR, N, N, L, L, w->abs_, LD, w->ipiv_s) != 0)
         ST_ERROR(err, ST_ESING, "time domain: track matrix singular "
                  "(%zu equations)", n);
-    if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N, L, L, (lapack_int)w->ncol,
+    if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N, L, L, (lapack_int)ncg,
                        w->ab, LD, w->ipiv, w->G, N) != 0)
         ST_ERROR(err, ST_ESING, "time domain: back-substitution failed");
     return ST_OK;
 }
 
-/* Element of the wheel block holding x (from its fastener 0), its shape
- * functions and the column indices of its four DOFs. */
-static void locate(const td_model *m, double x, size_t *k, double N[4],
-                   size_t col[4])
+/* Puts wheel j of the train where the leading wheel's x (in block gl)
+ * makes it: its block, the element holding it and the element's shape
+ * functions.  The element search restarts when the wheel changes block. */
+static void place(const td_model *m, td_work *w, size_t j, double x)
 {
-    while (*k + 1 < m->nodes && x >= m->xn[*k + 1])
-        (*k)++;
-    double len = m->xn[*k + 1] - m->xn[*k];
-    td_shape(len, 12.0 * m->ei / (m->kga * len * len), x - m->xn[*k], N);
+    double X = (double)w->gl * m->lu + x - w->s[j];
+    double bf = floor(X / m->lu);
+    size_t b = bf < (double)w->gmin ? w->gmin : (size_t)bf;
+    if (b > w->gl)
+        b = w->gl;
+    double xl = X - (double)b * m->lu;
+    if (xl < 0.0)
+        xl = 0.0;
+    if (b != w->blk[j])
+        w->blk[j] = b, w->el[j] = 0;
+    size_t k = w->el[j];
+    while (k + 1 < m->nodes && xl >= m->xn[k + 1])
+        k++;
+    w->el[j] = k;
+    w->xl[j] = xl;
+    double len = m->xn[k + 1] - m->xn[k];
+    td_shape(len, 12.0 * m->ei / (m->kga * len * len), xl - m->xn[k],
+             w->N + 4 * j);
+}
+
+/* Equation of DOF i (0..3) of wheel j's element. */
+static size_t wheel_eq(const td_model *m, const td_work *w, size_t j, int i)
+{
+    size_t d = 2 * w->el[j] + (size_t)i;
+    return w->blk[j] * m->block + m->dof[d / 2] + d % 2;
+}
+
+/* Column of K_eff⁻¹ at DOF i (0..3) of wheel j's element. */
+static const double *wheel_col(const td_model *m, const td_work *w, size_t j,
+                               int i)
+{
+    size_t d = 2 * w->el[j] + (size_t)i;
+    return w->G + ((w->blk[j] - w->gmin) * w->ncol + d) * m->n;
+}
+
+/* Rail deflection of u under wheel j. */
+static double contact_w(const td_model *m, const td_work *w, size_t j,
+                        const double *u)
+{
+    double s = 0.0;
     for (int i = 0; i < 4; i++)
-        col[i] = 2 * (*k) + (size_t)i;
+        s += w->N[4 * j + (size_t)i] * u[wheel_eq(m, w, j, i)];
+    return s;
 }
 
 /* Moves the window's state back by one block: the track ahead starts at rest. */
@@ -217,32 +297,24 @@ static void shift(const td_model *m, td_work *w)
     }
 }
 
-static double contact_w(const td_model *m, const td_work *w, const double *u,
-                        const double N[4], const size_t col[4])
-{
-    double s = 0.0;
-    for (int i = 0; i < 4; i++)
-        s += N[i] * u[w->gb + m->dof[col[i] / 2] + col[i] % 2];
-    return s;
-}
-
-/* Bed displacement under the fastener nearest to x in the wheel block. */
-static double bed_w(const td_model *m, const td_work *w, double x)
+/* Bed displacement under the fastener nearest to wheel j. */
+static double bed_w(const td_model *m, const td_work *w, size_t j)
 {
     if (m->n_modes == 0)
         return 0.0;
+    double x = w->xl[j];
     int jb = 0;
     double best = INFINITY;
-    for (int j = 0; j <= m->nf; j++) {
-        double xf = j < m->nf ? m->xn[m->fnode[j]] : m->lu;
+    for (int f = 0; f <= m->nf; f++) {
+        double xf = f < m->nf ? m->xn[m->fnode[f]] : m->lu;
         if (fabs(xf - x) < best)
-            best = fabs(xf - x), jb = j;
+            best = fabs(xf - x), jb = f;
     }
-    size_t b = w->gb + (jb == m->nf ? m->block : 0);
-    int j = jb == m->nf ? 0 : jb;
+    size_t b = w->blk[j] * m->block + (jb == m->nf ? m->block : 0);
+    int f = jb == m->nf ? 0 : jb;
     double s = 0.0;
     for (size_t i = 0; i < m->n_modes; i++)
-        s += m->phi[(size_t)j * m->n_modes + i] * w->u[b + m->q0 + i];
+        s += m->phi[(size_t)f * m->n_modes + i] * w->u[b + m->q0 + i];
     return s;
 }
 
@@ -359,15 +431,48 @@ static void bed_rec_shift(const td_model *m, bed_rec *b, double dt,
     b->whole[nu - 1] = entering_whole;
 }
 
+/* The W×W wheel–rail compatibility of one step: with the rail under its
+ * own inertia and damping u_free (w->rhs) and the flexibilities
+ * g_ij = N_iᵀ K_eff⁻¹ N_j between the contacts, each wheel's
+ *     P_i = k_H (z_i − w_i + r_i),  z_i = (R_i − P_i)/k_w,
+ *     w_i = N_iᵀ u_free + Σ_j g_ij P_j
+ * give (1/k_H + 1/k_w) P_i + Σ_j g_ij P_j = R_i/k_w − N_iᵀ u_free + r_i,
+ * symmetric positive definite (K_eff⁻¹ is): one small Cholesky solve. */
+static int contact_forces(const td_model *m, td_work *w, double kh, double kw,
+                          const double *rw, size_t s, size_t ns)
+{
+    size_t nw = w->nw;
+    for (size_t i = 0; i < nw; i++) {
+        w->wf[i] = contact_w(m, w, i, w->rhs);
+        w->P[i] = rw[i] / kw - w->wf[i] + w->r[i * ns + s];
+    }
+    for (size_t j = 0; j < nw; j++)
+        for (size_t i = j; i < nw; i++) {
+            double g = 0.0;
+            for (int a = 0; a < 4; a++)
+                g += w->N[4 * j + (size_t)a] *
+                     contact_w(m, w, i, wheel_col(m, w, j, a));
+            w->A[i + j * nw] = g + (i == j ? 1.0 / kh + 1.0 / kw : 0.0);
+        }
+    if (nw == 1) {
+        w->P[0] /= w->A[0];
+        return ST_OK;
+    }
+    lapack_int W = (lapack_int)nw;
+    return LAPACKE_dposv(LAPACK_COL_MAJOR, 'L', W, 1, w->A, W, w->P, W) == 0
+               ? ST_OK
+               : ST_ESING;
+}
+
 static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
                      td_work *w, size_t ns, size_t n0, st_td_result *res,
-                     bed_rec *br, st_error *err)
+                     bed_rec *br, td_fixed *fx, st_error *err)
 {
-    size_t n = m->n, k = 0, col[4];
+    size_t n = m->n, nw = w->nw, nrec = ns - n0;
     lapack_int N_ = (lapack_int)n, L = (lapack_int)m->kl;
     lapack_int LD = (lapack_int)(3 * m->kl + 1);
     double dt = o->dt, a0 = 4.0 / (dt * dt), a1 = 2.0 / dt, a2 = 4.0 / dt;
-    double vel = c->vehicle.speed, Nf[4], kh = res->k_h;
+    double vel = c->vehicle.speed, kh = res->k_h;
     double p0 = o->dynamic_only ? 0.0 : res->p0;
     double mw = 0.5 * c->vehicle.wheelset_mass, k1 = c->vehicle.primary_stiffness;
     double c1 = c->vehicle.primary_damping, kw = k1 + a1 * c1 + a0 * mw;
@@ -375,28 +480,38 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
     double x = fmod(c->vehicle.wheel_x - x0, m->lu);
     if (x < 0)
         x += m->lu;
-    /* static equilibrium under P_0 at the start */
-    locate(m, x, &k, Nf, col);
+    double *rw = w->rw; /* the wheels' effective loads */
+    /* static equilibrium under P_0 at every wheel at the start */
     memset(w->rhs, 0, n * sizeof *w->rhs);
-    for (int i = 0; i < 4; i++)
-        w->rhs[w->gb + m->dof[col[i] / 2] + col[i] % 2] += Nf[i] * p0;
+    for (size_t j = 0; j < nw; j++) {
+        w->blk[j] = SIZE_MAX;
+        place(m, w, j, x);
+        for (int i = 0; i < 4; i++)
+            w->rhs[wheel_eq(m, w, j, i)] += w->N[4 * j + (size_t)i] * p0;
+    }
     if (!w->reference)
         td_solver_solve(&w->ss, w->rhs);
     else if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', N_, L, L, 1, w->abs_, LD,
                             w->ipiv_s, w->rhs, N_) != 0)
         ST_ERROR(err, ST_ESING, "time domain: static solve failed");
     memcpy(w->u, w->rhs, n * sizeof *w->u);
-    double z = contact_w(m, w, w->u, Nf, col) + p0 / kh - w->r[0];
-    double zv = 0.0, za = 0.0, fw = p0 + k1 * z;
+    for (size_t j = 0; j < nw; j++) {
+        w->z[j] = contact_w(m, w, j, w->u) + p0 / kh - w->r[j * ns];
+        w->zv[j] = w->za[j] = 0.0;
+        w->fw[j] = p0 + k1 * w->z[j];
+    }
     for (size_t s = 1; s < ns; s++) {
         x += vel * dt;
         if (x >= m->lu) {
             shift(m, w);
             bed_rec_shift(m, br, dt, s >= n0);
+            td_fixed_shift(m, dt, s >= n0, fx, res);
             x -= m->lu;
-            k = 0;
+            for (size_t j = 0; j < nw; j++)
+                w->blk[j] = SIZE_MAX; /* every wheel moved back a block */
         }
-        locate(m, x, &k, Nf, col);
+        for (size_t j = 0; j < nw; j++)
+            place(m, w, j, x);
         for (size_t i = 0; i < n; i++) {
             w->t1[i] = a0 * w->u[i] + a2 * w->v[i] + w->a[i];
             w->t2[i] = a1 * w->u[i] + w->v[i];
@@ -414,38 +529,49 @@ static int integrate(const st_case *c, const st_td_opts *o, const td_model *m,
                                     LD, w->ipiv, w->rhs, N_) != 0)
                 ST_ERROR(err, ST_ESING, "time domain: back-substitution failed");
         }
-        double wf = contact_w(m, w, w->rhs, Nf, col), g = 0.0;
-        const double *Gc[4];
-        for (int i = 0; i < 4; i++)
-            Gc[i] = w->G + col[i] * n;
-        for (int i = 0; i < 4; i++)
-            g += Nf[i] * contact_w(m, w, Gc[i], Nf, col);
-        double rw = fw + mw * (a0 * z + a2 * zv + za) + c1 * (a1 * z + zv);
-        double P = kh * (rw / kw - wf + w->r[s]) / (1.0 + kh / kw + kh * g);
-        double zn = (rw - P) / kw, zan = a0 * (zn - z) - a2 * zv - za;
-        zv += 0.5 * dt * (za + zan);
-        za = zan;
-        z = zn;
+        for (size_t j = 0; j < nw; j++)
+            rw[j] = w->fw[j] + mw * (a0 * w->z[j] + a2 * w->zv[j] + w->za[j]) +
+                    c1 * (a1 * w->z[j] + w->zv[j]);
+        if (contact_forces(m, w, kh, kw, rw, s, ns) != ST_OK)
+            ST_ERROR(err, ST_ESING, "time domain: wheel–rail system not "
+                     "positive definite at step %zu", s);
+        for (size_t j = 0; j < nw; j++) {
+            double zn = (rw[j] - w->P[j]) / kw;
+            double zan = a0 * (zn - w->z[j]) - a2 * w->zv[j] - w->za[j];
+            w->zv[j] += 0.5 * dt * (w->za[j] + zan);
+            w->za[j] = zan;
+            w->z[j] = zn;
+            for (int a = 0; a < 4; a++) {
+                const double *g = wheel_col(m, w, j, a);
+                double f = w->P[j] * w->N[4 * j + (size_t)a];
+                for (size_t i = 0; i < n; i++)
+                    w->rhs[i] += f * g[i];
+            }
+        }
         for (size_t i = 0; i < n; i++) {
-            double un = w->rhs[i] + P * (Nf[0] * Gc[0][i] + Nf[1] * Gc[1][i] +
-                                         Nf[2] * Gc[2][i] + Nf[3] * Gc[3][i]);
+            double un = w->rhs[i];
             double an = a0 * (un - w->u[i]) - a2 * w->v[i] - w->a[i];
             w->v[i] += 0.5 * dt * (w->a[i] + an);
             w->a[i] = an;
             w->u[i] = un;
         }
-        if (!isfinite(P))
-            ST_ERROR(err, ST_ENAN, "time domain: contact force not finite at "
-                     "step %zu", s);
+        for (size_t j = 0; j < nw; j++)
+            if (!isfinite(w->P[j]))
+                ST_ERROR(err, ST_ENAN, "time domain: contact force of wheel "
+                         "%zu not finite at step %zu", j + 1, s);
         bed_rec_step(m, w, br);
+        td_fixed_step(m, w->u, w->v, w->a, w->gl, x, fx);
         if (s >= n0) {
             size_t i = s - n0;
-            res->force[i] = P;
-            res->rail_u[i] = contact_w(m, w, w->u, Nf, col);
-            res->rail_v[i] = contact_w(m, w, w->v, Nf, col);
-            res->wheel_u[i] = z;
-            res->bed_u[i] = bed_w(m, w, x);
-            res->roughness[i] = w->r[s];
+            for (size_t j = 0; j < nw; j++) {
+                size_t at = j * nrec + i;
+                res->force[at] = w->P[j];
+                res->rail_u[at] = contact_w(m, w, j, w->u);
+                res->rail_v[at] = contact_w(m, w, j, w->v);
+                res->wheel_u[at] = w->z[j];
+                res->bed_u[at] = bed_w(m, w, j);
+                res->roughness[at] = w->r[j * ns + s];
+            }
         }
     }
     return ST_OK;
@@ -464,15 +590,56 @@ int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
     st_vehicle *veh = NULL;
     td_model m = {0};
     td_work w = {0};
+    td_fixed fx = {0};
+    double *xy = NULL, *shape = NULL;
     st_td_result *res = calloc(1, sizeof *res);
     if (!res)
         ST_ERROR(err, ST_ENOMEM, "time domain: out of memory");
-    if (c->slab.model != ST_BED_RIGID)
-        st = st_bed_modes_for_case(c, 1, &bed, err);
+    /* the bed's modes, with their shapes at the slab points */
+    size_t n_slab = 0;
+    xy = malloc((2 * o->n_at + 1) * sizeof *xy);
+    if (!xy)
+        st = ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory");
+    for (size_t k = 0; st == ST_OK && k < o->n_at; k++)
+        if (o->at[k].kind == ST_AT_SLAB) {
+            double L = st_case_period(c);
+            xy[2 * n_slab] = o->at[k].x - L * floor(o->at[k].x / L);
+            xy[2 * n_slab + 1] = o->at[k].y;
+            n_slab++;
+        }
+    if (st == ST_OK && c->slab.model != ST_BED_RIGID)
+        st = st_bed_modes_at(c, 1, xy, n_slab, &bed, err);
+    if (st == ST_OK && n_slab) {
+        size_t nm = bed->n_modes, g0 = bed->n_grid - n_slab;
+        shape = malloc(n_slab * (nm ? nm : 1) * sizeof *shape);
+        if (!shape)
+            st = ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory");
+        for (size_t i = 0; shape && i < nm; i++)
+            for (size_t k = 0; k < n_slab; k++)
+                shape[k + i * n_slab] = bed->grid_shape[g0 + k + i * bed->n_grid];
+    }
     if (st == ST_OK)
         st = st_vehicle_alloc(c, &veh, err);
+    st_td_opts ow = *o;
+    size_t nw = st == ST_OK ? st_vehicle_n_wheels(veh) : 0, span = 0;
+    if (st == ST_OK) {
+        const double *sj = st_vehicle_wheel_offsets(veh);
+        double lu = st_case_period(c), last = sj[nw - 1];
+        span = (size_t)ceil(last / lu - 1e-9);
+        ow.n_units = o->n_units + (int)span;
+        w.nw = nw;
+        w.s = sj;
+        w.gl = (size_t)(o->n_units / 2) + span;
+        w.gmin = w.gl - span;
+        res->n_wheels = nw;
+        res->wheel_s = malloc(nw * sizeof *res->wheel_s);
+        if (!res->wheel_s)
+            st = ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory");
+        else
+            memcpy(res->wheel_s, sj, nw * sizeof *sj);
+    }
     if (st == ST_OK)
-        st = td_model_build(c, bed, o, &m, err);
+        st = td_model_build(c, bed, &ow, &m, err);
     size_t n0 = (size_t)llround(o->run_in / o->dt) + 1;
     size_t nrec = (size_t)llround(o->duration / o->dt);
     size_t ns = n0 + nrec;
@@ -483,23 +650,27 @@ int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
         res->dt = o->dt;
         res->n_dof = m.n;
         res->kl = m.kl;
-        res->force = malloc(nrec * sizeof(double));
-        res->rail_u = malloc(nrec * sizeof(double));
-        res->wheel_u = malloc(nrec * sizeof(double));
-        res->bed_u = malloc(nrec * sizeof(double));
-        res->roughness = malloc(nrec * sizeof(double));
-        res->rail_v = malloc(nrec * sizeof(double));
+        size_t nv = nrec * nw;
+        res->force = malloc(nv * sizeof(double));
+        res->rail_u = malloc(nv * sizeof(double));
+        res->wheel_u = malloc(nv * sizeof(double));
+        res->bed_u = malloc(nv * sizeof(double));
+        res->roughness = malloc(nv * sizeof(double));
+        res->rail_v = malloc(nv * sizeof(double));
         if (!res->force || !res->rail_u || !res->wheel_u || !res->bed_u ||
             !res->roughness || !res->rail_v) {
             ST_ERROR_SET(err, ST_ENOMEM, "time domain: out of memory (%zu "
-                         "samples)", nrec);
+                         "samples)", nv);
             st = ST_ENOMEM;
         }
     }
     if (st == ST_OK)
-        st = factor(&m, o, &w, ns, err);
+        st = factor(&m, &ow, &w, ns, err);
     if (st == ST_OK)
-        st = roughness(c, o, res->p0, ns, w.r, err);
+        st = roughness(c, o, res->p0, ns, nw, w.s, w.r, err);
+    if (st == ST_OK)
+        st = td_fixed_alloc(&m, c, o, shape, ns, c->vehicle.speed, res, &fx,
+                            err);
     bed_rec br = {0};
     if (st == ST_OK &&
         bed_rec_alloc(&m, m.lu / (c->vehicle.speed * o->dt), &br) != ST_OK) {
@@ -507,7 +678,7 @@ int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
         st = ST_ENOMEM;
     }
     if (st == ST_OK)
-        st = integrate(c, o, &m, &w, ns, n0, res, &br, err);
+        st = integrate(c, o, &m, &w, ns, n0, res, &br, &fx, err);
     if (st == ST_OK && br.units > 0) {
         size_t nh = br.nfft / 2 + 1;
         res->bed_f = malloc(nh * sizeof *res->bed_f);
@@ -526,6 +697,8 @@ int st_td_run(const st_case *c, const st_td_opts *o, st_td_result **out,
         }
     }
     bed_rec_free(&br);
+    td_fixed_free(&fx);
+    free(xy), free(shape);
     work_free(&w);
     td_model_free(&m);
     st_bed_modes_free(bed);

@@ -7,6 +7,8 @@
 #include "slabtrack_timedomain.h"
 #include "st_impl.h"
 
+#include <fftw3.h>
+
 /* The window: n_units identical blocks of B equations, then the rail end
  * node (2 equations).  Block u holds the rail nodes from fastener 0 of unit
  * u up to (not including) fastener 0 of unit u+1, with the unit's bed
@@ -17,6 +19,7 @@ typedef struct {
     int nf, n_units, n_el;
     size_t nodes;        /* rail nodes per block */
     size_t n_modes;      /* symmetric bed modes kept */
+    size_t *kept;        /* n_modes: their indices in the bed's mode set */
     size_t block;        /* B = 2 nodes + n_modes */
     size_t n;            /* equations: n_units B + 2 */
     size_t kl;           /* band half-width */
@@ -85,5 +88,43 @@ void td_csr_free(td_csr *a);
  * w = Σ N_k u_k over (w0, ψ0, w1, ψ1), the element's own static shape
  * functions, so that load and contact displacement are work-consistent. */
 void td_shape(double len, double phi_s, double xi, double N[4]);
+
+/* td_fixed.c: the fixed-point recorder.  Every window block is a slot
+ * holding the record of its unit since it entered the window at the
+ * front; when the unit leaves at the back, a whole record (the unit entered
+ * after the run-in) becomes one passage: its ESDs, and its time histories
+ * for the first n_histories passages. */
+typedef struct {
+    size_t n_at, cap, nfft, max_pass, max_hist;
+    int *slab;        /* n_at: 1 slab point, 0 rail point */
+    size_t *elem;     /* rail points: element in the block */
+    double *shp;      /* rail points: 4 shape functions; */
+    double *psi;      /* slab points: n_at × n_modes, kept modes' shapes */
+    double *xp;       /* n_at: position in the block (m) */
+    double *buf;      /* n_units slots × n_at × 3 × cap */
+    size_t *len, *lead; /* samples in each slot, lead wheel's sample */
+    int *whole;
+    double *x;
+    fftw_complex *X;
+    fftw_plan plan;
+} td_fixed;
+
+/* Points of o (checked by the caller), the shapes of the bed's modes at
+ * the slab points (bed_shape[k + i n_slab] for the k-th slab point, mode i
+ * of the bed, NULL without slab points), room for the passages of ns
+ * steps in res. */
+int td_fixed_alloc(const td_model *m, const st_case *c, const st_td_opts *o,
+                   const double *bed_shape, size_t ns, double speed,
+                   st_td_result *res, td_fixed *f, st_error *err);
+void td_fixed_free(td_fixed *f);
+/* Append the current state to every slot; lead_block and x_lead say
+ * where the leading wheel is (for the passage's time origin). */
+void td_fixed_step(const td_model *m, const double *u, const double *v,
+                   const double *a, size_t lead_block, double x_lead,
+                   td_fixed *f);
+/* The unit in block 0 leaves (a passage if whole), slots move back, the
+ * entering unit is whole if entered_after_run_in. */
+void td_fixed_shift(const td_model *m, double dt, int entered_after_run_in,
+                    td_fixed *f, st_td_result *res);
 
 #endif /* ST_TIMEDOMAIN_IMPL_H */

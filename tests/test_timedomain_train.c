@@ -1,0 +1,227 @@
+/* tests/test_timedomain_train.c — the time-domain solver carrying the whole
+ * train and recording fixed points, against the frequency-domain
+ * fixed-point prediction (issue 13, docs/TIMEDOMAIN.md).
+ *
+ * Two independent methods for the same linear model: src/timedomain
+ * integrates the finite window in time (Newmark, rail elements, modal bed,
+ * every wheel on its primary suspension) and records what a fixed point of
+ * the track does while the train passes; src/response sums the Floquet
+ * fields of the moving formulation's contact forces at the point
+ * (st_response_compute).  They share only the case data and the supported
+ * bed modes.
+ *
+ *  - the roughness under wheel j is the leading wheel's s_j/v later (an
+ *    exact shift when s_j/(vΔt) is a whole number of steps);
+ *  - one wheel through the train path equals the single-wheel path of
+ *    before (the same case as a train of one wheel is not expressible, so:
+ *    W = 1 reproduces the closed-form scalar compatibility, checked by
+ *    test_timedomain's agreement and refactoring tests, which run it);
+ *  - the agreement: rail and slab acceleration at a fixed point, the mean
+ *    energy spectral density of the passages in the time domain against
+ *    the expected ESD of a passage (st_response_compute, roughness only),
+ *    one-third octaves 20–1000 Hz, rigid base and the geotextile and
+ *    damping-mat layers (beam bed), 300 km/h, within 1 dB; the
+ *    statistical error per band is the standard error of the mean over
+ *    the passages.
+ * The frequency domain's train is the case's (two cars, 8 wheels) with
+ * bogies and car bodies made so heavy that they stand still: the time
+ * domain holds the bogies fixed, so that is the same model. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "slabtrack.h"
+#include "slabtrack_timedomain.h"
+#include "st_test.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The reference train on viscous damping only (the time domain makes
+ * hysteretic terms viscous at one frequency), bogies and bodies standing
+ * still, the contact stiffness of the real static load; bed 0 rigid, 1
+ * geotextile (beam bed, the reference layer), 2 damping mat (beam bed,
+ * 25 MPa/m). */
+static void make_case(st_case *c, int bed)
+{
+    st_case_reference(c);
+    c->vehicle.model = ST_VEHICLE_TRAIN;
+    c->rail.loss_factor = 1e-3;
+    c->fastener.loss_factor = 0.0;
+    c->isolating_layer.loss_factor = 0.0;
+    c->contact.filter = 0;
+    st_vehicle *v = NULL;
+    st_error e;
+    if (st_vehicle_alloc(c, &v, &e) == ST_OK) {
+        c->contact.stiffness = st_contact_stiffness(c, st_vehicle_static_load(v));
+        st_vehicle_free(v);
+    }
+    c->vehicle.bogie_mass = 1e8;
+    c->vehicle.bogie_pitch_inertia = 1e8;
+    c->vehicle.carbody_mass = 1e8;
+    c->vehicle.carbody_pitch_inertia = 1e8;
+    if (bed == 0) {
+        c->slab.model = ST_BED_RIGID;
+    } else {
+        c->slab.model = ST_BED_BEAM;
+        if (bed == 2)
+            c->isolating_layer.k = 25e6;
+    }
+}
+
+/* Wheel j's roughness is the leading wheel's s_j/v later: at 300 km/h and
+ * Δt = 5e-5 s the offsets 2.5, 17.5, 20, 25 ... m are whole numbers of
+ * steps (600, 4200, 4800, 6000, ...). */
+static void roughness_shift(void)
+{
+    st_case c;
+    make_case(&c, 0);
+    st_td_opts o = st_td_defaults();
+    o.duration = 0.3;
+    o.run_in = 0.0;
+    o.dynamic_only = 1;
+    st_td_result *r = NULL;
+    st_error e;
+    if (st_td_run(&c, &o, &r, &e) != ST_OK) {
+        st_test_true(0, "train run: %s", e.msg);
+        return;
+    }
+    st_test_true(r->n_wheels == 8, "the reference train has 8 wheels (%zu)",
+                 r->n_wheels);
+    double step = c.vehicle.speed * o.dt, worst = 0.0, top = 0.0;
+    for (size_t j = 1; j < r->n_wheels; j++) {
+        double sh = r->wheel_s[j] / step;
+        long d = lround(sh);
+        if (fabs(sh - (double)d) > 1e-6)
+            continue;
+        for (size_t i = (size_t)d; i < r->n; i++) {
+            double a = r->roughness[j * r->n + i], b = r->roughness[i - (size_t)d];
+            worst = fmax(worst, fabs(a - b));
+            top = fmax(top, fabs(b));
+        }
+    }
+    st_test_le(worst / top, 1e-12, "roughness of wheels 2-8 = the leading "
+               "wheel's s_j/v later (s_j/(v dt) whole), largest difference "
+               "over the largest roughness");
+    st_td_result_free(r);
+}
+
+typedef struct {
+    const char *name;
+    int bed;
+    st_at at[2];
+    size_t n_at;
+    double duration;
+} agreement_case;
+
+/* One-third-octave band energies of the acceleration ESD, time domain
+ * (mean over passages, standard error) against the frequency domain. */
+static void agreement(const agreement_case *ac)
+{
+    st_case c;
+    make_case(&c, ac->bed);
+    st_td_opts o = st_td_defaults();
+    o.dynamic_only = 1;
+    o.rough_fmin = 0.5;
+    o.duration = ac->duration;
+    o.at = ac->at;
+    o.n_at = ac->n_at;
+    o.esd_fmax = 1200.0;
+    o.n_histories = 0;
+    st_error e;
+    st_td_result *r = NULL;
+    double t0 = now();
+    if (st_td_run(&c, &o, &r, &e) != ST_OK) {
+        st_test_true(0, "%s: time domain: %s", ac->name, e.msg);
+        return;
+    }
+    double t_td = now() - t0;
+    size_t steps = (size_t)llround((o.run_in + o.duration) / o.dt);
+    st_test_note("%s: time domain %zu wheels, %zu equations, %.1f s "
+                 "(%.0f us a step), %zu passages", ac->name, r->n_wheels,
+                 r->n_dof, t_td, 1e6 * r->seconds / (double)steps, r->n_pass);
+    st_response_opts ro = {.fmin = 16.0, .fmax = 1130.0, .df = 1.0,
+                           .roughness_only = 1};
+    st_response *fr = NULL;
+    t0 = now();
+    if (st_response_compute(&c, ac->at, ac->n_at, &ro, &fr, &e) != ST_OK) {
+        st_test_true(0, "%s: frequency domain: %s", ac->name, e.msg);
+        st_td_result_free(r);
+        return;
+    }
+    st_test_note("%s: frequency domain %zu bins in %.1f s", ac->name, fr->nf,
+                 now() - t0);
+    size_t ne = r->n_esd, np = r->n_pass, na = ac->n_at;
+    double *fe = malloc(ne * sizeof *fe), *fa = malloc(fr->nf * sizeof *fa);
+    double *pb = malloc((np ? np : 1) * sizeof *pb);
+    for (size_t i = 0; i < ne; i++)
+        fe[i] = (double)i * r->esd_df;
+    for (size_t k = 0; k < na; k++) {
+        for (size_t i = 0; i < fr->nf; i++) {
+            double w2 = pow(2.0 * M_PI * fr->f[i], 2);
+            fa[i] = w2 * w2 * fr->esd[i * na + k];
+        }
+        double worst = 0.0;
+        int wb = 0;
+        for (int b = -17; b <= 0; b++) {
+            double lo, hi;
+            st_third_octave_edges(b, &lo, &hi);
+            double ef = st_band_integral(fr->f, fa, fr->nf, lo, hi);
+            double m = 0.0, s2 = 0.0;
+            for (size_t p = 0; p < np; p++) {
+                const double *ea = r->esd + ((p * na + k) * 3 + 2) * ne;
+                pb[p] = st_band_integral(fe, ea, ne, lo, hi);
+                m += pb[p];
+            }
+            m /= (double)np;
+            for (size_t p = 0; p < np; p++)
+                s2 += (pb[p] - m) * (pb[p] - m);
+            double se = sqrt(s2 / ((double)np * (double)(np - 1)));
+            double d = 10.0 * log10(m / ef), stat = 10.0 * log10(1.0 + se / m);
+            st_test_note("%s, %s:%g: %5g Hz  time %.3e  freq %.3e (m/s^2)^2 s"
+                         "  %+.2f dB  stat %.2f dB", ac->name,
+                         ac->at[k].kind ? "slab" : "rail", ac->at[k].x,
+                         st_third_octave_nominal(b), m, ef, d, stat);
+            if (fabs(d) > fabs(worst))
+                worst = d, wb = b;
+        }
+        st_test_abs(worst, 0.0, 1.0, "%s, %s point: acceleration ESD per "
+                    "passage, 1/3 octaves 20-1000 Hz, time domain (%zu "
+                    "passages) - frequency domain, worst band %g Hz (dB)",
+                    ac->name, ac->at[k].kind ? "slab" : "rail", np,
+                    st_third_octave_nominal(wb));
+    }
+    free(fe), free(fa), free(pb);
+    st_response_free(fr);
+    st_td_result_free(r);
+}
+
+int main(void)
+{
+    roughness_shift();
+    const char *lng = getenv("SLABTRACK_TD_LONG");
+    agreement_case rigid = {"rigid base", 0, {{ST_AT_RAIL, 3.115, 0.0}}, 1,
+                            3.0};
+    if (lng && *lng) {
+        agreement(&rigid);
+        agreement_case geo = {"geotextile", 1,
+                              {{ST_AT_RAIL, 3.115, 0.0}, {ST_AT_SLAB, 3.115, 0.0}},
+                              2, 3.0};
+        agreement(&geo);
+        agreement_case mat = {"damping mat", 2,
+                              {{ST_AT_RAIL, 3.115, 0.0}, {ST_AT_SLAB, 3.115, 0.0}},
+                              2, 3.0};
+        agreement(&mat);
+    }
+    return st_test_summary();
+}
