@@ -31,6 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "slabtrack.h"
 #include "slabtrack_timedomain.h"
@@ -47,6 +48,31 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* A band-limited roughness, the same for both methods: one-third-octave
+ * levels 10 + 20 lg(λ/0.1 m) dB re 1 µm (Sato's λ² slope) over the
+ * wavelengths 4 m .. 16 mm (18.6 Hz .. 5.3 kHz at 300 km/h), none outside.
+ * Sato's A/Ω³ unbounded at long wavelengths would, with the bogies held
+ * still, load the wheels by k_1 r of roughness below a few hertz, whose
+ * passing bowls dominate the 20–50 Hz bands and depend on how each method
+ * discretises Ω → 0 (FD: components (k + ½)δ; TD: bins k/T), not on the
+ * track. */
+static char rough_path[256];
+
+static int write_roughness(void)
+{
+    snprintf(rough_path, sizeof rough_path, "/tmp/slabtrack-tdtrain-%ld.csv",
+             (long)getpid());
+    FILE *fp = fopen(rough_path, "w");
+    if (!fp)
+        return 1;
+    fprintf(fp, "wavelength_m,level_db\n");
+    for (int k = 6; k >= -18; k--) {
+        double lam = pow(2.0, k / 3.0);
+        fprintf(fp, "%.10g,%.6f\n", lam, 10.0 + 20.0 * log10(lam / 0.1));
+    }
+    return fclose(fp) != 0;
+}
+
 /* The reference train on viscous damping only (the time domain makes
  * hysteretic terms viscous at one frequency), bogies and bodies standing
  * still, the contact stiffness of the real static load; bed 0 rigid, 1
@@ -60,6 +86,9 @@ static void make_case(st_case *c, int bed)
     c->fastener.loss_factor = 0.0;
     c->isolating_layer.loss_factor = 0.0;
     c->contact.filter = 0;
+    snprintf(c->roughness.type, sizeof c->roughness.type, "file");
+    snprintf(c->roughness.file, sizeof c->roughness.file, "%s", rough_path);
+    c->solver.fmin = 20.0;
     st_vehicle *v = NULL;
     st_error e;
     if (st_vehicle_alloc(c, &v, &e) == ST_OK) {
@@ -129,6 +158,8 @@ typedef struct {
 static void agreement(const agreement_case *ac)
 {
     st_case c;
+    if (getenv("TDX_ONLY") && atoi(getenv("TDX_ONLY")) != ac->bed)
+        return;
     make_case(&c, ac->bed);
     st_td_opts o = st_td_defaults();
     o.dynamic_only = 1;
@@ -138,6 +169,10 @@ static void agreement(const agreement_case *ac)
     o.n_at = ac->n_at;
     o.esd_fmax = 1200.0;
     o.n_histories = 0;
+    if (getenv("TDX_SEED")) o.seed = strtoul(getenv("TDX_SEED"), 0, 10);
+    if (getenv("TDX_DUR")) o.duration = atof(getenv("TDX_DUR"));
+    if (getenv("TDX_NU")) o.n_units = atoi(getenv("TDX_NU"));
+    if (getenv("TDX_NEL")) o.n_el = atoi(getenv("TDX_NEL"));
     st_error e;
     st_td_result *r = NULL;
     double t0 = now();
@@ -152,6 +187,8 @@ static void agreement(const agreement_case *ac)
                  r->n_dof, t_td, 1e6 * r->seconds / (double)steps, r->n_pass);
     st_response_opts ro = {.fmin = 16.0, .fmax = 1130.0, .df = 1.0,
                            .roughness_only = 1};
+    if (getenv("TDX_DF")) ro.df = atof(getenv("TDX_DF"));
+    if (getenv("TDX_FMAX")) ro.fmax = atof(getenv("TDX_FMAX"));
     st_response *fr = NULL;
     t0 = now();
     if (st_response_compute(&c, ac->at, ac->n_at, &ro, &fr, &e) != ST_OK) {
@@ -208,6 +245,10 @@ static void agreement(const agreement_case *ac)
 
 int main(void)
 {
+    if (write_roughness()) {
+        st_test_true(0, "cannot write %s", rough_path);
+        return st_test_summary();
+    }
     roughness_shift();
     const char *lng = getenv("SLABTRACK_TD_LONG");
     agreement_case rigid = {"rigid base", 0, {{ST_AT_RAIL, 3.115, 0.0}}, 1,
@@ -223,5 +264,6 @@ int main(void)
                               2, 3.0};
         agreement(&mat);
     }
+    remove(rough_path);
     return st_test_summary();
 }

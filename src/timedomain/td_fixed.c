@@ -95,7 +95,9 @@ int td_fixed_alloc(const td_model *m, const st_case *c, const st_td_opts *o,
     res->n_hist = 0;
     res->n_pass = 0;
     double x0 = st_case_fastener_x(c, 0);
-    size_t s = 0;
+    size_t s = 0, n_slab = 0;
+    for (size_t k = 0; k < na; k++)
+        n_slab += o->at[k].kind == ST_AT_SLAB;
     for (size_t k = 0; k < na; k++) {
         double x = o->at[k].x - x0;
         x -= m->lu * floor(x / m->lu);
@@ -106,7 +108,7 @@ int td_fixed_alloc(const td_model *m, const st_case *c, const st_td_opts *o,
         if (o->at[k].kind == ST_AT_SLAB) {
             f->slab[k] = 1;
             for (size_t i = 0; i < nm; i++)
-                f->psi[k * nm + i] = bed_shape[s + m->kept[i] * o->n_at];
+                f->psi[k * nm + i] = bed_shape[s + m->kept[i] * n_slab];
             s++;
             continue;
         }
