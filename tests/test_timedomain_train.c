@@ -145,6 +145,73 @@ static void roughness_shift(void)
     st_td_result_free(r);
 }
 
+/* The recorder's passages: Parseval for each history (Σ x² Δt against
+ * ∫ ESD df over 0..Nyquist), the leading wheel over the point at the
+ * sample where the record says, and bad points refused before anything
+ * is computed. */
+static void recorder_checks(void)
+{
+    st_case c;
+    make_case(&c, 1);
+    st_td_opts o = st_td_defaults();
+    o.dynamic_only = 1;
+    o.duration = 1.6;
+    o.n_el = 4;
+    st_at at[2] = {{ST_AT_RAIL, 3.115, 0.0}, {ST_AT_SLAB, 2.8, 0.75}};
+    o.at = at;
+    o.n_at = 2;
+    o.esd_fmax = 0.0; /* up to 0.4/dt */
+    o.n_histories = 2;
+    st_td_result *r = NULL;
+    st_error e;
+    if (st_td_run(&c, &o, &r, &e) != ST_OK) {
+        st_test_true(0, "recorder run: %s", e.msg);
+        return;
+    }
+    st_test_true(r->n_pass >= 2 && r->n_hist == 2, "1.6 s after the run-in "
+                 "gives whole passages (%zu) and keeps 2 histories (%zu)",
+                 r->n_pass, r->n_hist);
+    double worst = 0.0;
+    for (size_t h = 0; h < r->n_hist; h++)
+        for (size_t kq = 0; kq < 6; kq++) {
+            const double *x = r->hist + (h * 6 + kq) * r->hist_cap;
+            const double *es = r->esd + (h * 6 + kq) * r->n_esd;
+            double et = 0.0, ef = 0.0;
+            for (size_t i = 0; i < r->hist_len[h]; i++)
+                et += x[i] * x[i] * r->dt;
+            for (size_t i = 0; i < r->n_esd; i++)
+                ef += es[i] * r->esd_df;
+            /* the ESD stops at 0.4/dt: what lies above is the part of
+             * the energy the check cannot see, small for a band-limited
+             * input (the roughness ends at 1.5 kHz) */
+            worst = fmax(worst, fabs(ef - et) / et);
+        }
+    st_test_le(worst, 1e-3, "passage energy: integral of the ESD to 0.4/dt "
+               "against sum x^2 dt of the history (rail and slab, disp, vel, "
+               "accel, 2 passages), relative");
+    double t_lead = (double)r->hist_lead[0] * r->dt;
+    /* a unit enters as the window's last block, n_units − n_units/2 − 1
+     * blocks ahead of the leading wheel's, as the wheel starts a block */
+    double lu = st_case_period(&c);
+    double t_expect = ((double)(o.n_units - o.n_units / 2 - 1) * lu + 3.115 -
+                       st_case_fastener_x(&c, 0)) / c.vehicle.speed;
+    st_test_abs(t_lead, t_expect, 2.0 * r->dt, "leading wheel over the rail "
+                "point %.4f s after the unit entered the window (s)",
+                t_expect);
+    st_td_result_free(r);
+    make_case(&c, 0);
+    st_at bad = {ST_AT_SLAB, 3.115, 0.0};
+    o.at = &bad;
+    o.n_at = 1;
+    int rc = st_td_run(&c, &o, &r, &e);
+    st_test_true(rc == ST_EINVAL && r == NULL, "slab point on the rigid base "
+                 "refused: %s", rc ? e.msg : "(accepted)");
+    o.at = NULL;
+    rc = st_td_run(&c, &o, &r, &e);
+    st_test_true(rc == ST_EINVAL && r == NULL, "fixed points without a list "
+                 "refused: %s", rc ? e.msg : "(accepted)");
+}
+
 typedef struct {
     const char *name;
     int bed;
@@ -250,6 +317,7 @@ int main(void)
         return st_test_summary();
     }
     roughness_shift();
+    recorder_checks();
     const char *lng = getenv("SLABTRACK_TD_LONG");
     agreement_case rigid = {"rigid base", 0, {{ST_AT_RAIL, 3.115, 0.0}}, 1,
                             3.0};

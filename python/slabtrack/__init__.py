@@ -344,15 +344,16 @@ class Case:
 
     # ----------------------------------------------------- time domain
     def time_domain(self, **opts):
-        """The independent time-domain solver (docs/TIMEDOMAIN.md): one
-        wheel over a sliding window of the track, Newmark average
+        """The independent time-domain solver (docs/TIMEDOMAIN.md): the
+        case's wheel or train over a sliding window of the track (the
+        arrays are those of the leading wheel), Newmark average
         acceleration.  opts override st_td_defaults(): dt, n_el, n_units,
         end_units, end_alpha, run_in, duration, f_ref, rough_fmin,
         rough_fmax (<= 0: smooth rail), seed, dynamic_only.  Returns
         {"t_s", "force_n" (total contact force), "rail_u_m", "wheel_u_m",
         "bed_u_m", "roughness_m", "rail_v_ms", "p0_n", "k_h_n_m",
         "bed_freq_hz", "bed_psd_w_hz"}.  The case must suit it
-        (vehicle.model = wheel, ...): the library's message says what is
+        (massless pads, ...): the library's message says what is
         missing."""
         o = lib.st_td_defaults()
         names = [n for n, _ in _lib.StTdOpts._fields_]

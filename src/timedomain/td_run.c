@@ -1,5 +1,8 @@
-/* src/timedomain/td_run.c — Newmark integration of the wheel moving over
- * the sliding window (docs/TIMEDOMAIN.md).
+/* src/timedomain/td_run.c — Newmark integration of the train moving over
+ * the sliding window (docs/TIMEDOMAIN.md).  One wheel is described below;
+ * a train's W wheels each load the rail through their element's shape
+ * functions, and the scalar compatibility becomes a W×W system
+ * (contact_forces).
  *
  * Average acceleration (γ = ½, β = ¼: unconditionally stable, no numerical
  * damping, period error (ωΔt)²/12).  The track's effective matrix
