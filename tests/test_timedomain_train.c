@@ -217,7 +217,8 @@ typedef struct {
     int bed;
     st_at at[2];
     size_t n_at;
-    double duration;
+    double duration; /* s recorded after the 0.25 s run-in */
+    double df;       /* Hz, the frequency domain's grid */
 } agreement_case;
 
 /* One-third-octave band energies of the acceleration ESD, time domain
@@ -225,8 +226,6 @@ typedef struct {
 static void agreement(const agreement_case *ac)
 {
     st_case c;
-    if (getenv("TDX_ONLY") && atoi(getenv("TDX_ONLY")) != ac->bed)
-        return;
     make_case(&c, ac->bed);
     st_td_opts o = st_td_defaults();
     o.dynamic_only = 1;
@@ -236,10 +235,6 @@ static void agreement(const agreement_case *ac)
     o.n_at = ac->n_at;
     o.esd_fmax = 1200.0;
     o.n_histories = 0;
-    if (getenv("TDX_SEED")) o.seed = strtoul(getenv("TDX_SEED"), 0, 10);
-    if (getenv("TDX_DUR")) o.duration = atof(getenv("TDX_DUR"));
-    if (getenv("TDX_NU")) o.n_units = atoi(getenv("TDX_NU"));
-    if (getenv("TDX_NEL")) o.n_el = atoi(getenv("TDX_NEL"));
     st_error e;
     st_td_result *r = NULL;
     double t0 = now();
@@ -252,10 +247,8 @@ static void agreement(const agreement_case *ac)
     st_test_note("%s: time domain %zu wheels, %zu equations, %.1f s "
                  "(%.0f us a step), %zu passages", ac->name, r->n_wheels,
                  r->n_dof, t_td, 1e6 * r->seconds / (double)steps, r->n_pass);
-    st_response_opts ro = {.fmin = 16.0, .fmax = 1130.0, .df = 1.0,
+    st_response_opts ro = {.fmin = 16.0, .fmax = 1130.0, .df = ac->df,
                            .roughness_only = 1};
-    if (getenv("TDX_DF")) ro.df = atof(getenv("TDX_DF"));
-    if (getenv("TDX_FMAX")) ro.fmax = atof(getenv("TDX_FMAX"));
     st_response *fr = NULL;
     t0 = now();
     if (st_response_compute(&c, ac->at, ac->n_at, &ro, &fr, &e) != ST_OK) {
@@ -310,6 +303,12 @@ static void agreement(const agreement_case *ac)
     st_td_result_free(r);
 }
 
+/* 8 s recorded: 96 passages, a statistical error of 0.3-0.45 dB in the
+ * bands below 200 Hz (5 s, 52 passages: 0.55-0.6 dB, and the 40 Hz band
+ * of that realisation 1.05 dB off).  The rigid base runs in make test
+ * (about 40 s of time domain and 17 s of frequency domain at load 12);
+ * SLABTRACK_TD_LONG=1 adds the geotextile and the damping mat with rail
+ * and slab points (about 4 min more), the frequency domain on df = 0.5 Hz. */
 int main(void)
 {
     if (write_roughness()) {
@@ -318,19 +317,22 @@ int main(void)
     }
     roughness_shift();
     recorder_checks();
-    const char *lng = getenv("SLABTRACK_TD_LONG");
     agreement_case rigid = {"rigid base", 0, {{ST_AT_RAIL, 3.115, 0.0}}, 1,
-                            3.0};
+                            8.0, 1.0};
+    agreement(&rigid);
+    const char *lng = getenv("SLABTRACK_TD_LONG");
     if (lng && *lng) {
-        agreement(&rigid);
         agreement_case geo = {"geotextile", 1,
                               {{ST_AT_RAIL, 3.115, 0.0}, {ST_AT_SLAB, 3.115, 0.0}},
-                              2, 3.0};
+                              2, 8.0, 0.5};
         agreement(&geo);
         agreement_case mat = {"damping mat", 2,
                               {{ST_AT_RAIL, 3.115, 0.0}, {ST_AT_SLAB, 3.115, 0.0}},
-                              2, 3.0};
+                              2, 8.0, 0.5};
         agreement(&mat);
+    } else {
+        st_test_note("SLABTRACK_TD_LONG unset: the geotextile and the damping "
+                     "mat (rail and slab points) are not run");
     }
     remove(rough_path);
     return st_test_summary();
