@@ -12,17 +12,17 @@
  *
  *  - the roughness under wheel j is the leading wheel's s_j/v later (an
  *    exact shift when s_j/(vΔt) is a whole number of steps);
- *  - one wheel through the train path equals the single-wheel path of
- *    before (the same case as a train of one wheel is not expressible, so:
- *    W = 1 reproduces the closed-form scalar compatibility, checked by
- *    test_timedomain's agreement and refactoring tests, which run it);
+ *  - the recorder: Parseval for every passage's history against its ESD,
+ *    the time the leading wheel is over the point, bad points refused
+ *    (one wheel, W = 1, runs through the same W×W path in every test of
+ *    tests/test_timedomain.c);
  *  - the agreement: rail and slab acceleration at a fixed point, the mean
  *    energy spectral density of the passages in the time domain against
  *    the expected ESD of a passage (st_response_compute, roughness only),
  *    one-third octaves 20–1000 Hz, rigid base and the geotextile and
- *    damping-mat layers (beam bed), 300 km/h, within 1 dB; the
- *    statistical error per band is the standard error of the mean over
- *    the passages.
+ *    damping-mat layers (beam bed, SLABTRACK_TD_LONG=1), 300 km/h, within
+ *    1 dB; the statistical error per band is the standard error of the
+ *    mean over the passages.
  * The frequency domain's train is the case's (two cars, 8 wheels) with
  * bogies and car bodies made so heavy that they stand still: the time
  * domain holds the bogies fixed, so that is the same model. */
