@@ -306,7 +306,8 @@ static void agreement(const agreement_case *ac)
 /* 8 s recorded: 96 passages, a statistical error of 0.3-0.45 dB in the
  * bands below 200 Hz (5 s, 52 passages: 0.55-0.6 dB, and the 40 Hz band
  * of that realisation 1.05 dB off).  The rigid base runs in make test
- * (about 40 s of time domain and 17 s of frequency domain at load 12);
+ * (40 s of time domain and 17 s of frequency domain at load 12, 199 s
+ * and 51 s inside make test at load 20);
  * SLABTRACK_TD_LONG=1 adds the geotextile and the damping mat with rail
  * and slab points (about 4 min more), the frequency domain on df = 0.5 Hz. */
 int main(void)
