@@ -213,6 +213,12 @@ typedef struct {
     int doppler;           /* moving formulation: 1 exact moving-load
                             * Green's function, 0 quasi-stationary */
     double kappa_max;      /* its wavenumber range |κ| ≤ kappa_max, rad/m */
+    /* 1: the key was not set (absent, or "auto"): the moving formulation
+     * chooses it from the band and the passing frequencies
+     * (st_moving_choose); harmonics and kappa_max then hold the fallback
+     * 10 and 12 rad/m, used as they are by a caller that does not choose.
+     * 0 (a hand-built case, st_case_reference): the values as given. */
+    int harmonics_auto, kappa_max_auto;
 } st_solver_params;
 
 /* A whole case, plain data.  Filled by st_case_load(). */
@@ -251,6 +257,8 @@ void st_case_reference(st_case *c);
  * their stored integer), or the text of any key (enum keys by name,
  * numbers with %.17g).  ST_EINVAL for an unknown key, a text key asked as
  * a number, or a buffer too small. */
+/* A key left automatic (solver.harmonics, solver.kappa_max absent or
+ * "auto") reads as the text "auto" and is ST_EINVAL as a number. */
 int st_case_get_number(const st_case *c, const char *key, double *value,
                        st_error *err);
 int st_case_get_text(const st_case *c, const char *key, char *buf,
@@ -658,6 +666,28 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
  * N the next line needs. */
 int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
                               double *f_hz, double *kappa_next, int *n_next);
+
+/* The moving formulation's N and κ_max for a run up to fmax (Hz)
+ * (src/moving_load/moving_auto.c, docs/MOVING.md "Automatic N and
+ * κ_max"): where the case sets solver.harmonics / solver.kappa_max, those
+ * values for both uses; where it leaves them automatic
+ * (harmonics_auto, kappa_max_auto), for the rough-rail Hill system
+ * N = L_u/d + 1 and κ_max = ST_DOPPLER_KAPPA_MAX, and for the parametric
+ * lines the N and κ_max that converge every fastener line below fmax to
+ * 1 % by the rule of st_moving_lines_converged, at most the first three
+ * (lines_capped: lines below fmax above them are not computed). */
+typedef struct {
+    int harmonics;        /* N of the rough-rail Hill system */
+    double kappa_max;     /* its Doppler range, rad/m */
+    int par_harmonics;    /* N of the parametric lines */
+    double par_kappa_max; /* their Doppler range, rad/m */
+    int harmonics_auto, kappa_max_auto; /* 1: chosen here, 0: the case's */
+    double lines_hz;      /* the fastener lines up to here converge to 1 % */
+    int lines_capped;     /* 1: fastener lines below fmax left out (cost) */
+    double track_fmax;    /* the solver.fmax the track needs for both */
+} st_moving_choice;
+
+int st_moving_choose(const st_case *c, double fmax, st_moving_choice *ch);
 
 /* Time histories consistent with spectra (src/moving_load/time_history.c):
  * bins f_k = (k0 + k)/T, k = 0..nk−1, roughness PSD sr[k] (m²/Hz), force

@@ -159,11 +159,15 @@ typedef struct {
     double complex *par; /* (2N + 1) × nw parametric excitation or NULL */
     double *defl_psd;    /* nf × nw, rail deflection under each wheel,
                           * every sideband (m²/Hz; st_moving_deflection_psd) */
+    int par_harmonics;   /* N of par: (2 par_harmonics + 1) × nw; it and
+                          * harmonics differ when the case leaves them
+                          * automatic (st_moving_choose) */
 } st_moving_spectra;
 
 /* The moving formulation of case c on the grid f[0..nf-1] (its first,
- * last and mean spacing give fmin, fmax, df of st_moving_solve); the
- * track is built for st_moving_track_fmax(c, f[nf-1]).  o may be NULL
+ * last and mean spacing give fmin, fmax, df of st_moving_solve), with the
+ * N and κ_max of st_moving_choose(c, f[nf-1]) (the case's where it sets
+ * them); the track is built for its track_fmax.  o may be NULL
  * (forces only).  Errors: those of the track, st_moving_solve,
  * st_moving_power_psd; ST_EINVAL if no Ω_k lies in the band. */
 int st_moving_spectra_compute(const st_case *c, const double *f, size_t nf,

@@ -285,8 +285,8 @@ class Case:
             if s.pt and s.bed:
                 out["p_impact_psd_w_hz"] = arr(s.pt)
                 out["p_bed_psd_w_hz"] = arr(s.bed)
-            if s.par and s.harmonics > 0:
-                N = s.harmonics
+            if s.par and s.par_harmonics > 0:
+                N = s.par_harmonics
                 par = arr(s.par, 2 * (2 * N + 1) * nw).view(complex)
                 par = par.reshape(2 * N + 1, nw)
                 out["parametric"] = {"f_l_hz": s.fL,

@@ -85,7 +85,7 @@ class StMovingSpectra(ctypes.Structure):
                 ("wheel_x", c_double_p), ("p0", ctypes.c_double),
                 ("fL", ctypes.c_double), ("harmonics", ctypes.c_int),
                 ("par", c_double_p),  # double complex *
-                ("defl_psd", c_double_p)]
+                ("defl_psd", c_double_p), ("par_harmonics", ctypes.c_int)]
 
 
 ST_SWEEP_MAX_P2 = 8            # include/slabtrack_power.h

@@ -15,6 +15,11 @@ int st_case_get_number(const st_case *c, const char *name, double *value,
     if (rc != ST_OK)
         return rc;
     const char *p = (const char *)c + key->offset;
+    if (st_case_key_is_auto(c, key))
+        ST_ERROR(err, ST_EINVAL, "%s: automatic (not set in the case): the "
+                 "moving formulation chooses it per run from its band "
+                 "(st_moving_choose, docs/MOVING.md); st_case_get_text "
+                 "gives \"auto\"", name);
     switch (key->kind) {
     case ST_KIND_STRING:
     case ST_KIND_PATH:
@@ -42,7 +47,9 @@ int st_case_get_text(const st_case *c, const char *name, char *buf,
         return rc;
     const char *p = (const char *)c + key->offset;
     int n;
-    if (key->kind == ST_KIND_STRING || key->kind == ST_KIND_PATH) {
+    if (st_case_key_is_auto(c, key)) {
+        n = snprintf(buf, size, "auto");
+    } else if (key->kind == ST_KIND_STRING || key->kind == ST_KIND_PATH) {
         n = snprintf(buf, size, "%s", p);
     } else if (key->kind == ST_KIND_ENUM) {
         int v, count = 0;

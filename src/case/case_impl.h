@@ -48,7 +48,9 @@ enum {
     ST_KEY_MAX_OPEN = 1u << 4, /* value < max (else <= max) */
     ST_KEY_ZERO_OK = 1u << 5,  /* 0 means "absent" and skips the range */
     ST_KEY_PLATE = 1u << 6,    /* used (and range-checked) only by the plate */
-    ST_KEY_REQ_SECTION = 1u << 7 /* required if its section's header is there */
+    ST_KEY_REQ_SECTION = 1u << 7, /* required if its section's header is there */
+    ST_KEY_AUTO = 1u << 8 /* absent or "auto": chosen by the program; the
+                           * int at auto_offset says so (1) */
 };
 
 typedef struct {
@@ -61,7 +63,11 @@ typedef struct {
     double def;          /* default (numbers, int, bool, enum index) */
     const char *def_str; /* default (string, path); NULL = empty */
     const char *const *names; /* enum: NULL-terminated value names */
+    size_t auto_offset;  /* ST_KEY_AUTO: offsetof the int flag "automatic" */
 } st_case_key;
+
+/* 1 if key is ST_KEY_AUTO and c holds "automatic" for it. */
+int st_case_key_is_auto(const st_case *c, const st_case_key *key);
 
 typedef struct {
     const char *name;

@@ -27,11 +27,15 @@
 #define AT(f) offsetof(st_case, f)
 #define SIZE(f) sizeof(((st_case *)0)->f)
 /* A numeric key: name, kind, member, range, flags, default. */
-#define NUM(n, kind, f, lo, hi, fl, d) {n, kind, AT(f), 0, lo, hi, fl, d, NULL, NULL}
+#define NUM(n, kind, f, lo, hi, fl, d) {n, kind, AT(f), 0, lo, hi, fl, d, NULL, NULL, 0}
+/* A numeric key that may be left to the program (absent or "auto"); a is
+ * its flag member (st_solver_params). */
+#define AUTO(n, kind, f, lo, hi, fl, d, a)                                   \
+    {n, kind, AT(f), 0, lo, hi, (fl) | ST_KEY_AUTO, d, NULL, NULL, AT(a)}
 #define OPEN (ST_KEY_MIN_OPEN | ST_KEY_MAX_OPEN)
 #define POS ST_KEY_MIN_OPEN
-#define TEXT(n, kind, f, fl, d) {n, kind, AT(f), SIZE(f), -INF, INF, fl, 0, d, NULL}
-#define NAMES(n, f, list, fl, d) {n, ST_KIND_ENUM, AT(f), 0, -INF, INF, fl, d, NULL, list}
+#define TEXT(n, kind, f, fl, d) {n, kind, AT(f), SIZE(f), -INF, INF, fl, 0, d, NULL, 0}
+#define NAMES(n, f, list, fl, d) {n, ST_KIND_ENUM, AT(f), 0, -INF, INF, fl, d, NULL, list, 0}
 /* The five keys of a layer; d0..d4 their defaults. */
 #define LAYER_D(p, f, fl, d0, d1, d2, d3, d4)                                 \
     NUM(#p "_density", ST_KIND_DENSITY, slab.f.density, 0, INF, POS | fl, d0),\
@@ -156,11 +160,14 @@ static const st_case_key solver_keys[] = {
     NUM("df", ST_KIND_FREQUENCY, solver.df, 0, INF, POS, 1.0),
     NUM("points", ST_KIND_INT, solver.points, 0, 1e7, 0, 0),
     NUM("log", ST_KIND_BOOL, solver.log_spacing, 0, 1, 0, 0),
-    NUM("harmonics", ST_KIND_INT, solver.harmonics, 0, 1000, 0, 10),
+    /* Absent or "auto": chosen from the band and the passing frequencies
+     * (src/moving_load/moving_auto.c); 10 and 12 rad/m are the fallback. */
+    AUTO("harmonics", ST_KIND_INT, solver.harmonics, 0, 1000, 0, 10,
+         solver.harmonics_auto),
     NUM("n_units", ST_KIND_INT, solver.n_units, 1, 1000, 0, 5),
     NAMES("doppler", solver.doppler, dopplers, 0, 1),
-    NUM("kappa_max", ST_KIND_NONE, solver.kappa_max, 0, 1000, POS,
-        ST_DOPPLER_KAPPA_MAX),
+    AUTO("kappa_max", ST_KIND_NONE, solver.kappa_max, 0, 1000, POS,
+         ST_DOPPLER_KAPPA_MAX, solver.kappa_max_auto),
 };
 
 #define SECTION(n, t) {n, t, sizeof t / sizeof t[0]}
@@ -281,6 +288,20 @@ static int assign(st_case *c, const st_case_key *key, const char *v,
     char *base = (char *)c + key->offset;
     long x;
     int st;
+    if (key->flags & ST_KEY_AUTO) {
+        /* "auto" is the key's absent state: the fallback value, the flag */
+        int is_auto = !strcmp(v, "auto");
+        memcpy((char *)c + key->auto_offset, &is_auto, sizeof is_auto);
+        if (is_auto) {
+            if (key->kind == ST_KIND_INT) {
+                int i = (int)key->def;
+                memcpy(base, &i, sizeof i);
+            } else {
+                memcpy(base, &key->def, sizeof key->def);
+            }
+            return ST_OK;
+        }
+    }
     switch (key->kind) {
     case ST_KIND_INT:
         st = parse_int(v, (long)key->min, (long)key->max, &x, why, n);
@@ -307,12 +328,19 @@ static int assign(st_case *c, const st_case_key *key, const char *v,
         }
         if (!st)
             memcpy(base, &d, sizeof d);
+        else if (key->flags & ST_KEY_AUTO) {
+            size_t w = strlen(why);
+            snprintf(why + w, n - w, "; or auto");
+        }
         return st;
     }
     }
     if (!st) {
         int i = (int)x;
         memcpy(base, &i, sizeof i);
+    } else if (key->flags & ST_KEY_AUTO) {
+        size_t w = strlen(why);
+        snprintf(why + w, n - w, "; or auto");
     }
     return st;
 }
@@ -333,7 +361,19 @@ static void set_defaults(st_case *c)
             } else {
                 memcpy(base, &key->def, sizeof key->def);
             }
+            if (key->flags & ST_KEY_AUTO) {
+                int one = 1;
+                memcpy((char *)c + key->auto_offset, &one, sizeof one);
+            }
         }
+}
+
+int st_case_key_is_auto(const st_case *c, const st_case_key *key)
+{
+    int a = 0;
+    if (key->flags & ST_KEY_AUTO)
+        memcpy(&a, (const char *)c + key->auto_offset, sizeof a);
+    return a;
 }
 
 /* ------------------------------------------------------------ the file */

@@ -52,6 +52,10 @@ int st_case_set_number(st_case *c, const char *name, double v, st_error *err)
     if (!isfinite(v))
         ST_ERROR(err, ST_EINVAL, "%s = %g: not a finite number", name, v);
     char *base = (char *)c + key->offset;
+    if (key->flags & ST_KEY_AUTO) { /* a value given: no longer automatic */
+        int zero = 0;
+        memcpy((char *)c + key->auto_offset, &zero, sizeof zero);
+    }
     if (key->kind == ST_KIND_INT) {
         if (v != floor(v) || v < key->min || v > key->max)
             ST_ERROR(err, ST_EINVAL, "%s = %g: must be an integer in [%g, %g]",

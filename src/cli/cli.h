@@ -72,6 +72,10 @@ void cli_input_add(const char *path);
 int cli_tmp_register(const char *name);
 void cli_tmp_forget(int slot);
 void cli_csv_header(FILE *fp, const cli_args *a, const st_case *c);
+/* cli_moving.c: the "# moving formulation:" header line of N and κ_max
+ * as st_moving_choose(c, fmax) uses them, each "auto" or "set"
+ * (parametric: 1 if the run computes the parametric lines). */
+void cli_moving_choice(FILE *fp, const st_case *c, double fmax, int parametric);
 
 /* Run gnuplot with a script; the data files are the script's business.
  * The figure is written through cli_out (as -o). */

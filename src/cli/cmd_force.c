@@ -46,8 +46,9 @@ typedef struct {
     double *sr;        /* roughness PSD (temporal, filtered), nf */
     double p0, kc;     /* static wheel load, contact stiffness */
     double fL;         /* slab-passing frequency (moving) */
-    int moving, N;
-    double complex *par; /* parametric excitation, (2N+1) × nw */
+    int moving, N;       /* N: harmonics of the rough-rail Hill system */
+    int Np;              /* harmonics of the parametric lines */
+    double complex *par; /* parametric excitation, (2Np+1) × nw */
     double *bed;         /* moving, exact: track-bed power PSD (W/Hz), nf */
     double *imp;         /* moving, exact: impact power PSD per wheel, nf × nw */
     double *x;           /* wheel positions, nw */
@@ -88,6 +89,7 @@ static int compute_moving(const cli_args *a, const st_case *c, cli_freqs *g,
     r->kc = st_contact_stiffness(c, s->p0);
     r->fL = s->fL;
     r->N = s->harmonics;
+    r->Np = s->par_harmonics;
     r->F = s->F;
     r->psd = s->fpsd;
     r->sr = s->sr;
@@ -296,10 +298,12 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
         fprintf(o.fp, ", |kappa| <= %g rad/m (solver.kappa_max)",
                 c->solver.kappa_max > 0.0 ? c->solver.kappa_max
                                           : ST_DOPPLER_KAPPA_MAX);
-    if (r->moving)
+    if (r->moving) {
         fprintf(o.fp, "\n");
-    else
+        cli_moving_choice(o.fp, c, g->f[g->n - 1], 1);
+    } else {
         fprintf(o.fp, "# formulation: stationary\n");
+    }
     fprintf(o.fp, "# roughness: %s; speed %.4g m/s; wheels at x =",
             c->roughness.type, c->vehicle.speed);
     for (size_t j = 0; j < r->nw; j++)
@@ -332,25 +336,27 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
         cli_out_abort(&o);
         return cli_fail("moving power: out of memory");
     }
-    if (r->moving && r->N > 0) {
+    if (r->moving && r->Np > 0) {
         fprintf(o.fp, "# parametric excitation, smooth rail, static load: line "
                       "at n f_L (Hz): amplitude 2|F_n| of wheel 1 .. %zu (N)\n",
                 r->nw);
         /* docs/MOVING.md, "Convergence of the parametric lines": the
          * n-th fastener line needs kappa_max and N above it */
+        st_moving_choice ch;
+        st_moving_choose(c, g->f[g->n - 1], &ch);
         double fc, kn, fd = c->vehicle.speed / c->fastener.spacing;
-        int nn, nc = st_moving_lines_converged(c, r->N, c->solver.kappa_max,
+        int nn, nc = st_moving_lines_converged(c, r->Np, ch.par_kappa_max,
                                                &fc, &kn, &nn);
-        if (r->N * r->fL >= (nc + 1) * fd * (1.0 - 1e-9))
+        if (r->Np * r->fL >= (nc + 1) * fd * (1.0 - 1e-9))
             fprintf(o.fp, "# parametric excitation: the fastener lines at and "
                           "above %d v/d = %.4f Hz are NOT converged to 1 %% "
                           "(that line needs solver.kappa_max >= %.4g rad/m and "
                           "solver.harmonics >= %d; docs/MOVING.md)\n", nc + 1,
                     (nc + 1) * fd, kn, nn);
-        for (int n = 1; n <= r->N; n++) {
+        for (int n = 1; n <= r->Np; n++) {
             fprintf(o.fp, "# parametric: %.4f", n * r->fL);
             for (size_t j = 0; j < r->nw; j++)
-                fprintf(o.fp, " %.5g", 2.0 * cabs(r->par[(size_t)(n + r->N) * r->nw + j]));
+                fprintf(o.fp, " %.5g", 2.0 * cabs(r->par[(size_t)(n + r->Np) * r->nw + j]));
             fputc('\n', o.fp);
         }
     }

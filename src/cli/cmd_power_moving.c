@@ -157,6 +157,7 @@ int cmd_power_moving(const cli_args *a, const st_case *c,
     if (cli_freq_grid(c, &g))
         return 1;
     moving_power p = {0};
+    double g_top = g.f[g.n - 1]; /* the band st_moving_choose is given */
     int rc = compute(a, c, &g, &p);
     cli_freqs_free(&g);
     if (rc)
@@ -173,6 +174,7 @@ int cmd_power_moving(const cli_args *a, const st_case *c,
                   "at the bed's (docs/POWER.md); the rail and fastener shares "
                   "are not available under the moving formulation\n",
             p.N, p.fL);
+    cli_moving_choice(o.fp, c, g_top, 0);
     fprintf(o.fp, "# roughness: %s; speed %.4g m/s; %zu wheels at x =",
             c->roughness.type, c->vehicle.speed, p.nw);
     for (size_t j = 0; j < p.nw; j++)

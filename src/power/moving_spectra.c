@@ -6,9 +6,11 @@
  * (st_moving_power_psd).  `force --formulation moving`, `power
  * --formulation moving` and the study call this; the CLI only prints.
  *
- * The track is built for the highest sideband, f[nf-1] + (N + 1) f_L
- * (solver.fmax of a copy of the case), and the moving grid
- * Ω_k = (k + ½) δ is cut to Ω_k ≥ f[0]. */
+ * N and κ_max are st_moving_choose's for the band (the case's values
+ * where it sets them; chosen apart for the rough-rail Hill system and the
+ * parametric lines where it leaves them automatic).  The track is built
+ * for the highest frequency either reaches (solver.fmax of a copy of the
+ * case), and the moving grid Ω_k = (k + ½) δ is cut to Ω_k ≥ f[0]. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,13 +49,16 @@ static void step(steps *p, const char *what)
 
 static int compute(const st_track *t, const st_roughness *rough,
                    const st_vehicle *veh, const st_moving_spectra_opts *o,
-                   double fmin, double fmax, double df, st_moving_spectra *s,
-                   steps *sp, st_error *err)
+                   const st_moving_choice *ch, double fmin, double fmax,
+                   double df, st_moving_spectra *s, steps *sp, st_error *err)
 {
     const st_case *c = st_track_case(t);
-    st_moving_opts mo = {.harmonics = c->solver.harmonics,
+    st_moving_opts mo = {.harmonics = ch->harmonics,
                          .quasi_static = !c->solver.doppler,
-                         .kappa_max = c->solver.kappa_max};
+                         .kappa_max = ch->kappa_max};
+    st_moving_opts mp = mo;
+    mp.harmonics = ch->par_harmonics;
+    mp.kappa_max = ch->par_kappa_max;
     st_moving *m = NULL;
     step(sp, "contact forces of the moving train");
     int rc = st_moving_solve(t, &mo, fmax, df, &m, err);
@@ -61,13 +66,14 @@ static int compute(const st_track *t, const st_roughness *rough,
         return rc;
     size_t nk = st_moving_n_freq(m), nw = st_moving_n_wheels(m), k0 = 0;
     s->nw = nw;
-    s->harmonics = c->solver.harmonics;
+    s->harmonics = ch->harmonics;
+    s->par_harmonics = ch->par_harmonics;
     s->fL = st_moving_passing_hz(m);
     s->p0 = st_vehicle_static_load(veh);
-    if (o->parametric && s->harmonics > 0) {
-        s->par = malloc((size_t)(2 * s->harmonics + 1) * nw * sizeof *s->par);
+    if (o->parametric && s->par_harmonics > 0) {
+        s->par = malloc((size_t)(2 * s->par_harmonics + 1) * nw * sizeof *s->par);
         step(sp, "parametric excitation");
-        rc = s->par ? st_moving_parametric(t, &mo, s->par, err)
+        rc = s->par ? st_moving_parametric(t, &mp, s->par, err)
                     : ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: "
                                    "out of memory");
     }
@@ -112,7 +118,7 @@ static int compute(const st_track *t, const st_roughness *rough,
         st_moving_deflection_psd(m, s->sr, s->defl_psd);
         if (power) {
             step(sp, "impact and track-bed power");
-            rc = st_moving_power_psd(t, m, s->sr, c->solver.kappa_max, s->bed,
+            rc = st_moving_power_psd(t, m, s->sr, ch->kappa_max, s->bed,
                                      s->pt_wheel, err);
         }
     }
@@ -148,12 +154,19 @@ int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
     if (!o)
         o = &def;
     st_case c = *c0;
-    steps sp = {o, 0, 2 + (o->parametric && c.solver.harmonics > 0) +
-                          (o->power && c.solver.doppler)};
-    step(&sp, "track, vehicle and roughness");
     double fmin = f[0], fmax = f[nf - 1];
     double df = nf > 1 ? (fmax - fmin) / (double)(nf - 1) : 1.0;
-    c.solver.fmax = st_moving_track_fmax(&c, fmax); /* every frequency used */
+    st_moving_choice ch;
+    st_moving_choose(&c, fmax, &ch);
+    steps sp = {o, 0, 2 + (o->parametric && ch.par_harmonics > 0) +
+                          (o->power && c.solver.doppler)};
+    step(&sp, "track, vehicle and roughness");
+    /* every frequency used; the parametric lines' only when asked for */
+    st_case cr = c;
+    cr.solver.harmonics = ch.harmonics;
+    cr.solver.kappa_max = ch.kappa_max;
+    c.solver.fmax = o->parametric ? ch.track_fmax
+                                  : st_moving_track_fmax(&cr, fmax);
     st_roughness *rough = NULL;
     st_track *t = NULL;
     st_vehicle *veh = NULL;
@@ -167,8 +180,8 @@ int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
     if (rc == ST_OK && !(s = calloc(1, sizeof *s)))
         rc = ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of memory");
     if (rc == ST_OK)
-        rc = compute(t, o->rough ? o->rough : rough, veh, o, fmin, fmax, df, s,
-                     &sp, err);
+        rc = compute(t, o->rough ? o->rough : rough, veh, o, &ch, fmin, fmax,
+                     df, s, &sp, err);
     st_vehicle_free(veh);
     st_track_free(t);
     st_roughness_free(rough);

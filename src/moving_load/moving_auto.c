@@ -1,0 +1,90 @@
+/* src/moving_load/moving_auto.c — the moving formulation's number of
+ * harmonics N and wavenumber range κ_max when the case leaves them to the
+ * program (solver.harmonics, solver.kappa_max absent or "auto"), chosen
+ * from the band of the run and the slab and fastener passing frequencies
+ * (docs/MOVING.md, "Automatic N and κ_max").
+ *
+ * Two uses of N and κ_max converge differently, so they are chosen apart:
+ *  - the Hill system of the rough rail (st_moving_solve): the contact
+ *    forces converge once the fastener-passing harmonic L_u/d is coupled
+ *    (tests/test_moving.c: 2e-7 against N = 12 from N = 9 on the reference
+ *    track), and the Doppler correction to 0.008 dB at κ_max = 12 rad/m;
+ *  - the parametric lines of the static load (st_moving_parametric): line
+ *    n v/d needs the harmonic n L_u/d and the wavenumbers 2πn/d around it
+ *    (st_moving_lines_converged, the measured rule).  Every fastener line
+ *    below the band's top is covered, at most MOVING_AUTO_LINES of them:
+ *    the cost of the parametric lattice grows like the square of the
+ *    lines covered (docs/MOVING.md gives the measured cost), and the lines
+ *    above are then not computed (lines_capped says so).
+ * A value the user set is used as it is for both. */
+#include <math.h>
+
+#include "moving_load_impl.h"
+
+/* Fastener lines the automatic choice converges at most (v/d, 2v/d,
+ * 3v/d: 397 Hz at 300 km/h on the reference track). */
+#define MOVING_AUTO_LINES 3
+
+/* N and κ_max that converge the first k fastener lines by the rule of
+ * st_moving_lines_converged (k ≥ 1): its "next line needs" from k − 1. */
+static void lines_need(const st_case *c, int k, int *N, double *kappa)
+{
+    int n = 0, nn = 0;
+    double kap = 1e-9, f, kn = 0.0;
+    for (int j = 0; j < k; j++) {
+        st_moving_lines_converged(c, n, kap, &f, &kn, &nn);
+        n = nn > n ? nn : n;
+        kap = kn > kap ? kn : kap;
+    }
+    *N = n;
+    *kappa = kap;
+}
+
+int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
+{
+    const st_solver_params *s = &c->solver;
+    double d = c->fastener.spacing, v = c->vehicle.speed;
+    double L = st_case_period(c);
+    int family = (int)lround(L / d); /* the fastener-passing harmonic */
+    ch->harmonics_auto = s->harmonics_auto;
+    ch->kappa_max_auto = s->kappa_max_auto;
+    ch->lines_capped = 0;
+    /* the roughness Hill system */
+    ch->harmonics = s->harmonics_auto ? family + 1 : s->harmonics;
+    ch->kappa_max = s->kappa_max_auto || !(s->kappa_max > 0.0)
+                        ? ST_DOPPLER_KAPPA_MAX : s->kappa_max;
+    /* the parametric lines: the fastener lines below f_top, at most
+     * MOVING_AUTO_LINES, and at least the first (N ≥ the family + 1) */
+    int want = (int)floor(f_top * d / v + 1e-9);
+    if (want > MOVING_AUTO_LINES) {
+        want = MOVING_AUTO_LINES;
+        ch->lines_capped = 1;
+    }
+    if (want < 1)
+        want = 1;
+    int n_need;
+    double k_need;
+    lines_need(c, want, &n_need, &k_need);
+    ch->par_harmonics = s->harmonics_auto ? n_need : s->harmonics;
+    if (s->kappa_max_auto)
+        ch->par_kappa_max = fmax(k_need, ST_DOPPLER_KAPPA_MAX);
+    else
+        ch->par_kappa_max = s->kappa_max > 0.0 ? s->kappa_max
+                                               : ST_DOPPLER_KAPPA_MAX;
+    if (!s->harmonics_auto || !s->kappa_max_auto)
+        ch->lines_capped = 0; /* the user's values: the note of
+                               * st_moving_lines_converged tells */
+    /* what the values converge, and the band the track needs */
+    double f_conv, kn;
+    int nn;
+    st_moving_lines_converged(c, ch->par_harmonics, ch->par_kappa_max,
+                              &f_conv, &kn, &nn);
+    ch->lines_hz = f_conv;
+    st_case cr = *c, cp = *c;
+    cr.solver.harmonics = ch->harmonics, cr.solver.kappa_max = ch->kappa_max;
+    cp.solver.harmonics = ch->par_harmonics;
+    cp.solver.kappa_max = ch->par_kappa_max;
+    ch->track_fmax = fmax(st_moving_track_fmax(&cr, f_top),
+                          st_moving_track_fmax(&cp, 0.0));
+    return ST_OK;
+}
