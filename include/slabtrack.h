@@ -685,9 +685,15 @@ typedef struct {
     double lines_hz;      /* the fastener lines up to here converge to 1 % */
     int lines_capped;     /* 1: fastener lines below fmax left out (cost) */
     double track_fmax;    /* the solver.fmax the track needs for both */
+    int par_n_xi_min;     /* positions per period the parametric lines'
+                           * receptance harmonics need (0: the default) */
 } st_moving_choice;
 
 int st_moving_choose(const st_case *c, double fmax, st_moving_choice *ch);
+/* st_moving_opts.n_xi for the parametric lines of ch on track t: 0 (the
+ * default) or par_n_xi_min rounded up to a multiple of the rail segments
+ * per period. */
+int st_moving_choice_n_xi(const st_moving_choice *ch, const st_track *t);
 
 /* Time histories consistent with spectra (src/moving_load/time_history.c):
  * bins f_k = (k0 + k)/T, k = 0..nk−1, roughness PSD sr[k] (m²/Hz), force

@@ -129,6 +129,7 @@ static void header(FILE *fp, const cli_args *a, const st_case *c,
                 "%g rad/m, bins of %.6g Hz\n",
             r->harmonics, r->fL, r->n_wheels, c->vehicle.speed, r->kappa_max,
             r->delta);
+    cli_moving_choice(fp, c, c->solver.fmax, 0);
     fprintf(fp, "# excitation: roughness (%s)%s\n", c->roughness.type,
             r->parametric ? " + the parametric excitation (the static loads "
                             "passing and their harmonics at n f_L), "

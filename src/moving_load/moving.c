@@ -761,10 +761,13 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
 
 /* The fastener-passing lines n v/d of st_moving_parametric that N and
  * κ_max converge to 1 % (docs/MOVING.md, "Convergence of the parametric
- * lines", measured on the rigid base at 300 km/h): line n needs κ_max ≥
- * 2π n/d + LINE_KAPPA_SPARE (the wavenumbers of its harmonic and of the
- * slab-passing ones around it) and N f_L ≥ n v/d + LINE_N_SPARE f_L. */
+ * lines" and "Automatic N and κ_max", measured on the rigid base at
+ * 300 km/h): line n needs κ_max ≥ 2π n/d + LINE_KAPPA_SPARE +
+ * LINE_KAPPA_GROWTH (n − 1) (the wavenumbers of its harmonic and of the
+ * slab-passing ones around it: 2v/d was 5.6 % off at 2π 2/d + 2, 3v/d 7 %
+ * at 2π 3/d + 2) and N f_L ≥ n v/d + LINE_N_SPARE f_L. */
 #define LINE_KAPPA_SPARE 2.0
+#define LINE_KAPPA_GROWTH 4.0
 #define LINE_N_SPARE 1.0
 
 int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
@@ -775,7 +778,8 @@ int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
                                                               : ST_DOPPLER_KAPPA_MAX;
     int n = 0;
     for (;; n++) {
-        *kappa_next = 2.0 * M_PI * (n + 1) / d + LINE_KAPPA_SPARE;
+        *kappa_next = 2.0 * M_PI * (n + 1) / d + LINE_KAPPA_SPARE +
+                      LINE_KAPPA_GROWTH * n;
         *n_next = (int)ceil(((n + 1) * v / d) / fL + LINE_N_SPARE - 1e-9);
         if (kmax * (1.0 + 1e-12) < *kappa_next || N < *n_next)
             break;

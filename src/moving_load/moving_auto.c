@@ -24,6 +24,13 @@
 /* Fastener lines the automatic choice converges at most (v/d, 2v/d,
  * 3v/d: 397 Hz at 300 km/h on the reference track). */
 #define MOVING_AUTO_LINES 3
+/* Positions per period for the Fourier coefficients of the receptance, per
+ * unit of the highest fastener harmonic h the lines use: the coefficients
+ * of the fastener family decay like 1/m² (a kink over each fastener), so
+ * sampling aliases a relative (h/n_xi)² onto them; at the default 216
+ * positions (12 h for 2v/d) 2v/d came out 2.2 % above the time domain, at
+ * 432 within 0.4 % (docs/MOVING.md, "Against the time domain"). */
+#define MOVING_AUTO_XI_PER_HARMONIC 16
 
 /* N and κ_max that converge the first k fastener lines by the rule of
  * st_moving_lines_converged (k ≥ 1): its "next line needs" from k − 1. */
@@ -86,5 +93,22 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
     cp.solver.kappa_max = ch->par_kappa_max;
     ch->track_fmax = fmax(st_moving_track_fmax(&cr, f_top),
                           st_moving_track_fmax(&cp, 0.0));
+    /* the highest fastener harmonic of the lines computed */
+    int h = family * (ch->par_harmonics > family
+                          ? (ch->par_harmonics - 1) / family : 1);
+    ch->par_n_xi_min = MOVING_AUTO_XI_PER_HARMONIC * h;
     return ST_OK;
+}
+
+int st_moving_choice_n_xi(const st_moving_choice *ch, const st_track *t)
+{
+    int nseg = (int)st_track_n_segments(t);
+    if (ch->par_n_xi_min <= 0 || nseg < 1)
+        return 0;
+    int n = nseg * ((ch->par_n_xi_min + nseg - 1) / nseg);
+    /* never fewer than the default takes (moving.c: ≥ 4N + 1 and 192) */
+    int least = 4 * ch->par_harmonics + 1 > 192 ? 4 * ch->par_harmonics + 1 : 192;
+    while (n < least)
+        n += nseg;
+    return n;
 }

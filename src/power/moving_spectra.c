@@ -59,6 +59,7 @@ static int compute(const st_track *t, const st_roughness *rough,
     st_moving_opts mp = mo;
     mp.harmonics = ch->par_harmonics;
     mp.kappa_max = ch->par_kappa_max;
+    mp.n_xi = st_moving_choice_n_xi(ch, t);
     st_moving *m = NULL;
     step(sp, "contact forces of the moving train");
     int rc = st_moving_solve(t, &mo, fmax, df, &m, err);

@@ -248,6 +248,12 @@ int st_response_compute(const st_case *c0, const st_at *at, size_t n_at,
     if (!(c0->vehicle.speed > 0.0))
         ST_ERROR(err, ST_EINVAL, "response: vehicle.speed must be > 0");
     st_case c = *c0;
+    /* N and κ_max left automatic: the rough-rail values of st_moving_choose
+     * (docs/MOVING.md, "Automatic N and κ_max") for every use below */
+    st_moving_choice ch;
+    st_moving_choose(&c, o->fmax, &ch);
+    c.solver.harmonics = ch.harmonics;
+    c.solver.kappa_max = ch.kappa_max;
     c.solver.fmax = st_moving_track_fmax(&c, o->fmax + component_margin(&c));
     st_track *t = NULL;
     double *shape = NULL;
