@@ -67,6 +67,18 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
         want = MOVING_AUTO_LINES;
         ch->lines_capped = 1;
     }
+    /* a value the user set limits the lines the other can converge */
+    double fx, kx;
+    int nx;
+    if (!s->harmonics_auto) {
+        int n_N = st_moving_lines_converged(c, s->harmonics, 1e9, &fx, &kx, &nx);
+        want = n_N < want ? n_N : want;
+    }
+    if (!s->kappa_max_auto) {
+        int n_K = st_moving_lines_converged(c, 1000000, ch->kappa_max, &fx,
+                                            &kx, &nx);
+        want = n_K < want ? n_K : want;
+    }
     if (want < 1)
         want = 1;
     int n_need;
