@@ -36,6 +36,7 @@
 
 #include "slabtrack.h"
 #include "slabtrack_timedomain.h"
+#include "line_amp.h"
 #include "st_test.h"
 #include "../src/timedomain/timedomain_impl.h"
 
@@ -294,22 +295,6 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
     spectrum_free(&tdi), spectrum_free(&fdi);
 }
 
-/* Windowed DFT amplitude of x at f (Hann: exact for a line far from the
- * others, whatever the record length). */
-static double line_amp(const double *x, size_t n, double dt, double f)
-{
-    double complex s = 0;
-    double ws = 0, mean = 0;
-    for (size_t i = 0; i < n; i++)
-        mean += x[i] / (double)n;
-    for (size_t i = 0; i < n; i++) {
-        double w = 0.5 * (1 - cos(2 * M_PI * (double)i / (double)n));
-        s += w * (x[i] - mean) * cexp(-2 * M_PI * I * f * dt * (double)i);
-        ws += w;
-    }
-    return 2 * cabs(s) / ws;
-}
-
 /* Smooth rail, static load: the fastener-passing line of the contact force
  * at speed v (assert = 0: printed only). */
 static void smooth_line(double v, int assert)
@@ -332,11 +317,11 @@ static void smooth_line(double v, int assert)
     for (size_t i = 0; i < res->n; i++)
         mean += res->force[i] / (double)res->n;
     for (double f = fd_hz - 10; f <= fd_hz + 10; f += 0.005) {
-        double a = line_amp(res->force, res->n, res->dt, f);
+        double a = st_line_amp(res->force, res->n, res->dt, f);
         if (a > best)
             best = a, f_pk = f;
     }
-    double a_td = line_amp(res->force, res->n, res->dt, fd_hz);
+    double a_td = st_line_amp(res->force, res->n, res->dt, fd_hz);
     st_case cf = c;
     cf.solver.fmax = 300.0;
     st_track *t = NULL;
