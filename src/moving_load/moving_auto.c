@@ -60,9 +60,21 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
     ch->harmonics = s->harmonics_auto ? family + 1 : s->harmonics;
     ch->kappa_max = s->kappa_max_auto || !(s->kappa_max > 0.0)
                         ? ST_DOPPLER_KAPPA_MAX : s->kappa_max;
+    if (!(v > 0.0) || !(d > 0.0) || !(L > 0.0)) {
+        /* no passing frequencies (st_moving_solve refuses the case): the
+         * values as they are, for the caller's message */
+        ch->par_harmonics = ch->harmonics;
+        ch->par_kappa_max = ch->kappa_max;
+        ch->lines_hz = 0.0;
+        ch->track_fmax = f_top;
+        ch->par_n_xi_min = 0;
+        return ST_OK;
+    }
     /* the parametric lines: the fastener lines below f_top, at most
      * MOVING_AUTO_LINES, and at least the first (N ≥ the family + 1) */
-    int want = (int)floor(f_top * d / v + 1e-9);
+    double lines_below = floor(f_top * d / v + 1e-9);
+    int want = lines_below < MOVING_AUTO_LINES + 1.0 ? (int)fmax(lines_below, 0.0)
+                                                    : MOVING_AUTO_LINES + 1;
     if (want > MOVING_AUTO_LINES) {
         want = MOVING_AUTO_LINES;
         ch->lines_capped = 1;
