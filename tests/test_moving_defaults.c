@@ -82,18 +82,41 @@ static void test_case_auto(void)
                  "automatic", c.solver.harmonics, c.solver.kappa_max);
     check_key(&c, "solver.harmonics", "14", "--set 14");
 
-    /* crts3_damping.ini sets harmonics = 10 in the file */
+    /* crts3_damping.ini says "harmonics = auto" */
     rc = st_case_load("cases/crts3_damping.ini", NULL, 0, &c, &e);
+    st_test_true(rc == ST_OK && c.solver.harmonics_auto,
+                 "harmonics = auto in the file: automatic (auto = %d)",
+                 c.solver.harmonics_auto);
+    /* a file that sets both: rigid_support.ini with two [solver] lines */
+    char path[] = "/tmp/st_test_mvdef_case_XXXXXX";
+    int fd = mkstemp(path);
+    FILE *in = fopen("cases/rigid_support.ini", "r");
+    FILE *out = fd >= 0 ? fdopen(fd, "w") : NULL;
+    char line[1024];
+    while (in && out && fgets(line, sizeof line, in)) {
+        fputs(line, out);
+        if (!strncmp(line, "[solver]", 8))
+            fputs("harmonics = 10\nkappa_max = 20\n", out);
+    }
+    if (in)
+        fclose(in);
+    if (out)
+        fclose(out);
+    rc = in && out ? st_case_load(path, NULL, 0, &c, &e) : ST_EIO;
     st_test_true(rc == ST_OK && !c.solver.harmonics_auto &&
-                 c.solver.harmonics == 10, "harmonics = 10 in the file: "
-                 "set (auto = %d, value %d)", c.solver.harmonics_auto,
-                 c.solver.harmonics);
+                 !c.solver.kappa_max_auto && c.solver.harmonics == 10 &&
+                 c.solver.kappa_max == 20.0, "harmonics = 10, kappa_max = 20 "
+                 "in the file: set (auto = %d, %d; values %d, %g)",
+                 c.solver.harmonics_auto, c.solver.kappa_max_auto,
+                 c.solver.harmonics, c.solver.kappa_max);
     const char *aut[] = {"solver.harmonics=auto", "solver.kappa_max=auto"};
-    rc = st_case_load("cases/crts3_damping.ini", aut, 2, &c, &e);
+    rc = rc == ST_OK ? st_case_load(path, aut, 2, &c, &e) : rc;
     st_test_true(rc == ST_OK && c.solver.harmonics_auto &&
                  c.solver.kappa_max_auto, "--set solver.harmonics=auto over "
-                 "the file's 10: automatic (%d, %d)", c.solver.harmonics_auto,
-                 c.solver.kappa_max_auto);
+                 "the file's 10 and 20: automatic (%d, %d)",
+                 c.solver.harmonics_auto, c.solver.kappa_max_auto);
+    if (fd >= 0)
+        remove(path);
     const char *bad[] = {"solver.harmonics=aut"};
     rc = st_case_load("cases/rigid_support.ini", bad, 1, &c, &e);
     st_test_true(rc != ST_OK && strstr(e.msg, "or auto") &&
