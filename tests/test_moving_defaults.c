@@ -26,6 +26,7 @@
 #include "slabtrack_power.h"
 #include "slabtrack_timedomain.h"
 #include "line_amp.h"
+#include "td_case.h"
 #include "st_test.h"
 
 #ifndef M_PI
@@ -278,22 +279,11 @@ static void test_band(void)
 
 /* ---------------------------------------------- against the time domain */
 
-/* The case of tests/test_timedomain.c: viscous damping only (the time
- * domain makes hysteretic terms viscous at one frequency), one wheel. */
+/* The case of tests/test_timedomain.c with N and κ_max left automatic. */
 static void make_case(st_case *c, int bed)
 {
-    st_case_reference(c);
-    c->vehicle.model = ST_VEHICLE_WHEEL;
-    c->rail.loss_factor = 1e-3;
-    c->fastener.loss_factor = 0.0;
-    c->isolating_layer.loss_factor = 0.0;
+    st_td_case(c, bed);
     c->solver.harmonics_auto = c->solver.kappa_max_auto = 1;
-    if (bed) {
-        c->slab.model = ST_BED_BEAM;
-        c->isolating_layer.k = 25e6;
-    } else {
-        c->slab.model = ST_BED_RIGID;
-    }
 }
 
 static void test_time_domain(int bed)

@@ -37,6 +37,7 @@
 #include "slabtrack.h"
 #include "slabtrack_timedomain.h"
 #include "line_amp.h"
+#include "td_case.h"
 #include "st_test.h"
 #include "../src/timedomain/timedomain_impl.h"
 
@@ -45,23 +46,6 @@
 #endif
 
 #define N_HARM 10
-
-/* The case for the cross-checks: viscous damping only (the time domain
- * makes hysteretic terms viscous at one frequency), one wheel. */
-static void make_case(st_case *c, int bed)
-{
-    st_case_reference(c);
-    c->vehicle.model = ST_VEHICLE_WHEEL;
-    c->rail.loss_factor = 1e-3;
-    c->fastener.loss_factor = 0.0;
-    c->isolating_layer.loss_factor = 0.0;
-    if (bed) {
-        c->slab.model = ST_BED_BEAM;
-        c->isolating_layer.k = 25e6;
-    } else {
-        c->slab.model = ST_BED_RIGID;
-    }
-}
 
 typedef struct {
     size_t n;
@@ -300,7 +284,7 @@ static void rough_agreement(const st_case *c, const st_td_opts *o, size_t seg,
 static void smooth_line(double v, int assert)
 {
     st_case c;
-    make_case(&c, 0);
+    st_td_case(&c, 0);
     c.vehicle.speed = v;
     st_td_opts o = st_td_defaults();
     o.rough_fmax = 0.0;
@@ -491,7 +475,7 @@ static void solve_guard(const st_case *c, const char *what)
 static void solver_guard(int bed)
 {
     st_case c;
-    make_case(&c, bed);
+    st_td_case(&c, bed);
     const char *what = bed ? "beam bed 25 MPa/m" : "rigid";
     solve_guard(&c, what);
     st_td_opts o = st_td_defaults();
@@ -544,7 +528,7 @@ int main(void)
     st_td_opts o = st_td_defaults();
     o.dynamic_only = 1;
     o.duration = 4.0;
-    make_case(&c, 0);
+    st_td_case(&c, 0);
     const char *build = getenv("ST_TEST_BUILD");
     snprintf(exe, sizeof exe, "%s/slabtrack", build && *build ? build : "build");
     snprintf(tmpdir, sizeof tmpdir, "/tmp/st_test_td_XXXXXX");
@@ -570,7 +554,7 @@ int main(void)
     /* 25 MPa/m at 18 km/h: the slab resonances are slow compared with the
      * time a wheel spends on a slab, so the moving formulation's
      * quasi-stationary receptance holds; 20-200 Hz. */
-    make_case(&c, 1);
+    st_td_case(&c, 1);
     c.vehicle.speed = 5.0;
     o = st_td_defaults();
     o.dynamic_only = 1;
@@ -585,7 +569,7 @@ int main(void)
      * through the window: 17 units, so that the slab bounce has rung down
      * (energy left at exit about 3 %) before a unit leaves; the 20 Hz band
      * moves from +1.7 dB (9 units) to -1.0 (13) to -0.2 (17). */
-    make_case(&c, 1);
+    st_td_case(&c, 1);
     o = st_td_defaults();
     o.dynamic_only = 1;
     o.n_el = 4, o.n_units = 17, o.end_units = 3, o.duration = 6.0;
