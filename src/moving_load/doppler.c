@@ -56,6 +56,9 @@ typedef struct {
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
     long sk;            /* lattice rows per κ step (the ring thinned) */
+    long r, off;        /* refined lattice: Ω kept every r-th row from off */
+    int sub;            /* 1: rows that are no kept Ω solve only the κ
+                         * their moving terms use (sub_columns) */
     double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
     size_t nu;          /* distinct wheel separations X_a − X_b */
     int *pair;          /* nw²: the separation of pair (a, b) */
@@ -75,15 +78,19 @@ typedef struct {
     double complex *cm;     /* CHUNK × nk × nm: p_m of the chunk's rows */
     double complex *buf;    /* (CHUNK + 2Q) × nm × nw² */
     fftw_plan plan;
+    fftw_plan plan1;        /* one column (the sub-lattice rows) */
 } dop_ws;
 
 static void ws_free(dop_ws *w)
 {
     st_rec_ws_free(w->ws);
     free(w->pts), free(w->kap), free(w->cm), free(w->buf), free(w->phase);
-    if (w->plan) {
 #pragma omp critical(st_fftw_planner)
-        fftw_destroy_plan(w->plan);
+    {
+        if (w->plan)
+            fftw_destroy_plan(w->plan);
+        if (w->plan1)
+            fftw_destroy_plan(w->plan1);
     }
     fftw_free(w->u), fftw_free(w->ft);
 }
@@ -109,7 +116,10 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->plan = fftw_plan_many_dft(1, &n, (int)nk, (fftw_complex *)w->u, NULL, 1,
                                  n, (fftw_complex *)w->ft, NULL, 1, n,
                                  FFTW_FORWARD, FFTW_ESTIMATE);
-    if (!w->plan)
+#pragma omp critical(st_fftw_planner)
+    w->plan1 = fftw_plan_dft_1d(n, (fftw_complex *)w->u, (fftw_complex *)w->ft,
+                                FFTW_FORWARD, FFTW_ESTIMATE | FFTW_UNALIGNED);
+    if (!w->plan || !w->plan1)
         return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
                             "not plan a transform of %d points", n);
     for (int q = 0; q < n; q++)
@@ -119,25 +129,63 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     return ST_OK;
 }
 
-/* p_m(κ_q, ω_i) for every q and |m| ≤ 2N into cm (nk × nm), origin x = 0. */
+/* Is lattice row i a kept Ω (an Ω_k of the output grid)? */
+static int kept_row(const dop *d, long i)
+{
+    return i >= d->off && i < (long)d->ni && (i - d->off) % d->r == 0;
+}
+
+/* The columns row i needs: every κ_q when the row is a kept Ω (its
+ * quasi-stationary terms), has mirrored terms (i ≤ Q sk) or the
+ * sub-lattice is off; otherwise only those of its moving terms, which
+ * reach the kept Ω_k = i − q (sk = 1 when r > 1): q ≡ i − off (mod r),
+ * the sub-lattice from *q0 in steps of r.  The count, into *nq. */
+static void row_columns(const dop *d, size_t i, long *q0, long *step,
+                        size_t *nq)
+{
+    long li = (long)i;
+    if (!d->sub || d->r == 1 || kept_row(d, li) || li <= d->Q * d->sk + 1) {
+        *q0 = -d->Q, *step = 1, *nq = (size_t)(2 * d->Q + 1);
+        return;
+    }
+    long res = ((li - d->off + d->Q) % d->r + d->r) % d->r;
+    *q0 = -d->Q + res, *step = d->r;
+    *nq = *q0 > d->Q ? 0 : (size_t)((d->Q - *q0) / d->r + 1);
+}
+
+/* p_m(κ_q, ω_i) for the row's columns q (row_columns; every other column
+ * of cm is left unset: no term reads it) and |m| ≤ 2N into cm (nk × nm),
+ * origin x = 0. */
 static int row_coefficients(const dop *d, dop_ws *w, size_t i,
                             double complex *cm, st_error *err)
 {
-    size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
+    size_t nx = (size_t)d->n_xi, nq;
+    long q0, step;
+    row_columns(d, i, &q0, &step, &nq);
+    if (nq == 0)
+        return ST_OK;
     double f = ((double)i + d->phi) * d->delta;
     if (f == 0.0)
         f = st_freq_static(d->delta); /* the static row, just above 0 */
-    int rc = st_wave_load_periodic(d->t, f, -d->Q * d->dk, d->dk, nk, w->pts,
-                                   nx, w->ws, w->u, w->phase, err);
+    int rc = st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
+                                   (double)step * d->dk, nq, w->pts, nx,
+                                   w->ws, w->u, w->phase, err);
     if (rc != ST_OK)
         return rc;
-    fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
-    for (size_t q = 0; q < nk; q++)
+    if (step == 1)
+        fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
+    else
+        for (size_t c = 0; c < nq; c++)
+            fftw_execute_dft(w->plan1, (fftw_complex *)(w->u + c * nx),
+                             (fftw_complex *)(w->ft + c * nx));
+    for (size_t c = 0; c < nq; c++) {
+        size_t q = (size_t)(q0 + (long)c * step + d->Q);
         for (int m = -2 * d->N; m <= 2 * d->N; m++) {
             size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
             cm[q * nmh(d) + (size_t)(m + 2 * d->N)] =
-                w->ft[row + q * nx] / (double)nx;
+                w->ft[row + c * nx] / (double)nx;
         }
+    }
     return ST_OK;
 }
 
@@ -189,7 +237,7 @@ static void row_terms(const dop *d, size_t i, double complex *c,
             add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
                      zero ? 0.5 : 1.0, 1);
     }
-    if (i < d->ni) {
+    if (kept_row(d, (long)i)) {
         /* quasi-stationary term of Ω_i at κ_q, where its moving partner
          * (row i + q sk) lies in the band: q sk < n_rows − i */
         long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
@@ -228,6 +276,8 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
         khi = (long)d->ni;
     const double complex one = 1.0;
     for (long k = klo; k < khi; k++) {
+        if (!kept_row(d, k))
+            continue; /* a row of the refined lattice between the Ω */
         /* rows i = k + q sk of the chunk, |q| ≤ Q */
         long qa = -floor_div(k - (long)i0, sk); /* ceil((i0 − k)/sk) */
         long qb = floor_div((long)i1 - 1 - k, sk);
@@ -291,7 +341,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             sk = 1;
     }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
-             nw, ni_in, 0, N, n_xi, 0, sk, NULL, 0, NULL, NULL};
+             nw, ni_in, 0, N, n_xi, 0, sk, r, off, thin, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
