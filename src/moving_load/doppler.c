@@ -58,7 +58,12 @@ typedef struct {
     long sk;            /* lattice rows per κ step (the ring thinned) */
     long r, off;        /* refined lattice: Ω kept every r-th row from off */
     int sub;            /* 1: rows that are no kept Ω solve only the κ
-                         * their moving terms use (sub_columns) */
+                         * their moving terms use (row_columns) */
+    int mirror;         /* 1: the cell is symmetric about c (cell_mirror):
+                         * p(x; −κ) = p(2c − x; κ) */
+    double xs;          /* the sample grid xs + qL/n_xi (symmetric about c
+                         * when mirror; 0 otherwise) */
+    double complex *gph; /* nm: e^{−i2πm xs/L}, the grid's shift to x = 0 */
     double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
     size_t nu;          /* distinct wheel separations X_a − X_b */
     int *pair;          /* nw²: the separation of pair (a, b) */
@@ -123,7 +128,7 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
         return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
                             "not plan a transform of %d points", n);
     for (int q = 0; q < n; q++)
-        w->pts[q] = (st_point){d->period * q / n, ST_RAIL_LEFT};
+        w->pts[q] = (st_point){d->xs + d->period * q / n, ST_RAIL_LEFT};
     for (int q = -d->Q; q <= d->Q; q++)
         w->kap[q + d->Q] = q * d->dk;
     return ST_OK;
@@ -153,6 +158,31 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
     *nq = *q0 > d->Q ? 0 : (size_t)((d->Q - *q0) / d->r + 1);
 }
 
+/* p(x_q; κ) for the row's columns into w->u (n_xi × nk, column q + Q):
+ * with the mirror, a full row solves κ ≥ 0 only and reads κ < 0 off the
+ * mirrored points, p(x_q; −κ) = p(x_{n−1−q}; κ) on the grid symmetric
+ * about c. */
+static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
+                       size_t nq, st_error *err)
+{
+    size_t nx = (size_t)d->n_xi, Q = (size_t)d->Q;
+    if (!d->mirror || step != 1)
+        return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
+                                     (double)step * d->dk, nq, w->pts, nx,
+                                     w->ws, w->u, w->phase, err);
+    int rc = st_wave_load_periodic(d->t, f, 0.0, d->dk, Q + 1, w->pts, nx,
+                                   w->ws, w->u + Q * nx, w->phase, err);
+    if (rc != ST_OK)
+        return rc;
+    for (size_t q = 1; q <= Q; q++) {
+        const double complex *src = w->u + (Q + q) * nx;
+        double complex *dst = w->u + (Q - q) * nx;
+        for (size_t z = 0; z < nx; z++)
+            dst[z] = src[nx - 1 - z];
+    }
+    return ST_OK;
+}
+
 /* p_m(κ_q, ω_i) for the row's columns q (row_columns; every other column
  * of cm is left unset: no term reads it) and |m| ≤ 2N into cm (nk × nm),
  * origin x = 0. */
@@ -167,9 +197,7 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
     double f = ((double)i + d->phi) * d->delta;
     if (f == 0.0)
         f = st_freq_static(d->delta); /* the static row, just above 0 */
-    int rc = st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
-                                   (double)step * d->dk, nq, w->pts, nx,
-                                   w->ws, w->u, w->phase, err);
+    int rc = row_samples(d, w, f, q0, step, nq, err);
     if (rc != ST_OK)
         return rc;
     if (step == 1)
@@ -182,11 +210,39 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
         size_t q = (size_t)(q0 + (long)c * step + d->Q);
         for (int m = -2 * d->N; m <= 2 * d->N; m++) {
             size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
-            cm[q * nmh(d) + (size_t)(m + 2 * d->N)] =
-                w->ft[row + c * nx] / (double)nx;
+            size_t mi = (size_t)(m + 2 * d->N);
+            cm[q * nmh(d) + mi] = d->gph[mi] * w->ft[row + c * nx] / (double)nx;
         }
     }
     return ST_OK;
+}
+
+/* Is the cell mirror-symmetric about c, p(x; −κ) = p(2c − x; κ)?  An exact
+ * identity of a symmetric cell, checked on the sample grid (symmetric
+ * about c) at two frequencies and two wavenumbers to 1e-9 of the largest
+ * response; an asymmetric cell (slab, bed or fasteners) fails it by far
+ * more.  Sets d->mirror; the grid d->xs must be the symmetric one. */
+#define MIRROR_TOL 1e-9
+static int cell_mirror(dop *d, st_error *err)
+{
+    static const double f_try[2] = {31.7, 613.0}, k_try[2] = {0.77, 3.1};
+    dop_ws w;
+    int rc = ws_alloc(d, &w, err), sym = 1;
+    size_t nx = (size_t)d->n_xi;
+    for (int a = 0; rc == ST_OK && sym && a < 2; a++)
+        for (int b = 0; rc == ST_OK && sym && b < 2; b++) {
+            rc = st_wave_load_periodic(d->t, f_try[a], -k_try[b], 2.0 * k_try[b],
+                                       2, w.pts, nx, w.ws, w.u, w.phase, err);
+            double big = 0.0, diff = 0.0;
+            for (size_t z = 0; rc == ST_OK && z < nx; z++) {
+                big = fmax(big, cabs(w.u[z]));
+                diff = fmax(diff, cabs(w.u[z] - w.u[nx + nx - 1 - z]));
+            }
+            sym = rc == ST_OK && diff <= MIRROR_TOL * big;
+        }
+    ws_free(&w);
+    d->mirror = rc == ST_OK && sym;
+    return rc;
 }
 
 /* buf[k − k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
@@ -341,7 +397,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             sk = 1;
     }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
-             nw, ni_in, 0, N, n_xi, 0, sk, r, off, thin, NULL, 0, NULL, NULL};
+             nw, ni_in, 0, N, n_xi, 0, sk, r, off, thin, 0, 0.0, NULL, NULL, 0,
+             NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -377,6 +434,27 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
                 dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
     free(sep);
+    /* the sample grid: symmetric about the slab's middle fastener(s) when
+     * the cell is mirror-symmetric there (the fast path only) */
+    d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
+    if (!d.gph) {
+        free(d.ph), free(d.pair), free(d.eq);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    if (thin) {
+        double cc = 0.5 * (st_case_fastener_x(c, 0) +
+                           st_case_fastener_x(c, c->slab.fasteners - 1));
+        d.xs = cc - 0.5 * L * (double)(n_xi - 1) / (double)n_xi;
+        int rc = cell_mirror(&d, err);
+        if (rc != ST_OK) {
+            free(d.ph), free(d.pair), free(d.eq), free(d.gph);
+            return rc;
+        }
+        if (!d.mirror)
+            d.xs = 0.0;
+    }
+    for (int m = -2 * N; m <= 2 * N; m++)
+        d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
     d.n_rows = (size_t)floor(flim / dd - phi) + 1;
     if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
@@ -437,7 +515,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         }
         ws_free(&w);
     }
-    free(d.ph), free(d.eq), free(d.pair);
+    free(d.ph), free(d.eq), free(d.pair), free(d.gph);
     return st_first_error_raise(&fail, err);
 }
 
