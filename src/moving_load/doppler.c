@@ -140,43 +140,68 @@ static int kept_row(const dop *d, long i)
     return i >= d->off && i < (long)d->ni && (i - d->off) % d->r == 0;
 }
 
-/* The columns row i needs: every κ_q when the row is a kept Ω (its
- * quasi-stationary terms), has mirrored terms (i ≤ Q sk) or the
- * sub-lattice is off; otherwise only those of its moving terms, which
- * reach the kept Ω_k = i − q (sk = 1 when r > 1): q ≡ i − off (mod r),
- * the sub-lattice from *q0 in steps of r.  The count, into *nq. */
+/* The columns q row i needs (the reference path: all of them): those of
+ * its quasi-stationary terms (a kept Ω whose moving partner, row
+ * i + q sk, is in the lattice), its moving terms (the kept Ω_k,
+ * k = i − q sk) and its mirrored ones (k = q sk − i − ½ on the grid
+ * (i + ½)δ); their hull [q0, q0 + (nq − 1) step].  A refined lattice's row
+ * between the kept Ω with moving terms only needs one residue, q ≡ i − off
+ * (mod r; sk = 1 when r > 1): the sub-lattice in steps of r.  The rows at
+ * the top of the lattice, above the last Ω, need only the κ that reach
+ * back into the band. */
 static void row_columns(const dop *d, size_t i, long *q0, long *step,
                         size_t *nq)
 {
-    long li = (long)i;
-    if (!d->sub || d->r == 1 || kept_row(d, li) || li <= d->Q * d->sk + 1) {
-        *q0 = -d->Q, *step = 1, *nq = (size_t)(2 * d->Q + 1);
+    long li = (long)i, sk = d->sk, half = d->phi != 0.0;
+    *q0 = -d->Q, *step = 1, *nq = (size_t)(2 * d->Q + 1);
+    if (!d->sub)
+        return;
+    int kept = kept_row(d, li), mirrored = 0;
+    long qa = d->Q + 1, qb = -d->Q - 1;
+    for (long q = -d->Q; q <= d->Q; q++) {
+        int mir = q * sk - li - half >= 0 && kept_row(d, q * sk - li - half);
+        if ((kept && q * sk < (long)d->n_rows - li) ||
+            kept_row(d, li - q * sk) || mir) {
+            qa = q < qa ? q : qa;
+            qb = q;
+        }
+        mirrored |= mir;
+    }
+    if (qa > qb) {
+        *nq = 0;
         return;
     }
-    long res = ((li - d->off + d->Q) % d->r + d->r) % d->r;
-    *q0 = -d->Q + res, *step = d->r;
-    *nq = *q0 > d->Q ? 0 : (size_t)((d->Q - *q0) / d->r + 1);
+    *q0 = qa;
+    if (d->r > 1 && !kept && !mirrored) {
+        *q0 = qa + ((li - d->off - qa) % d->r + d->r) % d->r;
+        *step = d->r;
+    }
+    *nq = *q0 > qb ? 0 : (size_t)((qb - *q0) / *step + 1);
 }
 
-/* p(x_q; κ) for the row's columns into w->u (n_xi × nk, column q + Q):
- * with the mirror, a full row solves κ ≥ 0 only and reads κ < 0 off the
- * mirrored points, p(x_q; −κ) = p(x_{n−1−q}; κ) on the grid symmetric
+/* p(x_q; κ) for the row's columns c = 0..nq−1, κ = (q0 + c step) dk, into
+ * w->u (n_xi × nk): with the mirror, a row of consecutive columns
+ * reaching below κ = 0 solves κ ≥ 0 only and reads κ < 0 off the
+ * mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the grid symmetric
  * about c. */
 static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
                        size_t nq, st_error *err)
 {
-    size_t nx = (size_t)d->n_xi, Q = (size_t)d->Q;
-    if (!d->mirror || step != 1)
+    size_t nx = (size_t)d->n_xi;
+    if (!d->mirror || step != 1 || q0 >= 0)
         return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
                                      (double)step * d->dk, nq, w->pts, nx,
                                      w->ws, w->u, w->phase, err);
-    int rc = st_wave_load_periodic(d->t, f, 0.0, d->dk, Q + 1, w->pts, nx,
-                                   w->ws, w->u + Q * nx, w->phase, err);
+    long qb = q0 + (long)nq - 1, qm = qb > -q0 ? qb : -q0;
+    /* κ_0 .. κ_qm at columns −q0 .. −q0 + qm (≤ 2Q: inside w->u) */
+    double complex *u0 = w->u + (size_t)(-q0) * nx;
+    int rc = st_wave_load_periodic(d->t, f, 0.0, d->dk, (size_t)qm + 1,
+                                   w->pts, nx, w->ws, u0, w->phase, err);
     if (rc != ST_OK)
         return rc;
-    for (size_t q = 1; q <= Q; q++) {
-        const double complex *src = w->u + (Q + q) * nx;
-        double complex *dst = w->u + (Q - q) * nx;
+    for (long q = 1; q <= -q0; q++) {
+        const double complex *src = u0 + (size_t)q * nx;
+        double complex *dst = u0 - (size_t)q * nx;
         for (size_t z = 0; z < nx; z++)
             dst[z] = src[nx - 1 - z];
     }
@@ -200,7 +225,7 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
     int rc = row_samples(d, w, f, q0, step, nq, err);
     if (rc != ST_OK)
         return rc;
-    if (step == 1)
+    if (nq == (size_t)(2 * d->Q + 1))
         fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
     else
         for (size_t c = 0; c < nq; c++)
@@ -289,7 +314,7 @@ static void row_terms(const dop *d, size_t i, double complex *c,
          * iδ, where row 0 is its own mirror, the side 0−): its κ is −κ_q,
          * and it is the moving term of Ω_k, k = mirror + q */
         long km = -(long)i - half + q * d->sk;
-        if (km >= 0 && km < (long)d->ni)
+        if (kept_row(d, km))
             add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
                      zero ? 0.5 : 1.0, 1);
     }
