@@ -5,7 +5,8 @@
  * full lattice; st_moving_opts.reference), on the rigid, beam and plate
  * beds at 300 and 100 km/h: the force PSD of every wheel within 0.01 dB in
  * every one-third octave 20–200 Hz; and on a grid of 0.5 Hz (20–50 Hz),
- * where the fast path thins the κ lattice.  A guard only: the independent checks
+ * where the fast path thins the κ lattice; and on a cell without mirror
+ * symmetry (the fasteners off the slab's centre).  A guard only: the independent checks
  * of the formulation (the smeared track's closed form, the time domain)
  * are in test_moving.c and test_timedomain.c. */
 #include <math.h>
@@ -54,12 +55,13 @@ static double worst_db(const st_moving *a, const st_moving *b, int band_hi,
     return worst;
 }
 
-static void guard(st_bed_model bed, const char *name, double kmh,
-                  double fmax_out, double df, int band_hi)
+static void guard_shift(st_bed_model bed, const char *name, double kmh,
+                        double fmax_out, double df, int band_hi, double shift)
 {
     st_case c;
     st_case_reference(&c);
     c.slab.model = bed;
+    c.slab.first_fastener += shift;
     c.vehicle.speed = kmh / 3.6;
     c.solver.fmax = fmax_out + 11.0 * c.vehicle.speed / st_case_period(&c);
     st_track *t;
@@ -89,6 +91,12 @@ static void guard(st_bed_model bed, const char *name, double kmh,
     st_track_free(t);
 }
 
+static void guard(st_bed_model bed, const char *name, double kmh,
+                  double fmax_out, double df, int band_hi)
+{
+    guard_shift(bed, name, kmh, fmax_out, df, band_hi, 0.0);
+}
+
 int main(void)
 {
     static const double speeds[2] = {300.0, 100.0};
@@ -99,5 +107,9 @@ int main(void)
     }
     /* a fine grid: the lattice's ring (about 27 units) thinned to 13 */
     guard(ST_BED_PLATE, "plate", 300.0, 60.0, 0.5, -13);
+    /* the fasteners 0.05 m off the slab's centre: no mirror symmetry, the
+     * fast lattice solves both signs of kappa */
+    guard_shift(ST_BED_PLATE, "plate (fasteners off-centre)", 300.0, FMAX, DF,
+                -7, 0.05);
     return st_test_summary();
 }
