@@ -24,6 +24,10 @@
  * m_sub units away, which the track's waves reach damped by m_sub times
  * their decay per unit (≥ 4.6 dB per unit on the reference track: 70 dB).
  *
+ * A row solves only the κ its terms use (row_columns: on a refined
+ * lattice, one residue in r for the rows between the kept Ω), and on a
+ * mirror-symmetric cell only κ ≥ 0 (cell_mirror, row_samples).
+ *
  * Rows of the lattice are solved in fixed chunks, in parallel; each chunk
  * accumulates into its own buffer, added to the result in chunk order: the
  * same sums in the same order whatever the number of threads. */
