@@ -42,7 +42,14 @@
 #include "first_error.h"
 #include "moving_load_impl.h"
 
-#define CHUNK 16 /* lattice rows per chunk */
+#define CHUNK 16 /* lattice rows per chunk (bed power; the correction's
+                  * chunk_rows) */
+/* The correction's chunk: CHUNK sk rows, at most CHUNK_MAX.  Each chunk
+ * adds a buffer of its rows ± Q sk Ω into the result, so with a thinned
+ * lattice (sk > 1) a chunk of CHUNK rows spent 5× more on that sum than
+ * on its terms (the narrow band at 0.05 Hz, sk = 21); CHUNK sk rows keep
+ * the sum below a third of them. */
+#define CHUNK_MAX 256
 /* The lattice's ring, in units: its images are this far away, where the
  * slowest wave of the reference track has decayed by ≥ 55 dB (4.6 dB per
  * unit near the pinned–pinned frequency, docs/MOVING.md). */
@@ -60,6 +67,7 @@ typedef struct {
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
     long sk;            /* lattice rows per κ step (the ring thinned) */
+    size_t chunk;       /* lattice rows per chunk */
     long r, off;        /* refined lattice: Ω kept every r-th row from off */
     int sub;            /* 1: rows that are no kept Ω solve only the κ
                          * their moving terms use (row_columns) */
@@ -114,8 +122,8 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->phase = malloc(st_wave_load_scratch(d->t, nx, nk) * sizeof *w->phase);
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
-    w->cm = malloc(CHUNK * nk * nmh(d) * sizeof *w->cm);
-    w->buf = malloc((CHUNK + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
+    w->cm = malloc(d->chunk * nk * nmh(d) * sizeof *w->cm);
+    w->buf = malloc((d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
                     d->nu * sizeof *w->buf);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
         !w->phase)
@@ -426,8 +434,9 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             sk = 1;
     }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
-             nw, ni_in, 0, N, n_xi, 0, sk, r, off, thin, 0, 0.0, NULL, NULL, 0,
-             NULL, NULL};
+             nw, ni_in, 0, N, n_xi, 0, sk,
+             (size_t)(CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX), r, off,
+             thin, 0, 0.0, NULL, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -490,8 +499,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         d.n_rows = ni_in + (size_t)d.Q * (size_t)sk; /* no Ω_k < ni reaches
                                                         * further */
     size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1), nu = d.nu;
-    size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
-    size_t span = CHUNK + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
+    size_t n_chunks = (d.n_rows + d.chunk - 1) / d.chunk;
+    size_t span = d.chunk + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
                                                           * chunk */
     st_first_error fail;
     st_first_error_init(&fail);
@@ -506,7 +515,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             st_first_error_set(&fail, 0, &e);
 #pragma omp for ordered schedule(static, 1)
         for (size_t ch = 0; ch < n_chunks; ch++) {
-            size_t i0 = ch * CHUNK, i1 = i0 + CHUNK < d.n_rows ? i0 + CHUNK : d.n_rows;
+            size_t i0 = ch * d.chunk,
+                   i1 = i0 + d.chunk < d.n_rows ? i0 + d.chunk : d.n_rows;
             long k0 = (long)i0 - (long)d.Q * sk;
             int ok = rc == ST_OK && !st_first_error_skip(&fail, ch);
             if (ok) {
