@@ -24,6 +24,10 @@
  * m_sub units away, which the track's waves reach damped by m_sub times
  * their decay per unit (≥ 4.6 dB per unit on the reference track: 70 dB).
  *
+ * A row solves only the κ its terms use (row_columns: on a refined
+ * lattice, one residue in r for the rows between the kept Ω), and on a
+ * mirror-symmetric cell only κ ≥ 0 (cell_mirror, row_samples).
+ *
  * Rows of the lattice are solved in fixed chunks, in parallel; each chunk
  * accumulates into its own buffer, added to the result in chunk order: the
  * same sums in the same order whatever the number of threads. */
@@ -39,7 +43,14 @@
 #include "force_impl.h"
 #include "../track/track_impl.h"
 
-#define CHUNK 16 /* lattice rows per chunk */
+#define CHUNK 16 /* lattice rows per chunk (bed power; the correction's
+                  * chunk_rows) */
+/* The correction's chunk: CHUNK sk rows, at most CHUNK_MAX.  Each chunk
+ * adds a buffer of its rows ± Q sk Ω into the result, so with a thinned
+ * lattice (sk > 1) a chunk of CHUNK rows spent 5× more on that sum than
+ * on its terms (the narrow band at 0.05 Hz, sk = 21); CHUNK sk rows keep
+ * the sum below a third of them. */
+#define CHUNK_MAX 256
 /* The lattice's ring, in units: its images are this far away, where the
  * slowest wave of the reference track has decayed by ≥ 55 dB (4.6 dB per
  * unit near the pinned–pinned frequency, docs/MOVING.md). */
@@ -57,6 +68,15 @@ typedef struct {
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
     long sk;            /* lattice rows per κ step (the ring thinned) */
+    size_t chunk;       /* lattice rows per chunk */
+    long r, off;        /* refined lattice: Ω kept every r-th row from off */
+    int sub;            /* 1: rows that are no kept Ω solve only the κ
+                         * their moving terms use (row_columns) */
+    int mirror;         /* 1: the cell is symmetric about c (cell_mirror):
+                         * p(x; −κ) = p(2c − x; κ) */
+    double xs;          /* the sample grid xs + qL/n_xi (symmetric about c
+                         * when mirror; 0 otherwise) */
+    double complex *gph; /* nm: e^{−i2πm xs/L}, the grid's shift to x = 0 */
     double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
     size_t nu;          /* distinct wheel separations X_a − X_b */
     int *pair;          /* nw²: the separation of pair (a, b) */
@@ -76,15 +96,19 @@ typedef struct {
     double complex *cm;     /* CHUNK × nk × nm: p_m of the chunk's rows */
     double complex *buf;    /* (CHUNK + 2Q) × nm × nw² */
     fftw_plan plan;
+    fftw_plan plan1;        /* one column (the sub-lattice rows) */
 } dop_ws;
 
 static void ws_free(dop_ws *w)
 {
     st_rec_ws_free(w->ws);
     free(w->pts), free(w->kap), free(w->cm), free(w->buf), free(w->phase);
-    if (w->plan) {
 #pragma omp critical(st_fftw_planner)
-        fftw_destroy_plan(w->plan);
+    {
+        if (w->plan)
+            fftw_destroy_plan(w->plan);
+        if (w->plan1)
+            fftw_destroy_plan(w->plan1);
     }
     fftw_free(w->u), fftw_free(w->ft);
 }
@@ -99,8 +123,8 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->phase = malloc(st_wave_load_scratch(d->t, nx, nk) * sizeof *w->phase);
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
-    w->cm = malloc(CHUNK * nk * nmh(d) * sizeof *w->cm);
-    w->buf = malloc((CHUNK + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
+    w->cm = malloc(d->chunk * nk * nmh(d) * sizeof *w->cm);
+    w->buf = malloc((d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
                     d->nu * sizeof *w->buf);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
         !w->phase)
@@ -110,36 +134,153 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->plan = fftw_plan_many_dft(1, &n, (int)nk, (fftw_complex *)w->u, NULL, 1,
                                  n, (fftw_complex *)w->ft, NULL, 1, n,
                                  FFTW_FORWARD, FFTW_ESTIMATE);
-    if (!w->plan)
+#pragma omp critical(st_fftw_planner)
+    w->plan1 = fftw_plan_dft_1d(n, (fftw_complex *)w->u, (fftw_complex *)w->ft,
+                                FFTW_FORWARD, FFTW_ESTIMATE | FFTW_UNALIGNED);
+    if (!w->plan || !w->plan1)
         return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
                             "not plan a transform of %d points", n);
     for (int q = 0; q < n; q++)
-        w->pts[q] = (st_point){d->period * q / n, ST_RAIL_LEFT};
+        w->pts[q] = (st_point){d->xs + d->period * q / n, ST_RAIL_LEFT};
     for (int q = -d->Q; q <= d->Q; q++)
         w->kap[q + d->Q] = q * d->dk;
     return ST_OK;
 }
 
-/* p_m(κ_q, ω_i) for every q and |m| ≤ 2N into cm (nk × nm), origin x = 0. */
+/* Is lattice row i a kept Ω (an Ω_k of the output grid)? */
+static int kept_row(const dop *d, long i)
+{
+    return i >= d->off && i < (long)d->ni && (i - d->off) % d->r == 0;
+}
+
+/* The columns q row i needs (the reference path: all of them): those of
+ * its quasi-stationary terms (a kept Ω whose moving partner, row
+ * i + q sk, is in the lattice), its moving terms (the kept Ω_k,
+ * k = i − q sk) and its mirrored ones (k = q sk − i − ½ on the grid
+ * (i + ½)δ); their hull [q0, q0 + (nq − 1) step].  A refined lattice's row
+ * between the kept Ω with moving terms only needs one residue, q ≡ i − off
+ * (mod r; sk = 1 when r > 1): the sub-lattice in steps of r.  The rows at
+ * the top of the lattice, above the last Ω, need only the κ that reach
+ * back into the band. */
+static void row_columns(const dop *d, size_t i, long *q0, long *step,
+                        size_t *nq)
+{
+    long li = (long)i, sk = d->sk, half = d->phi != 0.0;
+    *q0 = -d->Q, *step = 1, *nq = (size_t)(2 * d->Q + 1);
+    if (!d->sub)
+        return;
+    int kept = kept_row(d, li), mirrored = 0;
+    long qa = d->Q + 1, qb = -d->Q - 1;
+    for (long q = -d->Q; q <= d->Q; q++) {
+        int mir = q * sk - li - half >= 0 && kept_row(d, q * sk - li - half);
+        if ((kept && q * sk < (long)d->n_rows - li) ||
+            kept_row(d, li - q * sk) || mir) {
+            qa = q < qa ? q : qa;
+            qb = q;
+        }
+        mirrored |= mir;
+    }
+    if (qa > qb) {
+        *nq = 0;
+        return;
+    }
+    *q0 = qa;
+    if (d->r > 1 && !kept && !mirrored) {
+        *q0 = qa + ((li - d->off - qa) % d->r + d->r) % d->r;
+        *step = d->r;
+    }
+    *nq = *q0 > qb ? 0 : (size_t)((qb - *q0) / *step + 1);
+}
+
+/* p(x_q; κ) for the row's columns c = 0..nq−1, κ = (q0 + c step) dk, into
+ * w->u (n_xi × nk): with the mirror, a row of consecutive columns
+ * reaching below κ = 0 solves κ ≥ 0 only and reads κ < 0 off the
+ * mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the grid symmetric
+ * about c. */
+static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
+                       size_t nq, st_error *err)
+{
+    size_t nx = (size_t)d->n_xi;
+    if (!d->mirror || step != 1 || q0 >= 0)
+        return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
+                                     (double)step * d->dk, nq, w->pts, nx,
+                                     w->ws, w->u, w->phase, err);
+    long qb = q0 + (long)nq - 1, qm = qb > -q0 ? qb : -q0;
+    /* κ_0 .. κ_qm at columns −q0 .. −q0 + qm (≤ 2Q: inside w->u) */
+    double complex *u0 = w->u + (size_t)(-q0) * nx;
+    int rc = st_wave_load_periodic(d->t, f, 0.0, d->dk, (size_t)qm + 1,
+                                   w->pts, nx, w->ws, u0, w->phase, err);
+    if (rc != ST_OK)
+        return rc;
+    for (long q = 1; q <= -q0; q++) {
+        const double complex *src = u0 + (size_t)q * nx;
+        double complex *dst = u0 - (size_t)q * nx;
+        for (size_t z = 0; z < nx; z++)
+            dst[z] = src[nx - 1 - z];
+    }
+    return ST_OK;
+}
+
+/* p_m(κ_q, ω_i) for the row's columns q (row_columns; every other column
+ * of cm is left unset: no term reads it) and |m| ≤ 2N into cm (nk × nm),
+ * origin x = 0. */
 static int row_coefficients(const dop *d, dop_ws *w, size_t i,
                             double complex *cm, st_error *err)
 {
-    size_t nk = (size_t)(2 * d->Q + 1), nx = (size_t)d->n_xi;
+    size_t nx = (size_t)d->n_xi, nq;
+    long q0, step;
+    row_columns(d, i, &q0, &step, &nq);
+    if (nq == 0)
+        return ST_OK;
     double f = ((double)i + d->phi) * d->delta;
     if (f == 0.0)
         f = st_freq_static(d->delta); /* the static row, just above 0 */
-    int rc = st_wave_load_periodic(d->t, f, -d->Q * d->dk, d->dk, nk, w->pts,
-                                   nx, w->ws, w->u, w->phase, err);
+    int rc = row_samples(d, w, f, q0, step, nq, err);
     if (rc != ST_OK)
         return rc;
-    fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
-    for (size_t q = 0; q < nk; q++)
+    if (nq == (size_t)(2 * d->Q + 1))
+        fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
+    else
+        for (size_t c = 0; c < nq; c++)
+            fftw_execute_dft(w->plan1, (fftw_complex *)(w->u + c * nx),
+                             (fftw_complex *)(w->ft + c * nx));
+    for (size_t c = 0; c < nq; c++) {
+        size_t q = (size_t)(q0 + (long)c * step + d->Q);
         for (int m = -2 * d->N; m <= 2 * d->N; m++) {
             size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
-            cm[q * nmh(d) + (size_t)(m + 2 * d->N)] =
-                w->ft[row + q * nx] / (double)nx;
+            size_t mi = (size_t)(m + 2 * d->N);
+            cm[q * nmh(d) + mi] = d->gph[mi] * w->ft[row + c * nx] / (double)nx;
         }
+    }
     return ST_OK;
+}
+
+/* Is the cell mirror-symmetric about c, p(x; −κ) = p(2c − x; κ)?  An exact
+ * identity of a symmetric cell, checked on the sample grid (symmetric
+ * about c) at two frequencies and two wavenumbers to 1e-9 of the largest
+ * response; an asymmetric cell (slab, bed or fasteners) fails it by far
+ * more.  Sets d->mirror; the grid d->xs must be the symmetric one. */
+#define MIRROR_TOL 1e-9
+static int cell_mirror(dop *d, st_error *err)
+{
+    static const double f_try[2] = {31.7, 613.0}, k_try[2] = {0.77, 3.1};
+    dop_ws w;
+    int rc = ws_alloc(d, &w, err), sym = 1;
+    size_t nx = (size_t)d->n_xi;
+    for (int a = 0; rc == ST_OK && sym && a < 2; a++)
+        for (int b = 0; rc == ST_OK && sym && b < 2; b++) {
+            rc = st_wave_load_periodic(d->t, f_try[a], -k_try[b], 2.0 * k_try[b],
+                                       2, w.pts, nx, w.ws, w.u, w.phase, err);
+            double big = 0.0, diff = 0.0;
+            for (size_t z = 0; rc == ST_OK && z < nx; z++) {
+                big = fmax(big, cabs(w.u[z]));
+                diff = fmax(diff, cabs(w.u[z] - w.u[nx + nx - 1 - z]));
+            }
+            sym = rc == ST_OK && diff <= MIRROR_TOL * big;
+        }
+    ws_free(&w);
+    d->mirror = rc == ST_OK && sym;
+    return rc;
 }
 
 /* buf[k − k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
@@ -186,11 +327,11 @@ static void row_terms(const dop *d, size_t i, double complex *c,
          * iδ, where row 0 is its own mirror, the side 0−): its κ is −κ_q,
          * and it is the moving term of Ω_k, k = mirror + q */
         long km = -(long)i - half + q * d->sk;
-        if (km >= 0 && km < (long)d->ni)
+        if (kept_row(d, km))
             add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
                      zero ? 0.5 : 1.0, 1);
     }
-    if (i < d->ni) {
+    if (kept_row(d, (long)i)) {
         /* quasi-stationary term of Ω_i at κ_q, where its moving partner
          * (row i + q sk) lies in the band: q sk < n_rows − i */
         long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
@@ -229,6 +370,8 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
         khi = (long)d->ni;
     const double complex one = 1.0;
     for (long k = klo; k < khi; k++) {
+        if (!kept_row(d, k))
+            continue; /* a row of the refined lattice between the Ω */
         /* rows i = k + q sk of the chunk, |q| ≤ Q */
         long qa = -floor_div(k - (long)i0, sk); /* ceil((i0 − k)/sk) */
         long qb = floor_div((long)i1 - 1 - k, sk);
@@ -292,7 +435,9 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             sk = 1;
     }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
-             nw, ni_in, 0, N, n_xi, 0, sk, NULL, 0, NULL, NULL};
+             nw, ni_in, 0, N, n_xi, 0, sk,
+             (size_t)(CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX), r, off,
+             thin, 0, 0.0, NULL, NULL, 0, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -328,14 +473,35 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
                 dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
     free(sep);
+    /* the sample grid: symmetric about the slab's middle fastener(s) when
+     * the cell is mirror-symmetric there (the fast path only) */
+    d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
+    if (!d.gph) {
+        free(d.ph), free(d.pair), free(d.eq);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    if (thin) {
+        double cc = 0.5 * (st_case_fastener_x(c, 0) +
+                           st_case_fastener_x(c, c->slab.fasteners - 1));
+        d.xs = cc - 0.5 * L * (double)(n_xi - 1) / (double)n_xi;
+        int rc = cell_mirror(&d, err);
+        if (rc != ST_OK) {
+            free(d.ph), free(d.pair), free(d.eq), free(d.gph);
+            return rc;
+        }
+        if (!d.mirror)
+            d.xs = 0.0;
+    }
+    for (int m = -2 * N; m <= 2 * N; m++)
+        d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
     d.n_rows = (size_t)floor(flim / dd - phi) + 1;
     if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
         d.n_rows = ni_in + (size_t)d.Q * (size_t)sk; /* no Ω_k < ni reaches
                                                         * further */
     size_t n2 = nw * nw, nm = nmh(&d), nk = (size_t)(2 * d.Q + 1), nu = d.nu;
-    size_t n_chunks = (d.n_rows + CHUNK - 1) / CHUNK;
-    size_t span = CHUNK + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
+    size_t n_chunks = (d.n_rows + d.chunk - 1) / d.chunk;
+    size_t span = d.chunk + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
                                                           * chunk */
     st_first_error fail;
     st_first_error_init(&fail);
@@ -350,7 +516,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             st_first_error_set(&fail, 0, &e);
 #pragma omp for ordered schedule(static, 1)
         for (size_t ch = 0; ch < n_chunks; ch++) {
-            size_t i0 = ch * CHUNK, i1 = i0 + CHUNK < d.n_rows ? i0 + CHUNK : d.n_rows;
+            size_t i0 = ch * d.chunk,
+                   i1 = i0 + d.chunk < d.n_rows ? i0 + d.chunk : d.n_rows;
             long k0 = (long)i0 - (long)d.Q * sk;
             int ok = rc == ST_OK && !st_first_error_skip(&fail, ch);
             if (ok) {
@@ -388,7 +555,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         }
         ws_free(&w);
     }
-    free(d.ph), free(d.eq), free(d.pair);
+    free(d.ph), free(d.eq), free(d.pair), free(d.gph);
     return st_first_error_raise(&fail, err);
 }
 
