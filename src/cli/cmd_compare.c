@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "compare_cli.h"
 #include "slabtrack_timedomain.h"
 
 static const char usage[] =
@@ -46,200 +47,19 @@ enum { Q_FORCE, Q_ACCEL, N_Q };
 static const char *const q_name[N_Q] = {"force", "rail_accel"};
 static const double q_ref2[N_Q] = {1.0, 1e-12};
 
-typedef struct {
-    size_t n;
-    double dt, t0;
-    double *x[N_Q];  /* NULL if the quantity is absent */
-} record;
+/* The record of the moving contact: column q of cli_record is quantity q. */
+typedef cli_record record;
 
 static void record_free(record *r)
 {
-    for (int q = 0; q < N_Q; q++)
-        free(r->x[q]);
+    cli_record_free(r);
 }
 
-#define MAX_FIELDS 256
-
-/* Split a CSV line in place; returns the number of fields. */
-static size_t split(char *s, char **f, size_t max)
-{
-    size_t n = 0;
-    for (;;) {
-        while (*s == ' ' || *s == '\t')
-            s++;
-        if (n < max)
-            f[n] = s;
-        n++;
-        char *e = strchr(s, ',');
-        char *end = e ? e : s + strlen(s);
-        while (end > s && (end[-1] == ' ' || end[-1] == '\t' ||
-                           end[-1] == '\r' || end[-1] == '\n'))
-            end--;
-        char *next = e ? e + 1 : NULL;
-        *end = '\0';
-        if (!next)
-            return n;
-        s = next;
-    }
-}
-
-static int find_col(char **f, size_t nf, const char *name);
-
-/* Whether the header line of the file names the column (1), not (0). */
-static int header_has(const char *path, const char *name)
-{
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return 0;
-    char *line = NULL, *f[MAX_FIELDS];
-    size_t cap = 0;
-    int has = 0;
-    while (getline(&line, &cap, fp) > 0) {
-        char *s = line;
-        while (*s == ' ' || *s == '\t')
-            s++;
-        if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0')
-            continue;
-        size_t nf = split(s, f, MAX_FIELDS);
-        has = find_col(f, nf, name) >= 0;
-        break;
-    }
-    free(line);
-    fclose(fp);
-    return has;
-}
-
-static int find_col(char **f, size_t nf, const char *name)
-{
-    for (size_t i = 0; i < nf && i < MAX_FIELDS; i++)
-        if (strcmp(f[i], name) == 0)
-            return (int)i;
-    return -1;
-}
-
-/* Room for row i in every array of the record. */
-static int grow(record *r, double **t, size_t **lno, size_t *cap, size_t i)
-{
-    if (i < *cap)
-        return 0;
-    size_t nc = *cap ? 2 * *cap : 4096;
-    double *pt = realloc(*t, nc * sizeof *pt);
-    if (pt)
-        *t = pt;
-    size_t *pl = realloc(*lno, nc * sizeof *pl);
-    if (pl)
-        *lno = pl;
-    int bad = !pt || !pl;
-    for (int q = 0; q < N_Q; q++)
-        if (r->x[q]) {
-            double *px = realloc(r->x[q], nc * sizeof *px);
-            if (px)
-                r->x[q] = px;
-            bad |= !px;
-        }
-    if (!bad)
-        *cap = nc;
-    return bad;
-}
-
-/* Read the record; every input error names FILE:LINE. */
 static int read_record(const char *path, const char *tcol, const char *qcol[N_Q],
                        record *r)
 {
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return cli_fail("--time-domain %s: cannot open: %s", path, strerror(errno));
-    char *line = NULL, *f[MAX_FIELDS];
-    size_t lcap = 0, cap = 0, nh = 0;
-    int col[N_Q + 1] = {-1, -1, -1}, rc = 0;
-    double *t = NULL;
-    size_t *lno = NULL;
-    long ln = 0;
-    memset(r, 0, sizeof *r);
-    while (rc == 0 && getline(&line, &lcap, fp) > 0) {
-        ln++;
-        char *s = line;
-        while (*s == ' ' || *s == '\t')
-            s++;
-        if (*s == '#' || *s == '\n' || *s == '\r' || *s == '\0')
-            continue;
-        size_t nf = split(s, f, MAX_FIELDS);
-        if (!nh) {
-            nh = nf;
-            col[N_Q] = find_col(f, nf, tcol);
-            if (col[N_Q] < 0)
-                rc = cli_fail("%s:%ld: no time column '%s' in the header (use "
-                              "--time-col)", path, ln, tcol);
-            for (int q = 0; rc == 0 && q < N_Q; q++)
-                if (qcol[q] && (col[q] = find_col(f, nf, qcol[q])) < 0)
-                    rc = cli_fail("%s:%ld: no column '%s' in the header", path,
-                                  ln, qcol[q]);
-            for (int q = 0; rc == 0 && q < N_Q; q++)
-                if (col[q] >= 0 && !(r->x[q] = malloc(sizeof(double))))
-                    rc = cli_fail("%s: out of memory", path);
-            continue;
-        }
-        if (nf != nh) {
-            rc = cli_fail("%s:%ld: %zu fields, the header has %zu", path, ln,
-                          nf, nh);
-            break;
-        }
-        double v[N_Q + 1];
-        for (int q = 0; q <= N_Q && rc == 0; q++) {
-            if (col[q] < 0)
-                continue;
-            char *e;
-            v[q] = strtod(f[col[q]], &e);
-            if (e == f[col[q]] || *e != '\0' || !isfinite(v[q]))
-                rc = cli_fail("%s:%ld: '%s' is not a number (column %d)", path,
-                              ln, f[col[q]], col[q] + 1);
-        }
-        if (rc)
-            break;
-        size_t i = r->n;
-        if (grow(r, &t, &lno, &cap, i)) {
-            rc = cli_fail("%s: out of memory", path);
-            break;
-        }
-        for (int q = 0; q < N_Q; q++)
-            if (col[q] >= 0)
-                r->x[q][i] = v[q];
-        t[i] = v[N_Q];
-        lno[i] = (size_t)ln;
-        if (i > 0 && !(t[i] > t[i - 1]))
-            rc = cli_fail("%s:%ld: time %.9g s does not increase (previous "
-                          "row %.9g s)", path, ln, t[i], t[i - 1]);
-        r->n++;
-    }
-    free(line);
-    fclose(fp);
-    if (rc == 0 && !nh)
-        rc = cli_fail("%s: no header line and no data", path);
-    if (rc == 0 && r->n < 64)
-        rc = cli_fail("%s: %zu rows: too short for a spectrum (need >= 64)",
-                      path, r->n);
-    if (rc == 0) {
-        /* uniform sampling: every time within 1 % of a step of the grid */
-        r->t0 = t[0];
-        r->dt = (t[r->n - 1] - t[0]) / (double)(r->n - 1);
-        if (!(r->dt >= 1e-9 && r->dt <= 1.0))
-            rc = cli_fail("%s: time step %.3g s (from %zu rows over %.3g s): "
-                          "the record must be sampled at 1 Hz-1 GHz (is the "
-                          "time column in seconds?)", path, r->dt, r->n,
-                          t[r->n - 1] - t[0]);
-        for (size_t i = 1; i < r->n && rc == 0; i++) {
-            double off = (t[i] - t[0] - (double)i * r->dt) / r->dt;
-            if (fabs(off) > 0.01)
-                rc = cli_fail("%s:%zu: time %.9g s is %.3g steps off the "
-                              "uniform grid of step %.6g s: uneven time steps "
-                              "(resample the record to a constant step)",
-                              path, lno[i], t[i], off, r->dt);
-        }
-    }
-    free(t), free(lno);
-    if (rc)
-        record_free(r);
-    return rc;
+    return cli_record_read("--time-domain", path, tcol, 0.0,
+                           (const char *const *)qcol, N_Q, r);
 }
 
 typedef struct {
@@ -508,8 +328,11 @@ int cmd_compare(int argc, char **argv)
     static const char *const opts[] = {"--time-domain", "--time-col",
                                        "--force-col", "--accel-col",
                                        "--bed-accel-col", "--wheel", "--seg",
-                                       "--band-lo", "--band-hi", NULL};
-    static const char *const flags[] = {"--dynamic", NULL};
+                                       "--band-lo", "--band-hi", "--point",
+                                       "--rate", "--window", "--bands-out",
+                                       NULL};
+    static const char *const flags[] = {"--dynamic", "--roughness-only",
+                                        "--progress", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
@@ -520,6 +343,19 @@ int cmd_compare(int argc, char **argv)
     const char *path = cli_opt(&a, "--time-domain");
     if (!path)
         return cli_fail("compare: --time-domain FILE.csv is required");
+    if (cli_opt(&a, "--point")) {
+        st_case fc;
+        if (cli_load_case(&a, &fc))
+            return 1;
+        cli_input_add(path);
+        return cmd_compare_fixed(&a, &fc, path);
+    }
+    static const char *const fixed_only[] = {"--rate", "--window",
+                                             "--bands-out", "--roughness-only"};
+    for (size_t i = 0; i < sizeof fixed_only / sizeof *fixed_only; i++)
+        if (cli_opt(&a, fixed_only[i]))
+            return cli_fail("%s: only with --point (fixed-point records)",
+                            fixed_only[i]);
     if (cli_opt(&a, "--bed-accel-col"))
         return cli_fail("--bed-accel-col: the track-bed acceleration has no "
                         "frequency-domain prediction under a moving load in "
@@ -534,9 +370,9 @@ int cmd_compare(int argc, char **argv)
     cli_input_add(path);
     if (!explicit_cols) {
         /* the defaults, each where the header has it */
-        if (header_has(path, "force_n"))
+        if (cli_record_has(path, "force_n"))
             qcol[Q_FORCE] = "force_n";
-        if (header_has(path, "rail_accel_ms2"))
+        if (cli_record_has(path, "rail_accel_ms2"))
             qcol[Q_ACCEL] = "rail_accel_ms2";
         /* slabtrack force --time-history: wheel J's force in w<J>_n, the
          * dynamic part only (its header says so) */
@@ -544,8 +380,8 @@ int cmd_compare(int argc, char **argv)
         if (cli_opt_double(&a, "--wheel", &wd, 0))
             return 1;
         snprintf(wcol, sizeof wcol, "w%.0f_n", wd);
-        if (!qcol[0] && !qcol[1] && header_has(path, "roughness_m") &&
-            header_has(path, wcol)) {
+        if (!qcol[0] && !qcol[1] && cli_record_has(path, "roughness_m") &&
+            cli_record_has(path, wcol)) {
             qcol[Q_FORCE] = wcol;
             own_history = 1;
         }

@@ -1,6 +1,7 @@
-/* tests/fuzz/fuzz_compare.c — the time-domain record reader of `compare`
- * (a static function of src/cli/cmd_compare.c, included here) and its
- * Welch plan, on the default columns.  Its messages go to stderr: run.sh
+/* tests/fuzz/fuzz_compare.c — the record reader of `compare`
+ * (src/cli/cli_record.c, through the static wrapper of src/cli/cmd_compare.c
+ * included here) and its Welch plan, on the default columns; and the
+ * fixed-point form: columns by number, no time column (--rate).  Its messages go to stderr: run.sh
  * passes -close_fd_mask=2. */
 #include "../../src/cli/cmd_compare.c"
 #include "fuzz_support.h"
@@ -22,5 +23,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         estimate_free(&e);
         record_free(&r);
     }
+    const char *const by_number[2] = {"1", "2"};
+    cli_record rr;
+    if (cli_record_read("--time-domain", path, NULL, 1000.0, by_number, 2,
+                        &rr) == 0)
+        cli_record_free(&rr);
     return 0;
 }
