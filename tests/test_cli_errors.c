@@ -8,6 +8,7 @@
  * behind (the error comes before any computation or output). */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -263,10 +264,35 @@ static void check_progress_both(const char *exe)
     static const char *const cmap_want[] = {
         "coupling-map: step 3/3: undamped coupled modes of the values\n",
         NULL};
+    static const char *const modes[] = {"modes", "--fmax", "300", NULL};
+    static const char *const modes_want[] = {
+        "modes: step 1/3: track-bed modes\n",
+        "modes: step 3/3: complex eigenvalues\n", NULL};
+    /* compare of a fixed-point record: 2 s of a sine at 2048 Hz */
+    char rec[512];
+    snprintf(rec, sizeof rec, "%s/prog_rec.csv", tmpdir);
+    FILE *f = fopen(rec, "w");
+    if (f) {
+        fputs("t_s,acc\n", f);
+        for (int i = 0; i < 4096; i++)
+            fprintf(f, "%.9f,%.6f\n", i / 2048.0, sin(0.4 * i) + 0.1 * sin(i));
+        fclose(f);
+    }
+    const char *const cmp[] = {
+        "compare", "--time-domain", rec, "--point", "rail:3.115=acc",
+        "--band-lo", "125", "--band-hi", "160", "--set",
+        "vehicle.model=wheel", "--set", "solver.harmonics=2", NULL};
+    static const char *const cmp_want[] = {
+        "compare: step 1/3: Welch spectra of the record\n",
+        "compare: step 2/3: prediction at the points (moving formulation)\n",
+        "compare: step 3/3: band levels\n", NULL};
     for (int with = 1; with >= 0; with--) {
         check_progress(exe, force, force_want, with);
         check_progress(exe, cmap, cmap_want, with);
+        check_progress(exe, modes, modes_want, with);
+        check_progress(exe, cmp, cmp_want, with);
     }
+    remove(rec);
 }
 
 int main(void)

@@ -22,6 +22,10 @@ static const char usage[] =
     "         [--force-col NAME] [--accel-col NAME] [--bed-accel-col NAME]\n"
     "         [--wheel J] [--dynamic] [--seg N] [--band-lo F] [--band-hi F]\n"
     "         [--set section.key=value]... [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
+    "       slabtrack compare CASE --time-domain FILE.csv --point P=COLUMN...\n"
+    "         [--time-col NAME | --rate HZ] [--window T] [--roughness-only]\n"
+    "         [--seg N] [--band-lo F] [--band-hi F] [--df F] [--progress]\n"
+    "         [--bands-out FILE.csv] [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
     "A time-domain result beside the frequency-domain prediction of the case\n"
     "(moving formulation, solver.harmonics harmonics, roughness of the case\n"
     "from solver.fmin).  FILE.csv: '#' comment lines, a header line of column\n"
@@ -41,7 +45,25 @@ static const char usage[] =
     "<q>_freq_psd per quantity q (force: N^2/Hz, rail_accel: (m/s^2)^2/Hz);\n"
     "'# band,' lines: quantity, nominal centre Hz, exact centre Hz, time dB,\n"
     "frequency dB, difference\n"
-    "dB (force re 1 N, acceleration re 1e-6 m/s^2), statistical error dB.\n";
+    "dB (force re 1 N, acceleration re 1e-6 m/s^2), statistical error dB.\n"
+    "\n"
+    "Fixed-point records (--point, repeatable, at most 16): accelerometers at\n"
+    "fixed points as the train passes, m/s^2, beside `slabtrack response` at\n"
+    "the same points.  P is rail:X (X m from a slab start) or slab:X,Y (as\n"
+    "response --at); COLUMN a header name, or a 1-based column number.  The\n"
+    "time column is t_s or time_s (or --time-col); a record without one (a\n"
+    "header, or numbers only) takes --rate HZ.  The prediction is the\n"
+    "passage's energy spectral density over the record's Welch length T_w =\n"
+    "K (N/2) dt (what the Welch estimate of a record holding the whole\n"
+    "passage estimates; --window T sets another).  Bands given with\n"
+    "--band-lo/--band-hi that the record cannot carry are refused; the\n"
+    "defaults are narrowed to what it carries.  -o: freq_hz, pK_rec_psd,\n"
+    "pK_pred_psd ((m/s^2)^2/Hz), '# band,pK,...' lines: nominal and exact\n"
+    "centre, record dB, predicted dB, difference, statistical s.d. dB (re\n"
+    "1e-6 m/s^2), prediction converged (1/0); --bands-out: the same as a table\n"
+    "(band_hz, centre_hz, pK_rec_db, pK_pred_db, pK_diff_db, pK_stat_db).\n"
+    "Example: slabtrack compare cases/crts3_damping.ini --time-domain rec.csv\n"
+    "  --point rail:3.115=acc_rail --point slab:3.115,0=acc_slab --plot c.png\n";
 
 enum { Q_FORCE, Q_ACCEL, N_Q };
 static const char *const q_name[N_Q] = {"force", "rail_accel"};
@@ -395,11 +417,18 @@ int cmd_compare(int argc, char **argv)
         return 1;
     estimate e = {0};
     st_td_prediction *p = NULL;
+    cli_progress pr;
+    int show = cli_progress_init(&pr, &a);
     int rc = plan(path, &r, &a, &e);
+    if (rc == 0 && show)
+        cli_progress_step(1, 2, "Welch spectra of the record", &pr);
     if (rc == 0)
         rc = welch(&r, &e);
+    if (rc == 0 && show)
+        cli_progress_step(2, 2, "prediction (moving formulation)", &pr);
     if (rc == 0)
         rc = predict(&a, &c, &e, &p);
+    cli_progress_end(&pr);
     if (rc == 0)
         rc = write_out(&a, &c, path, &r, &e, p,
                        !cli_opt(&a, "--dynamic") && !own_history);

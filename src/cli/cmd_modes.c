@@ -12,7 +12,7 @@ static const char usage[] =
     "usage: slabtrack modes CASE [--n N] [--fmax F] [--units U]\n"
     "         [--elements-per-span E] [--undamped] [--set section.key=value]...\n"
     "         [-o FILE.csv|-] [--plot FILE.png|.svg [--modes 1,2,...]]\n"
-    "         [--bed-shift F]\n"
+    "         [--bed-shift F] [--progress]\n"
     "Coupled modes of the finite model: U slab units (default solver.n_units),\n"
     "both rails as Timoshenko elements (<= d/E, E = 6), fasteners, the track\n"
     "bed's supported modes and one wheel at vehicle.wheel_x in the middle unit.\n"
@@ -187,7 +187,7 @@ int cmd_modes(int argc, char **argv)
 {
     static const char *const opts[] = {"--n", "--units", "--elements-per-span",
                                        "--modes", "--bed-shift", NULL};
-    static const char *const flags[] = {"--undamped", NULL};
+    static const char *const flags[] = {"--undamped", "--progress", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))
         return 1;
@@ -227,9 +227,20 @@ int cmd_modes(int argc, char **argv)
     st_bed_modes *bed = NULL;
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
-    if (st_bed_modes_for_case(&c, 1, &bed, &err) != ST_OK ||
-        st_cmodel_alloc(&c, bed, &co, &cm, &err) != ST_OK ||
-        st_modes_solve(cm, &mo, &s, &err) != ST_OK) {
+    cli_progress pr;
+    int show = cli_progress_init(&pr, &a), bad;
+    if (show)
+        cli_progress_step(1, 3, "track-bed modes", &pr);
+    bad = st_bed_modes_for_case(&c, 1, &bed, &err) != ST_OK;
+    if (!bad && show)
+        cli_progress_step(2, 3, "the coupled wheel-rail-track-bed model", &pr);
+    bad = bad || st_cmodel_alloc(&c, bed, &co, &cm, &err) != ST_OK;
+    if (!bad && show)
+        cli_progress_step(3, 3, mo.damped ? "complex eigenvalues" :
+                          "undamped eigenvalues", &pr);
+    bad = bad || st_modes_solve(cm, &mo, &s, &err) != ST_OK;
+    cli_progress_end(&pr);
+    if (bad) {
         st_cmodel_free(cm);
         st_bed_modes_free(bed);
         return cli_fail("%s", err.msg);
