@@ -340,6 +340,67 @@ static void cli_refuses(const char *dir, const char *what, const char *opts,
     remove(b);
 }
 
+/* A record of numbers only (no header, no time column: --rate), columns
+ * by number, a column name and a figure name that would run a shell
+ * command if they reached gnuplot unescaped. */
+static void cli_runs(const char *dir)
+{
+    char rec[600], cmd[4096], fig[900], pwn[700], out[700], bands[700];
+    char top[512], exe[1024];
+    if (!getcwd(top, sizeof top)) {
+        st_test_true(0, "the working folder");
+        return;
+    }
+    if (exe_path()[0] == '/')
+        snprintf(exe, sizeof exe, "%s", exe_path());
+    else
+        snprintf(exe, sizeof exe, "%s/%s", top, exe_path());
+    snprintf(rec, sizeof rec, "%s/numbers.csv", dir);
+    /* gnuplot runs in the folder the command is started from: dir */
+    snprintf(pwn, sizeof pwn, "%s/PWNED", dir);
+    snprintf(fig, sizeof fig, "%s/x';system('touch PWNED');'.png", dir);
+    snprintf(out, sizeof out, "%s/ok.csv", dir);
+    snprintf(bands, sizeof bands, "%s/ok_bands.csv", dir);
+    FILE *f = fopen(rec, "w");
+    if (!f)
+        return;
+    unsigned long long s = 99;
+    for (int i = 0; i < 3 * 2048; i++)
+        fprintf(f, "%.6f,%.6f\n", (double)i, 3.0 * gauss(&s));
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' compare "
+             "'%s/cases/crts3_damping.ini' --set slab.model=beam --set "
+             "vehicle.model=wheel --set solver.harmonics=3 --time-domain '%s' "
+             "--rate 2048 --point rail:3.115=2 --band-lo 125 --band-hi 200 -o "
+             "'%s' --bands-out '%s' --plot \"x';system('touch PWNED');'.png\" "
+             "2> '%s/err.txt'", dir, exe, top, rec, out, bands, dir);
+    int rc = system(cmd);
+    char text[65536] = "";
+    f = fopen(out, "r");
+    size_t n = f ? fread(text, 1, sizeof text - 1, f) : 0;
+    text[n] = '\0';
+    if (f)
+        fclose(f);
+    st_test_true(rc == 0 && strstr(text, "\n# band,p1,125,") &&
+                 strstr(text, "# band,p1,200,") &&
+                 strstr(text, "freq_hz,p1_rec_psd,p1_pred_psd\n"),
+                 "compare --rate 2048 --point rail:3.115=2 on a file of numbers "
+                 "only: exit %d, spectra and the 125-200 Hz band lines", rc);
+    st_test_true(access(fig, F_OK) == 0 && access(pwn, F_OK) != 0,
+                 "--plot named x';system('touch ...');'.png: the figure is "
+                 "written and no command ran");
+    /* the 3 s of white noise, sigma = 3 m/s^2: the 160 Hz band's level */
+    double lo, hi, got = NAN;
+    st_third_octave_edges(st_third_octave_index(160), &lo, &hi);
+    const char *l = strstr(text, "# band,p1,160,");
+    if (l)
+        sscanf(l, "# band,p1,160,%*[^,],%lf", &got);
+    double ref = 10 * log10(9.0 * (hi - lo) / 1024.0 / 1e-12);
+    st_test_abs(got, ref, 1.0, "the 160 Hz band level of the printed record "
+                "(white noise, sigma^2 B/(f_s/2)) (dB; 1 dB ~ 2.3 s.d.)");
+    remove(rec), remove(out), remove(bands), remove(fig), remove(pwn);
+}
+
 static void test_cli(void)
 {
     char dir[] = "/tmp/st_test_compare_fixed_XXXXXX", rec[600];
@@ -367,6 +428,7 @@ static void test_cli(void)
     snprintf(o, sizeof o, "%s --band-hi 200", pts);
     cli_refuses(dir, "100 rows at 2048 Hz, bands up to 200 Hz", o,
                 "no one-third-octave band of 20-200 Hz");
+    cli_runs(dir);
     char b[700];
     snprintf(b, sizeof b, "%s/err.txt", dir);
     remove(b);
