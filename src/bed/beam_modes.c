@@ -580,6 +580,17 @@ static int beam_points(const st_beam *b, const st_beam_mode *bm,
     return ST_OK;
 }
 
+double st_beam_mode_count(const st_beam *b, double omega_max)
+{
+    double a = b->rho_i / b->ei, bb = b->rho_a / b->kga, c = b->rho_a / b->ei;
+    double w2 = omega_max * omega_max;
+    double disc = sqrt(w2 * w2 * (a - bb) * (a - bb) + 4.0 * c * w2);
+    double k1 = sqrt(0.5 * (w2 * (a + bb) + disc));
+    double k2sq = 0.5 * (w2 * (a + bb) - disc); /* > 0 above the cut-off */
+    double k2 = k2sq > 0.0 ? sqrt(k2sq) : 0.0;
+    return (k1 + k2) * b->length / M_PI + 2.0;
+}
+
 int st_bed_beam_free_at(const st_case *c, const double *xy, size_t n_pts,
                         st_bed_modes **out, st_error *err)
 {
@@ -596,6 +607,12 @@ int st_bed_beam_free_at(const st_case *c, const double *xy, size_t n_pts,
                  c->slab.f_max);
     int rc = st_beam_from_case(c, &b, err);
     double omega_max = 2.0 * M_PI * c->slab.f_max;
+    double n_est = rc ? 0.0 : st_beam_mode_count(&b, omega_max);
+    if (!rc && n_est > ST_BED_MAX_MODES)
+        ST_ERROR(err, ST_EINVAL, "slab.f_max = %g Hz: about %.0f beam modes "
+                 "below it, more than the %d a unit may carry (the cost of "
+                 "every receptance grows with them): lower slab.f_max",
+                 c->slab.f_max, n_est, ST_BED_MAX_MODES);
     if (!rc)
         rc = st_beam_modes(&b, omega_max, &bm, &n, err);
     if (rc)

@@ -41,6 +41,15 @@ typedef struct {
                        * bit 1 odd about y = 0 (of w) */
 } st_plate_ritz;
 
+/* The most free–free modes of one body (slab, or baseplate) a case may ask
+ * for with slab.f_max: every receptance and coupled model carries them
+ * all, so their number sets the cost (measured, load 12: `slab-modes` of
+ * the beam bed 0.2 s for 16 modes (2500 Hz), 3.8 s for 365 (5e4 Hz), 24 s
+ * for 728 (1e5 Hz); the plate at 1e5 Hz asked for 1830 of its basis's 1875
+ * and took 73 s).  Refused before the modes are sampled (plate) or their
+ * roots sought (beam); the defaults ask for 99 (plate) and 16 (beam). */
+#define ST_BED_MAX_MODES 500
+
 /* Solve K c = ω² M c (K with the Winkler term k_w, Pa/m), in four decoupled
  * blocks by the symmetries about x = L/2 and y = 0, and keep the modes with
  * ω² <= omega2_max (INFINITY keeps the whole basis).  Free with
@@ -104,6 +113,12 @@ double st_beam_char(const st_beam *b, int family, double omega);
  * frees them.  Errors: ST_EINVAL, ST_ENOMEM, ST_ENAN, ST_ENOCONV. */
 int st_beam_roots(const st_beam *b, double omega_max, double **omega,
                   int **family, size_t *n, st_error *err);
+
+/* The number of free–free modes of b up to omega_max estimated from the
+ * two Timoshenko branches, k L/π each, plus the rigid pair:
+ *     k⁴ − ω²(a + b) k² − c ω² + a b ω⁴ = 0,
+ *     a = ρI/EI, b = ρA/κGA, c = ρA/EI (docs/TRACK_BED.md). */
+double st_beam_mode_count(const st_beam *b, double omega_max);
 
 /* The free–free modes (b->k_found must be 0) up to omega_max: bounce,
  * pitch, then the flexible modes ascending, mass-normalised

@@ -422,9 +422,14 @@ done:
     return rc;
 }
 
+static int plate_free(const st_case *c, const double *xy, size_t n_pts,
+                      size_t max_modes, st_bed_modes **out, st_error *err);
+
+/* The library's own call: every mode up to f_max (the whole basis with
+ * f_max = INFINITY), no limit on their number. */
 int st_bed_plate_free(const st_case *c, st_bed_modes **out, st_error *err)
 {
-    return st_bed_plate_free_at(c, NULL, 0, out, err);
+    return plate_free(c, NULL, 0, (size_t)-1, out, err);
 }
 
 /* w of every mode of r at the n_pts points appended to m's grid. */
@@ -443,8 +448,15 @@ static int sample_points(const st_plate_ritz *r, const double *xy,
     return ST_OK;
 }
 
+/* The track's bed from a case: at most ST_BED_MAX_MODES modes. */
 int st_bed_plate_free_at(const st_case *c, const double *xy, size_t n_pts,
                          st_bed_modes **out, st_error *err)
+{
+    return plate_free(c, xy, n_pts, ST_BED_MAX_MODES, out, err);
+}
+
+static int plate_free(const st_case *c, const double *xy, size_t n_pts,
+                      size_t max_modes, st_bed_modes **out, st_error *err)
 {
     *out = NULL;
     if (c->slab.fasteners < 1)
@@ -459,6 +471,15 @@ int st_bed_plate_free_at(const st_case *c, const double *xy, size_t n_pts,
     if (rc)
         return rc;
     size_t nm = r->n_modes;
+    if (nm > max_modes) {
+        st_plate_ritz_free(r);
+        ST_ERROR(err, ST_EINVAL, "slab.f_max = %g Hz: %zu plate modes below "
+                 "it, more than the %d a unit may carry (the cost of every "
+                 "receptance grows with them; the basis of slab.basis_order "
+                 "= %d holds %zu): lower slab.f_max", c->slab.f_max, nm,
+                 ST_BED_MAX_MODES, c->slab.basis_order,
+                 st_plate_ritz_size(c->slab.basis_order));
+    }
     st_bed_modes *m = st_bed_modes_alloc(nm, 2 * (size_t)c->slab.fasteners, 1);
     if (!m) {
         st_plate_ritz_free(r);
