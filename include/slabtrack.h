@@ -348,6 +348,26 @@ void st_bed_modes_free(st_bed_modes *m);
 /* Free–free modes of the unit as a Mindlin plate (Rayleigh–Ritz, Legendre
  * basis of degree slab.basis_order per direction), up to slab.f_max. */
 int st_bed_plate_free(const st_case *c, st_bed_modes **out, st_error *err);
+/* Whether the plate basis resolves the modes up to slab.f_max
+ * (docs/TRACK_BED.md, "Resolution"): the free–free frequencies with basis
+ * orders p = slab.basis_order and q = p − 2 (p + 2 when p < 4; the bases
+ * are nested, so q's i-th frequency is at or above p's), matched by index.
+ * Measured on the reference slab, the difference overstates p's own error
+ * 2.6-10× (p = 24: 2.3 % against 0.87 % from p = 30), so a tolerance of
+ * ST_PLATE_BASIS_TOL keeps frequencies to about 1 %.  ST_EINVAL when the
+ * bed is not a plate; the errors of the Ritz solve. */
+#define ST_PLATE_BASIS_TOL 0.03
+typedef struct {
+    int p, q;           /* the basis orders compared */
+    size_t n_modes;     /* modes up to slab.f_max with p */
+    double max_diff;    /* max |f_i(q) − f_i(p)|/f_i(p) over the elastic
+                         * modes (INFINITY if q has fewer up to 1.5 f_max) */
+    double f_worst;     /* Hz: f_i(p) of that mode */
+    double resolved_hz; /* the highest f_i(p) below which every mode's
+                         * difference is <= tol (0: none) */
+} st_plate_check;
+int st_plate_basis_check(const st_case *c, double tol, st_plate_check *out,
+                         st_error *err);
 /* Free–free modes of the unit as a Timoshenko beam (exact roots). */
 int st_bed_beam_free(const st_case *c, st_bed_modes **out, st_error *err);
 /* Modes read from slab.modes_file.  *support_included tells whether the

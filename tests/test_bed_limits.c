@@ -5,7 +5,12 @@
  *  - the beam's mode-count estimate (two Timoshenko branches, k L/π each,
  *    plus the rigid pair) against the count of exact roots;
  *  - the plate and the beam at slab.f_max = 1e5 Hz refused in well under
- *    the 24-73 s they took, through the library and the CLI (no output). */
+ *    the 24-73 s they took, through the library and the CLI (no output);
+ *  - the plate basis check (st_plate_basis_check, p against p - 2) on the
+ *    thin free square plate against Leissa's table (J. Sound Vib. 31
+ *    (1973)): where it passes, the five modes are within 1.2 % of the
+ *    table; where it fails (p = 4), they are not; and the CLI warns for the
+ *    reference case at p = 14, not at the default p = 24. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -107,9 +112,121 @@ static void test_refusals(void)
     rmdir(dir);
 }
 
+/* The thin square free plate of Leissa's table: 1 m, h = 5 mm, steel,
+ * nu = 0.3 (one material in both layers), f_max just above mode 5. */
+static double leissa_plate(st_case *c, int p)
+{
+    st_case_reference(c);
+    st_layer steel = {7850.0, 210e9, 0.3, 0.0025, 1.0};
+    c->slab.slab = c->slab.filling = steel;
+    c->slab.length = 1.0;
+    c->slab.basis_order = p;
+    c->slab.shear_coefficient = 5.0 / 6.0;
+    c->slab.first_fastener = 0.1;
+    c->slab.fasteners = 2;
+    c->fastener.spacing = 0.8;
+    c->rail.centre_distance = 0.5;
+    st_section s;
+    st_error e;
+    st_section_eval(&c->slab, &s, &e);
+    double scale = sqrt(s.bending_d / s.mu) / (2.0 * M_PI); /* f = lambda scale */
+    c->slab.f_max = 40.0 * scale;
+    return scale;
+}
+
+static void test_basis_check(void)
+{
+    /* Leissa's lambda = omega a^2 sqrt(rho h/D); mode 2 is his 19.79, an
+     * upper bound 1 % high (converged Kirchhoff value 19.596) */
+    static const double leissa[5] = {13.49, 19.596, 24.43, 35.02, 35.02};
+    static const int ps[2] = {14, 4};
+    for (int k = 0; k < 2; k++) {
+        st_case c;
+        double scale = leissa_plate(&c, ps[k]);
+        st_plate_check pc;
+        st_bed_modes *m = NULL;
+        st_error e;
+        if (st_plate_basis_check(&c, ST_PLATE_BASIS_TOL, &pc, &e) != ST_OK ||
+            st_bed_plate_free(&c, &m, &e) != ST_OK) {
+            st_test_true(0, "Leissa plate, p = %d: %s", ps[k], e.msg);
+            continue;
+        }
+        double worst = 0.0;
+        for (size_t i = 0; i < 5; i++) {
+            double lam = 3 + i < m->n_modes
+                             ? sqrt(m->omega2[3 + i]) / (2 * M_PI) / scale
+                             : INFINITY;
+            worst = fmax(worst, fabs(lam - leissa[i]) / leissa[i]);
+        }
+        int pass = pc.max_diff <= ST_PLATE_BASIS_TOL;
+        st_test_note("Leissa plate, p = %d against q = %d: %zu modes, max "
+                     "difference %.3g at %.4g Hz (check %s); worst of modes "
+                     "1-5 against the table %.3g", pc.p, pc.q, pc.n_modes,
+                     pc.max_diff, pc.f_worst, pass ? "passes" : "fails",
+                     worst);
+        if (ps[k] == 14)
+            st_test_true(pass && worst <= 0.012, "p = 14: the check passes "
+                         "(%.3g <= %g) and the modes are within 1.2 %% of "
+                         "Leissa (%.3g)", pc.max_diff, ST_PLATE_BASIS_TOL,
+                         worst);
+        else
+            st_test_true(!pass && worst > 0.012, "p = 4: the check fails "
+                         "(%.3g > %g) and the modes are indeed off Leissa "
+                         "(%.3g > 1.2 %%)", pc.max_diff, ST_PLATE_BASIS_TOL,
+                         worst);
+        st_bed_modes_free(m);
+    }
+    /* the reference slab: the default passes, p = 14 does not */
+    st_case c;
+    st_case_reference(&c);
+    st_plate_check pc;
+    st_error e;
+    int rc = st_plate_basis_check(&c, ST_PLATE_BASIS_TOL, &pc, &e);
+    st_test_true(rc == ST_OK && pc.max_diff <= ST_PLATE_BASIS_TOL &&
+                 pc.n_modes == 99, "reference slab, p = 24, 2500 Hz: %zu "
+                 "modes, max difference from p = 22 %.3g (tolerance %g)",
+                 pc.n_modes, pc.max_diff, ST_PLATE_BASIS_TOL);
+    c.slab.basis_order = 14;
+    rc = st_plate_basis_check(&c, ST_PLATE_BASIS_TOL, &pc, &e);
+    st_test_true(rc == ST_OK && pc.max_diff > ST_PLATE_BASIS_TOL &&
+                 pc.resolved_hz > 0 && pc.resolved_hz < 2500, "reference "
+                 "slab, p = 14: max difference %.3g, converged to %.0f Hz",
+                 pc.max_diff, pc.resolved_hz);
+}
+
+static void test_cli_warning(void)
+{
+    const char *build = getenv("ST_TEST_BUILD");
+    char exe[512], dir[] = "/tmp/st_test_bed_basis_XXXXXX", cmd[2048];
+    snprintf(exe, sizeof exe, "%s/slabtrack", build && *build ? build : "build");
+    if (access(exe, X_OK) != 0 || !mkdtemp(dir)) {
+        st_test_true(0, "CLI binary %s and a temporary folder", exe);
+        return;
+    }
+    for (int p14 = 0; p14 < 2; p14++) {
+        snprintf(cmd, sizeof cmd, "'%s' slab-modes cases/crts3_geotextile.ini "
+                 "%s -o '%s/m.csv' 2> '%s/err' || exit 100; grep -q "
+                 "'slab.basis_order = 14 does not resolve the plate modes up "
+                 "to slab.f_max = 2500 Hz' '%s/err'", exe,
+                 p14 ? "--set slab.basis_order=14" : "", dir, dir, dir);
+        int rc = system(cmd);
+        st_test_true(p14 ? rc == 0 : rc != 0 && rc != 100 * 256,
+                     "slab-modes with slab.basis_order = %d: runs, %s on "
+                     "stderr (status %d)", p14 ? 14 : 24,
+                     p14 ? "the warning" : "no warning", rc);
+    }
+    snprintf(cmd, sizeof cmd, "%s/err", dir);
+    remove(cmd);
+    snprintf(cmd, sizeof cmd, "%s/m.csv", dir);
+    remove(cmd);
+    rmdir(dir);
+}
+
 int main(void)
 {
     test_beam_count();
     test_refusals();
+    test_basis_check();
+    test_cli_warning();
     return st_test_summary();
 }

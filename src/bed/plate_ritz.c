@@ -504,3 +504,63 @@ static int plate_free(const st_case *c, const double *xy, size_t n_pts,
         *out = m;
     return rc;
 }
+
+/* Sorted frequencies (Hz) of the free plate with basis order p up to
+ * f_max; *n of them. */
+static int plate_freqs(const st_case *c0, int p, double f_max, double **f,
+                       size_t *n, st_error *err)
+{
+    st_case c = *c0;
+    c.slab.basis_order = p;
+    double w = 2.0 * M_PI * f_max;
+    st_plate_ritz *r = NULL;
+    int rc = st_plate_ritz_solve(&c, 0.0, w * w, &r, err);
+    if (rc)
+        return rc;
+    *n = r->n_modes;
+    *f = malloc((*n ? *n : 1) * sizeof **f);
+    if (!*f) {
+        st_plate_ritz_free(r);
+        ST_ERROR(err, ST_ENOMEM, "plate: out of memory");
+    }
+    for (size_t i = 0; i < *n; i++)
+        (*f)[i] = sqrt(r->omega2[i]) / (2.0 * M_PI);
+    st_plate_ritz_free(r);
+    return ST_OK;
+}
+
+int st_plate_basis_check(const st_case *c, double tol, st_plate_check *out,
+                         st_error *err)
+{
+    if (!c || !out)
+        ST_ERROR(err, ST_EINVAL, "st_plate_basis_check: NULL argument");
+    if (c->slab.model != ST_BED_PLATE)
+        ST_ERROR(err, ST_EINVAL, "st_plate_basis_check: the bed is not a "
+                 "plate");
+    if (!(c->slab.f_max > 0.0) || !isfinite(c->slab.f_max) || !(tol > 0.0))
+        ST_ERROR(err, ST_EINVAL, "st_plate_basis_check: f_max %g Hz, "
+                 "tolerance %g", c->slab.f_max, tol);
+    int p = c->slab.basis_order, q = p >= 4 ? p - 2 : p + 2;
+    double *fp = NULL, *fq = NULL;
+    size_t np = 0, nq = 0;
+    int rc = plate_freqs(c, p, c->slab.f_max, &fp, &np, err);
+    /* q's frequencies lie above p's (p - 2) or below (p + 2): room above */
+    if (!rc)
+        rc = plate_freqs(c, q, 1.5 * c->slab.f_max, &fq, &nq, err);
+    if (!rc) {
+        *out = (st_plate_check){.p = p, .q = q, .n_modes = np};
+        int ok = 1;
+        /* the three rigid-body modes are exactly in every basis */
+        for (size_t i = 3; i < np; i++) {
+            double d = i < nq ? fabs(fq[i] - fp[i]) / fp[i] : INFINITY;
+            if (d > out->max_diff)
+                out->max_diff = d, out->f_worst = fp[i];
+            ok = ok && d <= tol;
+            if (ok)
+                out->resolved_hz = fp[i];
+        }
+    }
+    free(fp);
+    free(fq);
+    return rc;
+}

@@ -44,6 +44,9 @@ int cli_opt_double(const cli_args *a, const char *name, double *v, int required)
 int cli_load_case(const cli_args *a, st_case *c);
 /* The case file and the files it names, as inputs (cli_input_add). */
 void cli_case_inputs(const char *path, const st_case *c);
+/* cli_basis.c: a warning on stderr when the plate basis does not resolve
+ * the modes up to slab.f_max (called by cli_load_case). */
+void cli_warn_plate_basis(const st_case *c);
 int cli_freq_grid(const st_case *c, cli_freqs *g);
 void cli_freqs_free(cli_freqs *g);
 int cli_fail(const char *fmt, ...);

@@ -178,6 +178,7 @@ int cli_load_case(const cli_args *a, st_case *c)
     if (st_case_load(a->case_path, a->sets, a->n_sets, c, &err) != ST_OK)
         return cli_fail("%s", err.msg);
     cli_case_inputs(a->case_path, c);
+    cli_warn_plate_basis(c);
     return 0;
 }
 
