@@ -731,6 +731,10 @@ int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
  * part of the band outside the samples counts as zero). */
 double st_band_integral(const double *f, const double *S, size_t n,
                         double f_lo, double f_hi);
+/* S at v by linear interpolation between the samples at ascending
+ * f[0..n-1] (S[i stride] the sample at f[i]), 0 outside [f[0], f[n-1]]. */
+double st_spectrum_at(const double *f, const double *S, size_t stride,
+                      size_t n, double v);
 /* One-third-octave band k of IEC 61260-1 (base ten): exact centre
  * 1000·10^{k/10} Hz, edges centre·10^{±1/20} (adjacent bands share their
  * edges); st_third_octave_nominal gives the label to print (IEC 61260-1

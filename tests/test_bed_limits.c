@@ -28,6 +28,17 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* The CLI ($ST_TEST_BUILD/slabtrack) and a fresh temporary folder (dir
+ * a mkdtemp template); 1 after a failed check. */
+static int cli_setup(char *exe, size_t size, char *dir)
+{
+    const char *build = getenv("ST_TEST_BUILD");
+    snprintf(exe, size, "%s/slabtrack", build && *build ? build : "build");
+    if (access(exe, X_OK) != 0 || !mkdtemp(dir))
+        return !st_test_true(0, "CLI binary %s and a temporary folder", exe);
+    return 0;
+}
+
 static void test_beam_count(void)
 {
     st_case c;
@@ -89,13 +100,9 @@ static void test_refusals(void)
                  "modes", m ? m->n_modes : 0);
     st_bed_modes_free(m);
 
-    const char *build = getenv("ST_TEST_BUILD");
     char exe[512], dir[] = "/tmp/st_test_bed_limits_XXXXXX", cmd[2048];
-    snprintf(exe, sizeof exe, "%s/slabtrack", build && *build ? build : "build");
-    if (access(exe, X_OK) != 0 || !mkdtemp(dir)) {
-        st_test_true(0, "CLI binary %s and a temporary folder", exe);
+    if (cli_setup(exe, sizeof exe, dir))
         return;
-    }
     snprintf(cmd, sizeof cmd, "'%s' slab-modes cases/crts3_geotextile.ini "
              "--set slab.f_max=1e5 -o '%s/m.csv' 2> '%s/err' && exit 100; "
              "grep -q 'slab.f_max = 100000 Hz: 1825 plate modes' '%s/err'",
@@ -196,13 +203,9 @@ static void test_basis_check(void)
 
 static void test_cli_warning(void)
 {
-    const char *build = getenv("ST_TEST_BUILD");
     char exe[512], dir[] = "/tmp/st_test_bed_basis_XXXXXX", cmd[2048];
-    snprintf(exe, sizeof exe, "%s/slabtrack", build && *build ? build : "build");
-    if (access(exe, X_OK) != 0 || !mkdtemp(dir)) {
-        st_test_true(0, "CLI binary %s and a temporary folder", exe);
+    if (cli_setup(exe, sizeof exe, dir))
         return;
-    }
     for (int p14 = 0; p14 < 2; p14++) {
         snprintf(cmd, sizeof cmd, "'%s' slab-modes cases/crts3_geotextile.ini "
                  "%s -o '%s/m.csv' 2> '%s/err' || exit 100; grep -q "

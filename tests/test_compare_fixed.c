@@ -436,8 +436,26 @@ static void test_cli(void)
     rmdir(dir);
 }
 
+/* st_spectrum_at: exact on a straight line, with a stride, 0 outside. */
+static void test_spectrum_at(void)
+{
+    double f[5] = {1, 2, 4, 8, 16}, S[10];
+    for (int i = 0; i < 5; i++)
+        S[2 * i] = 3.0 * f[i] - 1.0, S[2 * i + 1] = -1.0;
+    double worst = 0.0;
+    for (double v = 1.0; v <= 16.0; v += 0.37)
+        worst = fmax(worst, fabs(st_spectrum_at(f, S, 2, 5, v) - (3.0 * v - 1.0)));
+    st_test_le(worst, 1e-13, "st_spectrum_at on 3f - 1 sampled at 1, 2, 4, "
+               "8, 16 (stride 2): worst error");
+    st_test_true(st_spectrum_at(f, S, 2, 5, 0.5) == 0.0 &&
+                 st_spectrum_at(f, S, 2, 5, 16.5) == 0.0 &&
+                 st_spectrum_at(f, S, 2, 5, NAN) == 0.0,
+                 "st_spectrum_at: 0 below, above the samples and at NaN");
+}
+
 int main(void)
 {
+    test_spectrum_at();
     test_closed_forms();
     test_own_esd();
     test_refusals();

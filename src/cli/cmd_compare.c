@@ -186,18 +186,7 @@ static void estimate_free(estimate *e)
 /* Linear interpolation of the prediction at f (0 outside). */
 static double interp(const double *x, const double *y, size_t n, double f)
 {
-    if (n == 0 || f < x[0] || f > x[n - 1])
-        return 0.0;
-    size_t lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (x[mid] <= f)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double u = x[hi] > x[lo] ? (f - x[lo]) / (x[hi] - x[lo]) : 0.0;
-    return y[lo] + u * (y[hi] - y[lo]);
+    return st_spectrum_at(x, y, 1, n, f);
 }
 
 /* Band power of the prediction: the continuous PSD plus the lines in it. */

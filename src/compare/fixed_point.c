@@ -121,24 +121,6 @@ static double effective_duration(const double *x, size_t seg, size_t nseg,
     return s2 > 0.0 ? welch_s * s1 * s1 / ((double)nseg * s2) : 0.0;
 }
 
-/* Linear interpolation of y(x) at v; 0 outside [x0, x_{n-1}]. */
-static double interp(const double *x, const double *y, size_t stride,
-                     size_t n, double v)
-{
-    if (n == 0 || v < x[0] || v > x[n - 1])
-        return 0.0;
-    size_t lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        size_t mid = (lo + hi) / 2;
-        if (x[mid] <= v)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double u = x[hi] > x[lo] ? (v - x[lo]) / (x[hi] - x[lo]) : 0.0;
-    return y[lo * stride] + u * (y[hi * stride] - y[lo * stride]);
-}
-
 static int check_record(const st_fp_record *rec, size_t seg, st_error *err)
 {
     if (!rec || !rec->at || !rec->accel || rec->n_ch == 0)
@@ -236,8 +218,8 @@ static int band_levels(const st_fp_record *rec, int k_lo, st_fp_compare *r,
     for (size_t p = 0; p < nch && !bad; p++) {
         for (size_t k = 0; k < r->nb; k++) {
             rc[k] = r->rec_psd[k * nch + p];
-            r->pred_psd[k * nch + p] = interp(r->pred->f, r->pred->accel + p,
-                                              nch, nf, r->f[k]);
+            r->pred_psd[k * nch + p] = st_spectrum_at(
+                r->pred->f, r->pred->accel + p, nch, nf, r->f[k]);
         }
         for (size_t i = 0; i < nf; i++)
             pc[i] = r->pred->accel[i * nch + p];

@@ -28,6 +28,22 @@ double st_band_integral(const double *f, const double *S, size_t n,
     return sum;
 }
 
+double st_spectrum_at(const double *f, const double *S, size_t stride,
+                      size_t n, double v)
+{
+    if (n == 0 || !(v >= f[0] && v <= f[n - 1]))
+        return 0.0;
+    size_t lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (f[mid] <= v)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lerp(f[lo], S[lo * stride], f[hi], S[hi * stride], v);
+}
+
 /* IEC 61260-1 base-ten bands: ten a decade, so band k + 10 is band k times
  * ten and a nominal label is the mantissa of its decade. */
 double st_third_octave_centre(int k)
