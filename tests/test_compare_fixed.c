@@ -424,6 +424,8 @@ static void test_cli(void)
                 "baseplate points are not predicted");
     cli_refuses(dir, "--rate with --time-col", "--point rail:1=2 --rate 2048 "
                 "--time-col t_s", "--rate: not with --time-col");
+    cli_refuses(dir, "--dynamic with --point", "--point rail:1=2 --dynamic",
+                "--dynamic: for the moving contact's record");
     write_record(rec, 0, "", 100);
     snprintf(o, sizeof o, "%s --band-hi 200", pts);
     cli_refuses(dir, "100 rows at 2048 Hz, bands up to 200 Hz", o,

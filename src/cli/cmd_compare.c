@@ -355,6 +355,14 @@ int cmd_compare(int argc, char **argv)
     if (!path)
         return cli_fail("compare: --time-domain FILE.csv is required");
     if (cli_opt(&a, "--point")) {
+        static const char *const contact_only[] = {
+            "--force-col", "--accel-col", "--bed-accel-col", "--wheel",
+            "--dynamic"};
+        for (size_t i = 0; i < sizeof contact_only / sizeof *contact_only; i++)
+            if (cli_opt(&a, contact_only[i]))
+                return cli_fail("%s: for the moving contact's record, not "
+                                "with --point (fixed-point records)",
+                                contact_only[i]);
         st_case fc;
         if (cli_load_case(&a, &fc))
             return 1;

@@ -123,9 +123,6 @@ static int options(const cli_args *a, st_fp_compare_opts *o)
     if (cli_opt(a, "--window") && !(o->window_s > 0.0 && o->window_s < 1e6))
         return cli_fail("--window %s: must be a duration > 0 s",
                         cli_opt(a, "--window"));
-    if (cli_opt(a, "--dynamic"))
-        return cli_fail("--dynamic: for the moving contact's record; a "
-                        "fixed-point comparison takes --roughness-only");
     o->seg = (size_t)seg;
     o->roughness_only = cli_opt(a, "--roughness-only") != NULL;
     return 0;
