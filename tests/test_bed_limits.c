@@ -154,7 +154,7 @@ static void test_basis_check(void)
         st_bed_modes *m = NULL;
         st_error e;
         if (st_plate_basis_check(&c, ST_PLATE_BASIS_TOL, &pc, &e) != ST_OK ||
-            st_bed_plate_free(&c, &m, &e) != ST_OK) {
+            st_bed_plate_free_modes(&c, &m, &e) != ST_OK) {
             st_test_true(0, "Leissa plate, p = %d: %s", ps[k], e.msg);
             continue;
         }
