@@ -420,8 +420,10 @@ static void test_cli(void)
     cli_refuses(dir, "2 s too short for the 2 Hz band", o, "rec.csv:4098: a record of 2 s");
     cli_refuses(dir, "unknown column", "--point rail:3.115=acc_foot",
                 "rec.csv:2: no column 'acc_foot' in the header");
-    cli_refuses(dir, "baseplate point", "--point baseplate:3.115=acc_rail",
-                "baseplate points are not predicted");
+    cli_refuses(dir, "baseplate point without [foundation]",
+                "--point baseplate:3.115=acc_rail", "no [foundation]");
+    cli_refuses(dir, "baseplate point without a number",
+                "--point baseplate:x=acc_rail", "baseplate:X[,Y] needs");
     cli_refuses(dir, "--rate with --time-col", "--point rail:1=2 --rate 2048 "
                 "--time-col t_s", "--rate: not with --time-col");
     cli_refuses(dir, "--dynamic with --point", "--point rail:1=2 --dynamic",

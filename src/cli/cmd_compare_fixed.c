@@ -27,7 +27,7 @@ static int parse_point(const char *s, points *p)
     const char *eq = strrchr(s, '=');
     if (!eq || eq[1] == '\0' || (size_t)(eq - s) >= sizeof p->spec[0])
         return cli_fail("--point %s: must be KIND:COORDS=COLUMN (rail:X=COL, "
-                        "slab:X,Y=COL)", s);
+                        "slab:X,Y=COL, baseplate:X[,Y]=COL)", s);
     size_t k = p->n;
     char *where = p->spec[k], *end;
     memcpy(where, s, (size_t)(eq - s));
@@ -41,16 +41,18 @@ static int parse_point(const char *s, points *p)
     else if (num && strncmp(where, "slab:", 5) == 0)
         kind = ST_AT_SLAB;
     else if (num && strncmp(where, "baseplate:", 10) == 0)
-        return cli_fail("--point %s: baseplate points are not predicted by "
-                        "`response` in this version (rail and slab points "
-                        "only)", s);
+        kind = ST_AT_BASEPLATE; /* on a [foundation]; the library refuses
+                                 * it on the rigid ground */
     else
-        return cli_fail("--point %s: the point must be rail:X or slab:X,Y", s);
+        return cli_fail("--point %s: the point must be rail:X, slab:X,Y or "
+                        "baseplate:X[,Y]", s);
     at->kind = kind;
     at->x = strtod(num + 1, &end);
     at->y = 0.0;
     int ok = end != num + 1 && isfinite(at->x);
-    if (ok && kind == ST_AT_SLAB) {
+    /* slab:X,Y needs Y; baseplate:X takes an optional ,Y (0: the centre
+     * line), as `response --at` does */
+    if (ok && (kind == ST_AT_SLAB || (kind == ST_AT_BASEPLATE && *end == ','))) {
         const char *ys = end + 1;
         ok = *end == ',';
         at->y = ok ? strtod(ys, &end) : 0.0;
@@ -58,9 +60,11 @@ static int parse_point(const char *s, points *p)
     }
     if (!ok || *end != '\0')
         return cli_fail("--point %s: %s", s,
-                        kind == ST_AT_RAIL ? "rail:X needs a number X (m from "
-                                             "a slab start)"
-                                           : "slab:X,Y needs two numbers (m)");
+                        kind == ST_AT_RAIL   ? "rail:X needs a number X (m from "
+                                               "a slab start)"
+                        : kind == ST_AT_SLAB ? "slab:X,Y needs two numbers (m)"
+                                             : "baseplate:X[,Y] needs one or "
+                                               "two numbers (m)");
     p->n++;
     return 0;
 }
