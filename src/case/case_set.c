@@ -77,10 +77,5 @@ int st_case_with_number(const st_case *base, const char *name, double v,
 {
     *out = *base;
     int rc = st_case_set_number(out, name, v, err);
-    if (rc != ST_OK)
-        return rc;
-    st_error e;
-    if (st_case_validate(out, &e) != ST_OK)
-        ST_ERROR(err, e.code ? e.code : ST_EINVAL, "%s", e.msg);
-    return ST_OK;
+    return rc != ST_OK ? rc : st_case_validate(out, err);
 }
