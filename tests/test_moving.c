@@ -492,6 +492,59 @@ static void test_moving_bed_power_low_speed(void)
     st_track_free(t);
 }
 
+/* A unit of 53 fasteners (0.105 m spacing, beyond the 45 that the bed
+ * form's fixed 2048-entry buffers held before session 5): the moving bed
+ * power runs (under ASan: within its buffers), is finite, and in every band
+ * the track bed dissipates less than the wheel puts in (P_s <= P_t: the
+ * rail and the pads dissipate the rest). */
+static void test_many_fasteners(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_BEAM;
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    c.fastener.spacing = 0.105;
+    c.slab.fasteners = 53;
+    c.slab.first_fastener = 0.07;
+    double f_top = 40.0;
+    c.solver.fmax = 200.0;
+    st_error e;
+    if (st_case_validate(&c, &e) != ST_OK) {
+        st_test_true(0, "53 fasteners a unit: %s", e.msg);
+        return;
+    }
+    st_track *t = track_of(&c);
+    if (!t)
+        return;
+    st_moving_opts o = {.harmonics = 3};
+    st_moving *m = NULL;
+    if (st_moving_solve(t, &o, f_top, 1.0, &m, &e) != ST_OK) {
+        st_test_true(0, "53 fasteners a unit: %s", e.msg);
+        st_track_free(t);
+        return;
+    }
+    size_t nk = st_moving_n_freq(m);
+    double *sr = malloc(nk * sizeof *sr), *ps = malloc(nk * sizeof *ps);
+    double *pi = malloc(nk * sizeof *pi);
+    for (size_t k = 0; k < nk; k++)
+        sr[k] = 1e-12;
+    int rc = st_moving_power_psd(t, m, sr, 0.0, ps, pi, &e);
+    double bed = 0.0, in = 0.0;
+    int finite = rc == ST_OK;
+    for (size_t k = 0; rc == ST_OK && k < nk; k++) {
+        finite = finite && isfinite(ps[k]) && isfinite(pi[k]);
+        bed += ps[k];
+        in += pi[k];
+    }
+    st_test_true(rc == ST_OK && finite && bed > 0.0 && bed <= in,
+                 "53 fasteners a unit, 300 km/h, 0-%g Hz: moving bed power "
+                 "computed (%s), finite, 0 < P_s = %.4g <= P_t = %.4g (sums "
+                 "over %zu bins)", f_top, rc ? e.msg : "ok", bed, in, nk);
+    free(sr), free(ps), free(pi);
+    st_moving_free(m);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -499,6 +552,7 @@ int main(void)
     test_doppler_exact();
     test_doppler_threads_and_low_speed();
     test_moving_bed_power_low_speed();
+    test_many_fasteners();
     test_parametric_rigid();
     test_convergence();
     test_low_speed();

@@ -632,15 +632,19 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         double complex *ft = fftw_malloc((size_t)n_xi * nk * sizeof *ft);
         double complex *pm = malloc(nm * nk * sizeof *pm);
         double complex *scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *scr);
-        double complex *M = malloc(2048 * sizeof *M), uc[128];
+        /* the bed form of st_track_bed_form: (R nf)² ≤ (2 nf)² entries, and
+         * the rail deflections at the fasteners (sized from the track, no
+         * cap on the fasteners a unit) */
+        double complex *M = malloc(4 * (size_t)nf * (size_t)nf * sizeof *M);
+        double complex *uc = malloc(2 * (size_t)nf * sizeof *uc);
         size_t nh = (size_t)(2 * N + 1);
         double complex *ch = malloc(nh * sizeof *ch);
         double complex *chj = malloc(nh * nw * sizeof *chj);
         double complex *vh = malloc(nh * sizeof *vh);
         fftw_plan plan = NULL;
         double *cb = malloc(nk_out * nw * sizeof *cb);
-        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M || !cb ||
-            !ch || !chj || !vh)
+        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M || !uc ||
+            !cb || !ch || !chj || !vh)
             rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
         if (rc != ST_OK)
             st_first_error_set(&fail, 0, &e);
@@ -798,7 +802,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         free(cb), free(ch), free(chj), free(vh);
         st_rec_ws_free(ws);
         free(pts), fftw_free(p), free(ur), fftw_free(ft), free(pm), free(scr);
-        free(M);
+        free(M), free(uc);
         if (plan) {
 #pragma omp critical(st_fftw_planner)
             fftw_destroy_plan(plan);
