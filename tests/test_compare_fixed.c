@@ -457,11 +457,74 @@ static void test_spectrum_at(void)
                  "st_spectrum_at: 0 below, above the samples and at NaN");
 }
 
+/* ---- a baseplate point on a [foundation] ---- */
+/* The damping mat (25 MPa/m) on a 40 MPa/m foundation with a rigid
+ * baseplate: a slab and a baseplate accelerometer.  The records are
+ * synthesised from the comparison's own prediction for each point (as
+ * test_own_esd), so the baseplate path through compare (the point, its
+ * prediction, its Welch levels) must agree within the statistical error;
+ * and the baseplate's prediction must differ from the slab's (it is its
+ * own point, not the slab's field read twice). */
+static void test_baseplate_point(void)
+{
+    st_case c;
+    small_case(&c);
+    c.isolating_layer.k = 25e6;
+    c.foundation.stiffness = 40e6;
+    c.foundation.loss_factor = 0.1;
+    c.foundation.baseplate = ST_BASEPLATE_RIGID;
+    static const st_at at[2] = {{ST_AT_SLAB, 2.0, 0.0},
+                                {ST_AT_BASEPLATE, 2.0, 0.0}};
+    size_t n = (size_t)(6 * FS);
+    double *x[2] = {malloc(n * sizeof(double)), malloc(n * sizeof(double))};
+    unsigned long long s = 4242;
+    for (size_t i = 0; i < n; i++)
+        x[0][i] = gauss(&s), x[1][i] = gauss(&s);
+    st_fp_record rec = {.n = n, .dt = 1.0 / FS, .n_ch = 2, .at = at,
+                        .accel = (const double *const *)x};
+    st_fp_compare_opts o = {.band_lo = 40.0, .band_hi = 100.0};
+    st_fp_compare *r0 = NULL, *r = NULL;
+    st_error e;
+    if (st_fp_compare_compute(&c, &rec, &o, &r0, &e) != ST_OK) {
+        st_test_true(0, "baseplate point on a [foundation]: %s", e.msg);
+        goto done;
+    }
+    for (size_t k = 0; k < 2; k++)
+        synthesise(r0->pred, k, 3.0, &s, x[k], n);
+    if (st_fp_compare_compute(&c, &rec, &o, &r, &e) != ST_OK) {
+        st_test_true(0, "baseplate point, second run: %s", e.msg);
+        goto done;
+    }
+    double wz = 0.0, wd = 0.0, apart = 0.0;
+    for (size_t b = 0; b < r->n_bands; b++) {
+        size_t z = b * 2 + 1;
+        st_test_note("baseplate, %g Hz band: record %.3f dB, prediction %.3f "
+                     "dB (slab %.3f dB), difference %+.3f dB, s.d. %.3f dB",
+                     st_third_octave_nominal(r->band[b]), r->rec_db[z],
+                     r->pred_db[z], r->pred_db[z - 1], r->diff_db[z],
+                     r->stat_db[z]);
+        wz = fmax(wz, fabs(r->diff_db[z]) / r->stat_db[z]);
+        wd = fmax(wd, fabs(r->diff_db[z]));
+        apart = fmax(apart, fabs(r->pred_db[z] - r->pred_db[z - 1]));
+    }
+    st_test_le(wz, 2.0, "baseplate point (damping mat on a 40 MPa/m "
+               "foundation), record from its own prediction, 40-100 Hz: worst "
+               "|band difference| %.3f dB, in statistical s.d.", wd);
+    st_test_true(apart > 0.5, "the baseplate's predicted levels differ from "
+                 "the slab's (largest difference %.2f dB over the bands)",
+                 apart);
+done:
+    st_fp_compare_free(r0);
+    st_fp_compare_free(r);
+    free(x[0]), free(x[1]);
+}
+
 int main(void)
 {
     test_spectrum_at();
     test_closed_forms();
     test_own_esd();
+    test_baseplate_point();
     test_refusals();
     test_cli();
     return st_test_summary();
