@@ -391,6 +391,15 @@ int cli_gnuplot(const char *plot_path, const char *script_body)
      * may be the CSV of `-o -`); the first one is quoted when it fails */
     snprintf(cmd, sizeof cmd, "gnuplot >'%s' 2>&1", log);
     int rc = 0;
+    /* a gnuplot that exits early (not installed: the shell's 127) closes
+     * the pipe under our writes; with SIGPIPE's default the program would
+     * die there (exit 141) and leave its temporaries.  Ignored while the
+     * pipe is open, the writes fail with EPIPE and pclose's status says
+     * what happened. */
+    struct sigaction ign = {0}, old;
+    ign.sa_handler = SIG_IGN;
+    sigemptyset(&ign.sa_mask);
+    sigaction(SIGPIPE, &ign, &old);
     FILE *gp = popen(cmd, "w");
     if (!gp) {
         rc = cli_fail("--plot %s: cannot run gnuplot", plot_path);
@@ -408,6 +417,7 @@ int cli_gnuplot(const char *plot_path, const char *script_body)
         if (st != 0)
             rc = gnuplot_failed(plot_path, log, st);
     }
+    sigaction(SIGPIPE, &old, NULL);
     if (rc == 0 && copy_into(fig, &o) != 0)
         rc = cli_fail("--plot %s: cannot copy the figure from %s", plot_path,
                       fig);
