@@ -11,7 +11,7 @@
  *   files keep their mode;
  * - a write error (full device, file-size limit as a full disk) names the
  *   file, exits non-zero and leaves the earlier file intact, no temporary;
- * - SIGTERM and SIGINT while the output is written leave no temporary
+ * - SIGTERM, SIGINT and SIGPIPE while the output is written leave no temporary
  *   file, and the earlier file intact;
  * - sizes that would exhaust the machine are refused up front (--threads,
  *   sweep --n), and a record with a step of 1e-21 s ends (`compare` looped
@@ -253,14 +253,17 @@ static void test_write_errors(void)
     st_test_true(no_temporaries(), "no temporary file left by the write error");
 }
 
-/* A signal while the time history (about 16 MB) is being written. */
+/* A signal while the time history (about 16 MB) is being written, sent
+ * to the program (the child of timeout, which forwards TERM and INT but
+ * would itself die of PIPE). */
 static void test_signal(const char *sig)
 {
     int rc = sh("echo earlier > th.csv && (timeout 120 \"$S\" force case.ini "
                 "--set solver.fmax=2000 --time-history th.csv --duration 20 "
                 "-o f.csv 2>err & echo $! > pid) && i=0; while [ $i -lt 6000 ] "
                 "&& ! ls | grep -q 'th.csv.tmp'; do sleep 0.01; i=$((i+1)); "
-                "done; ls | grep -q 'th.csv.tmp' || exit 9; kill -%s $(cat pid); "
+                "done; ls | grep -q 'th.csv.tmp' || exit 9; "
+                "kill -%s $(pgrep -P $(cat pid) || cat pid); "
                 "while kill -0 $(cat pid) 2>/dev/null; do sleep 0.05; done; "
                 "exit 0", sig);
     st_test_true(rc == 0, "SIG%s: the temporary file was seen being written "
@@ -377,6 +380,7 @@ int main(void)
     test_write_errors();
     test_signal("TERM");
     test_signal("INT");
+    test_signal("PIPE");
     test_limits();
     test_reading_right();
     test_memory_limit();

@@ -21,6 +21,7 @@
 #include "slabtrack.h"
 #include "smeared_track.h"
 #include "st_test.h"
+#include "response_refused.h"
 #include "../src/track/bed_point_map.h"
 
 #ifndef M_PI
@@ -321,34 +322,22 @@ done:
 
 /* ---- bad points: refused before anything is computed ---- */
 
-static void expect_refused(const st_case *c, st_at p, const char *what,
-                           const char *needle)
-{
-    st_response_opts o = {.fmin = 20, .fmax = 200, .df = 1};
-    st_response *r = (st_response *)&o; /* must come back NULL */
-    st_error e;
-    int rc = st_response_compute(c, &p, 1, &o, &r, &e);
-    st_test_true(rc == ST_EINVAL && r == NULL && strstr(e.msg, needle),
-                 "%s refused (EINVAL, no result): \"%s\"", what,
-                 rc ? e.msg : "(accepted)");
-}
-
 static void test_bad_points(void)
 {
     st_case c;
     st_case_reference(&c);
     double L = c.slab.length, W = c.slab.slab.width;
-    expect_refused(&c, (st_at){ST_AT_SLAB, 2.0, 0.5 * W + 0.01},
+    st_expect_response_refused(&c, (st_at){ST_AT_SLAB, 2.0, 0.5 * W + 0.01},
                    "slab point off the slab (y beyond the edge)", "outside the slab");
-    expect_refused(&c, (st_at){ST_AT_SLAB, L + 0.5 * c.slab.gap, 0.0},
+    st_expect_response_refused(&c, (st_at){ST_AT_SLAB, L + 0.5 * c.slab.gap, 0.0},
                    "slab point on the gap between slabs", "gap between slabs");
-    expect_refused(&c, (st_at){ST_AT_SLAB, 2.0 * L + c.slab.gap + 0.5 * c.slab.gap, 0.0},
+    st_expect_response_refused(&c, (st_at){ST_AT_SLAB, 2.0 * L + c.slab.gap + 0.5 * c.slab.gap, 0.0},
                    "slab point on the next gap (x modulo L_u)", "gap between slabs");
-    expect_refused(&c, (st_at){ST_AT_RAIL, NAN, 0.0}, "rail point not finite",
+    st_expect_response_refused(&c, (st_at){ST_AT_RAIL, NAN, 0.0}, "rail point not finite",
                    "not finite");
     st_case cr = c;
     cr.slab.model = ST_BED_RIGID;
-    expect_refused(&cr, (st_at){ST_AT_SLAB, 2.0, 0.0}, "slab point on a rigid bed",
+    st_expect_response_refused(&cr, (st_at){ST_AT_SLAB, 2.0, 0.0}, "slab point on a rigid bed",
                    "rigid");
     st_error e;
     st_at ok[2] = {{ST_AT_RAIL, -17.3, 0}, {ST_AT_SLAB, L + c.slab.gap + 1.0, 0.2}};

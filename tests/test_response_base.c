@@ -21,6 +21,7 @@
 
 #include "slabtrack.h"
 #include "st_test.h"
+#include "response_refused.h"
 #include "../src/track/bed_point_map.h"
 
 #ifndef M_PI
@@ -287,18 +288,6 @@ done:
 }
 
 /* (d) bad baseplate points: refused before anything is computed */
-static void expect_refused(const st_case *c, st_at p, const char *what,
-                           const char *needle)
-{
-    st_response_opts o = {.fmin = 20, .fmax = 200, .df = 1};
-    st_response *r = (st_response *)&o; /* must come back NULL */
-    st_error e;
-    int rc = st_response_compute(c, &p, 1, &o, &r, &e);
-    st_test_true(rc == ST_EINVAL && r == NULL && strstr(e.msg, needle),
-                 "%s refused (EINVAL, no result): \"%s\"", what,
-                 rc ? e.msg : "(accepted)");
-}
-
 static void test_bad_points(void)
 {
     st_case c, c0;
@@ -306,13 +295,13 @@ static void test_bad_points(void)
     c0 = c;
     c0.foundation.stiffness = 0.0;
     double L = c.slab.length, Wb = c.slab.baseplate.width;
-    expect_refused(&c0, (st_at){ST_AT_BASEPLATE, 2.0, 0.0},
+    st_expect_response_refused(&c0, (st_at){ST_AT_BASEPLATE, 2.0, 0.0},
                    "baseplate point without a [foundation]", "no [foundation]");
-    expect_refused(&c, (st_at){ST_AT_BASEPLATE, L + 0.5 * c.slab.gap, 0.0},
+    st_expect_response_refused(&c, (st_at){ST_AT_BASEPLATE, L + 0.5 * c.slab.gap, 0.0},
                    "baseplate point on the gap", "gap between baseplates");
-    expect_refused(&c, (st_at){ST_AT_BASEPLATE, 2.0, 0.5 * Wb + 0.01},
+    st_expect_response_refused(&c, (st_at){ST_AT_BASEPLATE, 2.0, 0.5 * Wb + 0.01},
                    "baseplate point beyond its edge", "outside the baseplate");
-    expect_refused(&c, (st_at){ST_AT_BASEPLATE, 2.0, NAN},
+    st_expect_response_refused(&c, (st_at){ST_AT_BASEPLATE, 2.0, NAN},
                    "baseplate point not finite", "not finite");
     st_error e;
     st_at ok = {ST_AT_BASEPLATE, -3.0 * st_case_period(&c) + 1.0, 0.5 * Wb - 0.01};

@@ -54,7 +54,7 @@ int cli_fail(const char *fmt, ...);
 /* Every output file (cli_output.c): regular files written to a temporary
  * name and renamed on success, devices and FIFOs in place, symbolic links
  * followed, read-only targets and input files refused, temporaries removed
- * on SIGINT/SIGTERM/SIGHUP.  opt names the option in messages. */
+ * on SIGINT/SIGTERM/SIGHUP/SIGPIPE.  opt names the option in messages. */
 #define CLI_PATH_MAX 4096
 typedef struct {
     FILE *fp;

@@ -10,8 +10,8 @@
  * - a symbolic link is followed to the file it names (the link stays);
  * - a read-only target is refused, and so is a target that is one of the
  *   command's input files (-o case.ini would replace the case);
- * - SIGINT, SIGTERM and SIGHUP remove the temporary files before the
- *   process dies, and a file-size limit (SIGXFSZ) is a write error. */
+ * - SIGINT, SIGTERM, SIGHUP and SIGPIPE remove the temporary files before
+ *   the process dies, and a file-size limit (SIGXFSZ) is a write error. */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -52,7 +52,9 @@ static void install_handlers(void)
     if (done)
         return;
     done = 1;
-    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    /* SIGPIPE too: a reader that goes away (a FIFO's, a pipe's) still
+     * kills the process as usual, but not before its temporaries go */
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
         struct sigaction sa, old;
         memset(&sa, 0, sizeof sa);
@@ -392,8 +394,8 @@ int cli_gnuplot(const char *plot_path, const char *script_body)
     snprintf(cmd, sizeof cmd, "gnuplot >'%s' 2>&1", log);
     int rc = 0;
     /* a gnuplot that exits early (not installed: the shell's 127) closes
-     * the pipe under our writes; with SIGPIPE's default the program would
-     * die there (exit 141) and leave its temporaries.  Ignored while the
+     * the pipe under our writes; SIGPIPE would end the program there (the
+     * handler removes the temporaries, but no message).  Ignored while the
      * pipe is open, the writes fail with EPIPE and pclose's status says
      * what happened. */
     struct sigaction ign = {0}, old;
