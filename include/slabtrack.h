@@ -620,8 +620,10 @@ typedef struct {
     double kappa_max;  /* Doppler integral over |κ| ≤ kappa_max (rad/m);
                         * 0: ST_DOPPLER_KAPPA_MAX */
     int reference;     /* 1: the slower path of before issue 10 (square
-                        * groups of point receptances, the full κ lattice),
-                        * kept as the regression guard's reference */
+                        * groups of point receptances, the full κ lattice;
+                        * for st_moving_parametric every κ of every row of
+                        * its lattice), kept as the regression guards'
+                        * reference */
 } st_moving_opts;
 
 #define ST_DOPPLER_KAPPA_MAX 12.0

@@ -185,6 +185,13 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
         return;
     }
     *q0 = qa;
+    /* a mirrored term of row i reaches Ω_k, k = q sk − i − half: on the
+     * residue q ≡ i + half + off, that of its moving terms when
+     * 2 off + half ≡ 0 (mod r), as lattice_refine places off (the
+     * parametric lattice's rows below its κ reach, Q of them, are all
+     * mirrored) */
+    if (mirrored && (2 * d->off + half) % d->r == 0)
+        mirrored = 0;
     if (d->r > 1 && !kept && !mirrored) {
         *q0 = qa + ((li - d->off - qa) % d->r + d->r) % d->r;
         *step = d->r;
@@ -396,23 +403,30 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
  * is too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
  * only every r-th Ω (offset *off) is kept: r odd keeps the (k + ½) grid
  * (phi = ½) on the finer one. */
-static long lattice_refinement(double speed, double delta, double L,
-                               double phi, long *ring, long *off)
+static long lattice_refine(double speed, double delta, double L, double phi,
+                           long ring_min, long *ring, long *off)
 {
     *ring = (long)floor(speed / (delta * L) + 0.5);
     if (*ring < 1)
         *ring = 1;
     long r = 1;
-    while (r * *ring < DOPPLER_RING_MIN)
+    while (r * *ring < ring_min)
         r += phi != 0.0 ? 2 : 1;
     *off = phi != 0.0 ? (r - 1) / 2 : 0;
     return r;
 }
 
-int st_doppler_correct(const st_track *t, double speed, const double *x0,
-                       size_t nw, int N, int n_xi, double delta, double phi,
-                       size_t ni, double kappa_max, int thin,
-                       double complex *coef, st_error *err)
+static long lattice_refinement(double speed, double delta, double L,
+                               double phi, long *ring, long *off)
+{
+    return lattice_refine(speed, delta, L, phi, DOPPLER_RING_MIN, ring, off);
+}
+
+/* st_doppler_correct with a lattice ring of at least ring_min units. */
+static int correct(const st_track *t, double speed, const double *x0,
+                   size_t nw, int N, int n_xi, double delta, double phi,
+                   size_t ni, double kappa_max, int thin, long ring_min,
+                   double complex *coef, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0) ||
@@ -420,7 +434,8 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
                  "speed > 0 and kappa_max > 0");
     double L = st_case_period(c);
-    long ring, off, r = lattice_refinement(speed, delta, L, phi, &ring, &off);
+    long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
+                                       &off);
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
     /* a ring far longer than needed (a fine output grid): the κ step is
@@ -521,7 +536,13 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             long k0 = (long)i0 - (long)d.Q * sk;
             int ok = rc == ST_OK && !st_first_error_skip(&fail, ch);
             if (ok) {
-                memset(w.buf, 0, span * nm * nu * sizeof *w.buf);
+                /* only the kept Ω are written and read: on a refined
+                 * lattice (r = M rows an Ω for the parametric lines) the
+                 * rest of the buffer is never touched */
+                for (size_t s = 0; s < span; s++)
+                    if (kept_row(&d, k0 + (long)s))
+                        memset(w.buf + s * nm * nu, 0,
+                               nm * nu * sizeof *w.buf);
                 for (size_t i = i0; ok && i < i1; i++) {
                     double complex *cm = w.cm + (i - i0) * nk * nm;
                     ok = row_coefficients(&d, &w, i, cm, &e) == ST_OK;
@@ -557,6 +578,33 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     }
     free(d.ph), free(d.eq), free(d.pair), free(d.gph);
     return st_first_error_raise(&fail, err);
+}
+
+int st_doppler_correct(const st_track *t, double speed, const double *x0,
+                       size_t nw, int N, int n_xi, double delta, double phi,
+                       size_t ni, double kappa_max, int thin,
+                       double complex *coef, st_error *err)
+{
+    return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
+                   DOPPLER_RING_MIN, coef, err);
+}
+
+/* The parametric lines' grid q f_L is the output grid of a lattice refined
+ * r = ring times: only its rows q·ring solve every κ, the rows between
+ * solve the one residue their moving terms use (row_columns), and r > 1
+ * leaves the κ step unthinned (the ring is the caller's, sized from the
+ * wheels' separations). */
+int st_doppler_correct_lines(const st_track *t, double speed,
+                             const double *x0, size_t nw, int N, int n_xi,
+                             double f_pass, size_t nq, int ring,
+                             double kappa_max, double complex *coef,
+                             st_error *err)
+{
+    if (ring < 2)
+        ST_ERROR(err, ST_EINVAL, "Doppler correction: the parametric ring "
+                 "needs >= 2 units (got %d)", ring);
+    return correct(t, speed, x0, nw, N, n_xi, f_pass, 0.0, nq, kappa_max, 1,
+                   ring, coef, err);
 }
 
 /* ---- Track-bed power under the moving formulation ----

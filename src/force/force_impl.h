@@ -16,6 +16,20 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t ni, double kappa_max, int thin,
                        double complex *coef, st_error *err);
 
+/* doppler.c: st_doppler_correct for the parametric lines, on their grid
+ * q f_pass (q < nq, phi = 0: the static load is row 0) with a lattice
+ * ring of `ring` units (≥ 2): the lattice runs on f_pass / ring, the rows
+ * q·ring solve every κ (κ ≥ 0 on a mirror-symmetric cell) and the rows
+ * between only the residue their moving terms use, about 1/ring of them;
+ * the κ step is not thinned.  Equals st_doppler_correct on the grid
+ * f_pass / ring (thin 0, every ring-th row kept) to rounding and the
+ * sample grid's shift (tests/test_parametric_lines.c). */
+int st_doppler_correct_lines(const st_track *t, double speed,
+                             const double *x0, size_t nw, int N, int n_xi,
+                             double f_pass, size_t nq, int ring,
+                             double kappa_max, double complex *coef,
+                             st_error *err);
+
 /* doppler.c: the one-sided PSDs (W/Hz, one rail side) at the moving
  * formulation's frequencies (k + ½)δ, k < nk_out, of the track-bed power
  * (psd) and of the power each wheel puts into the track (in_psd, nk_out ×

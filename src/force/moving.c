@@ -789,6 +789,28 @@ int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
     return n;
 }
 
+/* The parametric excitation's Doppler correction on the full lattice of
+ * before issue 10's row selection: the grid q f_L / M, every row solving
+ * every κ, rows q M added to coef (2N + 1 of them). */
+static int parametric_full_lattice(const st_track *t, const st_moving *m,
+                                   const double *x0, int n_xi, int M,
+                                   double kmax, double complex *coef,
+                                   st_error *err)
+{
+    size_t n2 = m->nw * m->nw, blk = nm(m) * n2;
+    size_t ni = (size_t)(2 * m->N) * (size_t)M + 1;
+    double complex *corr = calloc(ni * blk, sizeof *corr);
+    if (!corr)
+        ST_ERROR(err, ST_ENOMEM, "parametric excitation: out of memory");
+    int rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N, n_xi,
+                                m->fL / M, 0.0, ni, kmax, 0, corr, err);
+    for (size_t q = 0; rc == ST_OK && q <= (size_t)(2 * m->N); q++)
+        for (size_t z = 0; z < blk; z++)
+            coef[q * blk + z] += corr[q * (size_t)M * blk + z];
+    free(corr);
+    return rc;
+}
+
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err)
 {
@@ -852,29 +874,25 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
             rc = st_vehicle_receptance(veh, f, aw + q * n2, err);
     }
     if (rc == ST_OK && !o->quasi_static) {
-        /* The Doppler correction on the grid q f_L / M, its lattice a ring
-         * of M units sized from the track's wave decay; not thinned (the
-         * thinning's 78 m ignores the wheels' separations). */
+        /* The Doppler correction on a lattice of step f_L / M, a ring of M
+         * units sized from the track's wave decay; not thinned (the
+         * thinning's 78 m ignores the wheels' separations).  Only its rows
+         * q M are the lines' frequencies: they solve every κ, the rows
+         * between the residue of κ that reaches them (about 1/M of the κ);
+         * o->reference keeps the full lattice (every κ of every row) that
+         * the regression guard compares with. */
         double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
         double f_top = fmin(2.0 * m.N * m.fL + m.speed * kmax / (2.0 * M_PI),
                             design_band(c));
+        int nxd = o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N);
         st_moving_ring ring;
         rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
-        int M = ring.units;
-        size_t ni = (size_t)(2 * m.N) * (size_t)M + 1;
-        double complex *corr = rc == ST_OK ? calloc(ni * nm(&m) * n2, sizeof *corr)
-                                           : NULL;
-        if (rc == ST_OK && !corr)
-            rc = ST_ERROR_SET(err, ST_ENOMEM, "parametric excitation: out of "
-                              "memory");
+        if (rc == ST_OK && !o->reference)
+            rc = st_doppler_correct_lines(t, m.speed, x0, nw, m.N, nxd, m.fL,
+                                          ncf, ring.units, kmax, coef, err);
         else if (rc == ST_OK)
-            rc = st_doppler_correct(t, m.speed, x0, nw, m.N,
-                                    o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N),
-                                    m.fL / M, 0.0, ni, kmax, 0, corr, err);
-        for (size_t q = 0; rc == ST_OK && q < ncf; q++)
-            for (size_t z = 0; z < nm(&m) * n2; z++)
-                coef[q * nm(&m) * n2 + z] += corr[q * (size_t)M * nm(&m) * n2 + z];
-        free(corr);
+            rc = parametric_full_lattice(t, &m, x0, nxd, ring.units, kmax,
+                                         coef, err);
     }
     /* a_m at the signed multiple q of f_L */
 #define COEF(q, mm) (coef + ((size_t)((q) < 0 ? -(q) : (q)) * nm(&m) + \
