@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
@@ -85,6 +86,37 @@ static int qs_a0(const st_track *t, double x0, double f, int nx,
     return 0;
 }
 
+/* The correction of B_0 at q f_L, q < nq, on the grid of the parametric
+ * excitation with a ring of M units, into corr[q]: lines 0, the full
+ * lattice on the grid f_L / M (every κ of every row, the path of before
+ * st_doppler_correct_lines); 1, st_doppler_correct_lines (the rows q M
+ * solve every κ, the rows between one residue). */
+static int smeared_correction(const st_track *t, const st_case *c, int lines,
+                              int M, int nx, int nq, double complex *corr)
+{
+    double fL = c->vehicle.speed / st_case_period(c), x0 = c->vehicle.wheel_x;
+    st_error e;
+    int rc;
+    if (lines) {
+        rc = st_doppler_correct_lines(t, c->vehicle.speed, &x0, 1, 0, nx, fL,
+                                      (size_t)nq, M, 12.0, corr, &e);
+    } else {
+        size_t ni = (size_t)(nq - 1) * (size_t)M + 1;
+        double complex *all = calloc(ni, sizeof *all);
+        rc = all ? st_doppler_correct(t, c->vehicle.speed, &x0, 1, 0, nx,
+                                      fL / M, 0.0, ni, 12.0, 0, all, &e)
+                 : ST_ENOMEM;
+        for (int q = 0; rc == ST_OK && q < nq; q++)
+            corr[q] = all[(size_t)q * (size_t)M];
+        free(all);
+    }
+    if (rc != ST_OK)
+        st_test_true(0, "Doppler correction on the parametric grid (%s): %s",
+                     lines ? "st_doppler_correct_lines" : "full lattice",
+                     rc == ST_ENOMEM ? "out of memory" : e.msg);
+    return rc;
+}
+
 static void test_smeared_closed_form(void)
 {
     st_case c;
@@ -95,52 +127,66 @@ static void test_smeared_closed_form(void)
     double L = st_case_period(&c), fL = c.vehicle.speed / L;
     /* ring of M units = 42 m, the ring of test_moving.c's closed-form
      * check (df = 2 Hz there); N = 0, the point harmonic B_0 only */
-    int M = 147, nx = 64, nq = 5;
-    size_t ni = (size_t)(nq - 1) * (size_t)M + 1;
-    double complex *corr = calloc(ni, sizeof *corr);
+    enum { M = 147, nx = 64, nq = 5 };
+    double complex corr[2][nq];
     double x0 = c.vehicle.wheel_x;
-    st_error e;
-    if (!corr || st_doppler_correct(t, c.vehicle.speed, &x0, 1, 0, nx, fL / M,
-                                    0.0, ni, 12.0, 0, corr, &e) != ST_OK) {
-        st_test_true(0, "Doppler correction on the q f_L / M grid: %s",
-                     corr ? e.msg : "out of memory");
-        free(corr), st_track_free(t);
-        return;
-    }
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(4000);
-    double worst = 0.0, err0 = 0.0, qs0 = 0.0;
-    for (int q = 0; q < nq; q++) {
-        /* the static load: the quasi-stationary receptance well above the
-         * rail segments' loss of digits (it is the same for any f this
-         * far below the first resonance) */
-        double f = q == 0 ? 0.01 : q * fL;
-        double complex a0;
-        if (qs_a0(t, x0, f, nx, &a0)) {
-            st_test_true(0, "quasi-stationary receptance at %g Hz", f);
+    for (int lines = 0; lines < 2; lines++) {
+        if (smeared_correction(t, &c, lines, M, nx, nq, corr[lines]) != ST_OK)
             break;
+        const char *path = lines ? "st_doppler_correct_lines"
+                                 : "the full lattice";
+        double worst = 0.0, err0 = 0.0, qs0 = 0.0;
+        for (int q = 0; q < nq; q++) {
+            /* the static load: the quasi-stationary receptance well above
+             * the rail segments' loss of digits (it is the same for any f
+             * this far below the first resonance) */
+            double f = q == 0 ? 0.01 : q * fL;
+            double complex a0;
+            if (qs_a0(t, x0, f, nx, &a0)) {
+                st_test_true(0, "quasi-stationary receptance at %g Hz", f);
+                break;
+            }
+            s.Om = 2 * M_PI * q * fL;
+            double complex ref = moving_receptance(&s, w);
+            double complex b = a0 + corr[lines][q];
+            double err = cabs(b - ref) / cabs(ref),
+                   eq = cabs(a0 - ref) / cabs(ref);
+            st_test_note("smeared track, 300 km/h, %s, Omega = %d f_L = "
+                         "%.1f Hz: |B_0| = %.5e m/N, closed form %.5e, rel. "
+                         "error %.2e (quasi-stationary %.2e)", path, q,
+                         q * fL, cabs(b), cabs(ref), err, eq);
+            worst = fmax(worst, err);
+            if (q == 0)
+                err0 = err, qs0 = eq;
         }
-        s.Om = 2 * M_PI * q * fL;
-        double complex ref = moving_receptance(&s, w);
-        double complex b = a0 + corr[(size_t)q * (size_t)M];
-        double err = cabs(b - ref) / cabs(ref), eq = cabs(a0 - ref) / cabs(ref);
-        st_test_note("smeared track, 300 km/h, Omega = %d f_L = %.1f Hz: "
-                     "|B_0| = %.5e m/N, closed form %.5e, rel. error %.2e "
-                     "(quasi-stationary %.2e)", q, q * fL, cabs(b), cabs(ref),
-                     err, eq);
-        worst = fmax(worst, err);
-        if (q == 0)
-            err0 = err, qs0 = eq;
+        /* 2e-3: test_moving.c's bound on the (k + ½) δ grid, the smearing */
+        st_test_le(worst, 2e-3, "smeared track, parametric grid q f_L / M "
+                   "(phi = 0, M = %d, kappa_max 12 rad/m), %s, Omega = 0 .. "
+                   "4 f_L: B_0 = a_0 + Doppler correction vs the closed-form "
+                   "moving-load receptance, worst complex rel. error", M,
+                   path);
+        st_test_true(err0 < 0.2 * qs0, "%s: at the static load (Omega = 0) "
+                     "the correction removes most of the quasi-stationary "
+                     "error (%.2e -> %.2e)", path, qs0, err0);
+        if (lines) {
+            double d = 0.0, big = 0.0;
+            for (int q = 0; q < nq; q++) {
+                d = fmax(d, cabs(corr[1][q] - corr[0][q]));
+                big = fmax(big, cabs(corr[0][q]));
+            }
+            /* not equal to rounding: the travelling-wave solves depend on
+             * where their batch of κ starts (the phase recurrence; 1e-11 …
+             * 1e-10 of p at 2–80 Hz on this track, measured) and the
+             * correction is a difference a few hundred times smaller than
+             * its terms; the new path's sample grid is also the one
+             * symmetric about the slab's middle fastener (aliasing) */
+            st_test_le(d / big, 1e-5, "guard: st_doppler_correct_lines vs "
+                       "the full lattice, smeared track, Omega = 0 .. 4 f_L: "
+                       "max |diff| / max |correction|");
+        }
     }
-    /* 2e-3: test_moving.c's bound on the (k + ½) δ grid, the smearing */
-    st_test_le(worst, 2e-3, "smeared track, parametric grid q f_L / M "
-               "(phi = 0, M = %d, kappa_max 12 rad/m), Omega = 0 .. 4 f_L: "
-               "B_0 = a_0 + Doppler correction vs the closed-form moving-load "
-               "receptance, worst complex rel. error", M);
-    st_test_true(err0 < 0.2 * qs0, "at the static load (Omega = 0) the "
-                 "correction removes most of the quasi-stationary error "
-                 "(%.2e -> %.2e)", qs0, err0);
     gsl_integration_workspace_free(w);
-    free(corr);
     st_track_free(t);
 }
 
@@ -308,6 +354,78 @@ static void test_ring_decay(void)
     st_track_free(t);
 }
 
+/* Guard: st_moving_parametric's lines (the lattice of
+ * st_doppler_correct_lines) against the same with the full lattice of
+ * before (every κ of every row), the reference train (8 wheels), rigid base and the beam
+ * bed on the 25 MPa/m damping mat, at 300 and 100 km/h, N and κ_max
+ * converging v/d (N = L_u/d + 1, 12 rad/m): every line n = 1..N of every
+ * wheel within 0.01 dB.  The slab-passing lines of the uniformly supported
+ * rigid base are zero (2e-7 of v/d, docs/MOVING.md): lines below 1e-4 of
+ * the largest are compared as complex differences relative to it. */
+#define GUARD_DB 0.01
+#define GUARD_FLOOR 1e-4
+
+static void test_lines_guard(int bed, double kmh)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = bed ? ST_BED_BEAM : ST_BED_RIGID;
+    if (bed)
+        c.isolating_layer.k = 25e6;
+    c.vehicle.speed = kmh / 3.6;
+    c.solver.fmax = 2500.0;
+    const char *name = bed ? "damping mat 25 MPa/m" : "rigid base";
+    int N = (int)lround(st_case_period(&c) / c.fastener.spacing) + 1;
+    st_track *t = track_of(&c);
+    size_t nw = 8, nl = (size_t)(2 * N + 1) * nw;
+    double complex *F[2] = {calloc(nl, sizeof **F), calloc(nl, sizeof **F)};
+    double cpu[2] = {0.0, 0.0};
+    int rc = t && F[0] && F[1] ? ST_OK : ST_ENOMEM;
+    st_error e;
+    for (int ref = 0; rc == ST_OK && ref < 2; ref++) {
+        st_moving_opts o = {.harmonics = N, .kappa_max = 12.0};
+        clock_t c0 = clock();
+        rc = st_moving_parametric_lattice(t, &o, ref, F[ref], &e);
+        cpu[ref] = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    }
+    if (rc != ST_OK) {
+        st_test_true(0, "%s, %g km/h: parametric excitation: %s", name, kmh,
+                     rc == ST_ENOMEM ? "out of memory" : e.msg);
+    } else {
+        double big = 0.0, worst_db = 0.0, worst_small = 0.0;
+        int wn = 0, n_db = 0;
+        for (size_t z = (size_t)(N + 1) * nw; z < nl; z++)
+            big = fmax(big, cabs(F[1][z]));
+        for (int n = 1; n <= N; n++)
+            for (size_t j = 0; j < nw; j++) {
+                double complex a = F[0][(size_t)(n + N) * nw + j],
+                               b = F[1][(size_t)(n + N) * nw + j];
+                if (cabs(b) < GUARD_FLOOR * big) {
+                    worst_small = fmax(worst_small, cabs(a - b) / big);
+                    continue;
+                }
+                double db = fabs(20.0 * log10(cabs(a) / cabs(b)));
+                n_db++;
+                if (db >= worst_db)
+                    worst_db = db, wn = n;
+            }
+        st_test_note("%s, %g km/h, 8 wheels, N = %d, kappa_max 12: "
+                     "st_moving_parametric %.2f s CPU, with the full "
+                     "lattice %.2f s CPU; %d lines compared in dB, the rest (below "
+                     "%g of the largest) differ by %.1e of it", name, kmh, N,
+                     cpu[0], cpu[1], n_db, GUARD_FLOOR, worst_small);
+        st_test_le(worst_db, GUARD_DB, "guard: %s, %g km/h: parametric "
+                   "lines 2|F_n|, n = 1..%d, every wheel, lattice of "
+                   "st_doppler_correct_lines vs the full one, worst |dL| "
+                   "(dB, at n = %d)", name, kmh, N, wn);
+        st_test_le(worst_small, 1e-6, "guard: %s, %g km/h: the lines below "
+                   "%g of the largest, |diff| / largest line", name, kmh,
+                   GUARD_FLOOR);
+    }
+    free(F[0]), free(F[1]);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -315,5 +433,9 @@ int main(void)
     test_static_row();
     test_thinning_guard();
     test_ring_decay();
+    for (int bed = 0; bed < 2; bed++) {
+        test_lines_guard(bed, 300.0);
+        test_lines_guard(bed, 100.0);
+    }
     return st_test_summary();
 }

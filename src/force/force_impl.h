@@ -55,6 +55,14 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
                               double f_top, st_moving_ring *ring,
                               st_error *err);
 
+/* moving.c: st_moving_parametric, whose Doppler lattice is with
+ * full_lattice the one before st_doppler_correct_lines (every κ of every
+ * row; o->reference sets it, with square groups of point receptances):
+ * the regression guard of tests/test_parametric_lines.c. */
+int st_moving_parametric_lattice(const st_track *t, const st_moving_opts *o,
+                                 int full_lattice, double complex *Fn,
+                                 st_error *err);
+
 /* A static receptance (the ω = 0 row of a grid of step δ) is taken at
  * st_freq_static(δ) = min(ST_FREQ_STATIC_HZ, ST_FREQ_STATIC_REL δ): just
  * above 0 (hysteretic damping takes the sign of ω), far below the grid's

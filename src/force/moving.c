@@ -814,6 +814,13 @@ static int parametric_full_lattice(const st_track *t, const st_moving *m,
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err)
 {
+    return st_moving_parametric_lattice(t, o, o->reference, Fn, err);
+}
+
+int st_moving_parametric_lattice(const st_track *t, const st_moving_opts *o,
+                                 int full_lattice, double complex *Fn,
+                                 st_error *err)
+{
     const st_case *c = st_track_case(t);
     int n_xi = o->n_xi ? o->n_xi : auto_n_xi(t, o->harmonics);
     if (o->harmonics < 1 || o->harmonics > 200 || n_xi < 4 * o->harmonics + 1)
@@ -879,15 +886,15 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
          * thinning's 78 m ignores the wheels' separations).  Only its rows
          * q M are the lines' frequencies: they solve every κ, the rows
          * between the residue of κ that reaches them (about 1/M of the κ);
-         * o->reference keeps the full lattice (every κ of every row) that
-         * the regression guard compares with. */
+         * full_lattice keeps every κ of every row (the path before, that
+         * the regression guard compares with). */
         double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
         double f_top = fmin(2.0 * m.N * m.fL + m.speed * kmax / (2.0 * M_PI),
                             design_band(c));
         int nxd = o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N);
         st_moving_ring ring;
         rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
-        if (rc == ST_OK && !o->reference)
+        if (rc == ST_OK && !full_lattice)
             rc = st_doppler_correct_lines(t, m.speed, x0, nw, m.N, nxd, m.fL,
                                           ncf, ring.units, kmax, coef, err);
         else if (rc == ST_OK)
