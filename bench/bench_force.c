@@ -3,7 +3,10 @@
  * stationary formulation at 2000 frequencies, and the moving formulation
  * with ±10 slab-passing harmonics (quasi-stationary receptance, moving-load
  * Green's function; a 20–25 Hz band at df 0.05 Hz; 5 m/s), each as a time
- * and as a ratio to the stationary force measured in the same run.
+ * and as a ratio to the stationary force measured in the same run; and
+ * `force --formulation moving` with the shipped automatic N and κ_max
+ * (st_moving_spectra_compute: the forces, the parametric lines at their
+ * own N and κ_max, the powers).
  *
  * Every moving run is a child process: its peak resident memory is its own
  * (getrusage of the child), its CPU time is reported beside the wall time
@@ -49,9 +52,45 @@ typedef struct {
     int quasi_static, threads;
 } run_spec;
 
+/* `force --formulation moving` with the shipped automatic N and κ_max
+ * (st_moving_spectra_compute: forces, parametric lines, powers), not ±10
+ * harmonics: the last run. */
+static const run_spec automatic_spec = {
+    "force --formulation moving, automatic N, kappa (+lines)", 1, 2000, 1, 0,
+    0, 1};
+
+/* The library call of `slabtrack force --formulation moving` on the
+ * reference case with solver.harmonics and solver.kappa_max left
+ * automatic, fmin..fmax at df. */
+static int automatic_run(const run_spec *r, size_t *nk)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.solver.harmonics_auto = c.solver.kappa_max_auto = 1;
+    size_t nf = (size_t)floor((r->fmax - r->fmin) / r->df + 0.5) + 1;
+    double *f = malloc(nf * sizeof *f);
+    if (!f)
+        return 1;
+    for (size_t i = 0; i < nf; i++)
+        f[i] = r->fmin + r->df * (double)i;
+    st_moving_spectra_opts o = {.power = 1, .parametric = 1};
+    st_moving_spectra *s = NULL;
+    st_error e;
+    int rc = st_moving_spectra_compute(&c, f, nf, &o, &s, &e);
+    if (rc != ST_OK)
+        fprintf(stderr, "bench: %s\n", e.msg);
+    else
+        *nk = s->nf;
+    st_moving_spectra_free(s);
+    free(f);
+    return rc != ST_OK;
+}
+
 /* One moving run in this process: 0 on success, the frequencies in *nk. */
 static int moving_run(const run_spec *r, size_t *nk)
 {
+    if (r == &automatic_spec)
+        return automatic_run(r, nk);
     st_case c;
     st_case_reference(&c);
     if (r->speed > 0.0)
@@ -187,6 +226,14 @@ int main(int argc, char **argv)
         fflush(stdout);
         if (moving_child(&runs[k], best_cpu) != 0) {
             fprintf(stderr, "bench: %s failed\n", runs[k].what);
+            return 1;
+        }
+    }
+    size_t k_auto = sizeof runs / sizeof runs[0];
+    if (k_auto < n_runs && (only == (size_t)-1 || only == k_auto)) {
+        fflush(stdout);
+        if (moving_child(&automatic_spec, best_cpu) != 0) {
+            fprintf(stderr, "bench: %s failed\n", automatic_spec.what);
             return 1;
         }
     }
