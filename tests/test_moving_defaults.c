@@ -167,6 +167,16 @@ static void test_choice(void)
     st_test_true(ch.par_harmonics == family + 1 && ch.par_kappa_max == 12.0,
                  "auto, 100 Hz: parametric N = L_u/d + 1, kappa 12 (got %d, "
                  "%g)", ch.par_harmonics, ch.par_kappa_max);
+    /* the rule is measured for the first three lines: no claim above,
+     * whatever N and κ_max (4v/d at its N = 37, κ_max = 53.9 was 3.1 %
+     * below N = 46, docs/MOVING.md "Lines above 3v/d") */
+    double fc, kn;
+    int nn, nc = st_moving_lines_converged(&c, 60, 100.0, &fc, &kn, &nn);
+    st_test_true(nc == 3 && nn == 0 && kn == 0.0 &&
+                 fabs(fc - 3.0 * v / d) < 1e-9, "N = 60, kappa_max = 100: "
+                 "lines claimed converged up to 3 v/d only, no rule given "
+                 "for 4 v/d (got %d lines to %.2f Hz, next needs %d, %g)",
+                 nc, fc, nn, kn);
     c.solver.harmonics_auto = c.solver.kappa_max_auto = 0;
     c.solver.harmonics = 14, c.solver.kappa_max = 20.0;
     st_moving_choose(&c, 2000.0, &ch);

@@ -347,12 +347,18 @@ static int write_csv(const cli_args *a, const st_case *c, const cli_freqs *g,
         double fc, kn, fd = c->vehicle.speed / c->fastener.spacing;
         int nn, nc = st_moving_lines_converged(c, r->Np, ch.par_kappa_max,
                                                &fc, &kn, &nn);
-        if (r->Np * r->fL >= (nc + 1) * fd * (1.0 - 1e-9))
+        if (r->Np * r->fL >= (nc + 1) * fd * (1.0 - 1e-9) && nn > 0)
             fprintf(o.fp, "# parametric excitation: the fastener lines at and "
                           "above %d v/d = %.4f Hz are NOT converged to 1 %% "
                           "(that line needs solver.kappa_max >= %.4g rad/m and "
                           "solver.harmonics >= %d; docs/MOVING.md)\n", nc + 1,
                     (nc + 1) * fd, kn, nn);
+        else if (r->Np * r->fL >= (nc + 1) * fd * (1.0 - 1e-9))
+            fprintf(o.fp, "# parametric excitation: the fastener lines at and "
+                          "above %d v/d = %.4f Hz are NOT known to be "
+                          "converged to 1 %% (the rule for solver.harmonics "
+                          "and solver.kappa_max is measured up to %d v/d; "
+                          "docs/MOVING.md)\n", nc + 1, (nc + 1) * fd, nc);
         for (int n = 1; n <= r->Np; n++) {
             fprintf(o.fp, "# parametric: %.4f", n * r->fL);
             for (size_t j = 0; j < r->nw; j++)
