@@ -77,13 +77,14 @@ static int automatic_run(const run_spec *r, size_t *nk)
     st_moving_spectra *s = NULL;
     st_error e;
     int rc = st_moving_spectra_compute(&c, f, nf, &o, &s, &e);
-    if (rc != ST_OK)
-        fprintf(stderr, "bench: %s\n", e.msg);
-    else
-        *nk = s->nf;
-    st_moving_spectra_free(s);
     free(f);
-    return rc != ST_OK;
+    if (rc != ST_OK) {
+        fprintf(stderr, "bench: %s\n", e.msg);
+        return 1;
+    }
+    *nk = s->nf;
+    st_moving_spectra_free(s);
+    return 0;
 }
 
 /* One moving run in this process: 0 on success, the frequencies in *nk. */
