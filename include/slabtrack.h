@@ -691,7 +691,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
  * (docs/MOVING.md, "Convergence of the parametric lines"); *f_hz the
  * highest of them (0 if none), *kappa_next and *n_next the kappa_max and
  * N the next line needs, both 0 when the next line lies above the first
- * three, the lines the rule is measured on (no claim is made above). */
+ * four, the lines the rule is measured on (no claim is made above). */
 int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
                               double *f_hz, double *kappa_next, int *n_next);
 

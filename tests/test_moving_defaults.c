@@ -167,17 +167,30 @@ static void test_choice(void)
     st_test_true(ch.par_harmonics == family + 1 && ch.par_kappa_max == 12.0,
                  "auto, 100 Hz: parametric N = L_u/d + 1, kappa 12 (got %d, "
                  "%g)", ch.par_harmonics, ch.par_kappa_max);
-    /* the rule is measured for the first three lines: no claim above,
-     * whatever N and κ_max (4v/d at its N = 37, κ_max = 53.9 was 3.1 %
-     * below N = 46, docs/MOVING.md "Lines above 3v/d") */
+    /* 4v/d needs N = 5 L_u/d + 1 (4v/d at 4 L_u/d + 1 = 37 was 3.1 %
+     * below N = 46, docs/MOVING.md "Lines above 3v/d"); the rule is
+     * measured for the first four lines: no claim above, whatever N and
+     * κ_max */
     double fc, kn;
-    int nn, nc = st_moving_lines_converged(&c, 60, 100.0, &fc, &kn, &nn);
-    st_test_true(nc == 3 && nn == 0 && kn == 0.0 &&
-                 fabs(fc - 3.0 * v / d) < 1e-9, "N = 60, kappa_max = 100: "
-                 "lines claimed converged up to 3 v/d only, no rule given "
-                 "for 4 v/d (got %d lines to %.2f Hz, next needs %d, %g)",
+    int nn, nc = st_moving_lines_converged(&c, 5 * family, 100.0, &fc, &kn,
+                                           &nn);
+    st_test_true(nc == 3 && nn == 5 * family + 1, "N = %d, kappa_max = 100: "
+                 "3 lines, 4 v/d needs N = 5 L_u/d + 1 = %d (got %d lines, "
+                 "next needs %d)", 5 * family, 5 * family + 1, nc, nn);
+    nc = st_moving_lines_converged(&c, 60, 100.0, &fc, &kn, &nn);
+    st_test_true(nc == 4 && nn == 0 && kn == 0.0 &&
+                 fabs(fc - 4.0 * v / d) < 1e-9, "N = 60, kappa_max = 100: "
+                 "lines claimed converged up to 4 v/d only, no rule given "
+                 "for 5 v/d (got %d lines to %.2f Hz, next needs %d, %g)",
                  nc, fc, nn, kn);
     c.solver.harmonics_auto = c.solver.kappa_max_auto = 0;
+    c.solver.harmonics = 5 * family + 1, c.solver.kappa_max = 54.0;
+    st_moving_choose(&c, 2000.0, &ch);
+    st_test_true(fabs(ch.lines_hz - 4.0 * v / d) < 1e-9 &&
+                 ch.par_n_xi_min >= 24 * 4 * family, "set N = %d, kappa_max "
+                 "= 54: 4 v/d claimed, with >= 24 positions per unit of its "
+                 "harmonic (got %.2f Hz, %d positions)", 5 * family + 1,
+                 ch.lines_hz, ch.par_n_xi_min);
     c.solver.harmonics = 14, c.solver.kappa_max = 20.0;
     st_moving_choose(&c, 2000.0, &ch);
     st_test_true(ch.harmonics == 14 && ch.par_harmonics == 14 &&
@@ -296,13 +309,49 @@ static void make_case(st_case *c, int bed)
     c->solver.harmonics_auto = c->solver.kappa_max_auto = 1;
 }
 
+/* st_moving_parametric at st_moving_choose's parametric values for c up
+ * to its solver.fmax (the track built for them, their positions): Fn of
+ * 2 N + 1 harmonics, NULL on failure (reported). */
+static double complex *parametric_at_choice(const st_case *c,
+                                            st_moving_choice *ch,
+                                            const char *name, int *n_xi,
+                                            double *cpu)
+{
+    st_moving_choose(c, c->solver.fmax, ch);
+    st_case cf = *c;
+    cf.solver.fmax = ch->track_fmax;
+    st_track *t = NULL;
+    st_moving_opts mo = {.harmonics = ch->par_harmonics,
+                         .kappa_max = ch->par_kappa_max};
+    double complex *Fn = malloc((size_t)(2 * ch->par_harmonics + 1) *
+                                sizeof *Fn);
+    st_error e;
+    double t0 = cpu_now();
+    int rc = Fn ? st_track_alloc(&cf, &t, &e) : ST_ENOMEM;
+    if (rc == ST_OK)
+        mo.n_xi = st_moving_choice_n_xi(ch, t);
+    if (rc == ST_OK)
+        rc = st_moving_parametric(t, &mo, Fn, &e);
+    *cpu = cpu_now() - t0;
+    *n_xi = mo.n_xi;
+    st_track_free(t);
+    if (rc != ST_OK) {
+        st_test_true(0, "%s: moving formulation: %s", name,
+                     Fn ? e.msg : "out of memory");
+        free(Fn);
+        return NULL;
+    }
+    return Fn;
+}
+
 static void test_time_domain(int bed)
 {
     const char *name = bed ? "damping mat 25 MPa/m" : "rigid base";
     st_case c;
     make_case(&c, bed);
     double L = st_case_period(&c), fL = c.vehicle.speed / L;
-    int family = (int)lround(L / c.fastener.spacing);
+    double d = c.fastener.spacing;
+    int family = (int)lround(L / d);
     st_td_opts o = st_td_defaults();
     o.rough_fmax = 0.0; /* smooth rail, static load */
     o.duration = 1.0;
@@ -314,30 +363,19 @@ static void test_time_domain(int bed)
         st_test_true(0, "%s: time domain: %s", name, e.msg);
         return;
     }
-    double t_td = cpu_now() - t0;
+    double t_td = cpu_now() - t0, t_fd;
     st_moving_choice ch;
-    st_moving_choose(&c, c.solver.fmax, &ch);
-    st_case cf = c;
-    cf.solver.fmax = ch.track_fmax;
-    st_track *t = NULL;
-    st_moving_opts mo = {.harmonics = ch.par_harmonics,
-                         .kappa_max = ch.par_kappa_max};
-    int N = ch.par_harmonics;
-    double complex *Fn = malloc((size_t)(2 * N + 1) * sizeof *Fn);
-    t0 = cpu_now();
-    int rc = Fn ? st_track_alloc(&cf, &t, &e) : ST_ENOMEM;
-    if (rc == ST_OK)
-        mo.n_xi = st_moving_choice_n_xi(&ch, t);
-    if (rc != ST_OK || st_moving_parametric(t, &mo, Fn, &e)) {
-        st_test_true(0, "%s: moving formulation: %s", name,
-                     Fn ? e.msg : "out of memory");
-        free(Fn), st_track_free(t), st_td_result_free(res);
+    int n_xi;
+    double complex *Fn = parametric_at_choice(&c, &ch, name, &n_xi, &t_fd);
+    if (!Fn) {
+        st_td_result_free(res);
         return;
     }
+    int N = ch.par_harmonics;
     st_test_note("%s, 300 km/h: time domain %.1f s CPU (n_el %d, dt %g s), "
                  "moving formulation at the automatic N = %d, kappa_max = "
                  "%.4g rad/m, n_xi = %d: %.1f s CPU", name, t_td, o.n_el,
-                 o.dt, N, ch.par_kappa_max, mo.n_xi, cpu_now() - t0);
+                 o.dt, N, ch.par_kappa_max, n_xi, t_fd);
     /* slab-passing lines n = 1..4 (damping mat), fastener lines 1..3 */
     int lines[7], nl = 0;
     for (int n = 1; bed && n <= 4; n++)
@@ -354,7 +392,26 @@ static void test_time_domain(int bed)
                     n * fL);
     }
     free(Fn);
-    st_track_free(t);
+    /* the fourth fastener line at the values the rule gives for it, set
+     * by the user: N = 5 L_u/d + 1, κ_max = 2π 4/d + 2 + 4·3 */
+    st_case c4 = c;
+    c4.solver.harmonics_auto = c4.solver.kappa_max_auto = 0;
+    c4.solver.harmonics = 5 * family + 1;
+    c4.solver.kappa_max = 2.0 * M_PI * 4.0 / d + 2.0 + 12.0;
+    Fn = parametric_at_choice(&c4, &ch, name, &n_xi, &t_fd);
+    if (Fn) {
+        N = ch.par_harmonics;
+        st_test_abs(ch.lines_hz, 4.0 * c.vehicle.speed / d, 1e-9,
+                    "%s: N = %d, kappa_max = %.4g set: fastener lines "
+                    "claimed converged up to 4 v/d (Hz; %d positions, %.1f s "
+                    "CPU)", name, N, ch.par_kappa_max, n_xi, t_fd);
+        int n = 4 * family;
+        double a_td = st_line_amp(res->force, res->n, res->dt, n * fL);
+        st_test_rel(2 * cabs(Fn[n + N]), a_td, 0.02, "%s: parametric line "
+                    "n = %d (4 v/d, %.2f Hz) at those values: moving "
+                    "formulation vs time domain (N)", name, n, n * fL);
+        free(Fn);
+    }
     st_td_result_free(res);
 }
 

@@ -770,12 +770,14 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
 #define LINE_KAPPA_SPARE 2.0
 #define LINE_KAPPA_GROWTH 4.0
 #define LINE_N_SPARE 1.0
-/* The rule is measured for the first three lines only: the fourth, at its
- * N = 4 L_u/d + 1 = 37 and κ_max = 53.9 rad/m, came out 3.1 % below N =
- * 46 (the reference case, 8 wheels; 1.1 % on one wheel on the rigid
- * base), and moved by 1.6 % between 729 and 864 positions per period
- * (docs/MOVING.md, "Lines above 3v/d"): no line above is claimed. */
-#define LINES_MEASURED 3
+/* From the fourth line on, N must couple the next fastener harmonic too:
+ * 4v/d at N = 4 L_u/d + 1 = 37 came out 3.1 % below N = 46 (the reference
+ * case, 8 wheels; 1.1 % on one wheel on the rigid base), and at N = 46
+ * within 0.5 % of the time domain (docs/MOVING.md, "Lines above 3v/d";
+ * it also needs LINE_XI_PER_HARMONIC positions, st_moving_choose).  The
+ * rule is measured up to the fourth line: no line above is claimed. */
+#define LINE_N_NEXT_FROM 4
+#define LINES_MEASURED 4
 
 int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
                               double *f_hz, double *kappa_next, int *n_next)
@@ -791,7 +793,8 @@ int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
         }
         *kappa_next = 2.0 * M_PI * (n + 1) / d + LINE_KAPPA_SPARE +
                       LINE_KAPPA_GROWTH * n;
-        *n_next = (int)ceil(((n + 1) * v / d) / fL + LINE_N_SPARE - 1e-9);
+        int coupled = n + 1 >= LINE_N_NEXT_FROM ? n + 2 : n + 1;
+        *n_next = (int)ceil((coupled * v / d) / fL + LINE_N_SPARE - 1e-9);
         if (kmax * (1.0 + 1e-12) < *kappa_next || N < *n_next)
             break;
     }

@@ -31,6 +31,12 @@
  * positions (12 h for 2v/d) 2v/d came out 2.2 % above the time domain, at
  * 432 within 0.4 % (docs/MOVING.md, "Against the time domain"). */
 #define MOVING_AUTO_XI_PER_HARMONIC 16
+/* ... and from the fourth line on, per unit of the highest converged
+ * line's own harmonic n L_u/d: 4v/d came out 1.1 % low at 729 positions
+ * (16 per unit of the harmonic 45 that N = 46 reaches), within 0.3 % at
+ * 864 = 24 × 36 and 1188 (docs/MOVING.md, "Lines above 3v/d"). */
+#define MOVING_AUTO_XI_LINE_FROM 4
+#define MOVING_AUTO_XI_PER_LINE_HARMONIC 24
 
 /* N and κ_max that converge the first k fastener lines by the rule of
  * st_moving_lines_converged (k ≥ 1): its "next line needs" from k − 1. */
@@ -121,6 +127,10 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
     int h = family * (ch->par_harmonics > family
                           ? (ch->par_harmonics - 1) / family : 1);
     ch->par_n_xi_min = MOVING_AUTO_XI_PER_HARMONIC * h;
+    int lines = (int)lround(f_conv * d / v);
+    if (lines >= MOVING_AUTO_XI_LINE_FROM &&
+        ch->par_n_xi_min < MOVING_AUTO_XI_PER_LINE_HARMONIC * family * lines)
+        ch->par_n_xi_min = MOVING_AUTO_XI_PER_LINE_HARMONIC * family * lines;
     return ST_OK;
 }
 
