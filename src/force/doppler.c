@@ -158,8 +158,9 @@ static int kept_row(const dop *d, long i)
  * i + q sk, is in the lattice), its moving terms (the kept Ω_k,
  * k = i − q sk) and its mirrored ones (k = q sk − i − ½ on the grid
  * (i + ½)δ); their hull [q0, q0 + (nq − 1) step].  A refined lattice's row
- * between the kept Ω with moving terms only needs one residue, q ≡ i − off
- * (mod r; sk = 1 when r > 1): the sub-lattice in steps of r.  The rows at
+ * between the kept Ω needs one residue, q ≡ i − off (mod r; sk = 1 when
+ * r > 1), its mirrored terms included (below): the sub-lattice in steps
+ * of r.  The rows at
  * the top of the lattice, above the last Ω, need only the κ that reach
  * back into the band. */
 static void row_columns(const dop *d, size_t i, long *q0, long *step,
