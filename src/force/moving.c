@@ -802,6 +802,24 @@ int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
     return n;
 }
 
+/* Positions per period for the parametric lines' Doppler correction: the
+ * default's rule, or, when the caller sets n_xi for the receptance
+ * harmonics (st_moving_choice_n_xi: 16 or 24 per unit of the lines'
+ * fastener harmonic), half of them, as a multiple of the rail segments:
+ * the correction is a few per cent of the harmonics and carries their
+ * aliasing only so much.  On the reference case (8 wheels) 432 → 216
+ * positions moved the first three lines by at most 0.02 % and cut the
+ * parametric step 3.06 → 2.09 s CPU; for four lines 864 → 432, 0.01 %,
+ * 12.1 → 7.5 s (docs/MOVING.md, "The parametric lattice's rows"). */
+static int correction_n_xi(const st_track *t, int N, int n_xi)
+{
+    int least = auto_n_xi_doppler(t, N), nseg = (int)st_track_n_segments(t);
+    if (n_xi <= 0)
+        return least;
+    int half = nseg * ((n_xi / 2 + nseg - 1) / nseg);
+    return half > least ? half : least;
+}
+
 /* The parametric excitation's Doppler correction on the full lattice of
  * before issue 10's row selection: the grid q f_L / M, every row solving
  * every κ, rows q M added to coef (2N + 1 of them). */
@@ -904,7 +922,7 @@ int st_moving_parametric_lattice(const st_track *t, const st_moving_opts *o,
         double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
         double f_top = fmin(2.0 * m.N * m.fL + m.speed * kmax / (2.0 * M_PI),
                             design_band(c));
-        int nxd = o->n_xi ? n_xi : auto_n_xi_doppler(t, m.N);
+        int nxd = correction_n_xi(t, m.N, o->n_xi);
         st_moving_ring ring;
         rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
         if (rc == ST_OK && !full_lattice)
