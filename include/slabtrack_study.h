@@ -42,6 +42,12 @@ typedef struct {
     int n_threads;      /* st_study_run: designs in parallel, 0 = default */
 } st_study_opts;
 
+/* Defaults: stationary, near_dist 0 (no P_s near the wheels; the CLI's
+ * --near default is one slab period, from the case), modes 1 (P2 family
+ * from the coupled modes), modes_fmax 200 Hz, no user bands, n_threads 0
+ * (the OpenMP default). */
+void st_study_opts_init(st_study_opts *o);
+
 /* The metrics of one design: totals over the grid's band (W, N, m), band
  * totals, modes.  NAN where the formulation does not give a value. */
 typedef struct {

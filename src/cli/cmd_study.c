@@ -254,10 +254,12 @@ static int parse_bands(study_run *r)
 
 static int alloc_study(study_run *r)
 {
-    st_study_opts o = {0};
+    st_study_opts o;
+    st_study_opts_init(&o);
     o.formulation = r->formulation;
     o.near_dist = st_case_period(&r->c);
-    o.modes = !cli_opt(&r->a, "--no-modes");
+    if (cli_opt(&r->a, "--no-modes"))
+        o.modes = 0;
     o.bands = (const double (*)[2])r->bands;
     o.n_bands = r->n_bands;
     int nt = 0;
