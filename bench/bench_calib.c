@@ -74,7 +74,7 @@ int main(void)
         st_calib_key_parse("isolating_layer.k", &c, &keys[1], &e))
         return fail("keys", &e);
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     double best = INFINITY;
     st_calib_result *r = NULL;
     for (int rep = 0; rep < 2; rep++) {

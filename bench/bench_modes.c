@@ -37,7 +37,7 @@ static int modes_run(const st_case *c, size_t *n_modes, size_t *n_dof,
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
     st_cm_opts co;
-    st_cm_opts_default(c, &co);
+    st_cm_opts_init(&co);
     st_modes_opts mo = {c->solver.fmax, ST_MODES_CUT_FACTOR, 1};
     int rc = st_bed_modes_for_case(c, 1, &bed, e);
     if (!rc)
@@ -62,7 +62,7 @@ static int map_run(const st_case *c, int threads, double *dt, st_cmap **out,
     for (int i = 0; i < N; i++)
         v[i] = 10e6 * pow(100.0, (double)i / (N - 1));
     st_cmap_opts o;
-    st_cmap_opts_default(&o);
+    st_cmap_opts_init(&o);
     o.key = "isolating_layer.k";
     o.values = v;
     o.n_values = N;

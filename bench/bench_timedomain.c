@@ -26,7 +26,8 @@ int main(void)
     st_case c;
     st_case_reference(&c);
     c.vehicle.model = ST_VEHICLE_WHEEL;
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.run_in = 0.0;
     o.duration = 1.0;
     st_error e;

@@ -626,6 +626,11 @@ typedef struct {
 
 #define ST_DOPPLER_KAPPA_MAX 12.0
 
+/* Defaults: harmonics 0 (the caller sets N, usually st_moving_choose's),
+ * n_xi 0 (automatic), the exact moving-load receptance (quasi_static 0),
+ * kappa_max ST_DOPPLER_KAPPA_MAX, reference 0. */
+void st_moving_opts_init(st_moving_opts *o);
+
 /* The moving formulation of the case's train (src/force/moving.c):
  * Ω_k = (k + ½) δ, δ = f_L/round(f_L/df), f_L = v/L_u, for Ω_k ≤ fmax.
  * The track must have been built for fmax + N f_L (solver.fmax). */
@@ -875,6 +880,11 @@ typedef struct {
     int time_history;      /* 1: also synthesise a passage (below) */
     unsigned long seed;    /* its roughness phases (GSL mt19937) */
 } st_response_opts;
+
+/* Defaults: fmin = fmax = df = 0 (the band has no default: the caller
+ * sets it, e.g. from st_case_freq_grid), window_s 0 (the default window),
+ * with the parametric excitation, no time history, seed 1. */
+void st_response_opts_init(st_response_opts *o);
 
 typedef struct {
     size_t nf, n_at;

@@ -105,7 +105,10 @@ typedef struct {
     void *progress_ctx;
 } st_calib_opts;
 
-void st_calib_opts_default(st_calib_opts *o);
+/* Defaults: mac_min ST_CALIB_MAC_MIN, mac_weight 0 (frequencies only),
+ * a supported unit (free_free 0), 100 iterations per pass, 5 passes, no
+ * progress callback. */
+void st_calib_opts_init(st_calib_opts *o);
 
 /* The measured modes against the model at one set of key values. */
 typedef struct {

@@ -47,6 +47,11 @@ typedef struct {
     void *progress_ctx;
 } st_fp_compare_opts;
 
+/* Defaults: every limit 0 (the default bands 20-1000 Hz narrowed to the
+ * record, the automatic segment, the record's Welch length as window, the
+ * case's solver.df), with the parametric excitation, no progress. */
+void st_fp_compare_opts_init(st_fp_compare_opts *o);
+
 typedef struct {
     size_t n_ch;
     size_t seg, n_seg;   /* Welch segments: samples, count (hop seg/2) */

@@ -22,7 +22,8 @@
 
 /* Options of the finite model. */
 typedef struct {
-    int n_units;        /* slab units (>= 1) */
+    int n_units;        /* slab units (>= 1); 0: the case's solver.n_units
+                         * (5 if that is 0), resolved by st_cmodel_alloc */
     int elems_per_span; /* rail element length <= d / elems_per_span (>= 1) */
     int rail_clamped;   /* 1: rail held fixed (w = ψ = 0), no wheel: the
                          * track bed on its fasteners alone (a test limit) */
@@ -31,9 +32,9 @@ typedef struct {
                          * ψ = 0 (docs/MODES.md) */
 } st_cm_opts;
 
-/* Defaults: n_units = solver.n_units (5 if 0), 6 elements per fastener
- * spacing, sliding rail ends, one wheel. */
-void st_cm_opts_default(const st_case *c, st_cm_opts *o);
+/* Defaults: n_units 0 (the case's solver.n_units, 5 if 0), 6 elements
+ * per fastener spacing, sliding rail ends, one wheel. */
+void st_cm_opts_init(st_cm_opts *o);
 
 /* The finite coupled model: mass, stiffness, viscous and hysteretic
  * damping matrices and its DOF map (opaque). */
@@ -73,6 +74,10 @@ typedef struct {
 } st_modes_opts;
 
 #define ST_MODES_CUT_FACTOR 1.5 /* default basis of the damped solve */
+
+/* Defaults: f_max 200 Hz (`slabtrack modes` uses the case's solver.fmax),
+ * cut_factor ST_MODES_CUT_FACTOR, damped 1. */
+void st_modes_opts_init(st_modes_opts *o);
 
 /* A mode table, ascending in frequency. */
 typedef struct {
@@ -145,8 +150,10 @@ typedef struct {
     void *progress_ctx;
 } st_cmap_opts;
 
-/* Defaults: f_max 200 Hz, mac_min 0.3, threshold 0.5, default model. */
-void st_cmap_opts_default(st_cmap_opts *o);
+/* Defaults: no key or values, f_max 200 Hz, mac_min 0.3, threshold 0.5,
+ * linear spacing, the default model (n_units, elems_per_span 0), threads
+ * 0 (the OpenMP default), the fast path, no progress callback. */
+void st_cmap_opts_init(st_cmap_opts *o);
 
 /* One mode at one value: a point of a branch. */
 typedef struct {

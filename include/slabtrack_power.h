@@ -31,6 +31,10 @@ typedef struct {
                        * OpenMP default, 1 = serial (as inside a sweep) */
 } st_power_opts;
 
+/* Defaults: near_dist 0 (no bed_near; the CLI's --near default is one
+ * slab period, from the case), n_threads 0. */
+void st_power_opts_init(st_power_opts *o);
+
 /* The stationary formulation's power spectra of a case: arrays of nf (or
  * nf × nw, row f: [i nw + j]) values.  Everything per rail side. */
 typedef struct {
@@ -136,6 +140,10 @@ typedef struct {
     void *progress_ctx;
 } st_moving_spectra_opts;
 
+/* Defaults: forces only (power 0, parametric 0: what o = NULL gives), the
+ * case's roughness and bed built, no progress callback. */
+void st_moving_spectra_opts_init(st_moving_spectra_opts *o);
+
 /* One design under the moving formulation, per rail side.  Rows at the
  * moving grid's frequencies Ω_k ≥ f[0] (docs/MOVING.md). */
 typedef struct {
@@ -201,6 +209,11 @@ typedef struct {
     void (*progress)(size_t done, size_t total, void *ctx);
     void *ctx;
 } st_sweep_opts;
+
+/* Defaults: no key or values, near_dist 0 (the CLI's --near default is
+ * one slab period), threads 0, modes 1 (P2 from the coupling map), linear
+ * spacing, no progress callback. */
+void st_sweep_opts_init(st_sweep_opts *o);
 
 typedef struct {
     size_t n;

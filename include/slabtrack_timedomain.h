@@ -56,8 +56,9 @@ typedef struct {
  * 2–1500 Hz, seed 1, static load applied; no fixed points, ESDs to
  * 2000 Hz, one history kept.  A train's window is n_units plus the units
  * its length s_last spans (ceil(s_last/L_u)): the decay zones ahead of the
- * first and behind the last wheel are those of one wheel. */
-st_td_opts st_td_defaults(void);
+ * first and behind the last wheel are those of one wheel.  The condensed
+ * solver (reference 0). */
+void st_td_opts_init(st_td_opts *o);
 
 /* One recorded run, n samples at dt from the end of the run-in, for each
  * of the n_wheels wheels, wheel-major: wheel j's sample i at [j n + i]

@@ -91,7 +91,7 @@ static void test_case_get(void)
         st_study_free(s);
         /* the coupling map's key: the same message after its prefix */
         st_cmap_opts co;
-        st_cmap_opts_default(&co);
+        st_cmap_opts_init(&co);
         const double val = 1e8;
         co.key = bad[i].name;
         co.values = &val;

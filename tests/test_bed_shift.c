@@ -43,7 +43,7 @@ static void rigid_rail(void)
     int rc = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)n, A,
                            (lapack_int)n, w);
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     o.n_units = 1;
     o.rail_clamped = 1;
     st_cmodel *cm = NULL;
@@ -97,7 +97,7 @@ static void soft_pads(void)
     st_error e;
     st_bed_modes *b = NULL;
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     o.n_units = 3;
     st_cmodel *cm = NULL;
     st_modes *s = NULL;

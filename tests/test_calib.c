@@ -221,7 +221,7 @@ static void recovery(double noise, int plate)
         rc = st_calib_key_parse("isolating_layer.k:0.2MPa/m:5MPa/m", &c,
                                 &keys[1], &err);
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     st_calib_result *r = NULL;
     if (!rc)
         rc = st_calibrate(&c, s, m, keys, 2, &o, &r, &err);
@@ -286,7 +286,7 @@ static void non_identifiable(void)
         rc = st_calib_key_parse("slab.filling_youngs_modulus", &c, &keys[1],
                                 &err);
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     o.free_free = 1;
     st_calib_result *r = NULL;
     if (!rc)
@@ -322,7 +322,7 @@ static void no_effect(void)
         rc = st_calib_key_parse("isolating_layer.loss_factor", &c, &keys[1],
                                 &err);
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     st_calib_result *r = NULL;
     if (!rc)
         rc = st_calibrate(&c, s, m, keys, 2, &o, &r, &err);
@@ -379,7 +379,7 @@ static void close_modes(void)
     st_calib_key k;
     st_calib_key_parse("isolating_layer.k", &c, &k, &err);
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     progress_log pl = {0, 0, 0, 1};
     o.progress = on_progress;
     o.progress_ctx = &pl;

@@ -145,7 +145,7 @@ static void test_modes(void)
     st_calib_key_parse("isolating_layer.k", &c, &k[0], &err);
     st_calib_key_parse("slab.slab_density", &c, &k[1], &err);
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     st_calib_result *r = NULL;
     if (!rc)
         rc = st_calibrate(&c, s, m, k, 2, &o, &r, &err);

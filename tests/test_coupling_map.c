@@ -212,7 +212,7 @@ static st_cmap *sweep(const st_case *c, const double *v, size_t n, int rebuild,
                       int threads, int units)
 {
     st_cmap_opts o;
-    st_cmap_opts_default(&o);
+    st_cmap_opts_init(&o);
     o.key = "isolating_layer.k";
     o.values = v;
     o.n_values = n;
@@ -336,7 +336,7 @@ static void test_errors(void)
     st_cmap_opts o;
     if (load("rigid_support", &c))
         return;
-    st_cmap_opts_default(&o);
+    st_cmap_opts_init(&o);
     o.key = "isolating_layer.k";
     o.values = v;
     o.n_values = 2;

@@ -196,7 +196,7 @@ static int call_calibrate(void *ctx)
 {
     calib_ctx *x = ctx;
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     st_calib_result *r = NULL;
     st_error e = {0};
     int rc = st_calibrate(&x->c, x->s, x->m, &x->k, 1, &o, &r, &e);

@@ -237,7 +237,7 @@ static double test_rigid_p2(void)
     if (load("rigid_support", &c))
         return NAN;
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     st_bed_modes *b;
     st_cmodel *cm;
     st_modes *s = run(&c, &o, 300.0, 1, &b, &cm);
@@ -284,7 +284,7 @@ static int first_freqs(const st_case *c, const st_bed_modes *b, int nu, int eps,
                        double *f, int nf)
 {
     st_cm_opts o;
-    st_cm_opts_default(c, &o);
+    st_cm_opts_init(&o);
     o.n_units = nu;
     o.elems_per_span = eps;
     st_cmodel *cm;
@@ -385,7 +385,7 @@ static void test_rigid_rail(void)
     int rc = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'N', 'U', (lapack_int)ns, K,
                             (lapack_int)ns, M, (lapack_int)ns, ref);
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     o.n_units = 3;
     o.rail_clamped = 1;
     st_cmodel *cm = NULL;
@@ -423,7 +423,7 @@ static void test_split(double f0)
         if (load(names[k], &c))
             return;
         st_cm_opts o;
-        st_cm_opts_default(&c, &o);
+        st_cm_opts_init(&o);
         st_bed_modes *b;
         st_cmodel *cm;
         st_modes *s = run(&c, &o, 2.0 * f0, 1, &b, &cm);
@@ -466,7 +466,7 @@ static void test_time(void)
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     st_bed_modes *b;
     st_cmodel *cm;
     st_modes *s = run(&c, &o, c.solver.fmax, 1, &b, &cm);

@@ -293,7 +293,8 @@ static void test_time_domain(int bed)
     make_case(&c, bed);
     double L = st_case_period(&c), fL = c.vehicle.speed / L;
     int family = (int)lround(L / c.fastener.spacing);
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.rough_fmax = 0.0; /* smooth rail, static load */
     o.duration = 1.0;
     o.n_el = TD_N_EL;

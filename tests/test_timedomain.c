@@ -286,7 +286,8 @@ static void smooth_line(double v, int assert)
     st_case c;
     st_td_case(&c, 0);
     c.vehicle.speed = v;
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.rough_fmax = 0.0;
     o.duration = 1.0;
     st_td_result *res = NULL;
@@ -422,7 +423,8 @@ static void compare_bad(const char *what, int bad_row, const char *bad_text,
  * K_eff = K + (2/Δt) C + (4/Δt²) M against LAPACK's band LU. */
 static void solve_guard(const st_case *c, const char *what)
 {
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     st_error e;
     st_bed_modes *b = NULL;
     td_model m;
@@ -478,7 +480,8 @@ static void solver_guard(int bed)
     st_td_case(&c, bed);
     const char *what = bed ? "beam bed 25 MPa/m" : "rigid";
     solve_guard(&c, what);
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.run_in = 0.0;
     o.duration = 0.02;
     st_td_result *r[2] = {NULL, NULL};
@@ -525,7 +528,8 @@ int main(void)
     solver_guard(0);
     solver_guard(1);
     st_case c;
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.dynamic_only = 1;
     o.duration = 4.0;
     st_td_case(&c, 0);
@@ -556,7 +560,7 @@ int main(void)
      * quasi-stationary receptance holds; 20-200 Hz. */
     st_td_case(&c, 1);
     c.vehicle.speed = 5.0;
-    o = st_td_defaults();
+    st_td_opts_init(&o);
     o.dynamic_only = 1;
     o.dt = 2e-4, o.n_el = 4, o.n_units = 9, o.end_units = 2;
     o.duration = 8.0, o.rough_fmax = 300.0;
@@ -570,7 +574,7 @@ int main(void)
      * (energy left at exit about 3 %) before a unit leaves; the 20 Hz band
      * moves from +1.7 dB (9 units) to -1.0 (13) to -0.2 (17). */
     st_td_case(&c, 1);
-    o = st_td_defaults();
+    st_td_opts_init(&o);
     o.dynamic_only = 1;
     o.n_el = 4, o.n_units = 17, o.end_units = 3, o.duration = 6.0;
     rough_agreement(&c, &o, 16384, 1.0, -17, 0, 1, "beam bed 25 MPa/m, 300 km/h", NULL);

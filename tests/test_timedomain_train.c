@@ -115,7 +115,8 @@ static void roughness_shift(void)
 {
     st_case c;
     make_case(&c, 0);
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.duration = 0.3;
     o.run_in = 0.0;
     o.dynamic_only = 1;
@@ -153,7 +154,8 @@ static void recorder_checks(void)
 {
     st_case c;
     make_case(&c, 1);
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.dynamic_only = 1;
     o.duration = 1.6;
     o.n_el = 4;
@@ -227,7 +229,8 @@ static void agreement(const agreement_case *ac)
 {
     st_case c;
     make_case(&c, ac->bed);
-    st_td_opts o = st_td_defaults();
+    st_td_opts o;
+    st_td_opts_init(&o);
     o.dynamic_only = 1;
     o.rough_fmin = 0.5;
     o.duration = ac->duration;

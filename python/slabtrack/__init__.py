@@ -256,7 +256,9 @@ class Case:
         1..N, an N × n_wheels array)}}.  freqs_hz: a grid whose first, last
         and mean spacing give fmin, fmax, df (default the case's grid)."""
         f = self.freqs() if freqs_hz is None else _freqs(freqs_hz)
-        opts = _lib.StMovingSpectraOpts(1 if power else 0, 1, None, None)
+        opts = _lib.opts(lib, _lib.StMovingSpectraOpts)
+        opts.power = 1 if power else 0
+        opts.parametric = 1
         err = _lib.StError()
         sp = ctypes.POINTER(_lib.StMovingSpectra)()
         _check(lib.st_moving_spectra_compute(self._ptr, _dptr(f), f.size,
@@ -300,8 +302,9 @@ class Case:
         period).  threads: OpenMP threads over the frequencies (0: the
         OpenMP default); results do not depend on it."""
         f = self.freqs() if freqs_hz is None else _freqs(freqs_hz)
-        opts = _lib.StPowerOpts(self.period() if near is None else float(near),
-                                int(threads))
+        opts = _lib.opts(lib, _lib.StPowerOpts)
+        opts.near_dist = self.period() if near is None else float(near)
+        opts.n_threads = int(threads)
         err = _lib.StError()
         sp = ctypes.POINTER(_lib.StPowerSpectra)()
         with self._track() as t, _Owned(lib.st_roughness_free) as rough:
@@ -342,7 +345,7 @@ class Case:
         """The independent time-domain solver (docs/TIMEDOMAIN.md): the
         case's wheel or train over a sliding window of the track (the
         arrays are those of the leading wheel), Newmark average
-        acceleration.  opts override st_td_defaults(): dt, n_el, n_units,
+        acceleration.  opts override st_td_opts_init's: dt, n_el, n_units,
         end_units, end_alpha, run_in, duration, f_ref, rough_fmin,
         rough_fmax (<= 0: smooth rail), seed, dynamic_only.  Returns
         {"t_s", "force_n" (total contact force), "rail_u_m", "wheel_u_m",
@@ -350,7 +353,7 @@ class Case:
         "bed_freq_hz", "bed_psd_w_hz"}.  The case must suit it
         (massless pads, ...): the library's message says what is
         missing."""
-        o = lib.st_td_defaults()
+        o = _lib.opts(lib, _lib.StTdOpts)
         names = [n for n, _ in _lib.StTdOpts._fields_]
         for k, v in opts.items():
             if k not in names:
@@ -401,9 +404,11 @@ class Case:
         if form is None:
             raise ValueError("formulation %r: 'stationary' or 'moving'"
                              % formulation)
-        opts = _lib.StStudyOpts(form, self.period() if near is None
-                                else float(near), 1 if modes else 0, 0.0,
-                                None, 0, int(threads))
+        opts = _lib.opts(lib, _lib.StStudyOpts)
+        opts.formulation = form
+        opts.near_dist = self.period() if near is None else float(near)
+        opts.modes = 1 if modes else 0
+        opts.n_threads = int(threads)
         ckeys = (ctypes.c_char_p * len(keys))(*[k.encode() for k in keys])
         err = _lib.StError()
         nd = v.shape[0]
@@ -456,17 +461,19 @@ class Case:
         rail elements per fastener span (default 6); undamped: the undamped
         modes."""
         err = _lib.StError()
-        co = _lib.StCmOpts()
-        lib.st_cm_opts_default(self._ptr, ctypes.byref(co))
+        co = _lib.opts(lib, _lib.StCmOpts)   # n_units 0: the case's
         if units is not None:
             co.n_units = int(units)
+            if co.n_units < 1:
+                raise ValueError("units: >= 1")
         if elements_per_span is not None:
             co.elems_per_span = int(elements_per_span)
-        if co.n_units < 1 or co.elems_per_span < 1:
-            raise ValueError("units and elements_per_span: >= 1")
-        mo = _lib.StModesOpts(self.get("solver.fmax") if fmax is None
-                              else float(fmax), _lib.ST_MODES_CUT_FACTOR,
-                              0 if undamped else 1)
+            if co.elems_per_span < 1:
+                raise ValueError("elements_per_span: >= 1")
+        mo = _lib.opts(lib, _lib.StModesOpts)
+        mo.f_max = self.get("solver.fmax") if fmax is None else float(fmax)
+        if undamped:
+            mo.damped = 0
         sm = ctypes.POINTER(_lib.StModes)()
         with _Owned(lib.st_bed_modes_free) as bed, \
                 _Owned(lib.st_cmodel_free) as cm:

@@ -162,7 +162,15 @@ MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_td_opts": StTdOpts, "st_td_result": StTdResult}
 
 ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
-ST_MODES_CUT_FACTOR = 1.5  # include/slabtrack_modal.h
+
+
+def opts(lib, mirror):
+    """An options struct set to the library's documented defaults by its
+    st_X_opts_init (the defaults live in the library only)."""
+    name = next(n for n, m in MIRRORS.items() if m is mirror)
+    o = mirror()
+    getattr(lib, name + "_init")(ctypes.byref(o))
+    return o
 
 
 def _find():
@@ -227,7 +235,13 @@ def _declare(lib):
         "st_power_tl_db": (D, [D, D]),
         "st_bed_modes_for_case": (I, [P, I, pp, E]),
         "st_bed_modes_free": (None, [P]),
-        "st_cm_opts_default": (None, [P, ctypes.POINTER(StCmOpts)]),
+        "st_cm_opts_init": (None, [ctypes.POINTER(StCmOpts)]),
+        "st_modes_opts_init": (None, [ctypes.POINTER(StModesOpts)]),
+        "st_power_opts_init": (None, [ctypes.POINTER(StPowerOpts)]),
+        "st_moving_spectra_opts_init": (
+            None, [ctypes.POINTER(StMovingSpectraOpts)]),
+        "st_study_opts_init": (None, [ctypes.POINTER(StStudyOpts)]),
+        "st_td_opts_init": (None, [ctypes.POINTER(StTdOpts)]),
         "st_cmodel_alloc": (I, [P, P, ctypes.POINTER(StCmOpts), pp, E]),
         "st_cmodel_free": (None, [P]),
         "st_modes_solve": (I, [P, ctypes.POINTER(StModesOpts),
@@ -244,7 +258,6 @@ def _declare(lib):
         "st_study_n_thirds": (S, [P]),
         "st_study_third_centre": (D, [P, S, ctypes.POINTER(I)]),
         "st_third_octave_nominal": (D, [I]),
-        "st_td_defaults": (StTdOpts, []),
         "st_td_run": (I, [P, ctypes.POINTER(StTdOpts),
                           ctypes.POINTER(ctypes.POINTER(StTdResult)), E]),
         "st_td_result_free": (None, [ctypes.POINTER(StTdResult)]),

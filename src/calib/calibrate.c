@@ -71,8 +71,9 @@ typedef struct {
     st_error *err;
 } calib_ctx;
 
-void st_calib_opts_default(st_calib_opts *o)
+void st_calib_opts_init(st_calib_opts *o)
 {
+    memset(o, 0, sizeof *o);
     o->mac_min = ST_CALIB_MAC_MIN;
     o->mac_weight = 0.0;
     o->free_free = 0;

@@ -305,7 +305,7 @@ int cmd_calibrate(int argc, char **argv)
         return cli_fail("-o -: the report goes to stdout; -o takes the name "
                         "of the updated case file");
     st_calib_opts o;
-    st_calib_opts_default(&o);
+    st_calib_opts_init(&o);
     o.free_free = cli_opt(&a, "--free") != NULL;
     progress_state ps = {isatty(STDERR_FILENO), 0};
     if (ps.tty || cli_opt(&a, "--progress")) {

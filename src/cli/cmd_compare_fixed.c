@@ -319,7 +319,8 @@ int cmd_compare_fixed(const cli_args *a, const st_case *c, const char *path)
     st_error e;
     if (st_response_check(c, p.at, p.n, &e) != ST_OK)
         return cli_fail("--point: %s", e.msg);
-    st_fp_compare_opts o = {0};
+    st_fp_compare_opts o;
+    st_fp_compare_opts_init(&o);
     double rate;
     const char *tcol;
     if (options(a, &o) || time_column(a, path, &rate, &tcol))

@@ -238,7 +238,7 @@ int cmd_coupling_map(int argc, char **argv)
     if (cli_load_case(&a, &c))
         return 1;
     st_cmap_opts o;
-    st_cmap_opts_default(&o);
+    st_cmap_opts_init(&o);
     double from, to;
     int n;
     const char *unit = "";

@@ -68,7 +68,10 @@ static int compute(const st_track *t, const st_roughness *rough,
 static int compute_moving(const cli_args *a, const st_case *c, cli_freqs *g,
                           force_result *r)
 {
-    st_moving_spectra_opts o = {.power = 1, .parametric = 1};
+    st_moving_spectra_opts o;
+    st_moving_spectra_opts_init(&o);
+    o.power = 1;
+    o.parametric = 1;
     cli_progress pr;
     if (cli_progress_init(&pr, a)) {
         o.progress = cli_progress_step;

@@ -199,7 +199,7 @@ int cmd_modes(int argc, char **argv)
     if (cli_load_case(&a, &c))
         return 1;
     st_cm_opts co;
-    st_cm_opts_default(&c, &co);
+    st_cm_opts_init(&co);
     int nprint = -1;
     size_t pidx[PLOT_MAX] = {0, 1, 2, 3}, np = 4;
     if (cli_int_opt(&a, "--units", 1, &co.n_units) ||
@@ -207,8 +207,11 @@ int cmd_modes(int argc, char **argv)
         cli_int_opt(&a, "--n", 1, &nprint) ||
         (cli_opt(&a, "--modes") && parse_list(cli_opt(&a, "--modes"), pidx, &np)))
         return 1;
-    st_modes_opts mo = {c.solver.fmax, ST_MODES_CUT_FACTOR,
-                        cli_opt(&a, "--undamped") == NULL};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = c.solver.fmax; /* the command's band is the case's */
+    if (cli_opt(&a, "--undamped"))
+        mo.damped = 0;
     double f_bed = 0.0;
     if (cli_opt(&a, "--bed-shift")) {
         if (cli_opt_double(&a, "--bed-shift", &f_bed, 1))

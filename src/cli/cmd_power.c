@@ -53,7 +53,9 @@ static int compute(const st_case *c, const double *f, size_t nf, double near,
     st_error e;
     st_roughness *rough = NULL;
     st_track *t = NULL;
-    st_power_opts o = {near, 0};
+    st_power_opts o;
+    st_power_opts_init(&o);
+    o.near_dist = near;
     int rc = st_roughness_alloc(c, &rough, &e);
     if (rc == ST_OK)
         rc = st_track_alloc(c, &t, &e);

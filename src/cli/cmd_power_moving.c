@@ -31,7 +31,9 @@ static void mp_free(moving_power *p)
 static int compute(const cli_args *a, const st_case *c, const cli_freqs *g,
                    moving_power *p)
 {
-    st_moving_spectra_opts o = {.power = 1};
+    st_moving_spectra_opts o;
+    st_moving_spectra_opts_init(&o);
+    o.power = 1;
     cli_progress pr;
     if (cli_progress_init(&pr, a)) {
         o.progress = cli_progress_step;

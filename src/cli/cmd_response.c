@@ -244,14 +244,16 @@ int cmd_response(int argc, char **argv)
     if (n_at == 0)
         return cli_fail("response: give at least one --at rail:X, "
                         "slab:X,Y or baseplate:X[,Y]");
-    st_response_opts o = {.roughness_only = cli_opt(&a, "--roughness-only") != NULL};
+    st_response_opts o;
+    st_response_opts_init(&o);
+    o.roughness_only = cli_opt(&a, "--roughness-only") != NULL;
     if (cli_opt_double(&a, "--window", &o.window_s, 0))
         return 1;
     if (cli_opt(&a, "--window") && !(o.window_s > 0.0 && o.window_s < 1e6))
         return cli_fail("--window %s: must be a duration > 0 s",
                         cli_opt(&a, "--window"));
     const char *thp = cli_opt(&a, "--time-history");
-    double seed_d = 1.0;
+    double seed_d = (double)o.seed;
     if (!thp && cli_opt(&a, "--seed"))
         return cli_fail("--seed: only with --time-history");
     if (cli_opt_double(&a, "--seed", &seed_d, 0))

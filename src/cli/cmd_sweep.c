@@ -230,13 +230,15 @@ int cmd_sweep(int argc, char **argv)
         v[i] = lg ? from * pow(to / from, u) : from + (to - from) * u;
     }
     v[n - 1] = n > 1 ? to : from;
-    st_sweep_opts o = {0};
+    st_sweep_opts o;
+    st_sweep_opts_init(&o);
     o.key = cli_opt(&a, "--param");
     o.values = v;
     o.n_values = (size_t)n;
     o.near_dist = near;
     o.n_threads = nt;
-    o.modes = !cli_opt(&a, "--no-modes");
+    if (cli_opt(&a, "--no-modes"))
+        o.modes = 0;
     o.log_spacing = lg;
     if (isatty(STDERR_FILENO))
         o.progress = progress;

@@ -197,11 +197,13 @@ static int predict(const st_case *c, const st_fp_record *rec,
     st_third_octave_edges(k_lo, &lo, &dum);
     st_third_octave_edges(k_hi, &dum, &hi);
     double df = o->df > 0 ? o->df : (c->solver.df > 0 ? c->solver.df : 1.0);
-    st_response_opts ro = {.fmin = fmax(lo - 2.0 * df, 0.5 * lo),
-                           .fmax = hi + 2.0 * df,
-                           .df = df,
-                           .window_s = r->window_s,
-                           .roughness_only = o->roughness_only};
+    st_response_opts ro;
+    st_response_opts_init(&ro);
+    ro.fmin = fmax(lo - 2.0 * df, 0.5 * lo);
+    ro.fmax = hi + 2.0 * df;
+    ro.df = df;
+    ro.window_s = r->window_s;
+    ro.roughness_only = o->roughness_only;
     return st_response_compute(c, rec->at, rec->n_ch, &ro, &r->pred, err);
 }
 

@@ -28,13 +28,6 @@
 
 #define CM_X_TOL 1e-9      /* m: key points closer than this coincide */
 
-void st_cm_opts_default(const st_case *c, st_cm_opts *o)
-{
-    memset(o, 0, sizeof *o);
-    o->n_units = c->solver.n_units > 0 ? c->solver.n_units : 5;
-    o->elems_per_span = 6;
-}
-
 void st_cmodel_free(st_cmodel *m)
 {
     if (!m)
@@ -377,9 +370,12 @@ static int wheel_load(const st_case *c, st_cmodel *m, st_error *err)
 }
 
 int st_cmodel_alloc(const st_case *c, const st_bed_modes *bed,
-                    const st_cm_opts *o, st_cmodel **out, st_error *err)
+                    const st_cm_opts *given, st_cmodel **out, st_error *err)
 {
     *out = NULL;
+    st_cm_opts resolved = *given, *o = &resolved;
+    if (o->n_units == 0) /* the case's */
+        o->n_units = c->solver.n_units > 0 ? c->solver.n_units : 5;
     if (o->n_units < 1 || o->elems_per_span < 1)
         ST_ERROR(err, ST_EINVAL, "modes: need n_units >= 1 (%d) and "
                  "elements per span >= 1 (%d)", o->n_units, o->elems_per_span);

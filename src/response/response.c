@@ -227,9 +227,11 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
                    st_response *r, st_error *err)
 {
     const st_case *c = st_track_case(t);
-    st_moving_opts mo = {.harmonics = c->solver.harmonics,
-                         .quasi_static = !c->solver.doppler,
-                         .kappa_max = c->solver.kappa_max};
+    st_moving_opts mo;
+    st_moving_opts_init(&mo);
+    mo.harmonics = c->solver.harmonics;
+    mo.quasi_static = !c->solver.doppler;
+    mo.kappa_max = c->solver.kappa_max;
     st_vehicle *veh = NULL;
     st_roughness *rough = NULL;
     st_moving *m = NULL;

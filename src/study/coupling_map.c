@@ -44,7 +44,7 @@
 
 #define KEY_K "isolating_layer.k"
 
-void st_cmap_opts_default(st_cmap_opts *o)
+void st_cmap_opts_init(st_cmap_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->f_max = ST_CMAP_F_MAX;
@@ -149,9 +149,11 @@ static int fill_coords(const st_case *c, double mu, const st_cmodel *m,
     return ST_OK;
 }
 
-static void model_opts(const st_case *c, const st_cmap_opts *o, st_cm_opts *co)
+/* The model's options: n_units 0 is resolved from the case the model is
+ * built on (st_cmodel_alloc). */
+static void model_opts(const st_cmap_opts *o, st_cm_opts *co)
 {
-    st_cm_opts_default(c, co);
+    st_cm_opts_init(co);
     if (o->n_units > 0)
         co->n_units = o->n_units;
     if (o->elems_per_span > 0)
@@ -170,7 +172,7 @@ static int model_fast(const shared *sh, double v, worker *w, st_error *err)
         return rc;
     if (!w->cm) {
         st_cm_opts co;
-        model_opts(&cv, sh->o, &co);
+        model_opts(sh->o, &co);
         rc = st_cmodel_alloc(&cv, bed, &co, &w->cm, err);
     } else {
         rc = st_cmodel_set_bed(w->cm, &cv, bed, err);
@@ -197,7 +199,7 @@ static int model_full(const shared *sh, double v, worker *w, st_case *cv,
     st_cm_opts co;
     if (!rc)
         rc = st_bed_modes_for_case(cv, 1, &w->bed, err);
-    model_opts(cv, o, &co);
+    model_opts(o, &co);
     if (!rc)
         rc = st_cmodel_alloc(cv, w->bed, &co, &w->cm, err);
     return rc;

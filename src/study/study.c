@@ -320,7 +320,7 @@ static int modes(const st_study *s, const st_case *c, const st_bed_modes *bed,
                  st_design_metrics *m, st_error *err)
 {
     st_cm_opts co;
-    st_cm_opts_default(c, &co);
+    st_cm_opts_init(&co);
     st_modes_opts mo = {s->o.modes_fmax, ST_MODES_CUT_FACTOR, 0};
     st_cmodel *cm = NULL;
     st_modes *md = NULL;

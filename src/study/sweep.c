@@ -146,7 +146,7 @@ static void modes(const st_case *c, const st_sweep_opts *o, st_sweep *s)
     st_error e;
     st_cmap *m = NULL;
     st_cmap_opts co;
-    st_cmap_opts_default(&co);
+    st_cmap_opts_init(&co);
     co.key = o->key;
     co.values = o->values;
     co.n_values = o->n_values;

@@ -60,8 +60,11 @@ static int lines(const st_track *t, st_vehicle *veh, int N, size_t j,
 {
     size_t nw = st_vehicle_n_wheels(veh);
     const st_case *c = st_track_case(t);
-    st_moving_opts o = {.harmonics = N, .quasi_static = !c->solver.doppler,
-                        .kappa_max = c->solver.kappa_max};
+    st_moving_opts o;
+    st_moving_opts_init(&o);
+    o.harmonics = N;
+    o.quasi_static = !c->solver.doppler;
+    o.kappa_max = c->solver.kappa_max;
     double complex *Fn = malloc((size_t)(2 * N + 1) * nw * sizeof *Fn);
     if (!Fn)
         ST_ERROR(err, ST_ENOMEM, "prediction: out of memory");
@@ -93,8 +96,11 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     st_vehicle *veh = NULL;
     st_roughness *rg = NULL;
     st_moving *m = NULL;
-    st_moving_opts o = {.harmonics = N, .quasi_static = !c->solver.doppler,
-                        .kappa_max = c->solver.kappa_max};
+    st_moving_opts o;
+    st_moving_opts_init(&o);
+    o.harmonics = N;
+    o.quasi_static = !c->solver.doppler;
+    o.kappa_max = c->solver.kappa_max;
     int st = st_vehicle_alloc(c, &veh, err);
     if (st == ST_OK && wheel >= st_vehicle_n_wheels(veh)) {
         ST_ERROR_SET(err, ST_EINVAL, "prediction: wheel %zu of %zu", wheel + 1,

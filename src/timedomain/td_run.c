@@ -35,13 +35,26 @@
 
 #include "timedomain_impl.h"
 
-st_td_opts st_td_defaults(void)
+void st_td_opts_init(st_td_opts *o)
 {
-    return (st_td_opts){.dt = 5e-5, .n_el = 6, .n_units = 13, .end_units = 3,
-                        .end_alpha = 400.0, .run_in = 0.25, .duration = 2.0,
-                        .f_ref = 500.0, .rough_fmin = 2.0, .rough_fmax = 1500.0,
-                        .seed = 1, .dynamic_only = 0, .esd_fmax = 2000.0,
-                        .n_histories = 1};
+    memset(o, 0, sizeof *o); /* the pointers, the padding */
+    o->dt = 5e-5;
+    o->n_el = 6;
+    o->n_units = 13;
+    o->end_units = 3;
+    o->end_alpha = 400.0;
+    o->run_in = 0.25;
+    o->duration = 2.0;
+    o->f_ref = 500.0;
+    o->rough_fmin = 2.0;
+    o->rough_fmax = 1500.0;
+    o->seed = 1;
+    o->dynamic_only = 0;
+    o->reference = 0;
+    o->at = NULL;
+    o->n_at = 0;
+    o->esd_fmax = 2000.0;
+    o->n_histories = 1;
 }
 
 void st_td_result_free(st_td_result *r)
