@@ -1,5 +1,6 @@
 # slabtrack — plain Makefile.  `make` builds build/slabtrack,
-# build/libslabtrack.a and build/libslabtrack.so (soname libslabtrack.so.MAJOR);
+# build/libslabtrack.a and build/libslabtrack.so (soname libslabtrack.so.0.MINOR
+# before 1.0, libslabtrack.so.MAJOR after: docs/LIBRARY.md);
 # `make deps` installs the Debian packages; `make run` the reference analysis;
 # `make test` every test; `make test-asan` the tests under ASan+UBSan;
 # `make bench` timings; `make install PREFIX=... DESTDIR=...`, `make uninstall`.
@@ -31,8 +32,12 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 # The library's version: the numeric macros of include/slabtrack.h.
 ver_ = $(shell sed -n 's/^\#define ST_VERSION_$(1) *\([0-9][0-9]*\).*/\1/p' include/slabtrack.h)
 VERSION_MAJOR := $(call ver_,MAJOR)
-VERSION       := $(VERSION_MAJOR).$(call ver_,MINOR).$(call ver_,PATCH)
-SONAME        := libslabtrack.so.$(VERSION_MAJOR)
+VERSION_MINOR := $(call ver_,MINOR)
+VERSION       := $(VERSION_MAJOR).$(VERSION_MINOR).$(call ver_,PATCH)
+# The 0.x rule: an incompatible change bumps MINOR before 1.0, so the
+# soname carries it (libslabtrack.so.0.MINOR); from 1.0 on, MAJOR alone.
+SONAME_VERSION := $(if $(filter 0,$(VERSION_MAJOR)),0.$(VERSION_MINOR),$(VERSION_MAJOR))
+SONAME        := libslabtrack.so.$(SONAME_VERSION)
 
 LIB    := $(BUILD)/libslabtrack.a
 SOLIB  := $(BUILD)/libslabtrack.so.$(VERSION)

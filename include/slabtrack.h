@@ -41,12 +41,15 @@
 /* ---------------------------------------------------------------- version */
 
 /* The version of these headers; st_version() is that of the library linked
- * (they differ if a program runs against another build).  The shared
- * library's soname is libslabtrack.so.ST_VERSION_MAJOR. */
+ * (they differ if a program runs against another build).  The rule
+ * (docs/LIBRARY.md): before 1.0 every incompatible change of the API or
+ * ABI bumps MINOR and the soname is libslabtrack.so.0.MINOR; from 1.0 on
+ * it bumps MAJOR and the soname is libslabtrack.so.MAJOR.  PATCH: changes
+ * that keep every program built against the headers working. */
 #define ST_VERSION_MAJOR 0
-#define ST_VERSION_MINOR 1
+#define ST_VERSION_MINOR 2
 #define ST_VERSION_PATCH 0
-#define ST_VERSION "0.1.0"
+#define ST_VERSION "0.2.0"
 /* One comparable number: major·10000 + minor·100 + patch. */
 #define ST_VERSION_NUMBER                                                     \
     (ST_VERSION_MAJOR * 10000 + ST_VERSION_MINOR * 100 + ST_VERSION_PATCH)

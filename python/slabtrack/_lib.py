@@ -173,13 +173,20 @@ def opts(lib, mirror):
     return o
 
 
+# The library this package is written for: its soname by the 0.x rule
+# (docs/LIBRARY.md: an incompatible change bumps MINOR before 1.0, and the
+# soname is libslabtrack.so.0.MINOR).  _check_version refuses another.
+API_VERSION = (0, 2)
+SONAME = "libslabtrack.so.%d.%d" % API_VERSION
+
+
 def _find():
     env = os.environ.get("SLABTRACK_LIBRARY")
     if env:
         return env
     here = os.path.dirname(os.path.abspath(__file__))
-    tree = os.path.join(here, "..", "..", "build", "libslabtrack.so.0")
-    for name in ("libslabtrack.so.0", ctypes.util.find_library("slabtrack")):
+    tree = os.path.join(here, "..", "..", "build", SONAME)
+    for name in (SONAME, ctypes.util.find_library("slabtrack")):
         if not name:
             continue
         try:
@@ -189,8 +196,8 @@ def _find():
             pass
     if os.path.exists(tree):
         return tree
-    raise OSError("slabtrack: libslabtrack.so.0 not found: install the "
-                  "library (make install) or set SLABTRACK_LIBRARY")
+    raise OSError("slabtrack: %s not found: install the library (make "
+                  "install) or set SLABTRACK_LIBRARY" % SONAME)
 
 
 def _declare(lib):
@@ -200,6 +207,7 @@ def _declare(lib):
     cs = ctypes.c_char_p
     protos = {
         "st_version": (cs, []),
+        "st_version_number": (I, []),
         "st_struct_size": (S, [cs]),
         "st_case_load": (I, [cs, ctypes.POINTER(cs), S, P, E]),
         "st_case_get_number": (I, [P, cs, c_double_p, E]),
@@ -266,6 +274,13 @@ def _declare(lib):
         fn = getattr(lib, name)
         fn.restype = res
         fn.argtypes = args
+    have = lib.st_version_number()
+    if (have // 10000, have // 100 % 100) != API_VERSION:
+        raise ImportError(
+            "slabtrack: %s is libslabtrack %s, this package is written for "
+            "%d.%d (the 0.x rule: another MINOR is incompatible)"
+            % (PATH, lib.st_version().decode(), API_VERSION[0],
+               API_VERSION[1]))
     for name, mirror in MIRRORS.items():
         want = lib.st_struct_size(name.encode())
         if want != ctypes.sizeof(mirror):

@@ -2,7 +2,7 @@
 # tests/lib/test_exports.sh BUILD — the shared library exports exactly the
 # functions its public headers declare: every st_* name declared with a
 # prototype in include/*.h is a defined dynamic symbol of
-# libslabtrack.so.0, and no exported st_* symbol is missing from the
+# libslabtrack.so, and no exported st_* symbol is missing from the
 # headers (an internal leaking out).  Both failures happened: the study
 # and calibration headers once lacked slabtrack_begin.h, so their
 # functions were hidden by -fvisibility=hidden.
@@ -10,7 +10,7 @@ build=${1:-build}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 . "$top/tests/lib/check.sh"
 cd "$top" || exit 1
-so="$build/libslabtrack.so.0"
+so="$build/libslabtrack.so"
 tmp=$(mktemp -d /tmp/slabtrack-exports-XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 # declared: an identifier st_... followed by "(" in a header, outside

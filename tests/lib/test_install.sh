@@ -15,15 +15,25 @@ mk() { ${MAKE:-make} --no-print-directory -s -C "$top" BUILD="$build" "$@" >/dev
 case=cases/crts3_geotextile.ini
 grid="solver.fmin=10 solver.fmax=1000 solver.df=10"
 
+# The soname the version rule gives (docs/LIBRARY.md), from the header's
+# macros: libslabtrack.so.0.MINOR before 1.0, libslabtrack.so.MAJOR after.
+macro() { sed -n "s/^#define ST_VERSION_$1 *\([0-9][0-9]*\).*/\1/p" "$top/include/slabtrack.h"; }
+major=$(macro MAJOR); minor=$(macro MINOR); patch=$(macro PATCH)
+if [ "$major" = 0 ]; then want=libslabtrack.so.0.$minor; else want=libslabtrack.so.$major; fi
+
 check "make install PREFIX=$prefix" mk install PREFIX="$prefix"
-for f in bin/slabtrack lib/libslabtrack.a lib/libslabtrack.so lib/libslabtrack.so.0 \
+for f in bin/slabtrack lib/libslabtrack.a lib/libslabtrack.so lib/$want \
+         lib/libslabtrack.so.$major.$minor.$patch \
          include/slabtrack.h include/slabtrack_power.h lib/pkgconfig/slabtrack.pc \
          share/man/man1/slabtrack.1; do
     check "installed $f" test -e "$prefix/$f"
 done
-so=$(readlink "$prefix/lib/libslabtrack.so.0")
+so=$(readlink "$prefix/lib/$want")
 soname=$(readelf -d "$prefix/lib/$so" 2>/dev/null | sed -n 's/.*SONAME.*\[\(.*\)\]/\1/p')
-check "soname of $so is libslabtrack.so.0 ($soname)" test "$soname" = libslabtrack.so.0
+check "soname of $so is $want, the 0.x rule for $major.$minor.$patch ($soname)" \
+    test "$soname" = "$want"
+check "pkg-config's version is the header's ($major.$minor.$patch)" \
+    test "$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --modversion slabtrack)" = "$major.$minor.$patch"
 
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 flags=$(pkg-config --cflags --libs slabtrack)
@@ -39,7 +49,7 @@ check "the same linked statically (pkg-config --static)" \
        "$prefix/lib/libslabtrack.a" $sflags -o "$tmp/rf_static"
 lib=$(LD_LIBRARY_PATH="$prefix/lib" ldd "$tmp/rf_shared" | awk '/libslabtrack/ {print $3}')
 check "the example runs on the installed .so ($lib)" \
-    test "$lib" = "$prefix/lib/libslabtrack.so.0"
+    test "$lib" = "$prefix/lib/$want"
 
 cd "$top" || exit 1
 # shellcheck disable=SC2086

@@ -23,10 +23,14 @@ check "python3 -m venv --system-site-packages" $py -m venv --system-site-package
 cp -r "$top/python" "$tmp/src"
 check "pip install --no-build-isolation --no-index ./python" \
     "$venv/bin/pip" install -q --no-build-isolation --no-index "$tmp/src"
-export SLABTRACK_LIBRARY="$build/libslabtrack.so.0" SLABTRACK_CLI="$build/slabtrack"
+export SLABTRACK_LIBRARY="$build/libslabtrack.so" SLABTRACK_CLI="$build/slabtrack"
 check "the installed package imports and finds $SLABTRACK_LIBRARY" \
-    "$venv/bin/python" -c 'import slabtrack, sys; sys.exit(slabtrack.version() != "0.1.0")'
+    "$venv/bin/python" -c 'import slabtrack, sys; sys.exit(slabtrack.version() != "0.2.0")'
 cd "$tmp" || exit 1  # import the installed copy, not the source tree
+soname=$(readelf -d "$build/libslabtrack.so" | sed -n 's/.*SONAME.*\[\(.*\)\]/\1/p')
+check "without SLABTRACK_LIBRARY the loader asks the dynamic loader for the build's soname $soname" \
+    env -u SLABTRACK_LIBRARY LD_LIBRARY_PATH="$build" "$venv/bin/python" -c \
+    'import slabtrack._lib as l, sys; print("  loaded", l.PATH); sys.exit(l.PATH != sys.argv[1])' "$soname"
 check "pytest python/tests (every call against the CLI's CSV)" \
     "$venv/bin/python" -m pytest -q -s -p no:cacheprovider "$top/python/tests"
 summary
