@@ -610,6 +610,18 @@ int st_force_stationary(const st_track *t, st_force_ws *ws, double f_hz,
                         double complex *F, double complex *A_R_out,
                         st_error *err);
 
+/* The stationary contact force (src/force/force_spectrum.c) of every wheel at f[0..nf-1] (Hz):
+ * F[i nw + j] per unit roughness (N/m), and if not NULL the temporal
+ * roughness PSD after the contact filter sr[i] (m²/Hz) and the force PSD
+ * psd[i nw + j] = |F|² S_r (N²/Hz); nw = the train's wheels.  OpenMP over
+ * the frequencies (n_threads, 0 = default); the numbers do not depend on
+ * it.  Errors: those of st_force_stationary at the lowest failing
+ * frequency ("force at F Hz: ..."). */
+int st_force_spectrum(const st_track *t, const st_roughness *rough,
+                      const double *f, size_t nf, int n_threads,
+                      double complex *F, double *sr, double *psd,
+                      st_error *err);
+
 /* ------------------------------------------------- moving formulation */
 
 typedef struct {

@@ -111,19 +111,7 @@ size_t st_power_peaks(const double *y, size_t n, double prominence_db,
 int st_power_parse_bands(const char *spec, double (*band)[2], size_t max_bands,
                          size_t *n, st_error *err);
 
-/* ------------------------------------------- force spectrum, moving */
-
-/* The stationary contact force of every wheel at f[0..nf-1] (Hz):
- * F[i nw + j] per unit roughness (N/m), and if not NULL the temporal
- * roughness PSD after the contact filter sr[i] (m²/Hz) and the force PSD
- * psd[i nw + j] = |F|² S_r (N²/Hz); nw = the train's wheels.  OpenMP over
- * the frequencies (n_threads, 0 = default); the numbers do not depend on
- * it.  Errors: those of st_force_stationary at the lowest failing
- * frequency ("force at F Hz: ..."). */
-int st_force_spectrum(const st_track *t, const st_roughness *rough,
-                      const double *f, size_t nf, int n_threads,
-                      double complex *F, double *sr, double *psd,
-                      st_error *err);
+/* --------------------------------------- moving formulation, spectra */
 
 typedef struct {
     int power;       /* 1: impact and track-bed power (needs
