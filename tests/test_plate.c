@@ -11,7 +11,10 @@
  *    the free–free Euler beam (root 4.7300407); thick, the free–free
  *    Timoshenko beam, whose characteristic equation is derived below and
  *    solved with GSL;
- *  - Φᵀ M Φ = I with the full (unblocked) Ritz mass matrix. */
+ *  - Φᵀ M Φ = I with the full (unblocked) Ritz mass matrix;
+ *  - the basis check's solve of order p is the bed build's (plate_memo.c):
+ *    the bed built after the check is byte-identical to one built alone,
+ *    and the parked solution is taken only for the same inputs. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -277,6 +280,77 @@ static void test_reference(void)
     st_bed_modes_free(m);
 }
 
+static double seconds_since(const struct timespec *t0)
+{
+    struct timespec t1;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    return (double)(t1.tv_sec - t0->tv_sec) +
+           1e-9 * (double)(t1.tv_nsec - t0->tv_nsec);
+}
+
+static int same_doubles(const double *a, const double *b, size_t n)
+{
+    return n == 0 || (a && b && memcmp(a, b, n * sizeof *a) == 0);
+}
+
+static void test_check_memo(void)
+{
+    st_case c;
+    st_error e;
+    st_case_reference(&c);
+    double w = 2.0 * M_PI * c.slab.f_max, w2 = w * w;
+    st_test_true(st_plate_memo_take(&c, 0.0, w2) == NULL,
+                 "memo: nothing parked before a basis check");
+    st_bed_modes *a = NULL, *b = NULL;
+    struct timespec t0;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    int rc = st_bed_plate_free_modes(&c, &a, &e);
+    double ta = seconds_since(&t0);
+    st_plate_check k;
+    if (!st_test_true(rc == ST_OK && st_plate_basis_check(
+                          &c, ST_PLATE_BASIS_TOL, &k, &e) == ST_OK,
+                      "reference plate and its basis check (%s)",
+                      rc ? e.msg : "ok")) {
+        st_bed_modes_free(a);
+        return;
+    }
+    /* the check parked p's solution: other inputs do not get it */
+    st_case d = c;
+    d.slab.slab.height *= 1.01;
+    st_test_true(st_plate_memo_take(&d, 0.0, w2) == NULL,
+                 "memo: a slab 1 %% thicker does not get the parked solution");
+    st_test_true(st_plate_memo_take(&c, 0.0, 0.5 * w2) == NULL,
+                 "memo: another f_max does not get it");
+    st_plate_ritz *r = st_plate_memo_take(&c, 0.0, w2);
+    st_test_true(r && r->n_modes == a->n_modes && r->p == c.slab.basis_order,
+                 "memo: the check parked its order-%d solution (%zu modes, "
+                 "the bed's %zu)", c.slab.basis_order, r ? r->n_modes : 0,
+                 a->n_modes);
+    if (r)
+        st_plate_memo_park(&c, 0.0, w2, r);
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    rc = st_bed_plate_free_modes(&c, &b, &e);
+    double tb = seconds_since(&t0);
+    st_test_true(rc == ST_OK && st_plate_memo_take(&c, 0.0, w2) == NULL,
+                 "memo: the bed build after the check took the parked "
+                 "solution (%.3f s against %.3f s solved, machine load "
+                 "permitting)", tb, ta);
+    if (rc == ST_OK) {
+        size_t n = a->n_modes, nn = a->n_nodes;
+        st_test_true(b->n_modes == n && b->n_grid == a->n_grid &&
+                         same_doubles(a->omega2, b->omega2, n) &&
+                         same_doubles(a->shape, b->shape, nn * n) &&
+                         same_doubles(a->mw, b->mw, n * n) &&
+                         same_doubles(a->grid_shape, b->grid_shape,
+                                      a->n_grid * n),
+                     "the bed built from the parked solution is byte-identical "
+                     "to one solved alone (%zu modes: omega2, shapes, M_w, "
+                     "grid)", n);
+    }
+    st_bed_modes_free(a);
+    st_bed_modes_free(b);
+}
+
 static void test_errors(void)
 {
     st_case c;
@@ -299,6 +373,7 @@ int main(void)
     test_cylindrical();
     test_orthonormal();
     test_reference();
+    test_check_memo();
     test_errors();
     return st_test_summary();
 }

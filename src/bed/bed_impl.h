@@ -59,6 +59,17 @@ int st_plate_ritz_solve(const st_case *c, double k_w, double omega2_max,
                         st_plate_ritz **out, st_error *err);
 void st_plate_ritz_free(st_plate_ritz *r);
 
+/* plate_memo.c: one parked st_plate_ritz_solve(c, k_w, omega2_max)
+ * solution, so that the basis check's solve of basis order p is the bed
+ * build's too.  park takes ownership of r (and frees what was parked);
+ * take returns the parked solution if it was solved from the same inputs
+ * (c->slab, k_w, omega2_max) and empties the memo, else NULL.  Both are
+ * thread-safe. */
+void st_plate_memo_park(const st_case *c, double k_w, double omega2_max,
+                        st_plate_ritz *r);
+st_plate_ritz *st_plate_memo_take(const st_case *c, double k_w,
+                                  double omega2_max);
+
 /* Legendre values P_0..P_p at ξ (|ξ| <= 1) into P[p+1]; GSL status. */
 int st_plate_legendre(int p, double xi, double *P);
 

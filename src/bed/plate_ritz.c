@@ -466,8 +466,9 @@ static int plate_free(const st_case *c, const double *xy, size_t n_pts,
         ST_ERROR(err, ST_EINVAL, "plate: f_max %g Hz must be > 0",
                  c->slab.f_max);
     double wmax = 2.0 * M_PI * c->slab.f_max;
-    st_plate_ritz *r = NULL;
-    int rc = st_plate_ritz_solve(c, 0.0, wmax * wmax, &r, err);
+    /* the basis check at start-up may have solved this plate already */
+    st_plate_ritz *r = st_plate_memo_take(c, 0.0, wmax * wmax);
+    int rc = r ? ST_OK : st_plate_ritz_solve(c, 0.0, wmax * wmax, &r, err);
     if (rc)
         return rc;
     size_t nm = r->n_modes;
@@ -506,15 +507,17 @@ static int plate_free(const st_case *c, const double *xy, size_t n_pts,
 }
 
 /* Sorted frequencies (Hz) of the free plate with basis order p up to
- * f_max; *n of them. */
-static int plate_freqs(const st_case *c0, int p, double f_max, double **f,
-                       size_t *n, st_error *err)
+ * f_max; *n of them.  park: the solution is the one the bed build of c
+ * solves (p = slab.basis_order, f_max = slab.f_max): keep it for that
+ * build (plate_memo.c) instead of freeing it. */
+static int plate_freqs(const st_case *c0, int p, double f_max, int park,
+                       double **f, size_t *n, st_error *err)
 {
     st_case c = *c0;
     c.slab.basis_order = p;
     double w = 2.0 * M_PI * f_max;
-    st_plate_ritz *r = NULL;
-    int rc = st_plate_ritz_solve(&c, 0.0, w * w, &r, err);
+    st_plate_ritz *r = park ? st_plate_memo_take(&c, 0.0, w * w) : NULL;
+    int rc = r ? ST_OK : st_plate_ritz_solve(&c, 0.0, w * w, &r, err);
     if (rc)
         return rc;
     *n = r->n_modes;
@@ -525,7 +528,10 @@ static int plate_freqs(const st_case *c0, int p, double f_max, double **f,
     }
     for (size_t i = 0; i < *n; i++)
         (*f)[i] = sqrt(r->omega2[i]) / (2.0 * M_PI);
-    st_plate_ritz_free(r);
+    if (park)
+        st_plate_memo_park(&c, 0.0, w * w, r);
+    else
+        st_plate_ritz_free(r);
     return ST_OK;
 }
 
@@ -543,10 +549,11 @@ int st_plate_basis_check(const st_case *c, double tol, st_plate_check *out,
     int p = c->slab.basis_order, q = p >= 4 ? p - 2 : p + 2;
     double *fp = NULL, *fq = NULL;
     size_t np = 0, nq = 0;
-    int rc = plate_freqs(c, p, c->slab.f_max, &fp, &np, err);
+    /* p's solve is the bed build's: parked for it (plate_memo.c) */
+    int rc = plate_freqs(c, p, c->slab.f_max, 1, &fp, &np, err);
     /* q's frequencies lie above p's (p - 2) or below (p + 2): room above */
     if (!rc)
-        rc = plate_freqs(c, q, 1.5 * c->slab.f_max, &fq, &nq, err);
+        rc = plate_freqs(c, q, 1.5 * c->slab.f_max, 0, &fq, &nq, err);
     if (!rc) {
         *out = (st_plate_check){.p = p, .q = q, .n_modes = np};
         int ok = 1;
