@@ -38,7 +38,9 @@ static int modes_run(const st_case *c, size_t *n_modes, size_t *n_dof,
     st_modes *s = NULL;
     st_cm_opts co;
     st_cm_opts_init(&co);
-    st_modes_opts mo = {c->solver.fmax, ST_MODES_CUT_FACTOR, 1};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = c->solver.fmax;
     int rc = st_bed_modes_for_case(c, 1, &bed, e);
     if (!rc)
         rc = st_cmodel_alloc(c, bed, &co, &cm, e);

@@ -71,12 +71,18 @@ typedef struct {
     double f_max;      /* Hz, modes reported up to this (|λ|/2π) */
     double cut_factor; /* damped basis: undamped modes up to cut_factor f_max */
     int damped;        /* 0: undamped modes only (damping_ratio = 0) */
+    /* optional, NULL: none.  Called in the calling thread as each step of
+     * the solve starts: step 1..n_steps and what it computes ("undamped
+     * modes of 1234 DOF", ...), for a progress line (the library prints
+     * nothing). */
+    void (*progress)(int step, int n_steps, const char *what, void *ctx);
+    void *progress_ctx;
 } st_modes_opts;
 
 #define ST_MODES_CUT_FACTOR 1.5 /* default basis of the damped solve */
 
 /* Defaults: f_max 200 Hz (`slabtrack modes` uses the case's solver.fmax),
- * cut_factor ST_MODES_CUT_FACTOR, damped 1. */
+ * cut_factor ST_MODES_CUT_FACTOR, damped 1, no progress callback. */
 void st_modes_opts_init(st_modes_opts *o);
 
 /* A mode table, ascending in frequency. */
@@ -143,9 +149,11 @@ typedef struct {
     int n_threads;             /* OpenMP threads over the values, 0 = default */
     int full_rebuild;          /* 1: the re-read path for every key, also
                                 * isolating_layer.k (a check of the fast one) */
-    /* optional, NULL: none.  Called in the calling thread after each block
-     * of values: values done so far, of n_values, and what is computed,
-     * for a progress line (the library prints nothing). */
+    /* optional, NULL: none.  Called in the calling thread as values are
+     * solved (by the OpenMP team's thread 0, and after each block of
+     * ST_CMAP_CHUNK values): values done so far, ascending, of n_values,
+     * and what is computed, for a progress line (the library prints
+     * nothing). */
     void (*progress)(int done, int n_values, const char *what, void *ctx);
     void *progress_ctx;
 } st_cmap_opts;

@@ -49,7 +49,10 @@ static void rigid_rail(void)
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
     st_bed_shift *sh = NULL;
-    st_modes_opts mo = {1.5 * F_BED, ST_MODES_CUT_FACTOR, 0};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = 1.5 * F_BED;
+    mo.damped = 0;
     if (!rc && (st_cmodel_alloc(&c, b, &o, &cm, &e) ||
                 st_modes_solve(cm, &mo, &s, &e) ||
                 st_bed_shift_solve(cm, s, F_BED, &sh, &e)))
@@ -102,7 +105,10 @@ static void soft_pads(void)
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
     st_bed_shift *sh = NULL;
-    st_modes_opts mo = {1.5 * F_BED, ST_MODES_CUT_FACTOR, 0};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = 1.5 * F_BED;
+    mo.damped = 0;
     int rc = st_bed_modes_for_case(&c, 1, &b, &e) ||
              st_cmodel_alloc(&c, b, &o, &cm, &e) ||
              st_modes_solve(cm, &mo, &s, &e) ||

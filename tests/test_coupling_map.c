@@ -13,6 +13,7 @@
  *    not the geotextile (900 MPa/m), by the index;
  *  - error paths. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -208,11 +209,35 @@ static int load(const char *name, st_case *c)
     return 0;
 }
 
-static st_cmap *sweep(const st_case *c, const double *v, size_t n, int rebuild,
-                      int threads, int units)
+/* The progress calls of a map: their count, whether "done" rose by at
+ * least one each call, the last, and whether every call came from the
+ * calling thread. */
+typedef struct {
+    pthread_t caller;
+    int calls, last, ascending, same_thread;
+} progress_log;
+
+static void log_progress(int done, int n_values, const char *what, void *ctx)
+{
+    progress_log *l = ctx;
+    (void)what;
+    l->ascending = l->ascending && done > l->last && done <= n_values;
+    l->same_thread = l->same_thread && pthread_equal(pthread_self(), l->caller);
+    l->last = done;
+    l->calls++;
+}
+
+static st_cmap *sweep_logged(const st_case *c, const double *v, size_t n,
+                             int rebuild, int threads, int units,
+                             progress_log *log)
 {
     st_cmap_opts o;
     st_cmap_opts_init(&o);
+    if (log) {
+        *log = (progress_log){pthread_self(), 0, 0, 1, 1};
+        o.progress = log_progress;
+        o.progress_ctx = log;
+    }
     o.key = "isolating_layer.k";
     o.values = v;
     o.n_values = n;
@@ -225,6 +250,12 @@ static st_cmap *sweep(const st_case *c, const double *v, size_t n, int rebuild,
     if (st_cmap_solve(c, &o, &m, &e) != ST_OK)
         st_test_true(0, "coupling map of %s: %s", c->name, e.msg);
     return m;
+}
+
+static st_cmap *sweep(const st_case *c, const double *v, size_t n, int rebuild,
+                      int threads, int units)
+{
+    return sweep_logged(c, v, n, rebuild, threads, units, NULL);
 }
 
 static void test_rebuild(void)
@@ -274,7 +305,16 @@ static void test_threads(void)
     double v[N];
     for (int i = 0; i < N; i++)
         v[i] = 15e6 * pow(40.0, (double)i / (N - 1));
-    st_cmap *a = sweep(&c, v, N, 0, 1, 3), *b = sweep(&c, v, N, 0, 2, 3);
+    progress_log pl;
+    st_cmap *a = sweep(&c, v, N, 0, 1, 3),
+            *b = sweep_logged(&c, v, N, 0, 2, 3, &pl);
+    /* per value, not per block of 16: more calls than the two blocks */
+    st_test_true(pl.calls > 2 && pl.ascending && pl.last == N &&
+                     pl.same_thread,
+                 "progress, 2 threads: %d calls for %d values (blocks of "
+                 "%d), ascending %d, last %d, all from the calling thread %d",
+                 pl.calls, N, ST_CMAP_CHUNK, pl.ascending, pl.last,
+                 pl.same_thread);
     if (!a || !b) {
         st_cmap_free(a);
         st_cmap_free(b);

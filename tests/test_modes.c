@@ -167,6 +167,22 @@ static void test_element(void)
 
 /* ------------------------------------------------------ coupled-model runs */
 
+/* The steps a mode solve reported: 1..n in order, and its last n. */
+typedef struct {
+    int next, n_steps, in_order;
+} step_log;
+
+static void log_step(int step, int n_steps, const char *what, void *ctx)
+{
+    step_log *l = ctx;
+    l->in_order = l->in_order && step == l->next && what && what[0] &&
+                  (l->n_steps == 0 || n_steps == l->n_steps);
+    l->next = step + 1;
+    l->n_steps = n_steps;
+}
+
+static step_log last_steps;
+
 static st_modes *run(const st_case *c, const st_cm_opts *o, double fmax,
                      int damped, st_bed_modes **bed_out, st_cmodel **cm_out)
 {
@@ -174,7 +190,13 @@ static st_modes *run(const st_case *c, const st_cm_opts *o, double fmax,
     st_bed_modes *bed = NULL;
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
-    st_modes_opts mo = {fmax, ST_MODES_CUT_FACTOR, damped};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = fmax;
+    mo.damped = damped;
+    last_steps = (step_log){1, 0, 1};
+    mo.progress = log_step;
+    mo.progress_ctx = &last_steps;
     if (st_bed_modes_for_case(c, 1, &bed, &e) != ST_OK ||
         st_cmodel_alloc(c, bed, o, &cm, &e) != ST_OK ||
         st_modes_solve(cm, &mo, &s, &e) != ST_OK) {
@@ -475,6 +497,10 @@ static void test_time(void)
     st_test_note("reference `modes` solve (bed modes + model + damped modes up "
                  "to %g Hz, %zu modes, %zu DOFs): %.3f s", c.solver.fmax,
                  s ? s->n_modes : 0, cm && s ? cm->n : 0, dt);
+    st_test_true(s && last_steps.in_order && last_steps.n_steps == 3 &&
+                     last_steps.next == 4,
+                 "damped solve's progress: steps 1, 2, 3 of 3 in order (last "
+                 "step %d of %d)", last_steps.next - 1, last_steps.n_steps);
     if (s)
         done(s, cm, b);
 }

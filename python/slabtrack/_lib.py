@@ -56,7 +56,9 @@ class StCmOpts(ctypes.Structure):
 
 class StModesOpts(ctypes.Structure):
     _fields_ = [("f_max", ctypes.c_double), ("cut_factor", ctypes.c_double),
-                ("damped", ctypes.c_int)]
+                ("damped", ctypes.c_int),
+                ("progress", ctypes.c_void_p),  # a C callback, unused here
+                ("progress_ctx", ctypes.c_void_p)]
 
 
 class StModes(ctypes.Structure):

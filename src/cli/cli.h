@@ -115,10 +115,15 @@ int cli_load_measured(const char *opt, const char *path, const st_sensors *s,
 /* cli_progress.c: the steps of a long command on stderr (a terminal, or
  * --progress).  init returns 1 when they are to be shown; step has the
  * shape of the library's progress callbacks (ctx: the cli_progress); end
- * finishes a line rewritten in place. */
+ * finishes a line rewritten in place.  offset: steps the command showed
+ * itself before a library call's own (step s of n is shown as offset + s
+ * of offset + n).  In a log (not a terminal) a call with more than 50
+ * steps prints a line per 2 % only. */
 typedef struct {
     const char *cmd;
     int tty, shown;
+    int offset;
+    int last_bucket; /* the 2 % bucket last printed to a log, -1: none */
 } cli_progress;
 int cli_progress_init(cli_progress *p, const cli_args *a);
 void cli_progress_step(int step, int n_steps, const char *what, void *ctx);

@@ -233,14 +233,17 @@ int cmd_modes(int argc, char **argv)
     cli_progress pr;
     int show = cli_progress_init(&pr, &a), bad;
     if (show)
-        cli_progress_step(1, 3, "track-bed modes", &pr);
+        cli_progress_step(1, mo.damped ? 5 : 4, "track-bed modes", &pr);
     bad = st_bed_modes_for_case(&c, 1, &bed, &err) != ST_OK;
     if (!bad && show)
-        cli_progress_step(2, 3, "the coupled wheel-rail-track-bed model", &pr);
+        cli_progress_step(2, mo.damped ? 5 : 4,
+                          "the coupled wheel-rail-track-bed model", &pr);
     bad = bad || st_cmodel_alloc(&c, bed, &co, &cm, &err) != ST_OK;
-    if (!bad && show)
-        cli_progress_step(3, 3, mo.damped ? "complex eigenvalues" :
-                          "undamped eigenvalues", &pr);
+    if (show) { /* the eigen solve's own steps follow the two above */
+        pr.offset = 2;
+        mo.progress = cli_progress_step;
+        mo.progress_ctx = &pr;
+    }
     bad = bad || st_modes_solve(cm, &mo, &s, &err) != ST_OK;
     cli_progress_end(&pr);
     if (bad) {

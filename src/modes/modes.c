@@ -261,6 +261,12 @@ static int fill(const st_cmodel *cm, const st_modes_opts *o, const double *w2,
         goto done;
     }
     if (o->damped) {
+        if (o->progress) {
+            char what[96];
+            snprintf(what, sizeof what, "damped modes in a basis of %zu "
+                     "undamped ones", m);
+            o->progress(2, 3, what, o->progress_ctx);
+        }
         rc = st_eig_damped(n, m, X, w2, cm->C, cm->Kh, lam, Y, &k, &nreal, err);
         if (rc)
             goto done;
@@ -277,6 +283,12 @@ static int fill(const st_cmodel *cm, const st_modes_opts *o, const double *w2,
     }
     s->n_basis = m;
     s->n_overdamped = nreal;
+    if (o->progress) {
+        char what[96];
+        snprintf(what, sizeof what, "energies and labels of %zu modes", k);
+        o->progress(o->damped ? 3 : 2, o->damped ? 3 : 2, what,
+                    o->progress_ctx);
+    }
     if (o->damped) {
         if (expand(n, m, k, X, Y, s->shape))
             rc = ST_ERROR_SET(err, ST_ENOMEM, "modes: out of memory");
@@ -314,6 +326,11 @@ int st_modes_solve(const st_cmodel *cm, const st_modes_opts *o,
     double *w2 = NULL, *X = NULL;
     size_t m = 0;
     double cut = o->damped ? o->cut_factor : 1.0;
+    if (o->progress) {
+        char what[96];
+        snprintf(what, sizeof what, "undamped modes of %zu DOF", cm->n);
+        o->progress(1, o->damped ? 3 : 2, what, o->progress_ctx);
+    }
     int rc = undamped(cm, 2.0 * M_PI * o->f_max * cut, &w2, &X, &m, err);
     if (!rc)
         rc = fill(cm, o, w2, X, m, out, err);

@@ -21,4 +21,6 @@ void st_modes_opts_init(st_modes_opts *o)
     o->f_max = ST_CMAP_F_MAX;
     o->cut_factor = ST_MODES_CUT_FACTOR;
     o->damped = 1;
+    o->progress = NULL;
+    o->progress_ctx = NULL;
 }

@@ -212,7 +212,10 @@ static void solve_one(const shared *sh, size_t i, worker *w, slot *sl)
     st_error *err = &sl->err;
     int rc = sh->fast ? model_fast(sh, v, w, err)
                       : model_full(sh, v, w, &cv, err);
-    st_modes_opts mo = {sh->o->f_max, ST_MODES_CUT_FACTOR, 0};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = sh->o->f_max;
+    mo.damped = 0;
     if (!rc)
         rc = st_modes_solve(w->cm, &mo, &sl->s, err);
     double mu = sh->mu;
@@ -352,13 +355,29 @@ static st_cmap *map_alloc(size_t n)
 }
 
 /* Solve the values [i0, i1) into slots, in parallel. */
+#define CMAP_PROGRESS_WHAT "undamped coupled modes of the values"
+
+/* Values i0..i1-1 in parallel.  Progress as each value is solved, called
+ * only by the team's thread 0 (the calling thread, as documented);
+ * *reported: the count last reported. */
 static void solve_block(const shared *sh, size_t i0, size_t i1, worker *w,
-                        slot *sl, int nt)
+                        slot *sl, int nt, int *reported)
 {
     long n = (long)(i1 - i0);
+    int done = 0;
+    const st_cmap_opts *o = sh->o;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (long i = 0; i < n; i++)
+    for (long i = 0; i < n; i++) {
         solve_one(sh, i0 + (size_t)i, &w[omp_get_thread_num()], &sl[i]);
+        int d;
+#pragma omp atomic capture
+        d = ++done;
+        if (o->progress && omp_get_thread_num() == 0) {
+            *reported = (int)i0 + d;
+            o->progress(*reported, (int)o->n_values, CMAP_PROGRESS_WHAT,
+                        o->progress_ctx);
+        }
+    }
 }
 
 static int run(const shared *sh, st_cmap *m, int nt, st_error *err)
@@ -368,12 +387,13 @@ static int run(const shared *sh, st_cmap *m, int nt, st_error *err)
     slot *sl = calloc(ST_CMAP_CHUNK, sizeof *sl);
     track t = {0};
     size_t cap = 0;
+    int reported = 0;
     int rc = !w || !sl ? ST_ERROR_SET(err, ST_ENOMEM, "coupling map: out of "
                                       "memory") : ST_OK;
     for (size_t i0 = 0; !rc && i0 < o->n_values; i0 += ST_CMAP_CHUNK) {
         size_t i1 = i0 + ST_CMAP_CHUNK < o->n_values ? i0 + ST_CMAP_CHUNK
                                                      : o->n_values;
-        solve_block(sh, i0, i1, w, sl, nt);
+        solve_block(sh, i0, i1, w, sl, nt, &reported);
         for (size_t i = i0; i < i1 && !rc; i++) {
             if (sl[i - i0].rc) {
                 *err = sl[i - i0].err;
@@ -386,9 +406,11 @@ static int run(const shared *sh, st_cmap *m, int nt, st_error *err)
         }
         for (size_t i = 0; sl && i < ST_CMAP_CHUNK; i++)
             slot_clear(&sl[i]);
-        if (!rc && o->progress)
-            o->progress((int)i1, (int)o->n_values, "undamped coupled modes "
-                        "of the values", o->progress_ctx);
+        if (!rc && o->progress && reported < (int)i1) {
+            reported = (int)i1;
+            o->progress(reported, (int)o->n_values, CMAP_PROGRESS_WHAT,
+                        o->progress_ctx);
+        }
     }
     for (int k = 0; w && k < nt; k++) {
         st_cmodel_free(w[k].cm);

@@ -321,7 +321,10 @@ static int modes(const st_study *s, const st_case *c, const st_bed_modes *bed,
 {
     st_cm_opts co;
     st_cm_opts_init(&co);
-    st_modes_opts mo = {s->o.modes_fmax, ST_MODES_CUT_FACTOR, 0};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = s->o.modes_fmax;
+    mo.damped = 0;
     st_cmodel *cm = NULL;
     st_modes *md = NULL;
     int rc = st_cmodel_alloc(c, bed, &co, &cm, err);
