@@ -704,6 +704,26 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
  * 2|F_n|; the fastener-passing family is n = L_u/d, 2L_u/d, … */
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err);
+/* The memory the moving formulation of case c up to fmax on a grid of
+ * step df will need (src/force/moving_memory.c), with the N of
+ * st_moving_choose, on n_threads threads, with the parametric lines if
+ * parametric: a caller refuses a run that would exhaust the machine before
+ * anything is allocated.  bytes = ST_MOVING_BASE_BYTES (the fixed part)
+ * + lattice (the Hill coefficients at `frequencies` lattice frequencies)
+ * + hill (the Hill matrices of every thread) + parametric; key: the case
+ * key whose change shrinks the largest part.  ST_EINVAL for fmax or
+ * df <= 0, speed <= 0; the errors of st_vehicle_alloc. */
+#define ST_MOVING_BASE_BYTES 30e6
+typedef struct {
+    double bytes, lattice, hill, parametric;
+    size_t frequencies;
+    int harmonics, par_harmonics;
+    const char *key;
+} st_moving_memory;
+int st_moving_memory_estimate(const st_case *c, double fmax, double df,
+                              int parametric, int n_threads,
+                              st_moving_memory *out, st_error *err);
+
 /* How many fastener-passing lines v/d, 2v/d, … of st_moving_parametric N
  * harmonics and kappa_max (0: ST_DOPPLER_KAPPA_MAX) converge to 1 %
  * (docs/MOVING.md, "Convergence of the parametric lines"); *f_hz the

@@ -266,8 +266,10 @@ static void check_progress_both(const char *exe)
         NULL};
     static const char *const modes[] = {"modes", "--fmax", "300", NULL};
     static const char *const modes_want[] = {
-        "modes: step 1/3: track-bed modes\n",
-        "modes: step 3/3: complex eigenvalues\n", NULL};
+        "modes: step 1/5: track-bed modes\n",
+        "modes: step 3/5: undamped modes of ",
+        "modes: step 4/5: damped modes in a basis of ",
+        "modes: step 5/5: energies and labels of ", NULL};
     /* compare of a fixed-point record: 2 s of a sine at 2048 Hz */
     char rec[512];
     snprintf(rec, sizeof rec, "%s/prog_rec.csv", tmpdir);

@@ -79,6 +79,12 @@ void cli_csv_header(FILE *fp, const cli_args *a, const st_case *c);
  * as st_moving_choose(c, fmax) uses them, each "auto" or "set"
  * (parametric: 1 if the run computes the parametric lines). */
 void cli_moving_choice(FILE *fp, const st_case *c, double fmax, int parametric);
+/* Before a moving-formulation run on the grid f[0..nf-1]: 0 if its
+ * st_moving_memory_estimate fits --max-memory SIZE (K, M, G, T: powers of 1000) or, without
+ * it, the machine's RAM and ulimit -v; else 1 after the message with the
+ * estimate and the key to change. */
+int cli_moving_memory_check(const cli_args *a, const st_case *c,
+                            const double *f, size_t nf, int parametric);
 
 /* Run gnuplot with a script; the data files are the script's business.
  * The figure is written through cli_out (as -o). */

@@ -13,6 +13,7 @@ static const char usage[] =
     "         [--set section.key=value]... [--fmin F] [--fmax F]\n"
     "         [--df F | --points N [--log]] [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
     "         [--time-history FILE.csv [--seed S] [--duration T]] [--progress]\n"
+    "         [--max-memory SIZE]\n"
     "Wheel-rail contact force of every wheel: force per unit roughness (N/m)\n"
     "and force PSD (N^2/Hz) under the case's roughness (MODEL.md 6), wheels\n"
     "at vehicle.wheel_x - s_j over the infinite periodic track.\n"
@@ -37,7 +38,10 @@ static const char usage[] =
     "forces it causes (stationary formulation): columns time_s, roughness_m,\n"
     "w<j>_n; T seconds (default 4) at bins k/T from fmin to fmax, sampled at\n"
     "dt = T/n (n a power of two, > 2 fmax T); random phases from --seed\n"
-    "(default 1): the same seed gives the same record.\n";
+    "(default 1): the same seed gives the same record.\n"
+    "--formulation moving refuses, before computing, a run whose estimated\n"
+    "memory exceeds --max-memory SIZE (e.g. 2G; default the machine's RAM or\n"
+    "ulimit -v), with the estimate and the key to change.\n";
 
 typedef struct {
     size_t nw, nf;
@@ -68,6 +72,8 @@ static int compute(const st_track *t, const st_roughness *rough,
 static int compute_moving(const cli_args *a, const st_case *c, cli_freqs *g,
                           force_result *r)
 {
+    if (cli_moving_memory_check(a, c, g->f, g->n, 1))
+        return 1;
     st_moving_spectra_opts o;
     st_moving_spectra_opts_init(&o);
     o.power = 1;
@@ -440,7 +446,8 @@ static int time_history(const cli_args *a, const st_track *t,
 int cmd_force(int argc, char **argv)
 {
     static const char *const opts[] = {"--formulation", "--time-history",
-                                       "--seed", "--duration", NULL};
+                                       "--seed", "--duration", "--max-memory",
+                                       NULL};
     static const char *const flags[] = {"--progress", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))

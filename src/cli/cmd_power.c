@@ -15,7 +15,7 @@ static const char usage[] =
     "         [--bands LO-HI,LO-HI,...] [--vs OTHER.ini | --vs-set key=value ...]\n"
     "         [--set section.key=value]... [--fmin F] [--fmax F]\n"
     "         [--df F | --points N [--log]] [-o FILE.csv|-] [--plot FILE.png|.svg]\n"
-    "         [--progress]\n"
+    "         [--progress] [--max-memory SIZE]\n"
     "Power flow into the track under the case's roughness, per rail side\n"
     "(docs/POWER.md): impact power P_t of the wheels (sum), track-bed\n"
     "vibration energy P_s over every fastener of the infinite periodic\n"
@@ -37,7 +37,9 @@ static const char usage[] =
     "--formulation moving: the wheels travel (the moving-load Green's\n"
     "function): P_t of every wheel at its force's frequency, P_s at the\n"
     "bed's; columns freq_hz .. tl_db and w<j>_p_impact_w; band totals,\n"
-    "peaks and RMS forces as above; no rail / fastener shares, no --vs.\n";
+    "peaks and RMS forces as above; no rail / fastener shares, no --vs;\n"
+    "refused up front when its estimated memory exceeds --max-memory SIZE\n"
+    "(e.g. 2G; default the machine's RAM or ulimit -v).\n";
 
 #define MAX_BANDS 64
 #define MAX_PEAKS 8
@@ -360,7 +362,7 @@ static int load_b(const cli_args *a, st_case *cb)
 int cmd_power(int argc, char **argv)
 {
     static const char *const opts[] = {"--formulation", "--near", "--bands",
-                                       "--vs", "--vs-set", NULL};
+                                       "--vs", "--vs-set", "--max-memory", NULL};
     static const char *const flags[] = {"--progress", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))

@@ -31,6 +31,8 @@ static void mp_free(moving_power *p)
 static int compute(const cli_args *a, const st_case *c, const cli_freqs *g,
                    moving_power *p)
 {
+    if (cli_moving_memory_check(a, c, g->f, g->n, 0))
+        return 1;
     st_moving_spectra_opts o;
     st_moving_spectra_opts_init(&o);
     o.power = 1;
