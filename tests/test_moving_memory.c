@@ -211,9 +211,14 @@ int main(void)
     expect_refused(exe, "force at solver.df = 0.001 Hz (about 98 GB)", "force",
                    "solver.df=0.001", NULL, NULL, 0.0, "needs at least",
                    "raise solver.df (now 0.001 Hz)");
+#ifndef __SANITIZE_ADDRESS__ /* ASan reserves its shadow beyond any ulimit -v */
     expect_refused(exe, "power at 0.05 Hz under ulimit -v 600 MB", "power",
                    "solver.df=0.05", NULL, NULL, 600e6,
                    "address-space limit (ulimit -v)", "raise solver.df");
+#else
+    st_test_note("ulimit -v refusal not run under ASan (its shadow memory "
+                 "cannot live under an address-space limit)");
+#endif
     expect_refused(exe, "force with --max-memory 50M", "force",
                    "solver.fmax=200", "--max-memory", "50M", 0.0,
                    "more than the 0.05 GB of --max-memory", "solver.df");
