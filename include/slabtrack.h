@@ -41,12 +41,15 @@
 /* ---------------------------------------------------------------- version */
 
 /* The version of these headers; st_version() is that of the library linked
- * (they differ if a program runs against another build).  The shared
- * library's soname is libslabtrack.so.ST_VERSION_MAJOR. */
+ * (they differ if a program runs against another build).  The rule
+ * (docs/LIBRARY.md): before 1.0 every incompatible change of the API or
+ * ABI bumps MINOR and the soname is libslabtrack.so.0.MINOR; from 1.0 on
+ * it bumps MAJOR and the soname is libslabtrack.so.MAJOR.  PATCH: changes
+ * that keep every program built against the headers working. */
 #define ST_VERSION_MAJOR 0
-#define ST_VERSION_MINOR 1
+#define ST_VERSION_MINOR 2
 #define ST_VERSION_PATCH 0
-#define ST_VERSION "0.1.0"
+#define ST_VERSION "0.2.0"
 /* One comparable number: major·10000 + minor·100 + patch. */
 #define ST_VERSION_NUMBER                                                     \
     (ST_VERSION_MAJOR * 10000 + ST_VERSION_MINOR * 100 + ST_VERSION_PATCH)
@@ -607,6 +610,18 @@ int st_force_stationary(const st_track *t, st_force_ws *ws, double f_hz,
                         double complex *F, double complex *A_R_out,
                         st_error *err);
 
+/* The stationary contact force (src/force/force_spectrum.c) of every wheel at f[0..nf-1] (Hz):
+ * F[i nw + j] per unit roughness (N/m), and if not NULL the temporal
+ * roughness PSD after the contact filter sr[i] (m²/Hz) and the force PSD
+ * psd[i nw + j] = |F|² S_r (N²/Hz); nw = the train's wheels.  OpenMP over
+ * the frequencies (n_threads, 0 = default); the numbers do not depend on
+ * it.  Errors: those of st_force_stationary at the lowest failing
+ * frequency ("force at F Hz: ..."). */
+int st_force_spectrum(const st_track *t, const st_roughness *rough,
+                      const double *f, size_t nf, int n_threads,
+                      double complex *F, double *sr, double *psd,
+                      st_error *err);
+
 /* ------------------------------------------------- moving formulation */
 
 typedef struct {
@@ -627,6 +642,11 @@ typedef struct {
 } st_moving_opts;
 
 #define ST_DOPPLER_KAPPA_MAX 12.0
+
+/* Defaults: harmonics 0 (the caller sets N, usually st_moving_choose's),
+ * n_xi 0 (automatic), the exact moving-load receptance (quasi_static 0),
+ * kappa_max ST_DOPPLER_KAPPA_MAX, reference 0. */
+void st_moving_opts_init(st_moving_opts *o);
 
 /* The moving formulation of the case's train (src/force/moving.c):
  * Ω_k = (k + ½) δ, δ = f_L/round(f_L/df), f_L = v/L_u, for Ω_k ≤ fmax.
@@ -686,6 +706,26 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
  * 2|F_n|; the fastener-passing family is n = L_u/d, 2L_u/d, … */
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err);
+/* The memory the moving formulation of case c up to fmax on a grid of
+ * step df will need (src/force/moving_memory.c), with the N of
+ * st_moving_choose, on n_threads threads, with the parametric lines if
+ * parametric: a caller refuses a run that would exhaust the machine before
+ * anything is allocated.  bytes = ST_MOVING_BASE_BYTES (the fixed part)
+ * + lattice (the Hill coefficients at `frequencies` lattice frequencies)
+ * + hill (the Hill matrices of every thread) + parametric; key: the case
+ * key whose change shrinks the largest part.  ST_EINVAL for fmax or
+ * df <= 0, speed <= 0; the errors of st_vehicle_alloc. */
+#define ST_MOVING_BASE_BYTES 30e6
+typedef struct {
+    double bytes, lattice, hill, parametric;
+    size_t frequencies;
+    int harmonics, par_harmonics;
+    const char *key;
+} st_moving_memory;
+int st_moving_memory_estimate(const st_case *c, double fmax, double df,
+                              int parametric, int n_threads,
+                              st_moving_memory *out, st_error *err);
+
 /* How many fastener-passing lines v/d, 2v/d, … of st_moving_parametric N
  * harmonics and kappa_max (0: ST_DOPPLER_KAPPA_MAX) converge to 1 %
  * (docs/MOVING.md, "Convergence of the parametric lines"); *f_hz the
@@ -878,6 +918,11 @@ typedef struct {
     int time_history;      /* 1: also synthesise a passage (below) */
     unsigned long seed;    /* its roughness phases (GSL mt19937) */
 } st_response_opts;
+
+/* Defaults: fmin = fmax = df = 0 (the band has no default: the caller
+ * sets it, e.g. from st_case_freq_grid), window_s 0 (the default window),
+ * with the parametric excitation, no time history, seed 1. */
+void st_response_opts_init(st_response_opts *o);
 
 typedef struct {
     size_t nf, n_at;

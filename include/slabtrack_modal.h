@@ -22,7 +22,8 @@
 
 /* Options of the finite model. */
 typedef struct {
-    int n_units;        /* slab units (>= 1) */
+    int n_units;        /* slab units (>= 1); 0: the case's solver.n_units
+                         * (5 if that is 0), resolved by st_cmodel_alloc */
     int elems_per_span; /* rail element length <= d / elems_per_span (>= 1) */
     int rail_clamped;   /* 1: rail held fixed (w = ψ = 0), no wheel: the
                          * track bed on its fasteners alone (a test limit) */
@@ -31,9 +32,9 @@ typedef struct {
                          * ψ = 0 (docs/MODES.md) */
 } st_cm_opts;
 
-/* Defaults: n_units = solver.n_units (5 if 0), 6 elements per fastener
- * spacing, sliding rail ends, one wheel. */
-void st_cm_opts_default(const st_case *c, st_cm_opts *o);
+/* Defaults: n_units 0 (the case's solver.n_units, 5 if 0), 6 elements
+ * per fastener spacing, sliding rail ends, one wheel. */
+void st_cm_opts_init(st_cm_opts *o);
 
 /* The finite coupled model: mass, stiffness, viscous and hysteretic
  * damping matrices and its DOF map (opaque). */
@@ -70,9 +71,19 @@ typedef struct {
     double f_max;      /* Hz, modes reported up to this (|λ|/2π) */
     double cut_factor; /* damped basis: undamped modes up to cut_factor f_max */
     int damped;        /* 0: undamped modes only (damping_ratio = 0) */
+    /* optional, NULL: none.  Called in the calling thread as each step of
+     * the solve starts: step 1..n_steps and what it computes ("undamped
+     * modes of 1234 DOF", ...), for a progress line (the library prints
+     * nothing). */
+    void (*progress)(int step, int n_steps, const char *what, void *ctx);
+    void *progress_ctx;
 } st_modes_opts;
 
 #define ST_MODES_CUT_FACTOR 1.5 /* default basis of the damped solve */
+
+/* Defaults: f_max 200 Hz (`slabtrack modes` uses the case's solver.fmax),
+ * cut_factor ST_MODES_CUT_FACTOR, damped 1, no progress callback. */
+void st_modes_opts_init(st_modes_opts *o);
 
 /* A mode table, ascending in frequency. */
 typedef struct {
@@ -138,15 +149,19 @@ typedef struct {
     int n_threads;             /* OpenMP threads over the values, 0 = default */
     int full_rebuild;          /* 1: the re-read path for every key, also
                                 * isolating_layer.k (a check of the fast one) */
-    /* optional, NULL: none.  Called in the calling thread after each block
-     * of values: values done so far, of n_values, and what is computed,
-     * for a progress line (the library prints nothing). */
+    /* optional, NULL: none.  Called in the calling thread as values are
+     * solved (by the OpenMP team's thread 0, and after each block of
+     * ST_CMAP_CHUNK values): values done so far, ascending, of n_values,
+     * and what is computed, for a progress line (the library prints
+     * nothing). */
     void (*progress)(int done, int n_values, const char *what, void *ctx);
     void *progress_ctx;
 } st_cmap_opts;
 
-/* Defaults: f_max 200 Hz, mac_min 0.3, threshold 0.5, default model. */
-void st_cmap_opts_default(st_cmap_opts *o);
+/* Defaults: no key or values, f_max 200 Hz, mac_min 0.3, threshold 0.5,
+ * linear spacing, the default model (n_units, elems_per_span 0), threads
+ * 0 (the OpenMP default), the fast path, no progress callback. */
+void st_cmap_opts_init(st_cmap_opts *o);
 
 /* One mode at one value: a point of a branch. */
 typedef struct {

@@ -31,6 +31,10 @@ typedef struct {
                        * OpenMP default, 1 = serial (as inside a sweep) */
 } st_power_opts;
 
+/* Defaults: near_dist 0 (no bed_near; the CLI's --near default is one
+ * slab period, from the case), n_threads 0. */
+void st_power_opts_init(st_power_opts *o);
+
 /* The stationary formulation's power spectra of a case: arrays of nf (or
  * nf × nw, row f: [i nw + j]) values.  Everything per rail side. */
 typedef struct {
@@ -107,19 +111,7 @@ size_t st_power_peaks(const double *y, size_t n, double prominence_db,
 int st_power_parse_bands(const char *spec, double (*band)[2], size_t max_bands,
                          size_t *n, st_error *err);
 
-/* ------------------------------------------- force spectrum, moving */
-
-/* The stationary contact force of every wheel at f[0..nf-1] (Hz):
- * F[i nw + j] per unit roughness (N/m), and if not NULL the temporal
- * roughness PSD after the contact filter sr[i] (m²/Hz) and the force PSD
- * psd[i nw + j] = |F|² S_r (N²/Hz); nw = the train's wheels.  OpenMP over
- * the frequencies (n_threads, 0 = default); the numbers do not depend on
- * it.  Errors: those of st_force_stationary at the lowest failing
- * frequency ("force at F Hz: ..."). */
-int st_force_spectrum(const st_track *t, const st_roughness *rough,
-                      const double *f, size_t nf, int n_threads,
-                      double complex *F, double *sr, double *psd,
-                      st_error *err);
+/* --------------------------------------- moving formulation, spectra */
 
 typedef struct {
     int power;       /* 1: impact and track-bed power (needs
@@ -135,6 +127,10 @@ typedef struct {
     void (*progress)(int step, int n_steps, const char *what, void *ctx);
     void *progress_ctx;
 } st_moving_spectra_opts;
+
+/* Defaults: forces only (power 0, parametric 0: what o = NULL gives), the
+ * case's roughness and bed built, no progress callback. */
+void st_moving_spectra_opts_init(st_moving_spectra_opts *o);
 
 /* One design under the moving formulation, per rail side.  Rows at the
  * moving grid's frequencies Ω_k ≥ f[0] (docs/MOVING.md). */
@@ -201,6 +197,11 @@ typedef struct {
     void (*progress)(size_t done, size_t total, void *ctx);
     void *ctx;
 } st_sweep_opts;
+
+/* Defaults: no key or values, near_dist 0 (the CLI's --near default is
+ * one slab period), threads 0, modes 1 (P2 from the coupling map), linear
+ * spacing, no progress callback. */
+void st_sweep_opts_init(st_sweep_opts *o);
 
 typedef struct {
     size_t n;

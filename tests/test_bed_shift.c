@@ -43,13 +43,16 @@ static void rigid_rail(void)
     int rc = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'U', (lapack_int)n, A,
                            (lapack_int)n, w);
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     o.n_units = 1;
     o.rail_clamped = 1;
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
     st_bed_shift *sh = NULL;
-    st_modes_opts mo = {1.5 * F_BED, ST_MODES_CUT_FACTOR, 0};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = 1.5 * F_BED;
+    mo.damped = 0;
     if (!rc && (st_cmodel_alloc(&c, b, &o, &cm, &e) ||
                 st_modes_solve(cm, &mo, &s, &e) ||
                 st_bed_shift_solve(cm, s, F_BED, &sh, &e)))
@@ -97,12 +100,15 @@ static void soft_pads(void)
     st_error e;
     st_bed_modes *b = NULL;
     st_cm_opts o;
-    st_cm_opts_default(&c, &o);
+    st_cm_opts_init(&o);
     o.n_units = 3;
     st_cmodel *cm = NULL;
     st_modes *s = NULL;
     st_bed_shift *sh = NULL;
-    st_modes_opts mo = {1.5 * F_BED, ST_MODES_CUT_FACTOR, 0};
+    st_modes_opts mo;
+    st_modes_opts_init(&mo);
+    mo.f_max = 1.5 * F_BED;
+    mo.damped = 0;
     int rc = st_bed_modes_for_case(&c, 1, &b, &e) ||
              st_cmodel_alloc(&c, b, &o, &cm, &e) ||
              st_modes_solve(cm, &mo, &s, &e) ||

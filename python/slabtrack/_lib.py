@@ -56,7 +56,9 @@ class StCmOpts(ctypes.Structure):
 
 class StModesOpts(ctypes.Structure):
     _fields_ = [("f_max", ctypes.c_double), ("cut_factor", ctypes.c_double),
-                ("damped", ctypes.c_int)]
+                ("damped", ctypes.c_int),
+                ("progress", ctypes.c_void_p),  # a C callback, unused here
+                ("progress_ctx", ctypes.c_void_p)]
 
 
 class StModes(ctypes.Structure):
@@ -162,7 +164,22 @@ MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_td_opts": StTdOpts, "st_td_result": StTdResult}
 
 ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
-ST_MODES_CUT_FACTOR = 1.5  # include/slabtrack_modal.h
+
+
+def opts(lib, mirror):
+    """An options struct set to the library's documented defaults by its
+    st_X_opts_init (the defaults live in the library only)."""
+    name = next(n for n, m in MIRRORS.items() if m is mirror)
+    o = mirror()
+    getattr(lib, name + "_init")(ctypes.byref(o))
+    return o
+
+
+# The library this package is written for: its soname by the 0.x rule
+# (docs/LIBRARY.md: an incompatible change bumps MINOR before 1.0, and the
+# soname is libslabtrack.so.0.MINOR).  _check_version refuses another.
+API_VERSION = (0, 2)
+SONAME = "libslabtrack.so.%d.%d" % API_VERSION
 
 
 def _find():
@@ -170,8 +187,8 @@ def _find():
     if env:
         return env
     here = os.path.dirname(os.path.abspath(__file__))
-    tree = os.path.join(here, "..", "..", "build", "libslabtrack.so.0")
-    for name in ("libslabtrack.so.0", ctypes.util.find_library("slabtrack")):
+    tree = os.path.join(here, "..", "..", "build", SONAME)
+    for name in (SONAME, ctypes.util.find_library("slabtrack")):
         if not name:
             continue
         try:
@@ -181,8 +198,8 @@ def _find():
             pass
     if os.path.exists(tree):
         return tree
-    raise OSError("slabtrack: libslabtrack.so.0 not found: install the "
-                  "library (make install) or set SLABTRACK_LIBRARY")
+    raise OSError("slabtrack: %s not found: install the library (make "
+                  "install) or set SLABTRACK_LIBRARY" % SONAME)
 
 
 def _declare(lib):
@@ -192,6 +209,7 @@ def _declare(lib):
     cs = ctypes.c_char_p
     protos = {
         "st_version": (cs, []),
+        "st_version_number": (I, []),
         "st_struct_size": (S, [cs]),
         "st_case_load": (I, [cs, ctypes.POINTER(cs), S, P, E]),
         "st_case_get_number": (I, [P, cs, c_double_p, E]),
@@ -227,7 +245,13 @@ def _declare(lib):
         "st_power_tl_db": (D, [D, D]),
         "st_bed_modes_for_case": (I, [P, I, pp, E]),
         "st_bed_modes_free": (None, [P]),
-        "st_cm_opts_default": (None, [P, ctypes.POINTER(StCmOpts)]),
+        "st_cm_opts_init": (None, [ctypes.POINTER(StCmOpts)]),
+        "st_modes_opts_init": (None, [ctypes.POINTER(StModesOpts)]),
+        "st_power_opts_init": (None, [ctypes.POINTER(StPowerOpts)]),
+        "st_moving_spectra_opts_init": (
+            None, [ctypes.POINTER(StMovingSpectraOpts)]),
+        "st_study_opts_init": (None, [ctypes.POINTER(StStudyOpts)]),
+        "st_td_opts_init": (None, [ctypes.POINTER(StTdOpts)]),
         "st_cmodel_alloc": (I, [P, P, ctypes.POINTER(StCmOpts), pp, E]),
         "st_cmodel_free": (None, [P]),
         "st_modes_solve": (I, [P, ctypes.POINTER(StModesOpts),
@@ -244,7 +268,6 @@ def _declare(lib):
         "st_study_n_thirds": (S, [P]),
         "st_study_third_centre": (D, [P, S, ctypes.POINTER(I)]),
         "st_third_octave_nominal": (D, [I]),
-        "st_td_defaults": (StTdOpts, []),
         "st_td_run": (I, [P, ctypes.POINTER(StTdOpts),
                           ctypes.POINTER(ctypes.POINTER(StTdResult)), E]),
         "st_td_result_free": (None, [ctypes.POINTER(StTdResult)]),
@@ -253,6 +276,13 @@ def _declare(lib):
         fn = getattr(lib, name)
         fn.restype = res
         fn.argtypes = args
+    have = lib.st_version_number()
+    if (have // 10000, have // 100 % 100) != API_VERSION:
+        raise ImportError(
+            "slabtrack: %s is libslabtrack %s, this package is written for "
+            "%d.%d (the 0.x rule: another MINOR is incompatible)"
+            % (PATH, lib.st_version().decode(), API_VERSION[0],
+               API_VERSION[1]))
     for name, mirror in MIRRORS.items():
         want = lib.st_struct_size(name.encode())
         if want != ctypes.sizeof(mirror):

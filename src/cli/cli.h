@@ -79,6 +79,12 @@ void cli_csv_header(FILE *fp, const cli_args *a, const st_case *c);
  * as st_moving_choose(c, fmax) uses them, each "auto" or "set"
  * (parametric: 1 if the run computes the parametric lines). */
 void cli_moving_choice(FILE *fp, const st_case *c, double fmax, int parametric);
+/* Before a moving-formulation run on the grid f[0..nf-1]: 0 if its
+ * st_moving_memory_estimate fits --max-memory SIZE (K, M, G, T: powers of 1000) or, without
+ * it, the machine's RAM and ulimit -v; else 1 after the message with the
+ * estimate and the key to change. */
+int cli_moving_memory_check(const cli_args *a, const st_case *c,
+                            const double *f, size_t nf, int parametric);
 
 /* Run gnuplot with a script; the data files are the script's business.
  * The figure is written through cli_out (as -o). */
@@ -115,10 +121,15 @@ int cli_load_measured(const char *opt, const char *path, const st_sensors *s,
 /* cli_progress.c: the steps of a long command on stderr (a terminal, or
  * --progress).  init returns 1 when they are to be shown; step has the
  * shape of the library's progress callbacks (ctx: the cli_progress); end
- * finishes a line rewritten in place. */
+ * finishes a line rewritten in place.  offset: steps the command showed
+ * itself before a library call's own (step s of n is shown as offset + s
+ * of offset + n).  In a log (not a terminal) a call with more than 50
+ * steps prints a line per 2 % only. */
 typedef struct {
     const char *cmd;
     int tty, shown;
+    int offset;
+    int last_bucket; /* the 2 % bucket last printed to a log, -1: none */
 } cli_progress;
 int cli_progress_init(cli_progress *p, const cli_args *a);
 void cli_progress_step(int step, int n_steps, const char *what, void *ctx);
