@@ -69,14 +69,13 @@ static st_rec_ws *ws_alloc(const st_track *t, size_t max_points,
         line_state *ls = &ws->line[l];
         ls->kfs = malloc(nk * nk * sizeof *ls->kfs);
         size_t nt = t->n_base * nd;
-        ls->lu = malloc(nt * nt * sizeof *ls->lu);
+        ok = ok && st_interior_alloc(&ls->in, (int)nt, (int)t->n_base) == ST_OK;
         ls->G = malloc(nt * nt * sizeof *ls->G);
         ok = ok && ls->G;
-        ls->piv = malloc(nt * sizeof *ls->piv);
         ls->rb = malloc(2 * nd * nt * sizeof *ls->rb);
         ok = ok && ls->rb;
         ls->X = malloc(nt * 2 * nd * sizeof *ls->X);
-        ok = ok && ls->lu && ls->piv && ls->X;
+        ok = ok && ls->X;
         double complex **blk[7] = {&ls->A, &ls->B, &ls->C, &ls->zl,
                                    &ls->zr, &ls->P, &ls->Q};
         for (int b = 0; b < 7; b++) {
@@ -110,7 +109,8 @@ void st_rec_ws_free(st_rec_ws *ws)
         line_state *ls = &ws->line[l];
         free(ls->kfs);
         free(ls->A), free(ls->B), free(ls->C), free(ls->zl), free(ls->zr);
-        free(ls->P), free(ls->Q), free(ls->lu), free(ls->G), free(ls->piv), free(ls->X);
+        free(ls->P), free(ls->Q), free(ls->G), free(ls->X);
+        st_interior_free(&ls->in);
         free(ls->rb);
     }
     free(ws->kseg), free(ws->mat), free(ws->rhs), free(ws->tmp);
@@ -155,14 +155,21 @@ static int solve(int n, int nrhs, double complex *M, double complex *X,
 
 /* Condense the cell matrix in ws->mat (nt DOFs; the boundaries are the first
  * and the last nd DOFs) on its boundaries: S (2nd × 2nd, ld 2nd) =
- * D_BB − D_BI D_II⁻¹ D_IB.  Leaves X = D_II⁻¹ D_IB (ni × 2nd) in ws->rhs:
+ * D_BB − D_BI D_II⁻¹ D_IB, with D_II factorised into ls->in (substructured,
+ * cell_interior.c; densely when ws->dense_cell or when a block of the
+ * substructure is singular).  Leaves X = D_II⁻¹ D_IB (ni × 2nd) in ws->rhs:
  * the interior displacements are −X times the boundary displacements.
  * Destroys ws->mat and ws->tmp. */
-int st_cell_condense(st_rec_ws *ws, int nt, int nd, double complex *S,
-                     double omega, st_error *err)
+int st_cell_condense(const st_track *t, st_rec_ws *ws, line_state *ls,
+                     double complex *S, double omega, st_error *err)
 {
+    int nd = ls->nd, nt = (int)t->n_base * nd;
     double complex *D = ws->mat, *X = ws->rhs, *Dbi = ws->tmp;
     int nb = 2 * nd, ni = nt - nb;
+    if (!ws->dense_cell && st_interior_factor(&ls->in, t, ls->R, D, S) == ST_OK) {
+        st_interior_x(&ls->in, (int)t->n_base, X);
+        return ST_OK;
+    }
     for (int a = 0; a < nb; a++) {
         int ra = a < nd ? a : nt - nb + a;
         for (int b = 0; b < nb; b++) {
@@ -174,14 +181,10 @@ int st_cell_condense(st_rec_ws *ws, int nt, int nd, double complex *S,
             X[i + a * ni] = D[(nd + i) + ra * nt];
         }
     }
-    /* Pack D_II to the front of D, column by column: each destination ends
-     * before the next source column begins, so nothing unread is lost. */
-    for (int j = 0; j < ni; j++)
-        memmove(D + (size_t)j * ni, D + (size_t)(nd + j) * nt + nd,
-                (size_t)ni * sizeof *D);
-    int rc = solve(ni, nb, D, X, ws->ipiv, err, "cell interior", omega);
-    if (rc != ST_OK)
-        return rc;
+    if (st_interior_dense(&ls->in, D, nt, nd) != ST_OK ||
+        st_interior_solve(&ls->in, X, ni, nb) != ST_OK)
+        ST_ERROR(err, ST_ESING, "cell interior singular at %.6g Hz",
+                 omega / (2.0 * M_PI));
     for (int b = 0; b < nb; b++)
         for (int a = 0; a < nb; a++) {
             double complex v = 0.0;
@@ -217,14 +220,12 @@ int st_line_prepare(const st_track *t, double omega, line_kind kind,
         return rc;
     double complex Sbb[64];
     int nb = 2 * nd;
-    if ((rc = st_cell_condense(ws, nt, nd, Sbb, omega, err)) != ST_OK)
+    /* the interior's factors stay in ls->in: the loaded cell is solved
+     * through them */
+    if ((rc = st_cell_condense(t, ws, ls, Sbb, omega, err)) != ST_OK)
         return rc;
     ls->nt = nt;
     memcpy(ls->X, ws->rhs, (size_t)((nt - nb) * nb) * sizeof *ls->X);
-    /* keep the interior's LU: the loaded cell is solved through it */
-    int ni = nt - nb;
-    memcpy(ls->lu, ws->mat, (size_t)ni * (size_t)ni * sizeof *ls->lu);
-    memcpy(ls->piv, ws->ipiv, (size_t)ni * sizeof *ls->piv);
     for (int j = 0; j < nd; j++)
         for (int i = 0; i < nd; i++) {
             ls->A[i + j * nd] = Sbb[i + j * nb];
@@ -323,8 +324,7 @@ static int loaded_solve(line_state *ls, double complex *u, int nrhs,
             rb[b + c * nb] = v;
         }
     }
-    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ni, nrhs, ls->lu, ni,
-                            ls->piv, u + nd, nt) != 0 ||
+    if (st_interior_solve(&ls->in, u + nd, nt, nrhs) != ST_OK ||
         LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', nb, nrhs, ls->sz, nb,
                             ls->pz, rb, nb) != 0)
         ST_ERROR(err, ST_ESING, "loaded cell solve failed");

@@ -33,6 +33,49 @@ struct st_track {
     int *base_fastener;  /* fastener index at a base node, or -1 */
 };
 
+/* cell_interior.c: the interior D_II of the base cell (boundaries clamped)
+ * factorised by substructuring: each span's sub-nodes condensed on its two
+ * end nodes, then the coarse matrix on the fastener nodes. */
+#define ST_INTERIOR_CHUNK 32   /* right-hand sides solved at once */
+#define ST_INTERIOR_SPAN_MAX 32 /* sub-node DOFs of a span, at most */
+typedef struct {
+    int ni, nd, m;             /* interior DOFs, DOFs a node, coarse f DOFs */
+    int n_span, m_nodes;       /* spans; interior fastener nodes */
+    int *span_a, *span_b;      /* a span's end nodes */
+    int *span_src;             /* the span whose blocks it shares */
+    size_t *span_off, *span_koff; /* its blocks in y/dend and in kinv */
+    int *coarse;               /* per node: index among the interior
+                                * fastener nodes, or −1 */
+    double complex *kinv;      /* per span: K_s⁻¹ (s × s) */
+    double complex *y;         /* per span: K_s⁻¹ D_se (s × 2nd) */
+    double complex *dend;      /* per span: D_es (2nd × s) */
+    double complex *kff;       /* LU of the coarse K_ff (m × m), or dense:
+                                * of D_II (ni × ni) */
+    int *pf;                   /* its pivots */
+    int dense;                 /* 1: the dense LU of D_II */
+    double complex *work;      /* nt × nt: the coarse matrix, then X_f */
+    double complex *scr;       /* nt × ST_INTERIOR_CHUNK: solve scratch */
+} cell_interior;
+
+/* Storage for a cell of nt DOFs over n_nodes nodes (ST_OK or ST_ENOMEM). */
+int st_interior_alloc(cell_interior *in, int nt, int n_nodes);
+void st_interior_free(cell_interior *in);
+/* Substructured factors of the interior of the assembled cell D (nt × nt
+ * for R rails) and its condensed boundary stiffness S (2nd × 2nd);
+ * leaves X_f in in->work for st_interior_x.  ST_ESING: a span block or the
+ * coarse matrix is singular (use st_interior_dense). */
+int st_interior_factor(cell_interior *in, const struct st_track *t, int R,
+                       const double complex *D, double complex *S);
+/* The interior operator X (ni × 2nd: u_I = −X u_B) after
+ * st_interior_factor. */
+void st_interior_x(const cell_interior *in, int n_nodes, double complex *X);
+/* The dense LU of D_II instead (D packed in place, destroyed): the path
+ * before the substructured one, and its fallback. */
+int st_interior_dense(cell_interior *in, double complex *D, int nt, int nd);
+/* x (ni × nrhs, leading dimension ld) ← D_II⁻¹ x. */
+int st_interior_solve(const cell_interior *in, double complex *x, int ld,
+                      int nrhs);
+
 /* Per-frequency data of one line model: everything that does not depend on
  * the load and response points. */
 typedef struct {
@@ -42,13 +85,12 @@ typedef struct {
     double complex *zl, *zr;   /* semi-infinite chains to the left / right */
     double complex *P, *Q;     /* boundary-to-boundary propagators → / ← */
     int nt;                    /* DOFs of the base cell */
-    double complex *lu;        /* LU of the base cell's interior D_II (ni × ni) */
+    cell_interior in;          /* the base cell's interior D_II, factorised */
     double complex sz[64];     /* LU of S + blockdiag(Z_L, Z_R), 2nd × 2nd */
     int pz[8];
     double complex *rb;        /* scratch, 2nd × nt */
     double complex *G;         /* its inverse (nt × nt), when have_G */
     int have_G;
-    int *piv;
     double complex *X;         /* interior operator: u_I = −X u_B, ni × 2nd */
 } line_state;
 
@@ -94,6 +136,8 @@ struct st_rec_ws {
     size_t n_last;           /* how many (0: none valid) */
     double complex *anti;    /* responses of the antisymmetric line */
     size_t n_anti;
+    int dense_cell;          /* 1: dense LU of the cell interior (the path
+                              * before cell_interior.c; tests set it) */
 };
 
 /* cell.c: node layout, assembly and condensation of one cell. */
@@ -147,8 +191,9 @@ void st_fastener_port(const st_fastener_params *f, double omega,
                       double complex *a, double complex *b, double complex *c);
 
 /* periodic.c */
-int st_cell_condense(struct st_rec_ws *ws, int nt, int nd, double complex *S,
-                     double omega, st_error *err);
+int st_cell_condense(const struct st_track *t, struct st_rec_ws *ws,
+                     line_state *ls, double complex *S, double omega,
+                     st_error *err);
 int st_line_prepare(const struct st_track *t, double omega, line_kind kind,
                     struct st_rec_ws *ws, line_state *ls, st_error *err);
 

@@ -190,8 +190,7 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
         }
     }
     /* 4. interior: u_I = D_II⁻¹ f_I − X u_B, all κ at once */
-    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ni, (lapack_int)nk, ls->lu,
-                            ni, ls->piv, U + nd, nt) != 0)
+    if (st_interior_solve(&ls->in, U + nd, nt, (int)nk) != ST_OK)
         ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve failed");
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, (int)nk, nb,
                 &mone, ls->X, ni, G, nb, &one, U + nd, nt);
