@@ -304,6 +304,11 @@ static int solve_chunk(const cell_interior *in, double complex *x, int ld,
             const double complex *ki = in->kinv + in->span_koff[j];
             const double complex *de = in->dend + in->span_off[j];
             double complex *xs = xc + a * nd, z[ST_INTERIOR_SPAN_MAX];
+            int zero = 1; /* a point load leaves most spans unloaded */
+            for (int p = 0; p < s && zero; p++)
+                zero = xs[p] == 0.0;
+            if (zero)
+                continue;
             for (int p = 0; p < s; p++) {
                 double complex v = 0.0;
                 for (int q = 0; q < s; q++)

@@ -316,13 +316,13 @@ static int loaded_solve(line_state *ls, double complex *u, int nrhs,
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb;
     double complex *rb = ls->rb;
     for (int c = 0; c < nrhs; c++) {
-        double complex *uc = u + (size_t)c * nt;
-        for (int b = 0; b < nb; b++) {
-            double complex v = b < nd ? uc[b] : uc[nt - nb + b];
-            for (int i = 0; i < ni; i++)
-                v -= ls->X[i + b * ni] * uc[nd + i];
-            rb[b + c * nb] = v;
-        }
+        double complex *uc = u + (size_t)c * nt, *rc = rb + c * nb;
+        for (int b = 0; b < nb; b++)
+            rc[b] = b < nd ? uc[b] : uc[nt - nb + b];
+        for (int i = 0; i < ni; i++) /* point loads: a few nonzeros */
+            if (uc[nd + i] != 0.0)
+                for (int b = 0; b < nb; b++)
+                    rc[b] -= ls->X[i + b * ni] * uc[nd + i];
     }
     if (st_interior_solve(&ls->in, u + nd, nt, nrhs) != ST_OK ||
         LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', nb, nrhs, ls->sz, nb,
@@ -364,15 +364,27 @@ int st_rec_ensure_G(line_state *ls, st_error *err)
     return ST_OK;
 }
 
+int st_rec_solve_loads(line_state *ls, sparse_load *L, size_t n,
+                       double complex *buf, st_error *err)
+{
+    size_t nt = (size_t)ls->nt;
+    memset(buf, 0, n * nt * sizeof *buf);
+    for (size_t j = 0; j < n; j++)
+        for (int k = 0; k < L[j].n; k++)
+            buf[j * nt + (size_t)L[j].dof[k]] += L[j].c[k];
+    for (size_t j = 0; j < n; j += nt) { /* ls->rb holds nt columns */
+        size_t nc = n - j < nt ? n - j : nt;
+        int rc = loaded_solve(ls, buf + j * nt, (int)nc, err);
+        if (rc != ST_OK)
+            return rc;
+    }
+    for (size_t j = 0; j < n; j++)
+        L[j].u = buf + j * nt;
+    return ST_OK;
+}
+
 int st_rec_solve_load(line_state *ls, sparse_load *L, double complex *buf,
                       st_error *err)
 {
-    memset(buf, 0, (size_t)ls->nt * sizeof *buf);
-    for (int k = 0; k < L->n; k++)
-        buf[L->dof[k]] += L->c[k];
-    int rc = loaded_solve(ls, buf, 1, err);
-    if (rc != ST_OK)
-        return rc;
-    L->u = buf;
-    return ST_OK;
+    return st_rec_solve_loads(ls, L, 1, buf, err);
 }

@@ -304,20 +304,17 @@ static double complex loaded_point_w(const line_state *ls,
            q->T[4] * st_rec_u_dof(ls, L, b) + q->T[6] * st_rec_u_dof(ls, L, b + 1);
 }
 
-/* Responses q[0..n_resp-1] of line ls to the unit force at p. */
+/* Responses q[0..n_resp-1] of line ls to the unit force at p, from its
+ * loaded-cell solution u_sol (or the Green's matrix G when NULL). */
 static int one_force(const st_track *t, double omega, line_state *ls,
                      st_loading loading, const point_op *p,
                      const point_op *q, size_t n_resp, double complex *out,
-                     double complex *u_buf, st_error *err)
+                     const double complex *u_sol, st_error *err)
 {
     int nd = ls->nd, nt = ls->nt, R = ls->R, rf = p->rail;
     sparse_load L;
     st_rec_force_load(ls, loading, p, &L);
-    if (!ls->have_G) {
-        int rc = st_rec_solve_load(ls, &L, u_buf, err);
-        if (rc != ST_OK)
-            return rc;
-    }
+    L.u = u_sol; /* its loaded-cell solution, or NULL: use G */
     double complex ul[4], ur[4];
     int have_b = 0;
     for (size_t i = 0; i < n_resp; i++) {
@@ -420,16 +417,22 @@ static int responses(const st_track *t, double omega, st_loading loading,
                  "single-loading receptances", n);
     for (int l = 0; l < nl; l++) {
         line_state *ls = &ws->line[l];
+        int rc = ST_OK;
         if (nf > G_MIN_FORCES) {
-            int rc = st_rec_ensure_G(ls, err);
-            if (rc != ST_OK)
-                return rc;
+            rc = st_rec_ensure_G(ls, err);
+        } else if (!ls->have_G) { /* every force's loaded cell at once */
+            sparse_load L[G_MIN_FORCES];
+            for (size_t j = 0; j < nf; j++)
+                st_rec_force_load(ls, loading, &pf[j], &L[j]);
+            rc = st_rec_solve_loads(ls, L, nf, ws->u, err);
         }
+        if (rc != ST_OK)
+            return rc;
         for (size_t j = 0; j < nf; j++) {
             size_t g = j / gf;
-            int rc = one_force(t, omega, ls, loading, &pf[j], pr + g * gr, gr,
-                               out[l] + g * gf * gr + (j % gf) * gr,
-                               ws->u + j * (size_t)ls->nt, err);
+            rc = one_force(t, omega, ls, loading, &pf[j], pr + g * gr, gr,
+                           out[l] + g * gf * gr + (j % gf) * gr,
+                           ls->have_G ? NULL : ws->u + j * (size_t)ls->nt, err);
             if (rc != ST_OK)
                 return rc;
         }

@@ -176,6 +176,9 @@ double complex st_rec_u_dof(const line_state *ls, const sparse_load *L,
 int st_rec_ensure_G(line_state *ls, st_error *err);
 int st_rec_solve_load(line_state *ls, sparse_load *L, double complex *buf,
                       st_error *err);
+/* The n loads L[0..n-1] at once, solutions in buf (n × nt; L[j].u set). */
+int st_rec_solve_loads(line_state *ls, sparse_load *L, size_t n,
+                       double complex *buf, st_error *err);
 void st_rec_far_boundary(const line_state *ls, const double complex *ub0,
                          long hops, int rightwards, double complex *ub);
 /* The exact stiffnesses of the parts [a, s] (K1) and [s, b] (K2) of the
