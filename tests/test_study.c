@@ -323,6 +323,44 @@ static void test_threads(void)
     st_study_free(s1), st_study_free(s2);
 }
 
+/* Only [isolating_layer] keys: each thread re-beds one coupled model from
+ * design to design; its modes equal a model built afresh (st_study_design,
+ * one design alone) bit for bit, on 1 and 2 threads. */
+static void test_model_reuse(void)
+{
+    st_case c;
+    if (load(NULL, 0, &c))
+        return;
+    const char *keys[2] = {"isolating_layer.k", "isolating_layer.loss_factor"};
+    double v[8] = {900e6, 0.1, 25e6, 0.3, 200e6, 0.2, 60e6, 0.1};
+    st_study *s[2] = {study(&c, keys, 2, ST_STUDY_STATIONARY, 1, 1, NULL, 0),
+                      study(&c, keys, 2, ST_STUDY_STATIONARY, 1, 2, NULL, 0)};
+    collected a[2] = {{0}, {0}};
+    for (int k = 0; k < 2; k++) {
+        if (!s[k] || run(s[k], v, 4, &a[k]))
+            goto done;
+        int same = 1, p2 = 1;
+        for (size_t i = 0; i < 4; i++) {
+            st_design_metrics m;
+            st_error e;
+            if (st_study_design(s[k], v + 2 * i, &m, &e) != ST_OK) {
+                st_test_true(0, "st_study_design: %s", e.msg);
+                goto done;
+            }
+            same = same && memcmp(&m, &a[k].m[i], sizeof m) == 0;
+            p2 = p2 && m.n_p2 > 0;
+        }
+        st_test_true(same && p2, "4 designs over isolating_layer.k x "
+                     "loss_factor on %d thread(s), the coupled model re-bedded "
+                     "from design to design: metrics (P2 family %s, p2_index "
+                     "%.6f ...) identical bit for bit to each design alone",
+                     k + 1, p2 ? "found" : "missing", a[k].m[0].p2_index);
+    }
+done:
+    free(a[0].m), free(a[1].m);
+    st_study_free(s[0]), st_study_free(s[1]);
+}
+
 static void test_moving(void)
 {
     const char *extra[5] = {"solver.points=0", "solver.log=0", "solver.fmin=5",
@@ -515,6 +553,7 @@ int main(void)
     test_grid_rows();
     test_thirds_add_up();
     test_threads();
+    test_model_reuse();
     test_against_sweep();
     test_moving();
     test_moving_deflection();

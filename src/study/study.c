@@ -13,7 +13,10 @@
  *  - moving: st_moving_spectra_compute (the moving-load Green's function);
  * and the undamped coupled modes of the finite model for the P2 family and
  * the intermodulation index (docs/MODES.md).  Every design runs serially
- * on one thread: its numbers do not depend on where or when it runs. */
+ * on one thread: its numbers do not depend on where or when it runs.
+ * When only [isolating_layer] keys vary, a thread keeps its coupled model
+ * and re-beds it per design (what a rebuild computes, without the
+ * allocation: 4 dense n × n matrices, n ≈ 700, freshly paged each time). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,7 +42,16 @@ struct st_study {
     int third_k[ST_STUDY_MAX_THIRDS];
     st_roughness *rough;      /* NULL: built per design */
     st_bed_modes *free_modes; /* NULL: bed built per design */
+    int reuse_model;          /* only [isolating_layer] keys vary: a
+                               * thread's coupled model is re-bedded */
 };
+
+/* A thread's coupled model kept from design to design (reuse_model), and
+ * the supported bed it points at. */
+typedef struct {
+    st_cmodel *cm;
+    st_bed_modes *bed;
+} model_cache;
 
 static const char *const grid_keys[] = {"solver.fmin", "solver.fmax",
                                         "solver.df", "solver.points",
@@ -148,6 +160,14 @@ int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
         st_study_free(s);
         return rc;
     }
+    /* The layout, contact stiffness and every matrix entry but the bed's
+     * depend on other sections: with only the isolating layer varied, the
+     * model of one design re-bedded (st_cmodel_set_bed, as the coupling
+     * map does) is the model of the next. */
+    s->reuse_model = s->free_modes != NULL;
+    for (size_t i = 0; i < s->n_keys; i++)
+        if (strncmp(s->name[i], "isolating_layer.", 16) != 0)
+            s->reuse_model = 0;
     *out = s;
     return ST_OK;
 }
@@ -315,16 +335,30 @@ static int moving(const st_study *s, const st_case *c, const st_bed_modes *bed,
 }
 
 /* The P2 family (labels P2*) and the intermodulation index of the design's
- * undamped coupled modes (docs/MODES.md). */
-static int modes(const st_study *s, const st_case *c, const st_bed_modes *bed,
-                 st_design_metrics *m, st_error *err)
+ * undamped coupled modes (docs/MODES.md).  With a cache (and reuse_model)
+ * the thread's model is re-bedded and takes bed over; otherwise a model of
+ * its own. */
+static int modes(const st_study *s, const st_case *c, st_bed_modes **bed,
+                 model_cache *mc, st_design_metrics *m, st_error *err)
 {
     st_cm_opts co;
     st_cm_opts_default(c, &co);
     st_modes_opts mo = {s->o.modes_fmax, ST_MODES_CUT_FACTOR, 0};
     st_cmodel *cm = NULL;
     st_modes *md = NULL;
-    int rc = st_cmodel_alloc(c, bed, &co, &cm, err);
+    int rc;
+    if (mc && s->reuse_model) {
+        rc = mc->cm ? st_cmodel_set_bed(mc->cm, c, *bed, err)
+                    : st_cmodel_alloc(c, *bed, &co, &mc->cm, err);
+        if (rc == ST_OK) {
+            st_bed_modes_free(mc->bed); /* the model now points at *bed */
+            mc->bed = *bed;
+            *bed = NULL;
+        }
+        cm = mc->cm;
+    } else {
+        rc = st_cmodel_alloc(c, *bed, &co, &cm, err);
+    }
     if (rc == ST_OK)
         rc = st_modes_solve(cm, &mo, &md, err);
     if (rc == ST_OK) {
@@ -335,12 +369,13 @@ static int modes(const st_study *s, const st_case *c, const st_bed_modes *bed,
         m->p2_index = st_intermod_index(md, NULL);
     }
     st_modes_free(md);
-    st_cmodel_free(cm);
+    if (!(mc && s->reuse_model))
+        st_cmodel_free(cm);
     return rc;
 }
 
-int st_study_design(const st_study *s, const double *values,
-                    st_design_metrics *m, st_error *err)
+static int design(const st_study *s, const double *values,
+                  st_design_metrics *m, model_cache *mc, st_error *err)
 {
     memset(m, 0, sizeof *m);
     m->p2_index = NAN;
@@ -358,7 +393,7 @@ int st_study_design(const st_study *s, const double *values,
                  ? moving(s, &c, bed, rough, m, err)
                  : stationary(s, &c, bed, rough, m, err);
     if (rc == ST_OK && s->o.modes)
-        rc = modes(s, &c, bed, m, err);
+        rc = modes(s, &c, &bed, mc, m, err);
     if (rc == ST_OK && !s->o.modes) {
         m->n_p2 = 1;
         m->p2_hz[0] = m->fpeak_hz;
@@ -367,6 +402,12 @@ int st_study_design(const st_study *s, const double *values,
         st_roughness_free(rough);
     st_bed_modes_free(bed);
     return rc;
+}
+
+int st_study_design(const st_study *s, const double *values,
+                    st_design_metrics *m, st_error *err)
+{
+    return design(s, values, m, NULL, err);
 }
 
 int st_study_run(const st_study *s, const double *values, size_t n_designs,
@@ -389,11 +430,12 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
     {
         st_error e = {0};
         st_design_metrics m;
+        model_cache mc = {NULL, NULL};
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n_designs; i++) {
             if ((skip && skip[i]) || stop)
                 continue;
-            int rc = st_study_design(s, values + i * s->n_keys, &m, &e);
+            int rc = design(s, values + i * s->n_keys, &m, &mc, &e);
 #pragma omp critical(st_study_done)
             {
                 if (rc != ST_OK && (!bad || i < bad_i)) {
@@ -405,6 +447,8 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
                 }
             }
         }
+        st_cmodel_free(mc.cm);
+        st_bed_modes_free(mc.bed);
     }
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",
