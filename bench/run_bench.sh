@@ -8,19 +8,39 @@ for b in "$build"/bench/bench_*; do
     "$b" || exit 1
 done
 # Design study across MPI ranks (docs/STUDY.md): 2 ranks x 1 thread
-# against 1 rank x 1 thread, 16 stationary designs (target speed-up >= 1.8).
+# against 1 rank x 1 thread (target speed-up >= 1.8).  A run has a fixed
+# cost that no rank shares out: mpirun and MPI_Init, the case, the study's
+# set-up (the free-free plate modes, on every rank at once); it is timed
+# with one design and printed, and the designs are enough (64 on the
+# screening grid of 400 log-spaced frequencies) for the dealt work to
+# dominate it.  Each figure is the best of two runs.
 if [ -x "$build/slabtrack-mpi" ] && command -v mpirun >/dev/null 2>&1; then
     echo "=== study across MPI ranks"
     d=$(mktemp -d)
+    best() { # best wall time (s) of two runs: NP N_DESIGNS OUT
+        b=
+        for rep in 1 2; do
+            t0=$(date +%s.%N)
+            mpirun --allow-run-as-root --oversubscribe -np "$1" \
+                "$build/slabtrack-mpi" study cases/crts3_geotextile.ini \
+                --threads 1 --no-modes --points 400 --log \
+                --grid "isolating_layer.k=25MPa/m:900MPa/m:$2:log" \
+                -o "$3" 2>/dev/null || return 1
+            t=$(echo "$(date +%s.%N) - $t0" | bc)
+            [ -z "$b" ] || [ "$(echo "$t < $b" | bc)" = 1 ] && b=$t
+        done
+        printf '%.2f\n' "$b"
+    }
     for np in 1 2; do
-        t0=$(date +%s.%N)
-        mpirun --allow-run-as-root --oversubscribe -np $np "$build/slabtrack-mpi" \
-            study cases/crts3_geotextile.ini --threads 1 --no-modes \
-            --grid isolating_layer.k=25MPa/m:900MPa/m:16:log --points 400 --log \
-            -o "$d/np$np.csv" 2>/dev/null || exit 1
-        t1=$(date +%s.%N)
-        echo "study, 16 designs, $np rank(s) x 1 thread: $(echo "$t1 - $t0" | bc) s"
+        f=$(best $np 1 "$d/one$np.csv") || exit 1
+        t=$(best $np 64 "$d/np$np.csv") || exit 1
+        eval "f$np=$f t$np=$t"
+        echo "study, 64 designs, $np rank(s) x 1 thread: $t s (fixed cost" \
+             "of a run, timed with 1 design: $f s)"
     done
+    echo "study across MPI ranks: speed-up $(echo "scale=2; $t1 / $t2" | bc)" \
+         "(target >= 1.8); of the designs alone, fixed cost taken off:" \
+         "$(echo "scale=2; ($t1 - $f1) / ($t2 - $f2)" | bc)"
     cmp -s "$d/np1.csv" "$d/np2.csv" && echo "study: 1 and 2 ranks byte-identical" || exit 1
     rm -rf "$d"
 fi
