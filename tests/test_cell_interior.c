@@ -68,8 +68,7 @@ static void identities_at(st_track *t, st_rec_ws *ws, line_kind kind,
     double complex *x = malloc((size_t)ni * 3 * sizeof *x);
     double complex *X = malloc((size_t)ni * nb * sizeof *X), S[64];
     int rc = st_rec_begin(t, f, 1, 1, ws, &e);
-    rc = rc || st_bed_rail_stiffness(t, omega, kind, ls->kfs, ws->mat,
-                                     ws->ipiv, &e);
+    rc = rc || st_bed_rail_stiffness(t, omega, kind, ls->kfs, ws, &e);
     for (int i = 0; i < nn; i++) {
         ws->node_s[i] = t->base_s[i];
         ws->node_f[i] = i;

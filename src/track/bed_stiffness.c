@@ -13,6 +13,7 @@
 #include <math.h>
 #include <string.h>
 
+#include <cblas.h>
 #include <lapacke.h>
 
 #include "track_impl.h"
@@ -37,33 +38,50 @@ void st_fastener_port(const st_fastener_params *f, double omega,
     *c = k2 - k2 * k2 / den;
 }
 
-/* Modal compliance of the bed at the fastener nodes, folded per kind. */
-static void bed_compliance(const st_bed_modes *m, int nf, double omega,
-                           line_kind kind, double complex *H)
+/* Modal compliance of the bed at the fastener nodes, folded per kind:
+ * H = Φ diag(g) Ψᵀ with g_i the modal receptances, Φ the shapes at the
+ * left rail's fasteners (both rails' for the full line) and Ψ the folded
+ * ones (t->bed_fold) — its real and imaginary parts from one real product
+ * [Φ diag(Re g); Φ diag(Im g)] Ψᵀ (w: 2n (n_modes + n) doubles). */
+static void bed_compliance(const st_track *t, double omega, line_kind kind,
+                           double complex *H, double *w)
 {
-    int n = kind == LINE_FULL ? 2 * nf : nf;
-    memset(H, 0, (size_t)(n * n) * sizeof *H);
-    double sgn = kind == LINE_ANTI ? -1.0 : 1.0;
-    for (size_t i = 0; i < m->n_modes; i++) {
+    const st_bed_modes *m = t->bed;
+    int nf = t->nf, n = kind == LINE_FULL ? 2 * nf : nf;
+    int nm = (int)m->n_modes, ld = (int)m->n_nodes, n2 = 2 * n;
+    const double *psi = kind == LINE_FULL ? m->shape
+                                          : t->bed_fold[kind == LINE_ANTI];
+    int ldp = kind == LINE_FULL ? ld : nf;
+    double *W = w, *Hs = w + (size_t)n2 * (size_t)nm;
+    for (int i = 0; i < nm; i++) {
+        /* 1 / (m_i (ω_i² + i η_i ω_i² − ω² + 2iζ_i ω_i ω)) */
         double wi = sqrt(m->omega2[i]);
-        double complex den =
-            m->modal_mass[i] * (m->omega2[i] + I * m->eta_omega2[i] -
-                                omega * omega + 2.0 * I * m->zeta[i] * wi * omega);
-        double complex g = 1.0 / den;
-        const double *p = m->shape + i * m->n_nodes;
-        for (int q = 0; q < n; q++) {
-            double pq = kind == LINE_FULL ? p[q] : p[q] + sgn * p[nf + q];
-            double complex gq = g * pq;
-            for (int r = 0; r < n; r++)
-                H[r + q * n] += p[r] * gq;
+        double dr = m->modal_mass[i] * (m->omega2[i] - omega * omega);
+        double di = m->modal_mass[i] *
+                    (m->eta_omega2[i] + 2.0 * m->zeta[i] * wi * omega);
+        double sc = 1.0 / (dr * dr + di * di), gr = dr * sc, gi = -di * sc;
+        const double *p = m->shape + (size_t)i * ld;
+        double *wc = W + (size_t)i * n2;
+        for (int r = 0; r < n; r++) {
+            wc[r] = p[r] * gr;
+            wc[n + r] = p[r] * gi;
         }
     }
+    if (nm > 0)
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, n2, n, nm, 1.0,
+                    W, n2, psi, ldp, 0.0, Hs, n2);
+    else
+        memset(Hs, 0, (size_t)n2 * (size_t)n * sizeof *Hs);
+    for (int q = 0; q < n; q++)
+        for (int r = 0; r < n; r++)
+            H[r + q * n] = CMPLX(Hs[r + q * n2], Hs[n + r + q * n2]);
 }
 
 int st_bed_rail_stiffness(const st_track *t, double omega, line_kind kind,
-                          double complex *kfs, double complex *scratch,
-                          int *ipiv, st_error *err)
+                          double complex *kfs, st_rec_ws *ws, st_error *err)
 {
+    double complex *scratch = ws->mat;
+    int *ipiv = ws->ipiv;
     int nf = t->nf;
     int n = kind == LINE_FULL ? 2 * nf : nf;
     double complex a, b, c;
@@ -75,7 +93,7 @@ int st_bed_rail_stiffness(const st_track *t, double omega, line_kind kind,
         return ST_OK;
     }
     /* kfs <- H, scratch <- I + c H, solve scratch X = H, K_r = aI − b² X. */
-    bed_compliance(t->bed, nf, omega, kind, kfs);
+    bed_compliance(t, omega, kind, kfs, ws->bedw);
     for (int q = 0; q < n; q++)
         for (int p = 0; p < n; p++)
             scratch[p + q * n] = c * kfs[p + q * n] + (p == q ? 1.0 : 0.0);

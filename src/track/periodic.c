@@ -62,9 +62,12 @@ static st_rec_ws *ws_alloc(const st_track *t, size_t max_points,
     ws->n_anti = n_anti;
     ws->cap_cache = 2 * max_points < 4096 ? 2 * max_points : 4096;
     ws->cache = malloc(ws->cap_cache * sizeof *ws->cache);
+    size_t nm = t->bed ? t->bed->n_modes : 0;
+    ws->bedw = malloc((nk * (2 * nm + 2 * nk) + 1) * sizeof *ws->bedw);
     int ok = ws->kseg && ws->mat && ws->rhs && ws->tmp && ws->sm1 &&
              ws->sm2 && ws->sm3 && ws->ipiv && ws->node_s && ws->node_f &&
-             ws->pts && ws->u && ws->anti && ws->cache && ws->last_pts;
+             ws->pts && ws->u && ws->anti && ws->cache && ws->last_pts &&
+             ws->bedw;
     for (int l = 0; l < 2 && ok; l++) {
         line_state *ls = &ws->line[l];
         ls->kfs = malloc(nk * nk * sizeof *ls->kfs);
@@ -118,6 +121,7 @@ void st_rec_ws_free(st_rec_ws *ws)
     free(ws->node_s), free(ws->node_f), free(ws->pts), free(ws->u), free(ws->anti);
     free(ws->last_pts);
     free(ws->cache);
+    free(ws->bedw);
     free(ws);
 }
 
@@ -203,8 +207,7 @@ int st_line_prepare(const st_track *t, double omega, line_kind kind,
     int R = kind == LINE_FULL ? 2 : 1, nd = 2 * R;
     ls->R = R;
     ls->nd = nd;
-    int rc = st_bed_rail_stiffness(t, omega, kind, ls->kfs, ws->mat, ws->ipiv,
-                                   err);
+    int rc = st_bed_rail_stiffness(t, omega, kind, ls->kfs, ws, err);
     if (rc != ST_OK)
         return rc;
     size_t nn = t->n_base;

@@ -69,6 +69,28 @@ static int build_cell(st_track *t, st_error *err)
     return ST_OK;
 }
 
+/* The bed's shapes folded for the symmetric and antisymmetric lines of a
+ * mirror track, once: the compliance per frequency is then one product
+ * (bed_stiffness.c). */
+static int fold_bed(st_track *t, st_error *err)
+{
+    const st_bed_modes *m = t->bed;
+    if (!m || !t->mirror)
+        return ST_OK;
+    size_t nf = (size_t)t->nf, nm = m->n_modes;
+    for (int k = 0; k < 2; k++) {
+        double sg = k ? -1.0 : 1.0, *F = malloc((nf * nm + 1) * sizeof *F);
+        if (!F)
+            ST_ERROR(err, ST_ENOMEM, "track: out of memory");
+        t->bed_fold[k] = F;
+        for (size_t i = 0; i < nm; i++)
+            for (size_t q = 0; q < nf; q++)
+                F[q + i * nf] = m->shape[i * m->n_nodes + q] +
+                                sg * m->shape[i * m->n_nodes + nf + q];
+    }
+    return ST_OK;
+}
+
 static int track_alloc(const st_case *c, const st_bed_modes *bed, int given,
                        st_track **out, st_error *err)
 {
@@ -105,6 +127,10 @@ static int track_alloc(const st_case *c, const st_bed_modes *bed, int given,
                  "has %d fastener pairs", nodes, c->slab.fasteners);
     }
     t->mirror = is_mirror(t->bed);
+    if ((rc = fold_bed(t, err)) != ST_OK) {
+        st_track_free(t);
+        return rc;
+    }
     *out = t;
     return ST_OK;
 }
@@ -129,6 +155,7 @@ void st_track_free(st_track *t)
     if (!t)
         return;
     st_bed_modes_free(t->bed);
+    free(t->bed_fold[0]), free(t->bed_fold[1]);
     free(t->base_s);
     free(t->base_fastener);
     free(t);

@@ -28,6 +28,9 @@ struct st_track {
     double period;       /* L_u */
     double x0;           /* cell start = position of fastener 0 in a unit */
     double seg_max;      /* longest rail segment (m) */
+    double *bed_fold[2]; /* nf × n_modes: the bed's shapes at the left
+                          * rail's fasteners ± the right's (symmetric,
+                          * antisymmetric line), mirror tracks only */
     size_t n_base;       /* base nodes of a cell, both boundaries included */
     double *base_s;      /* their positions from the cell start, ascending */
     int *base_fastener;  /* fastener index at a base node, or -1 */
@@ -136,6 +139,8 @@ struct st_rec_ws {
     size_t n_last;           /* how many (0: none valid) */
     double complex *anti;    /* responses of the antisymmetric line */
     size_t n_anti;
+    double *bedw;            /* (2 nf)(2 n_modes + 2 nf) doubles for the
+                              * bed compliance (bed_stiffness.c) */
     int dense_cell;          /* 1: dense LU of the cell interior (the path
                               * before cell_interior.c; tests set it) */
 };
@@ -147,10 +152,11 @@ int st_cell_assemble(const struct st_track *t, double omega, int R,
                      const double complex *kseg_base, double complex *D,
                      st_error *err);
 
-/* bed_stiffness.c: fastener + track bed at the rail nodes of one unit. */
+/* bed_stiffness.c: fastener + track bed at the rail nodes of one unit
+ * (the scratch is the workspace's mat, ipiv and bedw). */
 int st_bed_rail_stiffness(const struct st_track *t, double omega,
                           line_kind kind, double complex *kfs,
-                          double complex *scratch, int *ipiv, st_error *err);
+                          struct st_rec_ws *ws, st_error *err);
 
 /* receptance_eval.c: the per-frequency steps, shared with power_flow.c */
 typedef struct {
