@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
 #include <lapacke.h>
 
 #include "track_impl.h"
@@ -331,15 +332,13 @@ static int loaded_solve(line_state *ls, double complex *u, int nrhs,
         LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', nb, nrhs, ls->sz, nb,
                             ls->pz, rb, nb) != 0)
         ST_ERROR(err, ST_ESING, "loaded cell solve failed");
+    /* u_I −= X u_B, every column at once */
+    const double complex one = 1.0, mone = -1.0;
+    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, nrhs, nb,
+                &mone, ls->X, ni, rb, nb, &one, u + nd, nt);
     for (int c = 0; c < nrhs; c++) {
         double complex *uc = u + (size_t)c * nt;
         const double complex *ub = rb + c * nb;
-        for (int i = 0; i < ni; i++) {
-            double complex v = 0.0;
-            for (int b = 0; b < nb; b++)
-                v += ls->X[i + b * ni] * ub[b];
-            uc[nd + i] -= v;
-        }
         for (int b = 0; b < nd; b++) {
             uc[b] = ub[b];
             uc[nt - nd + b] = ub[nd + b];
