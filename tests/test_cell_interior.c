@@ -6,7 +6,8 @@
  *    boundary stiffness S and the interior operator X satisfy their
  *    definitions (D_II X = D_IB, S = D_BB − D_BI X), on the rigid, beam and
  *    plate beds and the double-block case (10 fasteners, uneven spans),
- *    3.7-2500 Hz;
+ *    3.7-2500 Hz and around the clamped-clamped resonance of a span
+ *    (1405 Hz), where the span blocks are nearest to singular;
  *  - refactoring guard: receptances between 8 points (4 cells, both rails,
  *    symmetric and single loading, mirror and full lines) equal those of
  *    the dense LU of D_II (the path before it, ws->dense_cell) to 1e-11 of
@@ -26,6 +27,13 @@
 #endif
 
 static const char *const bed_name[] = {"rigid", "beam", "plate"};
+
+/* Around the first clamped–clamped resonance of the reference rail's
+ * 0.63 m span (a pole of its exact stiffness, 1405 Hz; the next, 2805 Hz,
+ * lies above the track's band), where the span blocks K_s of the
+ * substructure are nearest to singular. */
+static const double spot_hz[] = {1400.0, 1402.5, 1405.0, 1407.5};
+#define N_SPOT (sizeof spot_hz / sizeof spot_hz[0])
 
 static int load(const char *path, int model, st_case *c, st_track **t)
 {
@@ -143,8 +151,11 @@ static void test_identities(const char *path, int model)
         double res = 0.0, xres = 0.0, sres = 0.0;
         for (double f = 3.7; f <= 2500.0; f *= 1.19)
             identities_at(t, ws, kinds[k], f, &res, &xres, &sres);
+        for (size_t q = 0; q < N_SPOT; q++)
+            identities_at(t, ws, kinds[k], spot_hz[q], &res, &xres, &sres);
         st_test_le(res, 1e-13, "%s, %s line: |D_II x - b|/(|D_II||x|), 3 "
-                   "right-hand sides, 3.7-2500 Hz", name, kname[k]);
+                   "right-hand sides, 3.7-2500 Hz and at the spans' "
+                   "clamped-clamped resonances", name, kname[k]);
         st_test_le(xres, 1e-13, "%s, %s line: |D_II X - D_IB|/(|D_II||X|)",
                    name, kname[k]);
         st_test_le(sres, 1e-13, "%s, %s line: |D_BB - D_BI X - S|/|S|", name,
@@ -170,8 +181,9 @@ static void test_guard(const char *path, int model, int full)
     st_rec_ws *w[2] = {st_rec_ws_alloc(t, 8), st_rec_ws_alloc(t, 8)};
     w[1]->dense_cell = 1;
     double worst = 0.0;
-    for (double f = 2.3; f <= 2500.0; f *= 1.23)
+    for (size_t q = 0; q < 28 + N_SPOT; q++)
         for (int ld = 0; ld < 2; ld++) {
+            double f = q < 28 ? 2.3 * pow(1.23, (double)q) : spot_hz[q - 28];
             st_loading lo = ld ? ST_LOAD_SINGLE : ST_LOAD_SYMMETRIC;
             double complex a[2][64];
             st_error e;
@@ -186,8 +198,8 @@ static void test_guard(const char *path, int model, int full)
                 worst = fmax(worst, cabs(a[0][k] - a[1][k]) / m);
         }
     st_test_le(worst, 1e-11, "%s bed%s: receptances between 8 points, "
-               "symmetric + single loading, 2.3-2500 Hz: substructured vs dense "
-               "LU of the cell interior, max|diff|/max|a|", name,
+               "symmetric + single loading, 2.3-2500 Hz and the spans' "
+               "resonances: substructured vs dense LU of the cell interior, max|diff|/max|a|", name,
                full ? ", full two-rail line" : "");
 done:
     st_rec_ws_free(w[0]);

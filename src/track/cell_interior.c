@@ -18,9 +18,11 @@
  *     x_s = z_s − Y x_e   (x_e = 0 on the clamped boundaries).
  * For the reference cell (28 nodes, ni = 52) this is one 4 × 4 inverse and
  * one 16 × 16 LU instead of a 52 × 52 LU.  K_s is singular only at the
- * clamped–clamped frequencies of a span (the first above 2 kHz for a
- * 0.63 m span of 60 kg/m rail), and the rail loss factor (> 0, the case's
- * range) moves them off the real axis; a singular block or coarse matrix
+ * clamped–clamped frequencies of a span (1405 Hz for the reference rail's
+ * 0.63 m span: inside the band), and the rail loss factor
+ * (> 0, the case's range) moves them off the real axis: there the results
+ * stay within 1e-13 of the dense LU (tests/test_cell_interior.c spots
+ * them).  A singular block or coarse matrix
  * falls back to the dense LU of D_II (st_interior_dense), which is also
  * the path before this one (the refactoring guard's reference). */
 #include <stdlib.h>
