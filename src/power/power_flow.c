@@ -29,6 +29,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
+
 #include "../track/track_impl.h"
 
 #define POWER_TOL 1e-12
@@ -272,14 +274,11 @@ static void from_boundary(const line_state *ls, const double complex *ub,
                           double complex *u)
 {
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb;
+    const double complex zero = 0.0, mone = -1.0;
     memcpy(u, ub, (size_t)nd * sizeof *u);
     memcpy(u + nt - nd, ub + nd, (size_t)nd * sizeof *u);
-    for (int i = 0; i < ni; i++) {
-        double complex s = 0.0;
-        for (int b = 0; b < nb; b++)
-            s -= ls->X[i + b * ni] * ub[b];
-        u[nd + i] = s;
-    }
+    cblas_zgemv(CblasColMajor, CblasNoTrans, ni, nb, &mone, ls->X, ni, ub, 1,
+                &zero, u + nd, 1);
 }
 
 /* Cells without a force are driven only through their boundaries, so each
@@ -349,9 +348,8 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
         for (int f = e; f < nb; f++) {
             const double complex *Ue = pw->U + (size_t)e * cnt;
             const double complex *Yf = pw->Y + (size_t)f * cnt;
-            double complex v = 0.0;
-            for (int k = 0; k < nt; k++)
-                v += conj(Ue[k]) * Yf[k];
+            double complex v;
+            cblas_zdotc_sub(nt, Ue, 1, Yf, 1, &v);
             M[0][e + nb * f] = 0.5 * omega * v;
         }
     for (int e = 0; e < nb; e++)
@@ -503,8 +501,7 @@ int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
             if ((rc = st_rec_solve_load(ls, &L, uj + j * nt, err)) != ST_OK)
                 return rc;
         }
-        for (int d = 0; d < nt; d++)
-            uj[j * nt + d] *= F[j];
+        cblas_zscal(nt, &F[j], uj + j * nt, 1);
     }
     /* Boundary values of the cells cmin − 1 .. cmax + 1 (slot m − cmin + 1)
      * from the forces left of them (Rr) and right of them (Rl), carried
