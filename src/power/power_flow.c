@@ -212,13 +212,12 @@ static void fastener_us(const st_track *t, const line_state *ls,
                         const double complex *ur, double complex *us)
 {
     int nk = ls->R * t->nf;
-    double complex mib = t->bed ? -1.0 / b : 0.0;
-    for (int p = 0; p < nk; p++) {
-        double complex s = a * ur[p];
-        for (int q = 0; q < nk; q++)
-            s -= ls->kfs[p + q * nk] * ur[q];
-        us[p] = mib * s;
-    }
+    double complex mib = t->bed ? -1.0 / b : 0.0, alpha = -mib, beta = mib * a;
+    /* us = mib (a ur − K_r ur) */
+    for (int p = 0; p < nk; p++)
+        us[p] = ur[p];
+    cblas_zgemv(CblasColMajor, CblasNoTrans, nk, nk, &alpha, ls->kfs, nk, ur,
+                1, &beta, us, 1);
 }
 
 /* Position of fastener p (rail-major index) of cell m. */

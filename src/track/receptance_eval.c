@@ -317,6 +317,10 @@ static int one_force(const st_track *t, double omega, line_state *ls,
     L.u = u_sol; /* its loaded-cell solution, or NULL: use G */
     double complex ul[4], ur[4];
     int have_b = 0;
+    /* the boundary values carried outwards so far, per side: responses
+     * further out continue from there instead of from the loaded cell */
+    double complex carry[2][4];
+    long carried[2] = {-1, -1};
     for (size_t i = 0; i < n_resp; i++) {
         int r = R == 2 ? q[i].rail : 0;
         if (q[i].cell == p->cell) {
@@ -348,8 +352,15 @@ static int one_force(const st_track *t, double omega, line_state *ls,
             }
             have_b = 1;
         }
-        st_rec_far_boundary(ls, q[i].cell > p->cell ? ur : ul, hops,
-                            q[i].cell > p->cell, ub);
+        int right = q[i].cell > p->cell;
+        if (carried[right] < 0 || carried[right] > hops) {
+            memcpy(carry[right], right ? ur : ul, (size_t)nd * sizeof **carry);
+            carried[right] = 0;
+        }
+        /* ub: the near boundary of the cell `hops` out, then its far one */
+        st_rec_far_boundary(ls, carry[right], hops - carried[right], right, ub);
+        memcpy(carry[right], right ? ub : ub + nd, (size_t)nd * sizeof **carry);
+        carried[right] = hops;
         out[i] = far_point_w(ls, &q[i], ub, r);
     }
     return ST_OK;
