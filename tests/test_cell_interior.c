@@ -8,6 +8,8 @@
  *    plate beds and the double-block case (10 fasteners, uneven spans),
  *    3.7-2500 Hz and around the clamped-clamped resonance of a span
  *    (1405 Hz), where the span blocks are nearest to singular;
+ *  - a rail of little damping near the span's resonance goes to the dense
+ *    LU (the span block's rcond) and gives its receptances;
  *  - refactoring guard: receptances between 8 points (4 cells, both rails,
  *    symmetric and single loading, mirror and full lines) equal those of
  *    the dense LU of D_II (the path before it, ws->dense_cell) to 1e-11 of
@@ -207,6 +209,50 @@ done:
     st_track_free(t);
 }
 
+/* A rail of little damping (η_r = 1e-4): near the span's resonance the
+ * span block's condition sends the frequency to the dense LU; elsewhere
+ * the substructure holds; the receptances equal the dense path's. */
+static void test_low_damping(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.slab.model = ST_BED_RIGID;
+    c.rail.loss_factor = 1e-4;
+    st_track *t;
+    st_error e;
+    if (st_track_alloc(&c, &t, &e) != ST_OK) {
+        st_test_true(0, "track: %s", e.msg);
+        return;
+    }
+    st_point p[3] = {{1.2385, 0}, {3.0, 0}, {7.7, 0}};
+    st_rec_ws *w[2] = {st_rec_ws_alloc(t, 3), st_rec_ws_alloc(t, 3)};
+    w[1]->dense_cell = 1;
+    double worst = 0.0;
+    int dense = 0, n = 0;
+    for (double f = 1395.0; f <= 1415.0; f += 0.25, n++) {
+        double complex a[2][9];
+        for (int k = 0; k < 2; k++)
+            if (st_receptance_eval(t, f, ST_LOAD_SYMMETRIC, p, 3, p, 3, w[k],
+                                   a[k], &e) != ST_OK) {
+                st_test_true(0, "receptance at %g Hz: %s", f, e.msg);
+                goto done;
+            }
+        dense += w[0]->line[0].in.dense;
+        double m = max_abs(a[1], 9);
+        for (int k = 0; k < 9; k++)
+            worst = fmax(worst, cabs(a[0][k] - a[1][k]) / m);
+    }
+    st_test_true(dense > 0 && dense < n, "rail loss factor 1e-4, 1395-1415 Hz "
+                 "every 0.25 Hz: the span block's rcond < %g sends %d of %d "
+                 "frequencies to the dense LU", ST_INTERIOR_RCOND_MIN, dense, n);
+    st_test_le(worst, 1e-11, "rail loss factor 1e-4 around the span's "
+               "resonance: receptances = dense LU path, max|diff|/max|a|");
+done:
+    st_rec_ws_free(w[0]);
+    st_rec_ws_free(w[1]);
+    st_track_free(t);
+}
+
 int main(void)
 {
     for (int m = 0; m < 3; m++)
@@ -216,5 +262,6 @@ int main(void)
         test_guard(NULL, m, 0);
     test_guard(NULL, ST_BED_PLATE, 1);
     test_guard("cases/double_block.ini", 0, 0);
+    test_low_damping();
     return st_test_summary();
 }

@@ -22,7 +22,9 @@
  * 0.63 m span: inside the band), and the rail loss factor
  * (> 0, the case's range) moves them off the real axis: there the results
  * stay within 1e-13 of the dense LU (tests/test_cell_interior.c spots
- * them).  A singular block or coarse matrix
+ * them).  A span block of reciprocal condition below ST_INTERIOR_RCOND_MIN
+ * (a rail of little damping near that resonance: η_r = 1e-4 at 4 of 81
+ * frequencies in 1395–1415 Hz), a singular block or coarse matrix
  * falls back to the dense LU of D_II (st_interior_dense), which is also
  * the path before this one (the refactoring guard's reference). */
 #include <stdlib.h>
@@ -125,13 +127,21 @@ static int span_blocks(cell_interior *in, const double complex *D, int nt,
     double complex *scratch = in->work, *ki = in->kinv + in->span_koff[j];
     double complex *y = in->y + in->span_off[j];
     double complex *de = in->dend + in->span_off[j];
-    for (int q = 0; q < s; q++)
+    double anorm = 0.0, rcond = 0.0;
+    for (int q = 0; q < s; q++) {
+        double col = 0.0;
         for (int p = 0; p < s; p++) {
             scratch[p + q * s] = DD(s0 + p, s0 + q);
             ki[p + q * s] = p == q ? 1.0 : 0.0;
+            col += cabs(scratch[p + q * s]);
         }
-    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, s, s, scratch, s, ipiv, ki, s))
-        return ST_ESING;
+        anorm = col > anorm ? col : anorm;
+    }
+    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, s, s, scratch, s, ipiv, ki, s) ||
+        LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', s, scratch, s, anorm,
+                            &rcond, scratch + s * s, (double *)(scratch + 3 * s * s)) ||
+        !(rcond >= ST_INTERIOR_RCOND_MIN))
+        return ST_ESING; /* near the span's resonance: the dense LU */
     for (int e = 0; e < ne; e++) {
         int ce = e < nd ? a * nd + e : b * nd + e - nd;
         for (int p = 0; p < s; p++)

@@ -41,6 +41,11 @@ struct st_track {
  * end nodes, then the coarse matrix on the fastener nodes. */
 #define ST_INTERIOR_CHUNK 32   /* right-hand sides solved at once */
 #define ST_INTERIOR_SPAN_MAX 32 /* sub-node DOFs of a span, at most */
+/* A span block (its clamped interior) whose reciprocal condition number is
+ * below this, near the span's clamped–clamped resonance on a rail of
+ * little damping, sends the frequency to the dense LU: the substructure's
+ * rounding grows like 1/rcond. */
+#define ST_INTERIOR_RCOND_MIN 1e-4
 typedef struct {
     int ni, nd, m;             /* interior DOFs, DOFs a node, coarse f DOFs */
     int n_span, m_nodes;       /* spans; interior fastener nodes */
