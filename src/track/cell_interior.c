@@ -222,17 +222,9 @@ int st_interior_factor(cell_interior *in, const st_track *t, int R,
     double complex C[64]; /* D_es Y of the span, shared with spans alike */
     for (int j = 0; j < in->n_span; j++) {
         int a = in->span_a[j], b = in->span_b[j], s = (b - a - 1) * nd;
-        if (j == 0 || in->span_src[j] != in->span_src[j - 1]) {
-            const double complex *y = in->y + in->span_off[j];
-            const double complex *de = in->dend + in->span_off[j];
-            for (int f = 0; f < ne; f++)
-                for (int e = 0; e < ne; e++) {
-                    double complex v = 0.0;
-                    for (int p = 0; p < s; p++)
-                        v += de[e + p * ne] * y[p + f * s];
-                    C[e + f * ne] = v;
-                }
-        }
+        if (j == 0 || in->span_src[j] != in->span_src[j - 1])
+            st_small_mm(ne, ne, s, in->dend + in->span_off[j],
+                        in->y + in->span_off[j], C);
         for (int f = 0; f < ne; f++) {
             int cf = coarse_dof(in, f < nd ? a : b, f % nd, nd, nn);
             for (int e = 0; e < ne; e++)

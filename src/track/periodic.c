@@ -128,8 +128,8 @@ void st_rec_ws_free(st_rec_ws *ws)
 
 /* ---- small dense helpers (n ≤ 4: loops beat BLAS call overhead) ---- */
 
-static void mm(int n, int m, int k, const double complex *A,
-               const double complex *B, double complex *C)
+void st_small_mm(int n, int m, int k, const double complex *A,
+                 const double complex *B, double complex *C)
 { /* C (n×m) = A (n×k) B (k×m) */
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++) {
@@ -264,13 +264,13 @@ int st_line_prepare(const st_track *t, double omega, line_kind kind,
         for (int j = 0; j < nd; j++)
             for (int i = 0; i < nd; i++)
                 BT[i + j * nd] = B[j + i * nd];
-        mm(nd, nd, nd, B, Y, T1);
+        st_small_mm(nd, nd, nd, B, Y, T1);
         for (int i = 0; i < nd * nd; i++)
             A[i] -= T1[i];
-        mm(nd, nd, nd, BT, Y + nd * nd, T1);
+        st_small_mm(nd, nd, nd, BT, Y + nd * nd, T1);
         for (int i = 0; i < nd * nd; i++)
             C[i] -= T1[i];
-        mm(nd, nd, nd, B, Y + nd * nd, T1);
+        st_small_mm(nd, nd, nd, B, Y + nd * nd, T1);
         for (int i = 0; i < nd * nd; i++)
             B[i] = -T1[i];
     }

@@ -205,6 +205,10 @@ void st_fastener_port(const st_fastener_params *f, double omega,
                       double complex *a, double complex *b, double complex *c);
 
 /* periodic.c */
+/* C (n × m) = A (n × k) B (k × m), column-major: for blocks of a few rows,
+ * where a loop beats the BLAS call. */
+void st_small_mm(int n, int m, int k, const double complex *A,
+                 const double complex *B, double complex *C);
 int st_cell_condense(const struct st_track *t, struct st_rec_ws *ws,
                      line_state *ls, double complex *S, double omega,
                      st_error *err);
