@@ -74,7 +74,7 @@ static void bed_compliance(const st_track *t, double omega, line_kind kind,
         memset(Hs, 0, (size_t)n2 * (size_t)n * sizeof *Hs);
     for (int q = 0; q < n; q++)
         for (int r = 0; r < n; r++)
-            H[r + q * n] = CMPLX(Hs[r + q * n2], Hs[n + r + q * n2]);
+            H[r + q * n] = st_complex_make(Hs[r + q * n2], Hs[n + r + q * n2]);
 }
 
 int st_bed_rail_stiffness(const st_track *t, double omega, line_kind kind,
