@@ -94,11 +94,15 @@ $(BUILD)/bench/%: $(BUILD)/bench/%.o $(TSUP_OBJ) $(LIB)
 	$(CC) $< $(TSUP_OBJ) $(LIB) $(LDLIBS) -o $@
 
 # The tests use tests/support and the CLI binary (bad-input tests).
-# The moving-load lattice's inner loops: plain complex products (no C99
-# Annex G inf/NaN recovery, which costs a branch per product); both files
-# check their results for non-finite values.
+# The moving-load lattice's inner loops, and the periodic cell's and the
+# power flow's (issue 11): plain complex products (no C99 Annex G inf/NaN
+# recovery, which costs a branch per product); every one of these files'
+# results is checked for non-finite values (receptances, powers).
 CX_LIMITED ?= -fcx-limited-range
 $(BUILD)/src/track/wave_load.o $(BUILD)/src/force/doppler.o: CFLAGS += $(CX_LIMITED)
+$(BUILD)/src/track/periodic.o $(BUILD)/src/track/cell_interior.o \
+$(BUILD)/src/track/receptance_eval.o $(BUILD)/src/power/power_flow.o: \
+    CFLAGS += $(CX_LIMITED)
 $(BUILD)/tests/%.o: CFLAGS += -Itests/support
 $(BUILD)/tests/support/%.o: CFLAGS += -Itests/support
 $(BUILD)/bench/%.o: CFLAGS += -Itests/support
