@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
 #include <lapacke.h>
 
 #include "track_impl.h"
@@ -62,21 +63,23 @@ static st_rec_ws *ws_alloc(const st_track *t, size_t max_points,
     ws->n_anti = n_anti;
     ws->cap_cache = 2 * max_points < 4096 ? 2 * max_points : 4096;
     ws->cache = malloc(ws->cap_cache * sizeof *ws->cache);
+    size_t nm = t->bed ? t->bed->n_modes : 0;
+    ws->bedw = malloc((nk * (2 * nm + 2 * nk) + 1) * sizeof *ws->bedw);
     int ok = ws->kseg && ws->mat && ws->rhs && ws->tmp && ws->sm1 &&
              ws->sm2 && ws->sm3 && ws->ipiv && ws->node_s && ws->node_f &&
-             ws->pts && ws->u && ws->anti && ws->cache && ws->last_pts;
+             ws->pts && ws->u && ws->anti && ws->cache && ws->last_pts &&
+             ws->bedw;
     for (int l = 0; l < 2 && ok; l++) {
         line_state *ls = &ws->line[l];
         ls->kfs = malloc(nk * nk * sizeof *ls->kfs);
         size_t nt = t->n_base * nd;
-        ls->lu = malloc(nt * nt * sizeof *ls->lu);
+        ok = ok && st_interior_alloc(&ls->in, (int)nt, (int)t->n_base) == ST_OK;
         ls->G = malloc(nt * nt * sizeof *ls->G);
         ok = ok && ls->G;
-        ls->piv = malloc(nt * sizeof *ls->piv);
         ls->rb = malloc(2 * nd * nt * sizeof *ls->rb);
         ok = ok && ls->rb;
         ls->X = malloc(nt * 2 * nd * sizeof *ls->X);
-        ok = ok && ls->lu && ls->piv && ls->X;
+        ok = ok && ls->X;
         double complex **blk[7] = {&ls->A, &ls->B, &ls->C, &ls->zl,
                                    &ls->zr, &ls->P, &ls->Q};
         for (int b = 0; b < 7; b++) {
@@ -110,7 +113,8 @@ void st_rec_ws_free(st_rec_ws *ws)
         line_state *ls = &ws->line[l];
         free(ls->kfs);
         free(ls->A), free(ls->B), free(ls->C), free(ls->zl), free(ls->zr);
-        free(ls->P), free(ls->Q), free(ls->lu), free(ls->G), free(ls->piv), free(ls->X);
+        free(ls->P), free(ls->Q), free(ls->G), free(ls->X);
+        st_interior_free(&ls->in);
         free(ls->rb);
     }
     free(ws->kseg), free(ws->mat), free(ws->rhs), free(ws->tmp);
@@ -118,13 +122,14 @@ void st_rec_ws_free(st_rec_ws *ws)
     free(ws->node_s), free(ws->node_f), free(ws->pts), free(ws->u), free(ws->anti);
     free(ws->last_pts);
     free(ws->cache);
+    free(ws->bedw);
     free(ws);
 }
 
 /* ---- small dense helpers (n ≤ 4: loops beat BLAS call overhead) ---- */
 
-static void mm(int n, int m, int k, const double complex *A,
-               const double complex *B, double complex *C)
+void st_small_mm(int n, int m, int k, const double complex *A,
+                 const double complex *B, double complex *C)
 { /* C (n×m) = A (n×k) B (k×m) */
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++) {
@@ -155,14 +160,21 @@ static int solve(int n, int nrhs, double complex *M, double complex *X,
 
 /* Condense the cell matrix in ws->mat (nt DOFs; the boundaries are the first
  * and the last nd DOFs) on its boundaries: S (2nd × 2nd, ld 2nd) =
- * D_BB − D_BI D_II⁻¹ D_IB.  Leaves X = D_II⁻¹ D_IB (ni × 2nd) in ws->rhs:
+ * D_BB − D_BI D_II⁻¹ D_IB, with D_II factorised into ls->in (substructured,
+ * cell_interior.c; densely when ws->dense_cell or when a block of the
+ * substructure is singular).  Leaves X = D_II⁻¹ D_IB (ni × 2nd) in ws->rhs:
  * the interior displacements are −X times the boundary displacements.
  * Destroys ws->mat and ws->tmp. */
-int st_cell_condense(st_rec_ws *ws, int nt, int nd, double complex *S,
-                     double omega, st_error *err)
+int st_cell_condense(const st_track *t, st_rec_ws *ws, line_state *ls,
+                     double complex *S, double omega, st_error *err)
 {
+    int nd = ls->nd, nt = (int)t->n_base * nd;
     double complex *D = ws->mat, *X = ws->rhs, *Dbi = ws->tmp;
     int nb = 2 * nd, ni = nt - nb;
+    if (!ws->dense_cell && st_interior_factor(&ls->in, t, ls->R, D, S) == ST_OK) {
+        st_interior_x(&ls->in, (int)t->n_base, X);
+        return ST_OK;
+    }
     for (int a = 0; a < nb; a++) {
         int ra = a < nd ? a : nt - nb + a;
         for (int b = 0; b < nb; b++) {
@@ -174,14 +186,10 @@ int st_cell_condense(st_rec_ws *ws, int nt, int nd, double complex *S,
             X[i + a * ni] = D[(nd + i) + ra * nt];
         }
     }
-    /* Pack D_II to the front of D, column by column: each destination ends
-     * before the next source column begins, so nothing unread is lost. */
-    for (int j = 0; j < ni; j++)
-        memmove(D + (size_t)j * ni, D + (size_t)(nd + j) * nt + nd,
-                (size_t)ni * sizeof *D);
-    int rc = solve(ni, nb, D, X, ws->ipiv, err, "cell interior", omega);
-    if (rc != ST_OK)
-        return rc;
+    if (st_interior_dense(&ls->in, D, nt, nd) != ST_OK ||
+        st_interior_solve(&ls->in, X, ni, nb) != ST_OK)
+        ST_ERROR(err, ST_ESING, "cell interior singular at %.6g Hz",
+                 omega / (2.0 * M_PI));
     for (int b = 0; b < nb; b++)
         for (int a = 0; a < nb; a++) {
             double complex v = 0.0;
@@ -200,8 +208,7 @@ int st_line_prepare(const st_track *t, double omega, line_kind kind,
     int R = kind == LINE_FULL ? 2 : 1, nd = 2 * R;
     ls->R = R;
     ls->nd = nd;
-    int rc = st_bed_rail_stiffness(t, omega, kind, ls->kfs, ws->mat, ws->ipiv,
-                                   err);
+    int rc = st_bed_rail_stiffness(t, omega, kind, ls->kfs, ws, err);
     if (rc != ST_OK)
         return rc;
     size_t nn = t->n_base;
@@ -217,14 +224,12 @@ int st_line_prepare(const st_track *t, double omega, line_kind kind,
         return rc;
     double complex Sbb[64];
     int nb = 2 * nd;
-    if ((rc = st_cell_condense(ws, nt, nd, Sbb, omega, err)) != ST_OK)
+    /* the interior's factors stay in ls->in: the loaded cell is solved
+     * through them */
+    if ((rc = st_cell_condense(t, ws, ls, Sbb, omega, err)) != ST_OK)
         return rc;
     ls->nt = nt;
     memcpy(ls->X, ws->rhs, (size_t)((nt - nb) * nb) * sizeof *ls->X);
-    /* keep the interior's LU: the loaded cell is solved through it */
-    int ni = nt - nb;
-    memcpy(ls->lu, ws->mat, (size_t)ni * (size_t)ni * sizeof *ls->lu);
-    memcpy(ls->piv, ws->ipiv, (size_t)ni * sizeof *ls->piv);
     for (int j = 0; j < nd; j++)
         for (int i = 0; i < nd; i++) {
             ls->A[i + j * nd] = Sbb[i + j * nb];
@@ -259,13 +264,13 @@ int st_line_prepare(const st_track *t, double omega, line_kind kind,
         for (int j = 0; j < nd; j++)
             for (int i = 0; i < nd; i++)
                 BT[i + j * nd] = B[j + i * nd];
-        mm(nd, nd, nd, B, Y, T1);
+        st_small_mm(nd, nd, nd, B, Y, T1);
         for (int i = 0; i < nd * nd; i++)
             A[i] -= T1[i];
-        mm(nd, nd, nd, BT, Y + nd * nd, T1);
+        st_small_mm(nd, nd, nd, BT, Y + nd * nd, T1);
         for (int i = 0; i < nd * nd; i++)
             C[i] -= T1[i];
-        mm(nd, nd, nd, B, Y + nd * nd, T1);
+        st_small_mm(nd, nd, nd, B, Y + nd * nd, T1);
         for (int i = 0; i < nd * nd; i++)
             B[i] = -T1[i];
     }
@@ -315,28 +320,25 @@ static int loaded_solve(line_state *ls, double complex *u, int nrhs,
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb;
     double complex *rb = ls->rb;
     for (int c = 0; c < nrhs; c++) {
-        double complex *uc = u + (size_t)c * nt;
-        for (int b = 0; b < nb; b++) {
-            double complex v = b < nd ? uc[b] : uc[nt - nb + b];
-            for (int i = 0; i < ni; i++)
-                v -= ls->X[i + b * ni] * uc[nd + i];
-            rb[b + c * nb] = v;
-        }
+        double complex *uc = u + (size_t)c * nt, *rc = rb + c * nb;
+        for (int b = 0; b < nb; b++)
+            rc[b] = b < nd ? uc[b] : uc[nt - nb + b];
+        for (int i = 0; i < ni; i++) /* point loads: a few nonzeros */
+            if (uc[nd + i] != 0.0)
+                for (int b = 0; b < nb; b++)
+                    rc[b] -= ls->X[i + b * ni] * uc[nd + i];
     }
-    if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', ni, nrhs, ls->lu, ni,
-                            ls->piv, u + nd, nt) != 0 ||
+    if (st_interior_solve(&ls->in, u + nd, nt, nrhs) != ST_OK ||
         LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', nb, nrhs, ls->sz, nb,
                             ls->pz, rb, nb) != 0)
         ST_ERROR(err, ST_ESING, "loaded cell solve failed");
+    /* u_I −= X u_B, every column at once */
+    const double complex one = 1.0, mone = -1.0;
+    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, nrhs, nb,
+                &mone, ls->X, ni, rb, nb, &one, u + nd, nt);
     for (int c = 0; c < nrhs; c++) {
         double complex *uc = u + (size_t)c * nt;
         const double complex *ub = rb + c * nb;
-        for (int i = 0; i < ni; i++) {
-            double complex v = 0.0;
-            for (int b = 0; b < nb; b++)
-                v += ls->X[i + b * ni] * ub[b];
-            uc[nd + i] -= v;
-        }
         for (int b = 0; b < nd; b++) {
             uc[b] = ub[b];
             uc[nt - nd + b] = ub[nd + b];
@@ -364,15 +366,27 @@ int st_rec_ensure_G(line_state *ls, st_error *err)
     return ST_OK;
 }
 
+int st_rec_solve_loads(line_state *ls, sparse_load *L, size_t n,
+                       double complex *buf, st_error *err)
+{
+    size_t nt = (size_t)ls->nt;
+    memset(buf, 0, n * nt * sizeof *buf);
+    for (size_t j = 0; j < n; j++)
+        for (int k = 0; k < L[j].n; k++)
+            buf[j * nt + (size_t)L[j].dof[k]] += L[j].c[k];
+    for (size_t j = 0; j < n; j += nt) { /* ls->rb holds nt columns */
+        size_t nc = n - j < nt ? n - j : nt;
+        int rc = loaded_solve(ls, buf + j * nt, (int)nc, err);
+        if (rc != ST_OK)
+            return rc;
+    }
+    for (size_t j = 0; j < n; j++)
+        L[j].u = buf + j * nt;
+    return ST_OK;
+}
+
 int st_rec_solve_load(line_state *ls, sparse_load *L, double complex *buf,
                       st_error *err)
 {
-    memset(buf, 0, (size_t)ls->nt * sizeof *buf);
-    for (int k = 0; k < L->n; k++)
-        buf[L->dof[k]] += L->c[k];
-    int rc = loaded_solve(ls, buf, 1, err);
-    if (rc != ST_OK)
-        return rc;
-    L->u = buf;
-    return ST_OK;
+    return st_rec_solve_loads(ls, L, 1, buf, err);
 }
