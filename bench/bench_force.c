@@ -64,7 +64,9 @@ static int moving_run(const run_spec *r, size_t *nk)
         fprintf(stderr, "bench: %s\n", e.msg);
         return 1;
     }
-    st_moving_opts o = {.harmonics = 10, .quasi_static = r->quasi_static};
+    /* fmin: the band-limited solve (only what the band's sidebands need) */
+    st_moving_opts o = {.harmonics = 10, .quasi_static = r->quasi_static,
+                        .fmin = r->fmin};
     st_moving *m;
     int rc = st_moving_solve(t, &o, r->fmax, r->df, &m, &e);
     if (rc != ST_OK)

@@ -622,6 +622,15 @@ typedef struct {
     int reference;     /* 1: the slower path of before issue 10 (square
                         * groups of point receptances, the full κ lattice),
                         * kept as the regression guard's reference */
+    double fmin;       /* Hz, > 0: a band-limited solve — only the Ω_k whose
+                        * sidebands reach [fmin, fmax], their receptance
+                        * harmonics and the κ lattice rows those need are
+                        * computed (the others' forces are 0, and the PSD
+                        * rows below fmin are incomplete: read rows ≥ fmin);
+                        * 0: every Ω_k from 0 */
+    int power;         /* with fmin > 0: also the Ω_k the moving bed power
+                        * of the band needs (st_moving_power_psd, within
+                        * N f_L + v kappa_max / 2π of the band) */
 } st_moving_opts;
 
 #define ST_DOPPLER_KAPPA_MAX 12.0

@@ -81,6 +81,8 @@ typedef struct {
     size_t nu;          /* distinct wheel separations X_a − X_b */
     int *pair;          /* nw²: the separation of pair (a, b) */
     double complex *eq; /* nk × nu: (δ/v) e^{−iκ_q Δ_u} */
+    const unsigned char *need; /* per kept Ω: 0 = not wanted (a band-limited
+                                * solve); NULL: every kept Ω */
 } dop;
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
@@ -97,12 +99,15 @@ typedef struct {
     double complex *buf;    /* (CHUNK + 2Q) × nm × nw² */
     fftw_plan plan;
     fftw_plan plan1;        /* one column (the sub-lattice rows) */
+    unsigned char *used;    /* 2 nk: the columns a row uses, and those it
+                             * solves (a band-limited lattice) */
 } dop_ws;
 
 static void ws_free(dop_ws *w)
 {
     st_rec_ws_free(w->ws);
     free(w->pts), free(w->kap), free(w->cm), free(w->buf), free(w->phase);
+    free(w->used);
 #pragma omp critical(st_fftw_planner)
     {
         if (w->plan)
@@ -126,8 +131,9 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->cm = malloc(d->chunk * nk * nmh(d) * sizeof *w->cm);
     w->buf = malloc((d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
                     d->nu * sizeof *w->buf);
+    w->used = malloc(2 * nk);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
-        !w->phase)
+        !w->phase || !w->used)
         return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: out of memory");
     int n = d->n_xi;
 #pragma omp critical(st_fftw_planner)
@@ -147,10 +153,22 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     return ST_OK;
 }
 
-/* Is lattice row i a kept Ω (an Ω_k of the output grid)? */
+/* Is lattice row i a kept Ω (an Ω_k of the output grid, and wanted)? */
 static int kept_row(const dop *d, long i)
 {
-    return i >= d->off && i < (long)d->ni && (i - d->off) % d->r == 0;
+    return i >= d->off && i < (long)d->ni && (i - d->off) % d->r == 0 &&
+           (!d->need || d->need[(i - d->off) / d->r]);
+}
+
+/* Does row i (kept: kept_row(i)) use column q: a quasi-stationary term of
+ * its own Ω whose moving partner, row i + q sk, is in the lattice, a
+ * moving term of Ω_{i − q sk}, or a mirrored one (*mir)? */
+static int column_used(const dop *d, long li, int kept, long q, int *mir)
+{
+    long sk = d->sk, half = d->phi != 0.0;
+    *mir = q * sk - li - half >= 0 && kept_row(d, q * sk - li - half);
+    return (kept && q * sk < (long)d->n_rows - li) ||
+           kept_row(d, li - q * sk) || *mir;
 }
 
 /* The columns q row i needs (the reference path: all of them): those of
@@ -165,16 +183,15 @@ static int kept_row(const dop *d, long i)
 static void row_columns(const dop *d, size_t i, long *q0, long *step,
                         size_t *nq)
 {
-    long li = (long)i, sk = d->sk, half = d->phi != 0.0;
+    long li = (long)i;
     *q0 = -d->Q, *step = 1, *nq = (size_t)(2 * d->Q + 1);
     if (!d->sub)
         return;
     int kept = kept_row(d, li), mirrored = 0;
     long qa = d->Q + 1, qb = -d->Q - 1;
     for (long q = -d->Q; q <= d->Q; q++) {
-        int mir = q * sk - li - half >= 0 && kept_row(d, q * sk - li - half);
-        if ((kept && q * sk < (long)d->n_rows - li) ||
-            kept_row(d, li - q * sk) || mir) {
+        int mir;
+        if (column_used(d, li, kept, q, &mir)) {
             qa = q < qa ? q : qa;
             qb = q;
         }
@@ -221,12 +238,84 @@ static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
     return ST_OK;
 }
 
+/* p_m of one solved column c of w->ft into column q of cm. */
+static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
+                                long q, double complex *cm)
+{
+    size_t nx = (size_t)d->n_xi, qi = (size_t)(q + d->Q);
+    for (int m = -2 * d->N; m <= 2 * d->N; m++) {
+        size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
+        size_t mi = (size_t)(m + 2 * d->N);
+        cm[qi * nmh(d) + mi] = d->gph[mi] * w->ft[row + c * nx] / (double)nx;
+    }
+}
+
+/* row_coefficients of a band-limited lattice (d->need): the wanted Ω are
+ * scattered (the band's residues modulo f_L), so a row's columns are
+ * not one run but several: each run of the columns it uses (folded onto
+ * κ ≥ 0 with the mirror) is one travelling-wave solve at the row's
+ * frequency (whose set-up the workspace keeps), and only the used columns
+ * are transformed. */
+static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
+                                 double complex *cm, st_error *err)
+{
+    size_t nx = (size_t)d->n_xi, nk = (size_t)(2 * d->Q + 1);
+    long li = (long)i, Q = d->Q;
+    int kept = kept_row(d, li), mir, any = 0;
+    unsigned char *used = w->used, *solve = w->used + nk;
+    for (long q = -Q; q <= Q; q++) {
+        used[q + Q] = (unsigned char)column_used(d, li, kept, q, &mir);
+        any |= used[q + Q];
+    }
+    if (!any)
+        return ST_OK;
+    for (long q = -Q; q <= Q; q++)
+        solve[q + Q] = d->mirror ? q >= 0 && (used[q + Q] || used[-q + Q])
+                                 : used[q + Q];
+    double f = ((double)i + d->phi) * d->delta;
+    if (f == 0.0)
+        f = st_freq_static(d->delta); /* the static row, just above 0 */
+    for (long q = -Q; q <= Q;) {
+        if (!solve[q + Q]) {
+            q++;
+            continue;
+        }
+        long q1 = q;
+        while (q1 < Q && solve[q1 + 1 + Q])
+            q1++;
+        int rc = st_wave_load_periodic(d->t, f, (double)q * d->dk, d->dk,
+                                       (size_t)(q1 - q + 1), w->pts, nx, w->ws,
+                                       w->u + (size_t)(q + Q) * nx, w->phase,
+                                       err);
+        if (rc != ST_OK)
+            return rc;
+        q = q1 + 1;
+    }
+    for (long q = -Q; d->mirror && q < 0; q++)
+        if (used[q + Q]) {
+            const double complex *src = w->u + (size_t)(-q + Q) * nx;
+            double complex *dst = w->u + (size_t)(q + Q) * nx;
+            for (size_t z = 0; z < nx; z++)
+                dst[z] = src[nx - 1 - z];
+        }
+    for (long q = -Q; q <= Q; q++)
+        if (used[q + Q]) {
+            size_t c = (size_t)(q + Q);
+            fftw_execute_dft(w->plan1, (fftw_complex *)(w->u + c * nx),
+                             (fftw_complex *)(w->ft + c * nx));
+            column_coefficients(d, w, c, q, cm);
+        }
+    return ST_OK;
+}
+
 /* p_m(κ_q, ω_i) for the row's columns q (row_columns; every other column
  * of cm is left unset: no term reads it) and |m| ≤ 2N into cm (nk × nm),
  * origin x = 0. */
 static int row_coefficients(const dop *d, dop_ws *w, size_t i,
                             double complex *cm, st_error *err)
 {
+    if (d->need)
+        return row_coefficients_band(d, w, i, cm, err);
     size_t nx = (size_t)d->n_xi, nq;
     long q0, step;
     row_columns(d, i, &q0, &step, &nq);
@@ -244,14 +333,8 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
         for (size_t c = 0; c < nq; c++)
             fftw_execute_dft(w->plan1, (fftw_complex *)(w->u + c * nx),
                              (fftw_complex *)(w->ft + c * nx));
-    for (size_t c = 0; c < nq; c++) {
-        size_t q = (size_t)(q0 + (long)c * step + d->Q);
-        for (int m = -2 * d->N; m <= 2 * d->N; m++) {
-            size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
-            size_t mi = (size_t)(m + 2 * d->N);
-            cm[q * nmh(d) + mi] = d->gph[mi] * w->ft[row + c * nx] / (double)nx;
-        }
-    }
+    for (size_t c = 0; c < nq; c++)
+        column_coefficients(d, w, c, q0 + (long)c * step, cm);
     return ST_OK;
 }
 
@@ -414,6 +497,17 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t ni, double kappa_max, int thin,
                        double complex *coef, st_error *err)
 {
+    return st_doppler_correct_band(t, speed, x0, nw, N, n_xi, delta, phi, ni,
+                                   kappa_max, thin, NULL, coef, err);
+}
+
+int st_doppler_correct_band(const st_track *t, double speed,
+                            const double *x0, size_t nw, int N, int n_xi,
+                            double delta, double phi, size_t ni,
+                            double kappa_max, int thin,
+                            const unsigned char *want,
+                            double complex *coef, st_error *err)
+{
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0) ||
         (phi != 0.0 && phi != 0.5))
@@ -437,10 +531,11 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
              (size_t)(CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX), r, off,
-             thin, 0, 0.0, NULL, NULL, 0, NULL, NULL};
+             thin, 0, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
+    d.need = thin ? want : NULL; /* the reference path solves every row */
     d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
     d.pair = malloc(nw * nw * sizeof *d.pair);
     double *sep = malloc(nw * nw * sizeof *sep);
@@ -521,7 +616,13 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
             long k0 = (long)i0 - (long)d.Q * sk;
             int ok = rc == ST_OK && !st_first_error_skip(&fail, ch);
             if (ok) {
-                memset(w.buf, 0, span * nm * nu * sizeof *w.buf);
+                /* only the kept Ω's slices are summed into and read
+                 * (a thinned chunk's buffer is tens of MB: clearing all of
+                 * it was a tenth of the narrow band's time) */
+                for (size_t sp = 0; sp < span; sp++)
+                    if (kept_row(&d, k0 + (long)sp))
+                        memset(w.buf + sp * nm * nu, 0,
+                               nm * nu * sizeof *w.buf);
                 for (size_t i = i0; ok && i < i1; i++) {
                     double complex *cm = w.cm + (i - i0) * nk * nm;
                     ok = row_coefficients(&d, &w, i, cm, &e) == ST_OK;
@@ -540,7 +641,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                      * chunks; the buffer covers [k0, k0 + span) */
                     for (size_t s = 0; s < span; s++) {
                         long k = k0 + (long)s;
-                        if (k < off || k >= (long)ni_in || (k - off) % r)
+                        if (!kept_row(&d, k))
                             continue;
                         double complex *dst =
                             coef + (size_t)((k - off) / r) * nm * n2;
@@ -573,6 +674,17 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
  * Doppler correction (rows ω_i, columns κ_q), truncated at κ_max: the bed
  * takes little from short waves.  A negative ω (rows mirrored through
  * U(−κ, −ω) = conj U(κ, ω)) counts at |ω|. */
+/* Does a component k = r ko + off, ko in [k_lo, k_hi] (the hull of those
+ * of nonzero roughness), reach bed power lattice row i: directly,
+ * |i − k| ≤ span, or through the row's mirror at −ω_i, k ≤ span − i − 1? */
+static int row_reached(size_t i, long r, long off, long span, long k_lo,
+                       long k_hi)
+{
+    long li = (long)i, a = r * k_lo + off, b = r * k_hi + off;
+    return k_lo <= k_hi &&
+           ((a <= li + span && b >= li - span) || a <= span - li - 1);
+}
+
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
@@ -616,6 +728,11 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     for (long q = -Q; q <= Q; q++)
         for (size_t j = 0; j < nw; j++)
             ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]);
+    long k_lo = 0, k_hi = (long)nk_out - 1; /* the components of sr != 0 */
+    while (k_lo <= k_hi && sr[k_lo] == 0.0)
+        k_lo++;
+    while (k_hi >= k_lo && sr[k_hi] == 0.0)
+        k_hi--;
     st_first_error fail;
     st_first_error_init(&fail);
 #pragma omp parallel
@@ -656,6 +773,8 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
           size_t i_end = (chk + 1) * CHUNK < n_rows ? (chk + 1) * CHUNK : n_rows;
           int ok = rc == ST_OK && !st_first_error_skip(&fail, chk);
           for (size_t i = chk * CHUNK; ok && i < i_end; i++) {
+            if (!row_reached(i, r, off, Q + (long)N * Mh, k_lo, k_hi))
+                continue; /* prow[i] = 0: no component of nonzero sr */
             /* a failure below ends the chunk: it is recorded at chk */
             ok = 0;
             double f = ((double)i + 0.5) * dd;

@@ -15,13 +15,24 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t nw, int N, int n_xi, double delta, double phi,
                        size_t ni, double kappa_max, int thin,
                        double complex *coef, st_error *err);
+/* The same for the coefficient frequencies i with want[i] != 0 only (a
+ * band-limited st_moving_solve; want NULL: every i, st_doppler_correct);
+ * the others' coef are left as they are. */
+int st_doppler_correct_band(const st_track *t, double speed,
+                            const double *x0, size_t nw, int N, int n_xi,
+                            double delta, double phi, size_t ni,
+                            double kappa_max, int thin,
+                            const unsigned char *want,
+                            double complex *coef, st_error *err);
 
 /* doppler.c: the one-sided PSDs (W/Hz, one rail side) at the moving
  * formulation's frequencies (k + ½)δ, k < nk_out, of the track-bed power
  * (psd) and of the power each wheel puts into the track (in_psd, nk_out ×
  * nw, may be NULL), from its Hill forces F (nk_out × (2N+1) × nw, per unit
  * roughness) and the roughness PSD sr (m²/Hz at the same frequencies);
- * n_xi positions per period for the Fourier coefficients (≥ 4N + 1). */
+ * n_xi positions per period for the Fourier coefficients (≥ 4N + 1).
+ * A lattice row that no component of nonzero sr reaches is not solved
+ * (a band-limited solve zeroes the components the band does not need). */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,

@@ -52,6 +52,11 @@ struct st_moving {
     double eta0;          /* the sample grid η0 + qL/n_xi */
     int reference;        /* opts.reference: square groups of every pair */
     double *x0;           /* the wheels at t = 0 */
+    /* a band-limited solve (opts.fmin > 0; NULL: everything): the Ω_k
+     * solved and the coefficient frequencies they use */
+    unsigned char *need_k, *need_i;
+    double kmax_need;     /* the κ_max the Ω_k of the bed power were
+                           * chosen for (opts.power), 0 without */
 };
 
 static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
@@ -417,6 +422,11 @@ static int sweep(const st_track *t, st_moving *m, st_error *err)
         for (size_t i = 0; i < m->ni; i++) {
             if (rc != ST_OK || st_first_error_skip(&fail, i))
                 continue;
+            if (m->need_i && !m->need_i[i]) { /* outside a limited band */
+                memset(m->coef + i * nm(m) * n2, 0, nm(m) * n2 * sizeof *m->coef);
+                memset(m->aw + i * n2, 0, n2 * sizeof *m->aw);
+                continue;
+            }
             double f = ((double)i + 0.5) * m->delta;
             if (coefficients(t, m, f, w.ws, w.veh, w.pts, w.al, w.ft, plan,
                              m->coef + i * nm(m) * n2, m->aw + i * n2,
@@ -451,6 +461,10 @@ static int hill_all(st_moving *m, st_error *err)
             if (rc != ST_OK || st_first_error_skip(&fail, k))
                 continue;
             double complex *rhs = m->F + k * S;
+            if (m->need_k && !m->need_k[k]) { /* outside a limited band */
+                memset(rhs, 0, S * sizeof *rhs);
+                continue;
+            }
             double om = 2.0 * M_PI * ((double)k + 0.5) * m->delta;
             memset(h.rhs, 0, S * sizeof *h.rhs);
             for (size_t j = 0; j < nw; j++)
@@ -499,6 +513,52 @@ static int check_band(const st_case *c, const char *what, int N, double f_top,
                  quasi_static ? "" : " and the moving-load lattice "
                                      "(v kappa_max / 2 pi)",
                  reach, design_band(c), reach);
+    return ST_OK;
+}
+
+/* A band-limited solve (opts.fmin): Ω_k is needed when one of its
+ * sidebands Ω_k + n f_L, |n| ≤ N, shows inside [fmin, fmax] (at |f|, as
+ * st_moving_psd and st_moving_deflection_psd sum them; the wheels' impact
+ * power too), and, for the bed power (power), when it lies within
+ * N f_L + v κ_max/2π of the band (the bed power lattice's reach, at ±ω);
+ * a needed Ω_k needs the coefficients of all its harmonics.  With fmin
+ * below every sideband's reach nothing is left out: need_k and need_i
+ * stay NULL (the full solve). */
+static int band_needs(st_moving *m, double fmin, int power, double kmax,
+                      st_error *err)
+{
+    size_t k_from = 0, n_need = 0;
+    while (k_from < m->nk && st_moving_freq(m, k_from) < fmin)
+        k_from++;
+    m->need_k = calloc(m->nk, 1);
+    m->need_i = calloc(m->ni, 1);
+    if (!m->need_k || !m->need_i)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    double reach = (double)m->N * m->fL + m->speed * kmax / (2.0 * M_PI) +
+                   2.0 * m->delta;
+    for (size_t k = 0; k < m->nk; k++) {
+        double om = st_moving_freq(m, k);
+        int need = power && (om >= fmin - reach || om <= reach - fmin);
+        for (int n = -m->N; !need && n <= m->N; n++) {
+            long o = (long)k + (long)n * m->m_sub;
+            if (o < 0)
+                o = -o - 1; /* a negative frequency shows at |f| */
+            need = o >= (long)k_from && o < (long)m->nk;
+        }
+        if (!need)
+            continue;
+        m->need_k[k] = 1;
+        n_need++;
+        for (int n = -m->N; n <= m->N; n++) {
+            long ib = (long)k + (long)n * m->m_sub;
+            m->need_i[ib < 0 ? -ib - 1 : ib] = 1;
+        }
+    }
+    m->kmax_need = power ? kmax : 0.0;
+    if (n_need == m->nk) { /* the whole grid: the full solve */
+        free(m->need_k), free(m->need_i);
+        m->need_k = NULL, m->need_i = NULL;
+    }
     return ST_OK;
 }
 
@@ -563,14 +623,16 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
         x0[j] = c->vehicle.wheel_x - m->s[j];
     st_vehicle_free(veh);
     rc = separations(m, x0, st_case_period(c), err);
+    if (rc == ST_OK && o->fmin > 0.0 && !o->reference)
+        rc = band_needs(m, o->fmin, o->power, kmax, err);
     if (rc == ST_OK)
         rc = sweep(t, m, err);
     if (rc == ST_OK && !o->quasi_static)
-        rc = st_doppler_correct(t, m->speed, x0, m->nw, m->N,
-                                o->n_xi ? m->n_xi : auto_n_xi_doppler(t, m->N),
-                                m->delta, 0.5, m->ni, o->kappa_max > 0.0 ? o->kappa_max
-                                                          : ST_DOPPLER_KAPPA_MAX,
-                                !o->reference, m->coef, err);
+        rc = st_doppler_correct_band(t, m->speed, x0, m->nw, m->N,
+                                     o->n_xi ? m->n_xi
+                                             : auto_n_xi_doppler(t, m->N),
+                                     m->delta, 0.5, m->ni, kmax,
+                                     !o->reference, m->need_i, m->coef, err);
     free(x0);
     if (rc == ST_OK)
         rc = hill_all(m, err);
@@ -588,6 +650,7 @@ void st_moving_free(st_moving *m)
         return;
     free(m->coef), free(m->aw), free(m->F), free(m->s);
     free(m->sep), free(m->pair), free(m->ph), free(m->x0);
+    free(m->need_k), free(m->need_i);
     free(m);
 }
 
@@ -622,18 +685,31 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
                         const double *sr, double kappa_max, double *bed,
                         double *impact, st_error *err)
 {
+    double kmax = kappa_max > 0.0 ? kappa_max : ST_DOPPLER_KAPPA_MAX;
+    if (m->need_k && !(kmax <= m->kmax_need))
+        ST_ERROR(err, ST_EINVAL, "moving bed power: the band-limited solve "
+                 "was made %s (st_moving_opts.power = 1 with kappa_max >= "
+                 "%g rad/m)", m->kmax_need > 0.0 ? "for a smaller kappa_max"
+                                                 : "without the bed power",
+                 kmax);
     double *x0 = malloc(m->nw * sizeof *x0);
-    if (!x0)
+    /* the components a band-limited solve left out have F = 0: their sr
+     * is zeroed so that the bed power skips them and the rows only they
+     * reach */
+    double *sr_used = m->need_k ? malloc(m->nk * sizeof *sr_used) : NULL;
+    if (!x0 || (m->need_k && !sr_used)) {
+        free(x0), free(sr_used);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    }
+    for (size_t k = 0; sr_used && k < m->nk; k++)
+        sr_used[k] = m->need_k[k] ? sr[k] : 0.0;
     for (size_t j = 0; j < m->nw; j++)
         x0[j] = st_track_case(t)->vehicle.wheel_x - m->s[j];
     int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
                                   auto_n_xi_doppler(t, m->N), m->delta, m->nk,
-                                  m->F, sr,
-                                  kappa_max > 0.0 ? kappa_max
-                                                  : ST_DOPPLER_KAPPA_MAX,
-                                  bed, impact, err);
-    free(x0);
+                                  m->F, sr_used ? sr_used : sr, kmax, bed,
+                                  impact, err);
+    free(x0), free(sr_used);
     return rc;
 }
 

@@ -10,7 +10,10 @@
  * where it sets them; chosen apart for the rough-rail Hill system and the
  * parametric lines where it leaves them automatic).  The track is built
  * for the highest frequency either reaches (solver.fmax of a copy of the
- * case), and the moving grid Ω_k = (k + ½) δ is cut to Ω_k ≥ f[0]. */
+ * case), and the moving grid Ω_k = (k + ½) δ is cut to Ω_k ≥ f[0]: the
+ * solve is band-limited to [f[0], f[nf-1]] (st_moving_opts.fmin, with the
+ * bed power's reach when it is asked for), so a narrow band costs what
+ * its sidebands need, not every Ω from 0 Hz. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,10 +56,14 @@ static int compute(const st_track *t, const st_roughness *rough,
                    double df, st_moving_spectra *s, steps *sp, st_error *err)
 {
     const st_case *c = st_track_case(t);
+    int power = o->power && c->solver.doppler;
+    /* band-limited: only the Ω_k the band's rows need (fmin) */
     st_moving_opts mo = {.harmonics = ch->harmonics,
                          .quasi_static = !c->solver.doppler,
-                         .kappa_max = ch->kappa_max};
+                         .kappa_max = ch->kappa_max, .fmin = fmin,
+                         .power = power};
     st_moving_opts mp = mo;
+    mp.fmin = 0.0, mp.power = 0;
     mp.harmonics = ch->par_harmonics;
     mp.kappa_max = ch->par_kappa_max;
     mp.n_xi = st_moving_choice_n_xi(ch, t);
@@ -83,7 +90,6 @@ static int compute(const st_track *t, const st_roughness *rough,
     if (rc == ST_OK && k0 >= nk)
         rc = ST_ERROR_SET(err, ST_EINVAL, "moving formulation: no frequency "
                           "in the band");
-    int power = o->power && c->solver.doppler;
     if (rc == ST_OK) {
         s->f = malloc(nk * sizeof *s->f);
         s->sr = malloc(nk * sizeof *s->sr);
