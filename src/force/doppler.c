@@ -338,31 +338,46 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
     return ST_OK;
 }
 
-/* Is the cell mirror-symmetric about c, p(x; −κ) = p(2c − x; κ)?  An exact
- * identity of a symmetric cell, checked on the sample grid (symmetric
- * about c) at two frequencies and two wavenumbers to 1e-9 of the largest
- * response; an asymmetric cell (slab, bed or fasteners) fails it by far
- * more.  Sets d->mirror; the grid d->xs must be the symmetric one. */
+/* Is the cell mirror-symmetric about its fasteners' centre c,
+ * p(x; −κ) = p(2c − x; κ)?  An exact identity of a symmetric cell, checked
+ * on the grid *xs + qL/n_xi symmetric about c at two frequencies and two
+ * wavenumbers to 1e-9 of the largest response; an asymmetric cell (slab,
+ * bed or fasteners) fails it by far more.  *xs is set to that grid's
+ * start; *sym to the answer. */
 #define MIRROR_TOL 1e-9
-static int cell_mirror(dop *d, st_error *err)
+static int cell_symmetric(const st_track *t, int n_xi, double *xs, int *sym,
+                          st_error *err)
 {
     static const double f_try[2] = {31.7, 613.0}, k_try[2] = {0.77, 3.1};
-    dop_ws w;
-    int rc = ws_alloc(d, &w, err), sym = 1;
-    size_t nx = (size_t)d->n_xi;
-    for (int a = 0; rc == ST_OK && sym && a < 2; a++)
-        for (int b = 0; rc == ST_OK && sym && b < 2; b++) {
-            rc = st_wave_load_periodic(d->t, f_try[a], -k_try[b], 2.0 * k_try[b],
-                                       2, w.pts, nx, w.ws, w.u, w.phase, err);
+    const st_case *c = st_track_case(t);
+    double L = st_case_period(c);
+    double cc = 0.5 * (st_case_fastener_x(c, 0) +
+                       st_case_fastener_x(c, c->slab.fasteners - 1));
+    *xs = cc - 0.5 * L * (double)(n_xi - 1) / (double)n_xi;
+    size_t nx = (size_t)n_xi;
+    st_rec_ws *ws = st_rec_ws_alloc(t, nx);
+    st_point *pts = malloc(nx * sizeof *pts);
+    double complex *u = malloc(2 * nx * sizeof *u);
+    double complex *sc = malloc(st_wave_load_scratch(t, nx, 2) * sizeof *sc);
+    int rc = ws && pts && u && sc ? ST_OK
+             : ST_ERROR_SET(err, ST_ENOMEM, "moving-load Green's function: "
+                            "out of memory");
+    *sym = 1;
+    for (size_t q = 0; rc == ST_OK && q < nx; q++)
+        pts[q] = (st_point){*xs + L * (double)q / (double)nx, ST_RAIL_LEFT};
+    for (int a = 0; rc == ST_OK && *sym && a < 2; a++)
+        for (int b = 0; rc == ST_OK && *sym && b < 2; b++) {
+            rc = st_wave_load_periodic(t, f_try[a], -k_try[b], 2.0 * k_try[b],
+                                       2, pts, nx, ws, u, sc, err);
             double big = 0.0, diff = 0.0;
             for (size_t z = 0; rc == ST_OK && z < nx; z++) {
-                big = fmax(big, cabs(w.u[z]));
-                diff = fmax(diff, cabs(w.u[z] - w.u[nx + nx - 1 - z]));
+                big = fmax(big, cabs(u[z]));
+                diff = fmax(diff, cabs(u[z] - u[nx + nx - 1 - z]));
             }
-            sym = rc == ST_OK && diff <= MIRROR_TOL * big;
+            *sym = rc == ST_OK && diff <= MIRROR_TOL * big;
         }
-    ws_free(&w);
-    d->mirror = rc == ST_OK && sym;
+    st_rec_ws_free(ws);
+    free(pts), free(u), free(sc);
     return rc;
 }
 
@@ -576,10 +591,7 @@ int st_doppler_correct_band(const st_track *t, double speed,
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     if (thin) {
-        double cc = 0.5 * (st_case_fastener_x(c, 0) +
-                           st_case_fastener_x(c, c->slab.fasteners - 1));
-        d.xs = cc - 0.5 * L * (double)(n_xi - 1) / (double)n_xi;
-        int rc = cell_mirror(&d, err);
+        int rc = cell_symmetric(t, n_xi, &d.xs, &d.mirror, err);
         if (rc != ST_OK) {
             free(d.ph), free(d.pair), free(d.eq), free(d.gph);
             return rc;
@@ -674,6 +686,97 @@ int st_doppler_correct_band(const st_track *t, double speed,
  * Doppler correction (rows ω_i, columns κ_q), truncated at κ_max: the bed
  * takes little from short waves.  A negative ω (rows mirrored through
  * U(−κ, −ω) = conj U(κ, ω)) counts at |ω|. */
+/* One row of the bed power lattice as a component reads it: directly, or
+ * through the conjugates of its mirror at −ω (ex, ur, pm, M). */
+typedef struct {
+    size_t nw, nm;
+    int N, n;
+    long Q, Mh, ring;
+    size_t nk_out;
+    const double complex *ex; /* nk × nw: e^{iκ_q X_j} */
+    const double complex *ur; /* nk × n: rail deflections at the fasteners */
+    const double complex *pm; /* nk × nm: p_m of the row's field */
+    const double complex *M;  /* n × n: the bed form */
+    double om_scale;          /* ω δ dd / v (the impact power's factor) */
+} bp_row;
+
+/* Per-thread scratch of component_power. */
+typedef struct {
+    double complex *uc, *ch, *chj, *vh; /* n, 2N+1, (2N+1) nw, 2N+1 */
+} bp_scratch;
+
+/* The part of the bed power (returned: Re uᴴ M u of its field) and of
+ * every wheel's impact power (added into cb at Ω_k + h f_L, the force's
+ * frame, times sr) that the row takes from component ko, whose harmonic
+ * h has its wavenumber at column q_h = base + sgn h Mh (only the
+ * harmonics with |q_h| ≤ Q: a contiguous range). */
+static double component_power(const bp_row *g, long base, long sgn, long ko,
+                              const double complex *Fk, double sr,
+                              bp_scratch *w, double *cb)
+{
+    long N = g->N, Q = g->Q, Mh = g->Mh;
+    size_t nw = g->nw, nm = g->nm;
+    int n = g->n;
+    /* |base + sgn h Mh| ≤ Q */
+    long ha = sgn < 0 ? -floor_div(-(base - Q), Mh) : -floor_div(Q + base, Mh);
+    long hb = sgn < 0 ? floor_div(base + Q, Mh) : floor_div(Q - base, Mh);
+    if (ha < -N)
+        ha = -N;
+    if (hb > N)
+        hb = N;
+    if (ha > hb)
+        return 0.0;
+    for (int z = 0; z < n; z++)
+        w->uc[z] = 0.0;
+    for (long h = ha; h <= hb; h++) {
+        long qh = base + sgn * h * Mh;
+        const double complex *ej = g->ex + (size_t)(qh + Q) * nw;
+        const double complex *Fh = Fk + (size_t)(h + N) * nw;
+        double complex *cj = w->chj + (size_t)(h + N) * nw, cf = 0.0;
+        for (size_t j = 0; j < nw; j++) {
+            cj[j] = Fh[j] * ej[j];
+            cf += cj[j];
+        }
+        w->ch[h + N] = cf;
+        const double complex *u = g->ur + (size_t)(qh + Q) * (size_t)n;
+        for (int z = 0; z < n; z++)
+            w->uc[z] += cf * u[z];
+    }
+    double complex form = 0.0;
+    for (int zq = 0; zq < n; zq++) {
+        double complex sm = 0.0;
+        for (int zp = 0; zp < n; zp++)
+            sm += conj(w->uc[zp]) * g->M[zp + zq * n];
+        form += sm * w->uc[zq];
+    }
+    /* input power of each wheel's load over the cell:
+     * Re iω L Σ_h c_hj* Σ_h' c_h' p_{h−h'}(κ_h') (the L cancels the
+     * period of the cell average) */
+    for (long h = ha; h <= hb; h++) { /* the other h carry no load */
+        double complex v = 0.0;
+        for (long h2 = ha; h2 <= hb; h2++) {
+            if (w->ch[h2 + N] == 0.0)
+                continue;
+            const double complex *pq = g->pm + (size_t)(base + sgn * h2 * Mh + Q) * nm;
+            v += w->ch[h2 + N] * pq[(size_t)(h - h2 + 2 * N)];
+        }
+        w->vh[h + N] = v;
+    }
+    double fac = -sr * g->om_scale; /* Re(i ω s) = −ω Im s */
+    for (long h = ha; h <= hb; h++) {
+        long b = ko + h * g->ring; /* Ω_k + h f_L */
+        if (b < 0)
+            b = -b - 1; /* at |f| */
+        if (b >= (long)g->nk_out)
+            continue;
+        const double complex *cj = w->chj + (size_t)(h + N) * nw;
+        double complex vv = w->vh[h + N];
+        for (size_t j = 0; j < nw; j++)
+            cb[(size_t)b * nw + j] += fac * cimag(conj(cj[j]) * vv);
+    }
+    return creal(form);
+}
+
 /* Does a component k = r ko + off, ko in [k_lo, k_hi] (the hull of those
  * of nonzero roughness), reach bed power lattice row i: directly,
  * |i − k| ≤ span, or through the row's mirror at −ω_i, k ≤ span − i − 1? */
@@ -688,13 +791,31 @@ static int row_reached(size_t i, long r, long off, long span, long k_lo,
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
-                         const double *sr, double kappa_max, double *psd,
-                         double *in_psd, st_error *err)
+                         const double *sr, double kappa_max, int thin,
+                         double *psd, double *in_psd, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
         ST_ERROR(err, ST_EINVAL, "moving bed power: need <= 64 wheels, speed "
                  "> 0 and kappa_max > 0");
+    /* a mirror-symmetric cell (as for the correction): the rows solve
+     * κ ≥ 0 only, on the position grid xs + zL/n_xi symmetric about c,
+     * and read κ < 0 off the mirrored points (fastener j ↔ nf − 1 − j) */
+    int sym = 0;
+    double xs = 0.0;
+    if (thin) {
+        int rc0 = cell_symmetric(t, n_xi, &xs, &sym, err);
+        if (rc0 != ST_OK)
+            return rc0;
+        double cc = 0.5 * (st_case_fastener_x(c, 0) +
+                           st_case_fastener_x(c, c->slab.fasteners - 1));
+        for (int j = 0; sym && j < c->slab.fasteners; j++)
+            sym = fabs(st_case_fastener_x(c, j) +
+                          st_case_fastener_x(c, c->slab.fasteners - 1 - j) -
+                          2.0 * cc) <= 1e-9 * st_case_period(c);
+        if (!sym)
+            xs = 0.0;
+    }
     double L = st_case_period(c);
     long ring, off, r = lattice_refinement(speed, delta, L, 0.5, &ring, &off);
     long Mh = ring * r; /* harmonic spacing, in rows */
@@ -714,8 +835,9 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
      * the frame the contact force and a time-domain F(t) v(t) are in */
     double *pin = calloc(nk_out * nw, sizeof *pin);
     size_t nm = (size_t)(4 * N + 1);
-    /* e^{iκ_q X_j} for every lattice column and wheel */
-    double complex *ex = malloc(nk * nw * sizeof *ex);
+    /* e^{iκ_q X_j} for every lattice column and wheel, and conjugated
+     * (the mirrored rows) */
+    double complex *ex = malloc(2 * nk * nw * sizeof *ex), *exc = ex + nk * nw;
     if (n_xi < 4 * N + 1) {
         free(prow), free(ex), free(pin);
         ST_ERROR(err, ST_EINVAL, "moving bed power: need n_xi >= 4N + 1 "
@@ -727,7 +849,16 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     }
     for (long q = -Q; q <= Q; q++)
         for (size_t j = 0; j < nw; j++)
-            ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]);
+            exc[(size_t)(q + Q) * nw + j] =
+                conj(ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]));
+    /* the position grid's shift to x = 0 for the Fourier coefficients */
+    double complex *gph = malloc(nm * sizeof *gph);
+    if (!gph) {
+        free(prow), free(ex), free(pin);
+        ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    }
+    for (int m = -2 * N; m <= 2 * N; m++)
+        gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * xs / L);
     long k_lo = 0, k_hi = (long)nk_out - 1; /* the components of sr != 0 */
     while (k_lo <= k_hi && sr[k_lo] == 0.0)
         k_lo++;
@@ -746,6 +877,9 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         st_point *pts = malloc(np * sizeof *pts);
         double complex *p = fftw_malloc(np * nk * sizeof *p);
         double complex *ur = malloc(np * nk * sizeof *ur);
+        double complex *urc = malloc(np * nk * sizeof *urc);
+        double complex *pmc = malloc(nm * nk * sizeof *pmc);
+        double complex *Mc = malloc(4 * (size_t)nf * (size_t)nf * sizeof *Mc);
         double complex *ft = fftw_malloc((size_t)n_xi * nk * sizeof *ft);
         double complex *pm = malloc(nm * nk * sizeof *pm);
         double complex *scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *scr);
@@ -753,15 +887,15 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
          * the rail deflections at the fasteners (sized from the track, no
          * cap on the fasteners a unit) */
         double complex *M = malloc(4 * (size_t)nf * (size_t)nf * sizeof *M);
-        double complex *uc = malloc(2 * (size_t)nf * sizeof *uc);
         size_t nh = (size_t)(2 * N + 1);
-        double complex *ch = malloc(nh * sizeof *ch);
-        double complex *chj = malloc(nh * nw * sizeof *chj);
-        double complex *vh = malloc(nh * sizeof *vh);
+        bp_scratch cw = {malloc(2 * (size_t)nf * sizeof *cw.uc),
+                         calloc(nh, sizeof *cw.ch),
+                         calloc(nh * nw, sizeof *cw.chj),
+                         malloc(nh * sizeof *cw.vh)};
         fftw_plan plan = NULL;
         double *cb = malloc(nk_out * nw * sizeof *cb);
-        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M || !uc ||
-            !cb || !ch || !chj || !vh)
+        if (!ws || !pts || !p || !ur || !ft || !pm || !scr || !M || !cw.uc ||
+            !cb || !cw.ch || !cw.chj || !cw.vh || !urc || !pmc || !Mc)
             rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving bed power: out of memory");
         if (rc != ST_OK)
             st_first_error_set(&fail, 0, &e);
@@ -789,11 +923,24 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 for (int j = 0; j < nf; j++)
                     pts[rr * nf + j] = (st_point){st_case_fastener_x(c, j), rr};
             for (int z = 0; z < n_xi; z++)
-                pts[n + z] = (st_point){L * z / n_xi, ST_RAIL_LEFT};
-            if (st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, nr, ws, p,
-                                      scr, &e) != ST_OK) {
+                pts[n + z] = (st_point){xs + L * z / n_xi, ST_RAIL_LEFT};
+            if (sym ? st_wave_load_periodic(t, f, 0.0, dk, (size_t)Q + 1,
+                                               pts, nr, ws, p + (size_t)Q * nr,
+                                               scr, &e)
+                       : st_wave_load_periodic(t, f, -Q * dk, dk, nk, pts, nr,
+                                               ws, p, scr, &e)) {
                 st_first_error_set(&fail, chk, &e);
                 continue;
+            }
+            for (long q = 1; sym && q <= Q; q++) {
+                /* p(x; −κ) = p(2c − x; κ) */
+                const double complex *src = p + (size_t)(Q + q) * nr;
+                double complex *dst = p + (size_t)(Q - q) * nr;
+                for (int rr = 0; rr < R; rr++)
+                    for (int j = 0; j < nf; j++)
+                        dst[rr * nf + j] = src[rr * nf + nf - 1 - j];
+                for (int z = 0; z < n_xi; z++)
+                    dst[n + z] = src[n + n_xi - 1 - z];
             }
             if (!plan) {
                 int len = n_xi;
@@ -814,6 +961,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             for (size_t q = 0; q < nk; q++)
                 for (int mm = -2 * N; mm <= 2 * N; mm++)
                     pm[q * nm + (size_t)(mm + 2 * N)] =
+                        gph[mm + 2 * N] *
                         ft[q * (size_t)n_xi +
                            (size_t)(((mm % n_xi) + n_xi) % n_xi)] / n_xi;
             for (size_t q = 0; q < nk; q++)
@@ -822,90 +970,45 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                         cexp(-I * (double)((long)q - Q) * dk * pts[z].x) *
                         p[(size_t)z + q * nr];
             double acc = 0.0;
+            long span = Q + (long)N * Mh;
+            if ((long)i < span) {
+                /* the row's mirror at −ω: U(−κ, −ω) = conj U(κ, ω), read
+                 * through conjugated copies (κ = −q_h dk: column q_h of
+                 * the conjugates, with p_m(−κ, −ω) = conj p_{−m}(κ, ω)) */
+                for (size_t z = 0; z < nk * (size_t)n; z++)
+                    urc[z] = conj(ur[z]);
+                for (size_t q = 0; q < nk; q++)
+                    for (size_t mi = 0; mi < nm; mi++)
+                        pmc[q * nm + mi] = conj(pm[q * nm + nm - 1 - mi]);
+                for (int z = 0; z < n * n; z++)
+                    Mc[z] = conj(M[z]);
+            }
             for (int mirror = 0; mirror < 2; mirror++) {
                 /* components k = r k_out + off reaching row i */
-                long span = Q + (long)N * Mh;
                 long kmin = mirror ? 0 : (long)i - span;
                 long kmax = mirror ? span - (long)i - 1 : (long)i + span;
-                for (long ko = 0; ko < (long)nk_out; ko++) {
+                long ko0 = -floor_div(-(kmin - off), r), ko1 = floor_div(kmax - off, r);
+                if (ko0 < 0)
+                    ko0 = 0;
+                if (ko1 > (long)nk_out - 1)
+                    ko1 = (long)nk_out - 1;
+                bp_row row = {nw, nm, N, n, Q, Mh, ring, nk_out,
+                              mirror ? exc : ex, mirror ? urc : ur,
+                              mirror ? pmc : pm, mirror ? Mc : M,
+                              2.0 * M_PI * f * (mirror ? -1.0 : 1.0) * delta *
+                                  dd / speed};
+                for (long ko = ko0; ko <= ko1; ko++) {
+                    if (sr[ko] == 0.0)
+                        continue;
+                    /* κ_h = q_h dk in lattice steps: direct (ω_i − Ω_k)/v
+                     * − h Mh; mirrored (−ω_i − Ω_k)/v − h Mh, from the
+                     * conjugates' column −that */
                     long k = r * ko + off;
-                    if (k < kmin || k > kmax || sr[ko] == 0.0)
-                        continue;
-                    for (int z = 0; z < n; z++)
-                        uc[z] = 0.0;
-                    int any = 0;
-                    for (int h = -N; h <= N; h++) {
-                        ch[h + N] = 0.0;
-                        for (size_t j = 0; j < nw; j++)
-                            chj[(size_t)(h + N) * nw + j] = 0.0;
-                        /* κ_h in lattice steps: direct (ω_i − Ω_k)/v − hMh;
-                         * mirrored (−ω_i − Ω_k)/v − hMh, from conj of
-                         * column −that */
-                        long qh = mirror ? (long)i + k + 1 + h * Mh
-                                         : (long)i - k - h * Mh;
-                        if (qh < -Q || qh > Q)
-                            continue;
-                        /* e^{iκX_j}, κ = ±q_h dk */
-                        const double complex *ej = ex + (size_t)(qh + Q) * nw;
-                        double complex cf = 0.0;
-                        const double complex *Fk = F + (size_t)ko * S +
-                                                   (size_t)(h + N) * nw;
-                        for (size_t j = 0; j < nw; j++) {
-                            double complex cj = Fk[j] * (mirror ? conj(ej[j]) : ej[j]);
-                            chj[(size_t)(h + N) * nw + j] = cj;
-                            cf += cj;
-                        }
-                        ch[h + N] = cf;
-                        const double complex *u = ur + (size_t)(qh + Q) * (size_t)n;
-                        for (int z = 0; z < n; z++)
-                            uc[z] += cf * (mirror ? conj(u[z]) : u[z]);
-                        any = 1;
-                    }
-                    if (!any)
-                        continue;
-                    double complex form = 0.0;
-                    for (int zq = 0; zq < n; zq++) {
-                        double complex s = 0.0;
-                        for (int zp = 0; zp < n; zp++) {
-                            double complex mv = M[zp + zq * n];
-                            s += conj(uc[zp]) * (mirror ? conj(mv) : mv);
-                        }
-                        form += s * uc[zq];
-                    }
-                    acc += sr[ko] * creal(form);
-                    /* input power of each wheel's load over the cell:
-                     * Re iω L Σ_h c_hj* Σ_h' c_h' p_{h−h'}(κ_h'), the field
-                     * of a mirrored row at −ω: p_m(−κ, −ω) = conj p_{−m} */
-                    for (int h = -N; h <= N; h++) {
-                        double complex v = 0.0;
-                        for (int h2 = -N; h2 <= N; h2++) {
-                            long q2 = mirror ? (long)i + k + 1 + h2 * Mh
-                                             : (long)i - k - h2 * Mh;
-                            if (q2 < -Q || q2 > Q || ch[h2 + N] == 0.0)
-                                continue;
-                            int mm = h - h2;
-                            const double complex *pq = pm + (size_t)(q2 + Q) * nm;
-                            double complex pv = mirror ? conj(pq[(size_t)(-mm + 2 * N)])
-                                                       : pq[(size_t)(mm + 2 * N)];
-                            v += ch[h2 + N] * pv;
-                        }
-                        vh[h + N] = v;
-                    }
-                    double om = 2.0 * M_PI * f * (mirror ? -1.0 : 1.0);
-                    for (size_t j = 0; j < nw; j++) {
-                        for (int h = -N; h <= N; h++) {
-                            long b = ko + (long)h * ring; /* Ω_k + h f_L */
-                            if (b < 0)
-                                b = -b - 1; /* at |f| */
-                            if (b >= (long)nk_out)
-                                continue;
-                            double complex sj =
-                                conj(chj[(size_t)(h + N) * nw + j]) * vh[h + N];
-                            cb[(size_t)b * nw + j] +=
-                                sr[ko] * creal(I * om * L * sj) * delta * dd /
-                                (L * speed);
-                        }
-                    }
+                    acc += sr[ko] * component_power(&row, mirror ? (long)i + k + 1
+                                                                 : (long)i - k,
+                                                    mirror ? 1 : -1, ko,
+                                                    F + (size_t)ko * S, sr[ko],
+                                                    &cw, cb);
                 }
             }
             prow[i] = acc * delta * dd / (L * speed);
@@ -918,10 +1021,10 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                       pin[z] += cb[z];
           }
         }
-        free(cb), free(ch), free(chj), free(vh);
+        free(cb), free(cw.uc), free(cw.ch), free(cw.chj), free(cw.vh);
         st_rec_ws_free(ws);
         free(pts), fftw_free(p), free(ur), fftw_free(ft), free(pm), free(scr);
-        free(M), free(uc);
+        free(M), free(urc), free(pmc), free(Mc);
         if (plan) {
 #pragma omp critical(st_fftw_planner)
             fftw_destroy_plan(plan);
@@ -937,6 +1040,6 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             for (size_t j = 0; in_psd && j < nw; j++)
                 in_psd[(size_t)ko * nw + j] = pin[(size_t)ko * nw + j] / delta;
         }
-    free(prow), free(ex), free(pin);
+    free(prow), free(ex), free(pin), free(gph);
     return rc;
 }

@@ -32,12 +32,14 @@ int st_doppler_correct_band(const st_track *t, double speed,
  * roughness) and the roughness PSD sr (m²/Hz at the same frequencies);
  * n_xi positions per period for the Fourier coefficients (≥ 4N + 1).
  * A lattice row that no component of nonzero sr reaches is not solved
- * (a band-limited solve zeroes the components the band does not need). */
+ * (a band-limited solve zeroes the components the band does not need).
+ * thin: on a mirror-symmetric cell the rows solve κ ≥ 0 only (0: both
+ * signs, the path before, the regression guard's reference). */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
-                         const double *sr, double kappa_max, double *psd,
-                         double *in_psd, st_error *err);
+                         const double *sr, double kappa_max, int thin,
+                         double *psd, double *in_psd, st_error *err);
 
 /* moving.c: the ring (in units) of the parametric excitation's Doppler
  * lattice for wheels at x0[0..nw-1] and lattice rows up to f_top (Hz):

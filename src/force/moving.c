@@ -707,8 +707,8 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
         x0[j] = st_track_case(t)->vehicle.wheel_x - m->s[j];
     int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
                                   auto_n_xi_doppler(t, m->N), m->delta, m->nk,
-                                  m->F, sr_used ? sr_used : sr, kmax, bed,
-                                  impact, err);
+                                  m->F, sr_used ? sr_used : sr, kmax,
+                                  !m->reference, bed, impact, err);
     free(x0), free(sr_used);
     return rc;
 }
