@@ -610,6 +610,13 @@ int st_doppler_correct_band(const st_track *t, double speed,
     size_t n_chunks = (d.n_rows + d.chunk - 1) / d.chunk;
     size_t span = d.chunk + 2 * (size_t)d.Q * (size_t)sk; /* Ω reached by a
                                                           * chunk */
+    /* the correction of every kept Ω by the wheels' separations (nu), as
+     * the chunks sum it */
+    double complex *acc = calloc(ni * nm * nu, sizeof *acc);
+    if (!acc) {
+        free(d.ph), free(d.pair), free(d.eq), free(d.gph);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
     st_first_error fail;
     st_first_error_init(&fail);
     /* BLAS threads are the caller's (the CLI runs BLAS on one thread under
@@ -656,20 +663,35 @@ int st_doppler_correct_band(const st_track *t, double speed,
                         if (!kept_row(&d, k))
                             continue;
                         double complex *dst =
-                            coef + (size_t)((k - off) / r) * nm * n2;
+                            acc + (size_t)((k - off) / r) * nm * nu;
                         const double complex *src = w.buf + s * nm * nu;
-                        for (size_t mi = 0; mi < nm; mi++)
-                            for (size_t z = 0; z < n2; z++)
-                                dst[mi * n2 + z] += d.ph[mi * nw + z % nw] *
-                                                    src[mi * nu + (size_t)d.pair[z]];
+                        for (size_t z = 0; z < nm * nu; z++)
+                            dst[z] += src[z];
                     }
                 }
             }
         }
         ws_free(&w);
     }
+    /* every pair from its separation's sum, with its wheel factor
+     * e^{i2πmX_a/L}: once per Ω (each Ω is summed from about
+     * (chunk + 2Q sk)/chunk chunks, which expanded it each time: 3 % of a
+     * moving design) */
+    int rc = st_first_error_raise(&fail, err);
+    for (size_t k = 0; rc == ST_OK && k < ni; k++) {
+        long row = (long)k * r + off;
+        if (!kept_row(&d, row))
+            continue;
+        double complex *dst = coef + k * nm * n2;
+        const double complex *src = acc + k * nm * nu;
+        for (size_t mi = 0; mi < nm; mi++)
+            for (size_t z = 0; z < n2; z++)
+                dst[mi * n2 + z] += d.ph[mi * nw + z % nw] *
+                                    src[mi * nu + (size_t)d.pair[z]];
+    }
+    free(acc);
     free(d.ph), free(d.eq), free(d.pair), free(d.gph);
-    return st_first_error_raise(&fail, err);
+    return rc;
 }
 
 /* ---- Track-bed power under the moving formulation ----
