@@ -881,6 +881,16 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     }
     for (int m = -2 * N; m <= 2 * N; m++)
         gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * xs / L);
+    /* e^{−iκ_q x_j} at the fasteners, the same for every row */
+    double complex *efx = malloc(nk * (size_t)nf * sizeof *efx);
+    if (!efx) {
+        free(prow), free(ex), free(pin), free(gph);
+        ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
+    }
+    for (size_t q = 0; q < nk; q++)
+        for (int j = 0; j < nf; j++)
+            efx[q * (size_t)nf + (size_t)j] =
+                cexp(-I * (double)((long)q - Q) * dk * st_case_fastener_x(c, j));
     long k_lo = 0, k_hi = (long)nk_out - 1; /* the components of sr != 0 */
     while (k_lo <= k_hi && sr[k_lo] == 0.0)
         k_lo++;
@@ -989,7 +999,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             for (size_t q = 0; q < nk; q++)
                 for (int z = 0; z < n; z++)
                     ur[q * (size_t)n + (size_t)z] =
-                        cexp(-I * (double)((long)q - Q) * dk * pts[z].x) *
+                        efx[q * (size_t)nf + (size_t)(z % nf)] *
                         p[(size_t)z + q * nr];
             double acc = 0.0;
             long span = Q + (long)N * Mh;
@@ -1062,6 +1072,6 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             for (size_t j = 0; in_psd && j < nw; j++)
                 in_psd[(size_t)ko * nw + j] = pin[(size_t)ko * nw + j] / delta;
         }
-    free(prow), free(ex), free(pin), free(gph);
+    free(prow), free(ex), free(pin), free(gph), free(efx);
     return rc;
 }
