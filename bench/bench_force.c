@@ -2,7 +2,8 @@
  * case (8 wheels, plate track bed) on one core (issues 3 and 10): the
  * stationary formulation at 2000 frequencies, and the moving formulation
  * with ±10 slab-passing harmonics (quasi-stationary receptance, moving-load
- * Green's function; a 20–25 Hz band at df 0.05 Hz; 5 m/s), each as a time
+ * Green's function; a 20–25 Hz band at df 0.05 Hz, band-limited by
+ * st_moving_opts.fmin as `force --fmin` runs it; 5 m/s), each as a time
  * and as a ratio to the stationary force measured in the same run.
  *
  * Every moving run is a child process: its peak resident memory is its own

@@ -10,10 +10,12 @@
  *    figure for 100 designs it implies (target <= 120 s);
  *  - the peak resident memory of the process (getrusage).
  * The MPI speed-up (2 ranks x 1 thread against 1 x 1) is timed by
- * run_bench.sh with build/slabtrack-mpi when it is built. */
+ * run_bench.sh with build/slabtrack-mpi when it is built.
+ * `bench_study moving` runs the moving row only. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -67,8 +69,10 @@ static int run(const st_case *c, int formulation, size_t n, double *secs)
     return done == nd ? 0 : 1;
 }
 
-int main(void)
+/* bench_study [moving]: every row, or only the moving formulation's. */
+int main(int argc, char **argv)
 {
+    int only_moving = argc > 1 && strcmp(argv[1], "moving") == 0;
     openblas_set_num_threads(1);
     st_case c;
     st_error e;
@@ -77,11 +81,12 @@ int main(void)
         return 1;
     }
     double ts, tm;
-    if (run(&c, ST_STUDY_STATIONARY, 100, &ts))
+    if (!only_moving && run(&c, ST_STUDY_STATIONARY, 100, &ts))
         return 1;
-    printf("study, 100 designs, stationary, 1-2000 Hz every 1 Hz, force + "
-           "power + modes, 2 threads: %.2f s (%.1f designs/s; target <= 10 "
-           "s)\n", ts, 100.0 / ts);
+    if (!only_moving)
+        printf("study, 100 designs, stationary, 1-2000 Hz every 1 Hz, force "
+               "+ power + modes, 2 threads: %.2f s (%.1f designs/s; target <= "
+               "10 s)\n", ts, 100.0 / ts);
     if (run(&c, ST_STUDY_MOVING, 4, &tm))
         return 1;
     printf("study, 4 designs, moving formulation (moving-load Green's "
