@@ -2,7 +2,8 @@
  * case (8 wheels, plate track bed) on one core (issues 3 and 10): the
  * stationary formulation at 2000 frequencies, and the moving formulation
  * with ±10 slab-passing harmonics (quasi-stationary receptance, moving-load
- * Green's function; a 20–25 Hz band at df 0.05 Hz; 5 m/s), each as a time
+ * Green's function; a 20–25 Hz band at df 0.05 Hz, band-limited by
+ * st_moving_opts.fmin as `force --fmin` runs it; 5 m/s), each as a time
  * and as a ratio to the stationary force measured in the same run; and
  * `force --formulation moving` with the shipped automatic N and κ_max
  * (st_moving_spectra_compute: the forces, the parametric lines at their
@@ -104,7 +105,9 @@ static int moving_run(const run_spec *r, size_t *nk)
         fprintf(stderr, "bench: %s\n", e.msg);
         return 1;
     }
-    st_moving_opts o = {.harmonics = 10, .quasi_static = r->quasi_static};
+    /* fmin: the band-limited solve (only what the band's sidebands need) */
+    st_moving_opts o = {.harmonics = 10, .quasi_static = r->quasi_static,
+                        .fmin = r->fmin};
     st_moving *m;
     int rc = st_moving_solve(t, &o, r->fmax, r->df, &m, &e);
     if (rc != ST_OK)

@@ -15,6 +15,15 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        size_t nw, int N, int n_xi, double delta, double phi,
                        size_t ni, double kappa_max, int thin,
                        double complex *coef, st_error *err);
+/* The same for the coefficient frequencies i with want[i] != 0 only (a
+ * band-limited st_moving_solve; want NULL: every i, st_doppler_correct);
+ * the others' coef are left as they are. */
+int st_doppler_correct_band(const st_track *t, double speed,
+                            const double *x0, size_t nw, int N, int n_xi,
+                            double delta, double phi, size_t ni,
+                            double kappa_max, int thin,
+                            const unsigned char *want,
+                            double complex *coef, st_error *err);
 
 /* doppler.c: st_doppler_correct for the parametric lines, on their grid
  * q f_pass (q < nq, phi = 0: the static load is row 0) with a lattice
@@ -35,12 +44,16 @@ int st_doppler_correct_lines(const st_track *t, double speed,
  * (psd) and of the power each wheel puts into the track (in_psd, nk_out ×
  * nw, may be NULL), from its Hill forces F (nk_out × (2N+1) × nw, per unit
  * roughness) and the roughness PSD sr (m²/Hz at the same frequencies);
- * n_xi positions per period for the Fourier coefficients (≥ 4N + 1). */
+ * n_xi positions per period for the Fourier coefficients (≥ 4N + 1).
+ * A lattice row that no component of nonzero sr reaches is not solved
+ * (a band-limited solve zeroes the components the band does not need).
+ * thin: on a mirror-symmetric cell the rows solve κ ≥ 0 only (0: both
+ * signs, the path before, the regression guard's reference). */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
-                         const double *sr, double kappa_max, double *psd,
-                         double *in_psd, st_error *err);
+                         const double *sr, double kappa_max, int thin,
+                         double *psd, double *in_psd, st_error *err);
 
 /* moving.c: the ring (in units) of the parametric excitation's Doppler
  * lattice for wheels at x0[0..nw-1] and lattice rows up to f_top (Hz):
