@@ -724,7 +724,7 @@ int st_moving_parametric(const st_track *t, const st_moving_opts *o,
  * + hill (the Hill matrices of every thread) + parametric; key: the case
  * key whose change shrinks the largest part.  ST_EINVAL for fmax or
  * df <= 0, speed <= 0; the errors of st_vehicle_alloc. */
-#define ST_MOVING_BASE_BYTES 30e6
+#define ST_MOVING_BASE_BYTES 18e6
 typedef struct {
     double bytes, lattice, hill, parametric;
     size_t frequencies;

@@ -219,9 +219,9 @@ int main(void)
     st_test_note("ulimit -v refusal not run under ASan (its shadow memory "
                  "cannot live under an address-space limit)");
 #endif
-    expect_refused(exe, "force with --max-memory 50M", "force",
-                   "solver.fmax=200", "--max-memory", "50M", 0.0,
-                   "more than the 0.05 GB of --max-memory", "solver.df");
+    expect_refused(exe, "force with --max-memory 40M", "force",
+                   "solver.fmax=200", "--max-memory", "40M", 0.0,
+                   "more than the 0.04 GB of --max-memory", "solver.df");
     expect_refused(exe, "a --max-memory that is not a size", "force", NULL,
                    "--max-memory", "5x", 0.0, "--max-memory 5x",
                    "a size in bytes");

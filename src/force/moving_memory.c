@@ -14,9 +14,11 @@
  *     with the shortest ring their Doppler lattice can have (a lower
  *     bound: the ring is sized from the built track's wave decay);
  *   - a fixed part, ST_MOVING_BASE_BYTES: the program, the case, the track
- *     and its bed (a run refused before its lattice peaked at 18-32 MB;
- *     the reference case's 20-200 Hz run at 1 Hz on one thread peaks
- *     67.6 MB, of which the parts above are 28.1 MB).
+ *     and its bed, at the least measured (a run refused before its
+ *     lattice peaked at 18-32 MB; 30 MB was once taken, and a lower bound
+ *     that the next saving elsewhere breaks is none: after session 6's
+ *     savings the reference case's 20-200 Hz run at 1 Hz on one thread
+ *     peaks at 56.0 MB, of which the parts above are 28.1 MB).
  * The Doppler lattice's per-thread row buffers change with its tuning
  * (doppler.c) and are in the fixed part.  Every part is counted at or
  * below what is allocated, so a run refused on this estimate would have
