@@ -10,7 +10,7 @@
  *    part counted at or below what is allocated), and not a loose one;
  *  - the CLI refusing, before it allocates, a grid of 0.001 Hz (98 GB),
  *    under `ulimit -v` and under --max-memory, with the key to change and
- *    no output file. */
+ *    no output file (force, power and response). */
 #define _DEFAULT_SOURCE /* wait4: the child's own peak RSS */
 #include <errno.h>
 #include <math.h>
@@ -172,8 +172,9 @@ static void expect_refused(const char *exe, const char *what,
     argv[a++] = (char *)exe;
     argv[a++] = (char *)cmd;
     argv[a++] = (char *)ref_case;
-    argv[a++] = (char *)"--formulation";
-    argv[a++] = (char *)"moving";
+    int response = strcmp(cmd, "response") == 0; /* always moving */
+    argv[a++] = (char *)(response ? "--at" : "--formulation");
+    argv[a++] = (char *)(response ? "rail:3.115" : "moving");
     if (set) {
         argv[a++] = (char *)"--set";
         argv[a++] = (char *)set;
@@ -220,6 +221,12 @@ int main(void)
                  "cannot live under an address-space limit)");
 #endif
     expect_refused(exe, "force with --max-memory 40M", "force",
+                   "solver.fmax=200", "--max-memory", "40M", 0.0,
+                   "more than the 0.04 GB of --max-memory", "solver.df");
+    expect_refused(exe, "response at solver.df = 0.001 Hz (about 98 GB)",
+                   "response", "solver.df=0.001", NULL, NULL, 0.0,
+                   "needs at least", "raise solver.df (now 0.001 Hz)");
+    expect_refused(exe, "response with --max-memory 40M", "response",
                    "solver.fmax=200", "--max-memory", "40M", 0.0,
                    "more than the 0.04 GB of --max-memory", "solver.df");
     expect_refused(exe, "a --max-memory that is not a size", "force", NULL,

@@ -102,7 +102,7 @@ int cli_moving_memory_check(const cli_args *a, const st_case *c,
     else
         snprintf(fix, sizeof fix, "set %s lower (now %d)", m.key,
                  m.hill > m.parametric ? m.harmonics : m.par_harmonics);
-    return cli_fail("--formulation moving: needs at least %.3g GB (the Hill "
+    return cli_fail("moving formulation: needs at least %.3g GB (the Hill "
                     "coefficients of %zu lattice frequencies with N = %d: "
                     "%.3g GB; the Hill matrices of %d threads: %.3g GB; the "
                     "parametric lines: %.3g GB), more than the %.3g GB of %s: "

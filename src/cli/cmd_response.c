@@ -12,7 +12,7 @@ static const char usage[] =
     "usage: slabtrack response CASE --at rail:X | slab:X,Y | baseplate:X[,Y]\n"
     "         [--at ...]...\n"
     "         [--window T] [--bands-out FILE.csv] [--roughness-only]\n"
-    "         [--time-history FILE.csv [--seed S]]\n"
+    "         [--time-history FILE.csv [--seed S]] [--max-memory SIZE]\n"
     "         [--set section.key=value]...\n"
     "         [--fmin F] [--fmax F] [--df F] [-o FILE.csv|-]\n"
     "The vertical response at fixed points of the track as the whole train\n"
@@ -41,7 +41,10 @@ static const char usage[] =
     "gives the same file), band-limited to 0..fmax: t_s, then pK_disp_m,\n"
     "pK_vel_m_s, pK_accel_m_s2; the header and stdout give each point's\n"
     "peaks and running-RMS maxima (unweighted, linear over the last 1 s:\n"
-    "ISO 2631-1's MTVV).\n";
+    "ISO 2631-1's MTVV).\n"
+    "Refused before computing when the moving formulation's memory estimate\n"
+    "exceeds --max-memory SIZE (e.g. 2G; default the machine's RAM or\n"
+    "ulimit -v), as for force (docs/MOVING.md, \"Memory\").\n";
 
 #define MAX_AT 16
 
@@ -221,7 +224,8 @@ static int write_history(const cli_args *a, const st_case *c, const st_at *at,
 int cmd_response(int argc, char **argv)
 {
     static const char *const opts[] = {"--at", "--window", "--bands-out",
-                                       "--time-history", "--seed", NULL};
+                                       "--time-history", "--seed",
+                                       "--max-memory", NULL};
     static const char *const flags[] = {"--roughness-only", NULL};
     cli_args a;
     if (cli_parse(argc, argv, 2, opts, flags, &a))
@@ -271,6 +275,10 @@ int cmd_response(int argc, char **argv)
     cli_freqs g;
     if (cli_freq_grid(&c, &g))
         return 1;
+    if (cli_moving_memory_check(&a, &c, g.f, g.n, !o.roughness_only)) {
+        cli_freqs_free(&g);
+        return 1;
+    }
     o.fmin = g.f[0];
     o.fmax = g.f[g.n - 1];
     o.df = g.n > 1 ? (o.fmax - o.fmin) / (double)(g.n - 1) : 1.0;
