@@ -515,12 +515,6 @@ static long lattice_refine(double speed, double delta, double L, double phi,
     return r;
 }
 
-static long lattice_refinement(double speed, double delta, double L,
-                               double phi, long *ring, long *off)
-{
-    return lattice_refine(speed, delta, L, phi, DOPPLER_RING_MIN, ring, off);
-}
-
 /* The Doppler correction (st_doppler_correct_band) with a lattice ring of
  * at least ring_min units. */
 static int correct(const st_track *t, double speed, const double *x0,
@@ -540,12 +534,12 @@ static int correct(const st_track *t, double speed, const double *x0,
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
     /* a ring far longer than needed (a fine output grid): the κ step is
-     * widened so that the ring keeps ≥ DOPPLER_RING_MIN units and
+     * widened so that the ring keeps ≥ ring_min units and
      * ≥ DOPPLER_RING_MIN_M metres, each row then serving the Ω sk rows
      * apart */
     long sk = 1;
     if (thin && r == 1) {
-        double need = fmax(DOPPLER_RING_MIN * L, DOPPLER_RING_MIN_M);
+        double need = fmax((double)ring_min * L, DOPPLER_RING_MIN_M);
         sk = (long)floor((double)ring * L / need);
         if (sk < 1)
             sk = 1;
@@ -704,12 +698,13 @@ static int correct(const st_track *t, double speed, const double *x0,
 int st_doppler_correct_band(const st_track *t, double speed,
                             const double *x0, size_t nw, int N, int n_xi,
                             double delta, double phi, size_t ni,
-                            double kappa_max, int thin,
+                            double kappa_max, int thin, long ring_min,
                             const unsigned char *want,
                             double complex *coef, st_error *err)
 {
     return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
-                   DOPPLER_RING_MIN, want, coef, err);
+                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
+                   want, coef, err);
 }
 
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
@@ -859,7 +854,8 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
                          const double *sr, double kappa_max, int thin,
-                         double *psd, double *in_psd, st_error *err)
+                         long ring_min, double *psd, double *in_psd,
+                         st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
@@ -884,7 +880,10 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             xs = 0.0;
     }
     double L = st_case_period(c);
-    long ring, off, r = lattice_refinement(speed, delta, L, 0.5, &ring, &off);
+    long ring, off, r = lattice_refine(speed, delta, L, 0.5,
+                                       ring_min > DOPPLER_RING_MIN
+                                           ? ring_min : DOPPLER_RING_MIN,
+                                       &ring, &off);
     long Mh = ring * r; /* harmonic spacing, in rows */
     double dd = delta / (double)r, dk = 2.0 * M_PI * dd / speed;
     int Q = (int)floor(kappa_max / dk);

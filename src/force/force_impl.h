@@ -17,11 +17,13 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        double complex *coef, st_error *err);
 /* The same for the coefficient frequencies i with want[i] != 0 only (a
  * band-limited st_moving_solve; want NULL: every i, st_doppler_correct);
- * the others' coef are left as they are. */
+ * the others' coef are left as they are.  The lattice's ring keeps at
+ * least ring_min units (and st_doppler_correct's 12): refined when v/δ is
+ * shorter, never thinned below it. */
 int st_doppler_correct_band(const st_track *t, double speed,
                             const double *x0, size_t nw, int N, int n_xi,
                             double delta, double phi, size_t ni,
-                            double kappa_max, int thin,
+                            double kappa_max, int thin, long ring_min,
                             const unsigned char *want,
                             double complex *coef, st_error *err);
 
@@ -48,12 +50,21 @@ int st_doppler_correct_lines(const st_track *t, double speed,
  * A lattice row that no component of nonzero sr reaches is not solved
  * (a band-limited solve zeroes the components the band does not need).
  * thin: on a mirror-symmetric cell the rows solve κ ≥ 0 only (0: both
- * signs, the path before, the regression guard's reference). */
+ * signs, the path before, the regression guard's reference).  The
+ * lattice's ring is at least ring_min units (and 12), refined if need be. */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
                          const double *sr, double kappa_max, int thin,
-                         double *psd, double *in_psd, st_error *err);
+                         long ring_min, double *psd, double *in_psd,
+                         st_error *err);
+
+/* moving.c: st_moving_solve with the rough-rail lattices' ring (its
+ * decay rule, docs/MOVING.md) times ring_scale (1: st_moving_solve; 2:
+ * the convergence check of tests/test_moving_ring.c). */
+int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
+                         double fmax, double df, double ring_scale,
+                         st_moving **out, st_error *err);
 
 /* moving.c: the ring (in units) of the parametric excitation's Doppler
  * lattice for wheels at x0[0..nw-1] and lattice rows up to f_top (Hz):

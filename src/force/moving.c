@@ -57,6 +57,8 @@ struct st_moving {
     unsigned char *need_k, *need_i;
     double kmax_need;     /* the κ_max the Ω_k of the bed power were
                            * chosen for (opts.power), 0 without */
+    long ring_min;        /* the Doppler and bed power lattices' least ring,
+                           * in units (moving_ring) */
 };
 
 static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
@@ -562,8 +564,26 @@ static int band_needs(st_moving *m, double fmin, int power, double kmax,
     return ST_OK;
 }
 
+/* The rough-rail lattices' ring (st_moving_solve's Doppler correction and
+ * the bed power; docs/MOVING.md, "The ring against the wheel
+ * separations"): the rule of the parametric ring (ring_for, below) with
+ * MOVING_RING_DB of decay beyond the largest wheel separation, for the
+ * slowest wave below the lattice's top row (ni δ + v κ_max/2π).  The
+ * lattice is refined when v/δ is shorter and thinned to no fewer units. */
+#define MOVING_RING_DB 80.0
+static int ring_for(const st_track *t, const double *x0, size_t nw,
+                    double f_top, double margin_db, const char *what,
+                    st_moving_ring *ring, st_error *err);
+
 int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                     double df, st_moving **out, st_error *err)
+{
+    return st_moving_solve_ring(t, o, fmax, df, 1.0, out, err);
+}
+
+int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
+                         double fmax, double df, double ring_scale,
+                         st_moving **out, st_error *err)
 {
     *out = NULL;
     const st_case *c = st_track_case(t);
@@ -623,6 +643,17 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
         x0[j] = c->vehicle.wheel_x - m->s[j];
     st_vehicle_free(veh);
     rc = separations(m, x0, st_case_period(c), err);
+    m->ring_min = 12;
+    if (rc == ST_OK && !o->quasi_static) {
+        st_moving_ring ring;
+        double f_top = fmin((double)m->ni * m->delta +
+                                m->speed * kmax / (2.0 * M_PI),
+                            design_band(c));
+        rc = ring_for(t, x0, m->nw, f_top, MOVING_RING_DB,
+                      "moving formulation", &ring, err);
+        if (rc == ST_OK)
+            m->ring_min = (long)ceil(ring_scale * ring.units - 1e-9);
+    }
     if (rc == ST_OK && o->fmin > 0.0 && !o->reference)
         rc = band_needs(m, o->fmin, o->power, kmax, err);
     if (rc == ST_OK)
@@ -632,7 +663,8 @@ int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                                      o->n_xi ? m->n_xi
                                              : auto_n_xi_doppler(t, m->N),
                                      m->delta, 0.5, m->ni, kmax,
-                                     !o->reference, m->need_i, m->coef, err);
+                                     !o->reference, m->ring_min, m->need_i,
+                                     m->coef, err);
     free(x0);
     if (rc == ST_OK)
         rc = hill_all(m, err);
@@ -708,7 +740,8 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
     int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
                                   auto_n_xi_doppler(t, m->N), m->delta, m->nk,
                                   m->F, sr_used ? sr_used : sr, kmax,
-                                  !m->reference, bed, impact, err);
+                                  !m->reference, m->ring_min, bed, impact,
+                                  err);
     free(x0), free(sr_used);
     return rc;
 }
@@ -789,9 +822,9 @@ void st_moving_deflection_psd(const st_moving *m, const double *sr,
 #define DECAY_FLOOR_DB 240.0
 #define DECAY_STEP 1.02 /* the frequency grid of the decay, 1 Hz .. f_top */
 
-int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
-                              double f_top, st_moving_ring *ring,
-                              st_error *err)
+static int ring_for(const st_track *t, const double *x0, size_t nw,
+                    double f_top, double margin_db, const char *what,
+                    st_moving_ring *ring, st_error *err)
 {
     const st_case *c = st_track_case(t);
     double L = st_case_period(c), lo = x0[0], hi = x0[0];
@@ -803,7 +836,7 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
     st_point r[2] = {{x0[0] + na * L, ST_RAIL_LEFT}, {x0[0] + nb * L, ST_RAIL_LEFT}};
     st_rec_ws *ws = st_rec_ws_alloc(t, 2);
     if (!ws)
-        ST_ERROR(err, ST_ENOMEM, "parametric excitation: out of memory");
+        ST_ERROR(err, ST_ENOMEM, "%s: out of memory", what);
     ring->sep_m = hi - lo;
     ring->decay_db_m = INFINITY;
     ring->decay_hz = 0.0;
@@ -821,19 +854,27 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
     if (rc != ST_OK)
         return rc;
     double need = ring->decay_db_m > 0.0
-                      ? (ring->sep_m + PARAMETRIC_RING_DB / ring->decay_db_m) / L
+                      ? (ring->sep_m + margin_db / ring->decay_db_m) / L
                       : INFINITY;
     if (!(need <= PARAMETRIC_RING_MAX))
-        ST_ERROR(err, ST_EINVAL, "parametric excitation: the slowest wave of "
+        ST_ERROR(err, ST_EINVAL, "%s: the slowest wave of "
                  "the track decays by only %.3g dB/m (at %.4g Hz): a Doppler "
                  "ring of more than %d units would be needed for %g dB beyond "
                  "the wheels' %.3g m; use solver.doppler = quasi-static",
-                 ring->decay_db_m, ring->decay_hz, PARAMETRIC_RING_MAX,
-                 PARAMETRIC_RING_DB, ring->sep_m);
+                 what, ring->decay_db_m, ring->decay_hz, PARAMETRIC_RING_MAX,
+                 margin_db, ring->sep_m);
     ring->units = (int)ceil(need - 1e-9);
     if (ring->units < PARAMETRIC_RING_MIN)
         ring->units = PARAMETRIC_RING_MIN;
     return ST_OK;
+}
+
+int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
+                              double f_top, st_moving_ring *ring,
+                              st_error *err)
+{
+    return ring_for(t, x0, nw, f_top, PARAMETRIC_RING_DB,
+                    "parametric excitation", ring, err);
 }
 
 /* The fastener-passing lines n v/d of st_moving_parametric that N and
