@@ -515,6 +515,18 @@ static long lattice_refine(double speed, double delta, double L, double phi,
     return r;
 }
 
+/* The correction's chunk: CHUNK sk rows (at most CHUNK_MAX), divided by
+ * the refinement r: the per-thread row buffers grow with the κ columns,
+ * r times more on a refined lattice (the 1 Hz grid refined 15 -> 45
+ * units peaked 13 MB higher with CHUNK rows, above the memory estimate's
+ * 1.5x; docs/MOVING.md). */
+static size_t chunk_rows(long sk, long r)
+{
+    long rows = CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX;
+    rows /= r;
+    return (size_t)(rows < 1 ? 1 : rows);
+}
+
 /* The Doppler correction (st_doppler_correct_band) with a lattice ring of
  * at least ring_min units. */
 static int correct(const st_track *t, double speed, const double *x0,
@@ -546,7 +558,7 @@ static int correct(const st_track *t, double speed, const double *x0,
     }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
-             (size_t)(CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX), r, off,
+             chunk_rows(sk, r), r, off,
              thin, 0, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
@@ -854,8 +866,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
                          const double *sr, double kappa_max, int thin,
-                         long ring_min, double *psd, double *in_psd,
-                         st_error *err)
+                         double *psd, double *in_psd, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
@@ -881,9 +892,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     }
     double L = st_case_period(c);
     long ring, off, r = lattice_refine(speed, delta, L, 0.5,
-                                       ring_min > DOPPLER_RING_MIN
-                                           ? ring_min : DOPPLER_RING_MIN,
-                                       &ring, &off);
+                                       DOPPLER_RING_MIN, &ring, &off);
     long Mh = ring * r; /* harmonic spacing, in rows */
     double dd = delta / (double)r, dk = 2.0 * M_PI * dd / speed;
     int Q = (int)floor(kappa_max / dk);

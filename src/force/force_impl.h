@@ -50,14 +50,15 @@ int st_doppler_correct_lines(const st_track *t, double speed,
  * A lattice row that no component of nonzero sr reaches is not solved
  * (a band-limited solve zeroes the components the band does not need).
  * thin: on a mirror-symmetric cell the rows solve κ ≥ 0 only (0: both
- * signs, the path before, the regression guard's reference).  The
- * lattice's ring is at least ring_min units (and 12), refined if need be. */
+ * signs, the path before, the regression guard's reference).  Its ring
+ * is v/δ, refined to ≥ 12 units only (a longer ring refined changes its
+ * κ quadrature's rows: docs/MOVING.md, "The ring against the wheel
+ * separations"). */
 int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          size_t nw, int N, int n_xi, double delta,
                          size_t nk_out, const double complex *F,
                          const double *sr, double kappa_max, int thin,
-                         long ring_min, double *psd, double *in_psd,
-                         st_error *err);
+                         double *psd, double *in_psd, st_error *err);
 
 /* moving.c: st_moving_solve with the rough-rail lattices' ring (its
  * decay rule, docs/MOVING.md) times ring_scale (1: st_moving_solve; 2:

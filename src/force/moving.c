@@ -57,8 +57,8 @@ struct st_moving {
     unsigned char *need_k, *need_i;
     double kmax_need;     /* the κ_max the Ω_k of the bed power were
                            * chosen for (opts.power), 0 without */
-    long ring_min;        /* the Doppler and bed power lattices' least ring,
-                           * in units (moving_ring) */
+    long ring_min;        /* the Doppler correction's least ring, in units
+                           * (MOVING_RING_DB) */
 };
 
 static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
@@ -564,8 +564,7 @@ static int band_needs(st_moving *m, double fmin, int power, double kmax,
     return ST_OK;
 }
 
-/* The rough-rail lattices' ring (st_moving_solve's Doppler correction and
- * the bed power; docs/MOVING.md, "The ring against the wheel
+/* The rough-rail Doppler correction's ring (docs/MOVING.md, "The ring against the wheel
  * separations"): the rule of the parametric ring (ring_for, below) with
  * MOVING_RING_DB of decay beyond the largest wheel separation, for the
  * slowest wave below the lattice's top row (ni δ + v κ_max/2π).  The
@@ -740,8 +739,7 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
     int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
                                   auto_n_xi_doppler(t, m->N), m->delta, m->nk,
                                   m->F, sr_used ? sr_used : sr, kmax,
-                                  !m->reference, m->ring_min, bed, impact,
-                                  err);
+                                  !m->reference, bed, impact, err);
     free(x0), free(sr_used);
     return rc;
 }
