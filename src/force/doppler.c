@@ -515,10 +515,16 @@ static long lattice_refine(double speed, double delta, double L, double phi,
     return r;
 }
 
-static long lattice_refinement(double speed, double delta, double L,
-                               double phi, long *ring, long *off)
+/* The correction's chunk: CHUNK sk rows (at most CHUNK_MAX), divided by
+ * the refinement r: the per-thread row buffers grow with the κ columns,
+ * r times more on a refined lattice (the 1 Hz grid refined 15 -> 45
+ * units peaked 13 MB higher with CHUNK rows, above the memory estimate's
+ * 1.5x; docs/MOVING.md). */
+static size_t chunk_rows(long sk, long r)
 {
-    return lattice_refine(speed, delta, L, phi, DOPPLER_RING_MIN, ring, off);
+    long rows = CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX;
+    rows /= r;
+    return (size_t)(rows < 1 ? 1 : rows);
 }
 
 /* The Doppler correction (st_doppler_correct_band) with a lattice ring of
@@ -540,19 +546,19 @@ static int correct(const st_track *t, double speed, const double *x0,
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
     /* a ring far longer than needed (a fine output grid): the κ step is
-     * widened so that the ring keeps ≥ DOPPLER_RING_MIN units and
+     * widened so that the ring keeps ≥ ring_min units and
      * ≥ DOPPLER_RING_MIN_M metres, each row then serving the Ω sk rows
      * apart */
     long sk = 1;
     if (thin && r == 1) {
-        double need = fmax(DOPPLER_RING_MIN * L, DOPPLER_RING_MIN_M);
+        double need = fmax((double)ring_min * L, DOPPLER_RING_MIN_M);
         sk = (long)floor((double)ring * L / need);
         if (sk < 1)
             sk = 1;
     }
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
-             (size_t)(CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX), r, off,
+             chunk_rows(sk, r), r, off,
              thin, 0, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
@@ -704,12 +710,13 @@ static int correct(const st_track *t, double speed, const double *x0,
 int st_doppler_correct_band(const st_track *t, double speed,
                             const double *x0, size_t nw, int N, int n_xi,
                             double delta, double phi, size_t ni,
-                            double kappa_max, int thin,
+                            double kappa_max, int thin, long ring_min,
                             const unsigned char *want,
                             double complex *coef, st_error *err)
 {
     return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
-                   DOPPLER_RING_MIN, want, coef, err);
+                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
+                   want, coef, err);
 }
 
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
@@ -884,7 +891,8 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             xs = 0.0;
     }
     double L = st_case_period(c);
-    long ring, off, r = lattice_refinement(speed, delta, L, 0.5, &ring, &off);
+    long ring, off, r = lattice_refine(speed, delta, L, 0.5,
+                                       DOPPLER_RING_MIN, &ring, &off);
     long Mh = ring * r; /* harmonic spacing, in rows */
     double dd = delta / (double)r, dk = 2.0 * M_PI * dd / speed;
     int Q = (int)floor(kappa_max / dk);
