@@ -137,10 +137,14 @@ static int span_blocks(cell_interior *in, const double complex *D, int nt,
         }
         anorm = col > anorm ? col : anorm;
     }
-    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, s, s, scratch, s, ipiv, ki, s) ||
+    /* a span without sub-nodes (b = a + 1) has nothing to condense: LAPACK
+     * refuses n = 0 with lda = 0, which sent every frequency of such a
+     * track to the dense LU (and printed ZGESV's complaint each time) */
+    if (s > 0 &&
+        (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, s, s, scratch, s, ipiv, ki, s) ||
         LAPACKE_zgecon_work(LAPACK_COL_MAJOR, '1', s, scratch, s, anorm,
                             &rcond, scratch + s * s, (double *)(scratch + 3 * s * s)) ||
-        !(rcond >= ST_INTERIOR_RCOND_MIN))
+         !(rcond >= ST_INTERIOR_RCOND_MIN)))
         return ST_ESING; /* near the span's resonance: the dense LU */
     for (int e = 0; e < ne; e++) {
         int ce = e < nd ? a * nd + e : b * nd + e - nd;
