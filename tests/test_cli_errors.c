@@ -102,15 +102,6 @@ static int run_cli(const char *exe, char *const argv[], const char *errpath)
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-static void slurp(const char *path, char *buf, size_t n)
-{
-    FILE *f = fopen(path, "r");
-    size_t got = f ? fread(buf, 1, n - 1, f) : 0;
-    buf[got] = '\0';
-    if (f)
-        fclose(f);
-}
-
 /* One bad-input class: case from (line, repl), extra argv (a --set), and
  * what stderr must contain: "<case>:<want_line>:" (or "--set" when
  * want_line < 0) and the problem. */
@@ -143,7 +134,7 @@ static void check(const char *exe, const char *what, int line,
     }
     argv[a] = NULL;
     int code = run_cli(exe, argv, errpath);
-    slurp(errpath, err, sizeof err);
+    st_test_slurp(errpath, err, sizeof err);
     char *nl = strchr(err, '\n');
     if (nl && nl[1] == '\0')
         *nl = '\0';
@@ -178,7 +169,7 @@ static void check_power_option(const char *exe, const char *what,
                     (char *)"--formulation", (char *)"moving", (char *)opt,
                     (char *)val, (char *)"-o", outpath, NULL};
     int code = run_cli(exe, argv, errpath);
-    slurp(errpath, err, sizeof err);
+    st_test_slurp(errpath, err, sizeof err);
     st_test_true(code > 0 && strstr(err, problem), "cli power --formulation "
                  "moving %s: non-zero exit (%d) and stderr \"%s\" has \"%s\"",
                  what, code, err, problem);
@@ -207,7 +198,7 @@ static void check_parametric_note(const char *exe, const char *harm,
                     (char *)"20", (char *)"--df", (char *)"5", (char *)"--set",
                     set, (char *)"-o", outpath, NULL};
     int code = run_cli(exe, argv, errpath);
-    slurp(outpath, out, sizeof out);
+    st_test_slurp(outpath, out, sizeof out);
     int has = strstr(out, "2 v/d = 264.5503 Hz are NOT converged") != NULL;
     st_test_true(code == 0 && has == want, "cli force --formulation moving "
                  "%s: exit %d, \"NOT converged\" note %s (want %s)", set,
@@ -236,8 +227,8 @@ static void check_progress(const char *exe, const char *const *cmd,
     argv[n++] = with ? (char *)"--progress" : NULL;
     argv[n] = NULL;
     int code = run_cli(exe, argv, errpath);
-    slurp(outpath, out, sizeof out);
-    slurp(errpath, err, sizeof err);
+    st_test_slurp(outpath, out, sizeof out);
+    st_test_slurp(errpath, err, sizeof err);
     int steps = 1;
     for (int i = 0; want[i]; i++)
         steps &= strstr(err, want[i]) != NULL;

@@ -117,15 +117,6 @@ static int run(char *const argv[], const char *errpath, double as_bytes,
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-static void slurp(const char *path, char *buf, size_t n)
-{
-    FILE *f = fopen(path, "r");
-    size_t got = f ? fread(buf, 1, n - 1, f) : 0;
-    buf[got] = '\0';
-    if (f)
-        fclose(f);
-}
-
 static void test_peak(const char *exe)
 {
     char out[512], errp[512];
@@ -188,7 +179,7 @@ static void expect_refused(const char *exe, const char *what,
     argv[a] = NULL;
     double rss = 0, secs = 0;
     int code = run(argv, errp, as_bytes, &rss, &secs);
-    slurp(errp, err, sizeof err);
+    st_test_slurp(errp, err, sizeof err);
     st_test_true(code == 1 && strstr(err, want1) && strstr(err, want2),
                  "%s: exit %d, stderr has \"%s\" and \"%s\": %s", what, code,
                  want1, want2, err);

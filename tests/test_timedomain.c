@@ -339,15 +339,6 @@ static void smooth_line(double v, int assert)
 
 static char tmpdir[256], exe[512];
 
-static void slurp(const char *path, char *buf, size_t n)
-{
-    FILE *f = fopen(path, "r");
-    size_t got = f ? fread(buf, 1, n - 1, f) : 0;
-    buf[got] = '\0';
-    if (f)
-        fclose(f);
-}
-
 /* Runs `slabtrack compare` on rec with extra options; returns the exit
  * status, stderr in err. */
 static int run_compare(const char *rec, const char *extra, const char *out,
@@ -360,7 +351,7 @@ static int run_compare(const char *rec, const char *extra, const char *out,
              "solver.fmin=2 --time-domain %s %s -o %s 2> %s", exe, rec, extra,
              out, errpath);
     int rc = system(cmd);
-    slurp(errpath, err, n);
+    st_test_slurp(errpath, err, n);
     remove(errpath);
     return rc;
 }
@@ -373,7 +364,7 @@ static void compare_record(const char *rec)
     int rc = run_compare(rec, "--dynamic", out, err, sizeof err);
     st_test_true(rc == 0, "compare on the time-domain record: exit 0 (got %d; "
                  "stderr: %s)", rc, err);
-    slurp(out, buf, 1 << 20);
+    st_test_slurp(out, buf, 1 << 20);
     double wf = NAN, wa = NAN;
     char *p = strstr(buf, "# summary: force: worst band difference ");
     if (p)

@@ -93,3 +93,12 @@ __attribute__((constructor)) static void st_test_blas_one_thread(void)
 {
     openblas_set_num_threads(1);
 }
+
+void st_test_slurp(const char *path, char *buf, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    size_t got = f ? fread(buf, 1, n - 1, f) : 0;
+    buf[got] = '\0';
+    if (f)
+        fclose(f);
+}

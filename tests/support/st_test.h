@@ -7,6 +7,8 @@
 #ifndef ST_TEST_H
 #define ST_TEST_H
 
+#include <stddef.h>
+
 #if defined(__GNUC__)
 #define ST_TEST_PRINTF(a, b) __attribute__((format(printf, a, b)))
 #else
@@ -27,5 +29,8 @@ int st_test_true(int cond, const char *fmt, ...) ST_TEST_PRINTF(2, 3);
 /* print an informational line (tables of convergence, etc.) */
 void st_test_note(const char *fmt, ...) ST_TEST_PRINTF(1, 2);
 int st_test_summary(void);
+/* The file at path into buf (at most n - 1 bytes, NUL-terminated; empty
+ * if it cannot be read): a child's stderr or output, for a check. */
+void st_test_slurp(const char *path, char *buf, size_t n);
 
 #endif
