@@ -716,19 +716,29 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
 int st_moving_parametric(const st_track *t, const st_moving_opts *o,
                          double complex *Fn, st_error *err);
 /* The memory the moving formulation of case c up to fmax on a grid of
- * step df will need (src/force/moving_memory.c), with the N of
- * st_moving_choose, on n_threads threads, with the parametric lines if
- * parametric: a caller refuses a run that would exhaust the machine before
- * anything is allocated.  bytes = ST_MOVING_BASE_BYTES (the fixed part)
- * + lattice (the Hill coefficients at `frequencies` lattice frequencies)
- * + hill (the Hill matrices of every thread) + parametric; key: the case
- * key whose change shrinks the largest part.  ST_EINVAL for fmax or
- * df <= 0, speed <= 0; the errors of st_vehicle_alloc. */
+ * step df will take at its peak (src/force/moving_memory.c), with the N
+ * of st_moving_choose, on n_threads threads (the OpenMP threads the run
+ * will have; each holds its own Doppler row buffers and Hill matrices),
+ * with the parametric lines if parametric: a caller refuses a run that
+ * would exhaust the machine before its lattice is allocated.  bytes =
+ * ST_MOVING_BASE_BYTES (the fixed part) + lattice (the Hill coefficients
+ * at `frequencies` lattice frequencies, held to the end) + the largest of
+ * the steps that follow: doppler (the rough-rail Doppler correction on a
+ * ring of `ring` units), hill (the Hill matrices of every thread),
+ * parametric (the parametric lines with their correction on a ring of
+ * par_ring units).  The rings are sized from the track's wave decay, so
+ * the track is built (and freed) here.  Within 0.8-1.25x of the measured
+ * peak RSS on the runs of docs/MOVING.md, "Memory".  key: the case key
+ * whose change shrinks the largest part.  ST_EINVAL for fmax or df <= 0,
+ * speed <= 0; the errors of st_vehicle_alloc, st_track_alloc and
+ * st_moving_parametric_ring. */
 #define ST_MOVING_BASE_BYTES 18e6
 typedef struct {
-    double bytes, lattice, hill, parametric;
+    double bytes, lattice, doppler, hill, parametric;
     size_t frequencies;
     int harmonics, par_harmonics;
+    int ring, par_ring; /* the Doppler lattices' rings, units (0: none) */
+    int threads;        /* the n_threads counted */
     const char *key;
 } st_moving_memory;
 int st_moving_memory_estimate(const st_case *c, double fmax, double df,

@@ -5,9 +5,10 @@
  * Checked against things independent of the estimate's own arithmetic:
  *  - the lattice sizes of an actual st_moving_solve (its frequencies and
  *    wheels, read back from the solved object);
- *  - the peak resident memory (getrusage of the child) of a real
- *    `force --formulation moving` run: the estimate is a lower bound (every
- *    part counted at or below what is allocated), and not a loose one;
+ *  - the peak resident memory (getrusage of the child) of real
+ *    `force --formulation moving` runs on one and two threads and of a
+ *    `response`: the estimate within 0.8-1.25x of it (docs/MOVING.md,
+ *    "Memory", has the band on the longer runs);
  *  - the CLI refusing, before it allocates, a grid of 0.001 Hz (98 GB),
  *    under `ulimit -v` and under --max-memory, with the key to change and
  *    no output file (force, power and response). */
@@ -83,11 +84,12 @@ static void test_lattice(void)
     st_track_free(t);
 }
 
-/* Run the CLI with stderr into errpath, OMP_NUM_THREADS=1, an address-space
- * limit of as_bytes (0: none); exit status (-1: not normal), peak RSS
- * (bytes) and wall seconds. */
-static int run(char *const argv[], const char *errpath, double as_bytes,
-               double *rss, double *secs)
+/* Run the CLI with stderr into errpath, OMP_NUM_THREADS=threads, an
+ * address-space limit of as_bytes (0: none); exit status (-1: not normal),
+ * peak RSS (bytes) and wall seconds. */
+static int run_threads(char *const argv[], const char *errpath,
+                       double as_bytes, const char *threads, double *rss,
+                       double *secs)
 {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -102,7 +104,7 @@ static int run(char *const argv[], const char *errpath, double as_bytes,
             struct rlimit rl = {(rlim_t)as_bytes, (rlim_t)as_bytes};
             setrlimit(RLIMIT_AS, &rl);
         }
-        setenv("OMP_NUM_THREADS", "1", 1);
+        setenv("OMP_NUM_THREADS", threads, 1);
         execv(argv[0], argv);
         _exit(127);
     }
@@ -117,35 +119,68 @@ static int run(char *const argv[], const char *errpath, double as_bytes,
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-static void test_peak(const char *exe)
+static int run(char *const argv[], const char *errpath, double as_bytes,
+               double *rss, double *secs)
 {
-    char out[512], errp[512];
+    return run_threads(argv, errpath, as_bytes, "1", rss, secs);
+}
+
+/* The estimate of `cmd` (force --formulation moving or response) on the
+ * reference case from fmin to fmax at df on `threads` threads against the
+ * run's measured peak RSS. */
+static void test_peak(const char *exe, const char *cmd, double fmin,
+                      double fmax, double df, int threads)
+{
+    char out[512], errp[512], s1[64], s2[64], s3[64], nt[8];
     snprintf(out, sizeof out, "%s/peak.csv", tmpdir);
     snprintf(errp, sizeof errp, "%s/peak.err", tmpdir);
-    char *argv[] = {(char *)exe, (char *)"force", (char *)ref_case,
-                    (char *)"--formulation", (char *)"moving",
-                    (char *)"--set", (char *)"solver.fmin=20",
-                    (char *)"--set", (char *)"solver.fmax=200",
-                    (char *)"--set", (char *)"solver.df=1",
-                    (char *)"-o", out, NULL};
+    snprintf(s1, sizeof s1, "solver.fmin=%g", fmin);
+    snprintf(s2, sizeof s2, "solver.fmax=%g", fmax);
+    snprintf(s3, sizeof s3, "solver.df=%g", df);
+    snprintf(nt, sizeof nt, "%d", threads);
+    int response = strcmp(cmd, "response") == 0;
+    char *argv[] = {(char *)exe, (char *)cmd, (char *)ref_case,
+                    (char *)(response ? "--at" : "--formulation"),
+                    (char *)(response ? "rail:3.115" : "moving"),
+                    (char *)"--set", s1, (char *)"--set", s2,
+                    (char *)"--set", s3, (char *)"-o", out, NULL};
     double rss = 0, secs = 0;
-    int code = run(argv, errp, 0.0, &rss, &secs);
+    int code = run_threads(argv, errp, 0.0, nt, &rss, &secs);
     st_case c;
     st_error e;
-    const char *sets[] = {"solver.fmin=20", "solver.fmax=200", "solver.df=1"};
+    const char *sets[] = {s1, s2, s3};
     st_moving_memory est = {0};
     int rc = st_case_load(ref_case, sets, 3, &c, &e);
+    double f_top = fmax;
+    if (rc == ST_OK && response) {
+        /* st_response_compute: the rough-rail N for the parametric lines,
+         * its lattice v kappa_max / 2 pi above the band */
+        st_moving_choice ch;
+        st_moving_choose(&c, fmax, &ch);
+        c.solver.harmonics = ch.harmonics;
+        c.solver.kappa_max = ch.kappa_max;
+        c.solver.harmonics_auto = c.solver.kappa_max_auto = 0;
+        f_top += c.vehicle.speed * ch.kappa_max / (2.0 * M_PI);
+    }
     if (rc == ST_OK)
-        rc = st_moving_memory_estimate(&c, 200.0, 1.0, 1, 1, &est, &e);
-    if (!st_test_true(code == 0 && rc == ST_OK, "force --formulation moving "
-                      "to 200 Hz ran (exit %d, %.1f s) and was estimated (%s)",
-                      code, secs, rc ? e.msg : "ok"))
+        rc = st_moving_memory_estimate(&c, f_top, df, 1, threads, &est, &e);
+    if (!st_test_true(code == 0 && rc == ST_OK, "%s %g-%g Hz at %g Hz on %d "
+                      "thread(s) ran (exit %d, %.1f s) and was estimated (%s)",
+                      cmd, fmin, fmax, df, threads, code, secs,
+                      rc ? e.msg : "ok"))
         return;
-    st_test_le(est.bytes, rss, "the estimate %.1f MB is a lower bound of the "
-               "measured peak RSS %.1f MB (1 thread, 20-200 Hz at 1 Hz)",
-               est.bytes / 1e6, rss / 1e6);
 #ifndef __SANITIZE_ADDRESS__ /* ASan's shadow memory is in the RSS */
-    st_test_le(rss / est.bytes, 1.5, "and not a loose one: peak / estimate");
+    double ratio = est.bytes / rss;
+    st_test_true(ratio >= 0.8 && ratio <= 1.25, "%s %g-%g Hz, %d thread(s): "
+                 "the estimate %.1f MB (lattice %.1f, Doppler %.1f on a ring "
+                 ">= %d units, parametric %.1f) / the measured peak RSS "
+                 "%.1f MB = %.3f, within 0.8-1.25", cmd, fmin, fmax, threads,
+                 est.bytes / 1e6, est.lattice / 1e6, est.doppler / 1e6,
+                 est.ring, est.parametric / 1e6, rss / 1e6, ratio);
+#else
+    st_test_note("%s: estimate %.1f MB, peak %.1f MB under ASan (its shadow "
+                 "memory is in the RSS: the band is not checked)", cmd,
+                 est.bytes / 1e6, rss / 1e6);
 #endif
     remove(out), remove(errp);
 }
@@ -199,9 +234,11 @@ int main(void)
     if (!st_test_true(mkdtemp(tmpdir) != NULL, "mkdtemp: %s", strerror(errno)))
         return st_test_summary();
     test_lattice();
-    test_peak(exe);
+    test_peak(exe, "force", 20.0, 200.0, 1.0, 1);
+    test_peak(exe, "force", 20.0, 200.0, 1.0, 2);
+    test_peak(exe, "response", 20.0, 100.0, 1.0, 1);
     expect_refused(exe, "force at solver.df = 0.001 Hz (about 98 GB)", "force",
-                   "solver.df=0.001", NULL, NULL, 0.0, "needs at least",
+                   "solver.df=0.001", NULL, NULL, 0.0, "needs about",
                    "raise solver.df (now 0.001 Hz)");
 #ifndef __SANITIZE_ADDRESS__ /* ASan reserves its shadow beyond any ulimit -v */
     expect_refused(exe, "power at 0.05 Hz under ulimit -v 600 MB", "power",
@@ -216,7 +253,7 @@ int main(void)
                    "more than the 0.04 GB of --max-memory", "solver.df");
     expect_refused(exe, "response at solver.df = 0.001 Hz (about 98 GB)",
                    "response", "solver.df=0.001", NULL, NULL, 0.0,
-                   "needs at least", "raise solver.df (now 0.001 Hz)");
+                   "needs about", "raise solver.df (now 0.001 Hz)");
     expect_refused(exe, "response with --max-memory 40M", "response",
                    "solver.fmax=200", "--max-memory", "40M", 0.0,
                    "more than the 0.04 GB of --max-memory", "solver.df");

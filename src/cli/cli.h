@@ -85,6 +85,9 @@ void cli_moving_choice(FILE *fp, const st_case *c, double fmax, int parametric);
  * estimate and the key to change. */
 int cli_moving_memory_check(const cli_args *a, const st_case *c,
                             const double *f, size_t nf, int parametric);
+/* The same for `response` (st_response_compute's N and lattice). */
+int cli_response_memory_check(const cli_args *a, const st_case *c,
+                              const double *f, size_t nf, int parametric);
 
 /* Run gnuplot with a script; the data files are the script's business.
  * The figure is written through cli_out (as -o). */

@@ -80,34 +80,62 @@ static double memory_limit(const cli_args *a, const char **what)
     return lim > 0.0 ? lim : INFINITY;
 }
 
-int cli_moving_memory_check(const cli_args *a, const st_case *c,
-                            const double *f, size_t nf, int parametric)
+/* Refuse (message, 1) a run up to fmax whose estimate exceeds the limit;
+ * 0: go on.  f_band: the band's top, as the message names it. */
+static int memory_check(const cli_args *a, const st_case *c, double fmax,
+                        double df, int parametric, double f_band)
 {
     const char *what;
     double limit = memory_limit(a, &what);
     if (!(limit > 0.0))
         return 1;
-    double df = nf > 1 ? (f[nf - 1] - f[0]) / (double)(nf - 1) : 1.0;
     st_moving_memory m;
     st_error e;
-    if (st_moving_memory_estimate(c, f[nf - 1], df, parametric,
+    if (st_moving_memory_estimate(c, fmax, df, parametric,
                                   omp_get_max_threads(), &m, &e) != ST_OK)
         return cli_fail("--formulation moving: %s", e.msg);
     if (m.bytes <= limit)
         return 0;
     char fix[160];
     if (strcmp(m.key, "solver.df") == 0)
-        snprintf(fix, sizeof fix, "raise solver.df (now %g Hz) or lower "
-                 "solver.fmax (now %g Hz)", df, f[nf - 1]);
+        snprintf(fix, sizeof fix, "raise solver.df (now %g Hz), lower "
+                 "solver.fmax (now %g Hz) or run fewer threads "
+                 "(OMP_NUM_THREADS)", df, f_band);
     else
         snprintf(fix, sizeof fix, "set %s lower (now %d)", m.key,
                  m.hill > m.parametric ? m.harmonics : m.par_harmonics);
-    return cli_fail("moving formulation: needs at least %.3g GB (the Hill "
-                    "coefficients of %zu lattice frequencies with N = %d: "
-                    "%.3g GB; the Hill matrices of %d threads: %.3g GB; the "
-                    "parametric lines: %.3g GB), more than the %.3g GB of %s: "
-                    "%s, or give --max-memory (docs/MOVING.md, \"Memory\")",
+    return cli_fail("moving formulation: needs about %.3g GB at its peak "
+                    "(the Hill coefficients of %zu lattice frequencies with "
+                    "N = %d: %.3g GB; then the largest of: the Doppler "
+                    "correction on a ring of >= %d units, %d threads: %.3g GB; "
+                    "the Hill matrices: %.3g GB; the parametric lines: "
+                    "%.3g GB), more than the %.3g GB of %s: %s, or give "
+                    "--max-memory (docs/MOVING.md, \"Memory\")",
                     m.bytes / 1e9, m.frequencies, m.harmonics, m.lattice / 1e9,
-                    omp_get_max_threads(), m.hill / 1e9, m.parametric / 1e9,
-                    limit / 1e9, what, fix);
+                    m.ring, m.threads, m.doppler / 1e9, m.hill / 1e9,
+                    m.parametric / 1e9, limit / 1e9, what, fix);
+}
+
+int cli_moving_memory_check(const cli_args *a, const st_case *c,
+                            const double *f, size_t nf, int parametric)
+{
+    double df = nf > 1 ? (f[nf - 1] - f[0]) / (double)(nf - 1) : 1.0;
+    return memory_check(a, c, f[nf - 1], df, parametric, f[nf - 1]);
+}
+
+/* st_response_compute: the rough-rail N and κ_max for the parametric lines
+ * too, its lattice v κ_max/2π above the band (src/response/response.c). */
+int cli_response_memory_check(const cli_args *a, const st_case *c,
+                              const double *f, size_t nf, int parametric)
+{
+    double df = nf > 1 ? (f[nf - 1] - f[0]) / (double)(nf - 1) : 1.0;
+    st_moving_choice ch;
+    st_moving_choose(c, f[nf - 1], &ch);
+    st_case cr = *c;
+    cr.solver.harmonics = ch.harmonics;
+    cr.solver.kappa_max = ch.kappa_max;
+    cr.solver.harmonics_auto = cr.solver.kappa_max_auto = 0;
+    return memory_check(a, &cr,
+                        f[nf - 1] + c->vehicle.speed * ch.kappa_max / (2.0 * M_PI),
+                        df, parametric, f[nf - 1]);
 }

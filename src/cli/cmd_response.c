@@ -275,7 +275,7 @@ int cmd_response(int argc, char **argv)
     cli_freqs g;
     if (cli_freq_grid(&c, &g))
         return 1;
-    if (cli_moving_memory_check(&a, &c, g.f, g.n, !o.roughness_only)) {
+    if (cli_response_memory_check(&a, &c, g.f, g.n, !o.roughness_only)) {
         cli_freqs_free(&g);
         return 1;
     }

@@ -1128,3 +1128,62 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
     free(prow), free(ex), free(pin), free(gph), free(efx);
     return rc;
 }
+
+/* ---- The correction's memory (st_moving_memory_estimate) ----
+ *
+ * What correct() allocates for these arguments, from its own layout
+ * (lattice_refine, the thinning, chunk_rows, Q; the thinning's rule is
+ * correct()'s, repeated here): *shared the sums of the kept Ω (acc),
+ * *per_thread one thread's workspace (ws_alloc: the chunk's p_m, its row
+ * buffer of chunk + 2Q sk rows, the samples' responses and their
+ * transform, the wave-load scratch; not the receptance workspace), as
+ * resident: a thread's kept slices of the row buffer move through it by
+ * the chunk·threads rows between its chunks, so of every r slices it
+ * touches r / gcd(r, chunk·threads) (a malloc'ed page never touched is not
+ * resident: the parametric lattice, r = 26, one row a chunk, holds all its
+ * buffer on one thread and half of each on two).  Bytes; nu the distinct
+ * wheel separations. */
+static long gcd_long(long a, long b)
+{
+    while (b) {
+        long t = a % b;
+        a = b, b = t;
+    }
+    return a;
+}
+
+void st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
+                              int N, int n_xi, double delta, double phi,
+                              size_t ni, double kappa_max, int thin,
+                              long ring_min, int n_threads, double *shared,
+                              double *per_thread)
+{
+    const st_case *c = st_track_case(t);
+    double L = st_case_period(c);
+    if (ring_min < DOPPLER_RING_MIN)
+        ring_min = DOPPLER_RING_MIN;
+    long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
+                                       &off);
+    long sk = 1;
+    if (thin && r == 1) {
+        double need = fmax((double)ring_min * L, DOPPLER_RING_MIN_M);
+        sk = (long)floor((double)ring * L / need);
+        if (sk < 1)
+            sk = 1;
+    }
+    double dd = delta / (double)r, dk = 2.0 * M_PI * dd * (double)sk / speed;
+    double Q = floor(kappa_max / dk);
+    if (Q < 1.0)
+        Q = 1.0;
+    double nk = 2.0 * Q + 1.0, nm = 4.0 * N + 1.0, nx = n_xi;
+    size_t chunk = chunk_rows(sk, r);
+    long g = gcd_long(r, (long)chunk * (n_threads > 0 ? n_threads : 1));
+    double cplx = sizeof(double complex), ch = (double)chunk;
+    *shared = cplx * (double)ni * nm * (double)nu;
+    *per_thread = cplx * (ch * nk * nm +
+                          (ch + 2.0 * Q * (double)sk) / (double)g * nm *
+                              (double)nu +
+                          2.0 * nx * nk +
+                          (double)st_wave_load_scratch(t, (size_t)n_xi,
+                                                       (size_t)nk));
+}

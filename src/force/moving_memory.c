@@ -1,37 +1,40 @@
 /* src/force/moving_memory.c — what the moving formulation will allocate,
- * before anything is (issue 15: a fine --df, many harmonics or a long ring
- * asked for gigabytes and ran out of memory, or hung under a limit, late
- * in the run).  Counted from the sizes st_moving_solve and
- * st_moving_parametric allocate (src/force/moving.c):
+ * before its lattice is (issue 15: a fine --df, many harmonics or a long
+ * ring asked for gigabytes and ran out of memory, or hung under a limit,
+ * late in the run).  Counted from the sizes st_moving_spectra_compute's
+ * steps allocate (src/force/moving.c, doppler.c), in the order they hold
+ * them:
  *   - the Hill coefficients a_m(Ω) of every wheel pair at every lattice
  *     frequency, ni (4N + 1) n_w² complex values, with
- *     δ = f_L / round(f_L/df), ni = floor(fmax/δ − ½) + 1 + N round(f_L/df)
- *     (the ring of the lattice is v/(δ L_u) units: a fine df is a long
- *     ring), and their A_W, ni n_w²;
- *   - the forces, nk n_w (2N + 1);
- *   - per thread, two Hill matrices of S² complex values, S = n_w (2N+1);
- *   - the parametric lines' coefficients (their own N) when asked for,
- *     with the shortest ring their Doppler lattice can have (a lower
- *     bound: the ring is sized from the built track's wave decay);
+ *     δ = f_L / round(f_L/df), ni = floor(fmax/δ − ½) + 1 + N round(f_L/df),
+ *     their A_W, ni n_w², and the forces, nk n_w (2N + 1): held to the end;
+ *   - then, one at a time (the peak is the largest of them):
+ *     - the rough-rail Doppler correction: its sums over the kept Ω and
+ *       every thread's row buffers (st_doppler_correct_bytes, on the ring
+ *       moving.c sizes from the built track: refined r times when v/δ is
+ *       shorter, thinned when far longer);
+ *     - every thread's two Hill matrices of S² complex values,
+ *       S = n_w (2N+1);
+ *     - the parametric lines (their own N): coefficients, Hill matrix and
+ *       their Doppler correction on the ring of st_moving_parametric_ring;
  *   - a fixed part, ST_MOVING_BASE_BYTES: the program, the case, the track
- *     and its bed, at the least measured (a run refused before its
- *     lattice peaked at 18-32 MB; 30 MB was once taken, and a lower bound
- *     that the next saving elsewhere breaks is none: after session 6's
- *     savings the reference case's 20-200 Hz run at 1 Hz on one thread
- *     peaks at 56.0 MB, of which the parts above are 28.1 MB).
- * The Doppler lattice's per-thread row buffers change with its tuning
- * (doppler.c) and are in the fixed part.  Every part is counted at or
- * below what is allocated, so a run refused on this estimate would have
- * needed at least as much; docs/MOVING.md has it against measured peaks. */
+ *     and its bed (the reference track built to 2321 Hz: 16.2 MB).
+ * The two rings need the track's wave decay, so the track is built here
+ * (0.2-0.7 s on the reference case) and freed.  The rules of moving.c
+ * this mirrors (its static auto_n_xi_doppler, correction_n_xi, the rough
+ * ring's f_top and 80 dB, st_moving_spectra_compute's track fmax) are
+ * marked "as moving.c"; docs/MOVING.md, "Memory", has the estimate
+ * against measured peaks (0.8-1.25x). */
 #include <math.h>
+#include <stdlib.h>
 
-#include "st_impl.h"
+#include "force_impl.h"
+#include "../track/track_impl.h"
 
 #define CPLX 16.0 /* bytes of a double complex */
-#define PARAMETRIC_RING_MIN 12.0 /* DOPPLER_RING_MIN of doppler.c */
 
 static double lattice_bytes(double fL, double fmax, double df, int N,
-                            double nw, size_t *ni_out)
+                            double nw, size_t *ni_out, double *delta_out)
 {
     double m_sub = floor(fL / df + 0.5);
     if (m_sub < 1.0)
@@ -41,19 +44,130 @@ static double lattice_bytes(double fL, double fmax, double df, int N,
     double ni = nk + (double)N * m_sub;
     if (ni_out)
         *ni_out = (size_t)ni;
+    if (delta_out)
+        *delta_out = delta;
     return CPLX * (ni * (4.0 * N + 1.0) * nw * nw + ni * nw * nw +
                    nk * nw * (2.0 * N + 1.0));
 }
 
-int st_moving_memory_estimate(const st_case *c, double fmax, double df,
+/* Positions per period of the Doppler correction (as moving.c's
+ * auto_n_xi_doppler: ≥ 4N + 1 and ≥ 64, a multiple of the segments). */
+static int n_xi_doppler(const st_track *t, int N)
+{
+    int nseg = (int)st_track_n_segments(t);
+    int want = 4 * N + 1 > 64 ? 4 * N + 1 : 64;
+    return nseg * ((want + nseg - 1) / nseg);
+}
+
+/* ... of the parametric lines' correction (as moving.c's correction_n_xi
+ * with the n_xi of st_moving_choice_n_xi). */
+static int n_xi_lines(const st_track *t, const st_moving_choice *ch)
+{
+    int least = n_xi_doppler(t, ch->par_harmonics);
+    int n_xi = st_moving_choice_n_xi(ch, t), nseg = (int)st_track_n_segments(t);
+    if (n_xi <= 0)
+        return least;
+    int half = nseg * ((n_xi / 2 + nseg - 1) / nseg);
+    return half > least ? half : least;
+}
+
+/* Distinct wheel separations X_a − X_b (as doppler.c's correct()). */
+static size_t separations(const double *x0, size_t nw, double L)
+{
+    double sep[64 * 64];
+    size_t nu = 0;
+    for (size_t a = 0; a < nw; a++)
+        for (size_t b = 0; b < nw; b++) {
+            double s = x0[a] - x0[b];
+            size_t u = 0;
+            while (u < nu && fabs(sep[u] - s) > 1e-9 * L)
+                u++;
+            if (u == nu && nu < 64 * 64)
+                sep[nu++] = s;
+        }
+    return nu;
+}
+
+/* The Doppler parts: the rough-rail correction's (*rough) and the
+ * parametric lines' (*lines, when P > 0), on T threads, each on the ring
+ * the run will size from the built track. */
+static int doppler_parts(const st_case *c, const st_moving_choice *ch,
+                         double f_max, double delta, size_t ni, int parametric,
+                         double T, st_moving_memory *out, st_error *err)
+{
+    /* the track the run builds (as st_moving_spectra_compute) */
+    st_case cb = *c;
+    st_case cr = *c;
+    cr.solver.harmonics = ch->harmonics;
+    cr.solver.kappa_max = ch->kappa_max;
+    cb.solver.fmax = parametric ? ch->track_fmax : st_moving_track_fmax(&cr, f_max);
+    st_track *t = NULL;
+    st_vehicle *veh = NULL;
+    int rc = st_track_alloc(&cb, &t, err);
+    if (rc == ST_OK)
+        rc = st_vehicle_alloc(&cb, &veh, err);
+    size_t nw = rc == ST_OK ? st_vehicle_n_wheels(veh) : 0;
+    double *x0 = rc == ST_OK ? malloc(nw * sizeof *x0) : NULL;
+    if (rc == ST_OK && !x0)
+        rc = ST_ERROR_SET(err, ST_ENOMEM, "moving memory estimate: out of "
+                          "memory");
+    double v = c->vehicle.speed, L = st_case_period(c);
+    double band = fmax(cb.solver.fmax, 2500.0); /* as moving.c's design_band */
+    size_t nu = 0;
+    if (rc == ST_OK) {
+        const double *s = st_vehicle_wheel_offsets(veh);
+        for (size_t j = 0; j < nw; j++)
+            x0[j] = c->vehicle.wheel_x - s[j];
+        nu = separations(x0, nw, L);
+    }
+    st_moving_ring ring = {0};
+    if (rc == ST_OK) {
+        /* the rough-rail ring: 80 dB beyond the wheels for the slowest
+         * wave below the lattice's top row (as moving.c's ring_for with
+         * MOVING_RING_DB, the parametric ring's rule) */
+        double f_top = fmin((double)ni * delta + v * ch->kappa_max / (2.0 * M_PI),
+                            band);
+        rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
+    }
+    if (rc == ST_OK) {
+        double sh, pt;
+        st_doppler_correct_bytes(t, v, nu, ch->harmonics,
+                                 n_xi_doppler(t, ch->harmonics), delta, 0.5, ni,
+                                 ch->kappa_max, 1, ring.units, (int)T, &sh,
+                                 &pt);
+        out->doppler = sh + T * pt;
+        out->ring = ring.units;
+    }
+    if (rc == ST_OK && parametric && ch->par_harmonics > 0) {
+        int P = ch->par_harmonics;
+        double fL = v / L;
+        double f_top = fmin(2.0 * P * fL + v * ch->par_kappa_max / (2.0 * M_PI),
+                            band);
+        rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
+        if (rc == ST_OK) {
+            double sh, pt;
+            st_doppler_correct_bytes(t, v, nu, P, n_xi_lines(t, ch), fL, 0.0,
+                                     (size_t)(2 * P + 1), ch->par_kappa_max, 1,
+                                     ring.units, (int)T, &sh, &pt);
+            out->parametric += sh + T * pt;
+            out->par_ring = ring.units;
+        }
+    }
+    free(x0);
+    st_vehicle_free(veh);
+    st_track_free(t);
+    return rc;
+}
+
+int st_moving_memory_estimate(const st_case *c, double f_max, double df,
                               int parametric, int n_threads,
                               st_moving_memory *out, st_error *err)
 {
     *out = (st_moving_memory){0};
-    if (!(fmax > 0.0) || !(df > 0.0) || !isfinite(fmax) || !isfinite(df) ||
+    if (!(f_max > 0.0) || !(df > 0.0) || !isfinite(f_max) || !isfinite(df) ||
         !(c->vehicle.speed > 0.0))
         ST_ERROR(err, ST_EINVAL, "moving memory estimate: need fmax > 0, "
-                 "df > 0 and vehicle.speed > 0 (%g Hz, %g Hz, %g m/s)", fmax,
+                 "df > 0 and vehicle.speed > 0 (%g Hz, %g Hz, %g m/s)", f_max,
                  df, c->vehicle.speed);
     st_vehicle *veh = NULL;
     int rc = st_vehicle_alloc(c, &veh, err);
@@ -62,34 +176,38 @@ int st_moving_memory_estimate(const st_case *c, double fmax, double df,
     double nw = (double)st_vehicle_n_wheels(veh);
     st_vehicle_free(veh);
     st_moving_choice ch;
-    st_moving_choose(c, fmax, &ch);
-    double fL = c->vehicle.speed / st_case_period(c);
+    st_moving_choose(c, f_max, &ch);
+    double fL = c->vehicle.speed / st_case_period(c), delta;
+    double T = n_threads > 0 ? n_threads : 1;
     int N = ch.harmonics;
     double S = nw * (2.0 * N + 1.0);
+    out->threads = (int)T;
     out->harmonics = N;
-    out->lattice = lattice_bytes(fL, fmax, df, N, nw, &out->frequencies);
-    out->hill = (n_threads > 0 ? n_threads : 1) * 2.0 * CPLX * S * S;
-    if (parametric && ch.par_harmonics > 0) {
-        /* its coefficients at n f_L, n = 0..2P, its Hill matrix, and its
-         * Doppler correction on f_L/M over 2P M + 1 frequencies, M the
-         * ring's units: at least PARAMETRIC_RING_MIN (the ring is sized
-         * from the track's wave decay, not known before the track is
-         * built), so this part is a lower bound */
+    out->lattice = lattice_bytes(fL, f_max, df, N, nw, &out->frequencies, &delta);
+    out->hill = T * 2.0 * CPLX * S * S;
+    parametric = parametric && ch.par_harmonics > 0;
+    if (parametric) {
+        /* its coefficients at n f_L, n = 0..2P, its A_W and Hill matrix */
         double P = ch.par_harmonics, Sp = nw * 2.0 * P;
         out->par_harmonics = ch.par_harmonics;
-        out->parametric = CPLX * ((2.0 * P + 1.0) * (4.0 * P + 1.0) * nw * nw +
-                                  Sp * Sp +
-                                  (2.0 * P * PARAMETRIC_RING_MIN + 1.0) *
-                                      (4.0 * P + 1.0) * nw * nw);
+        out->parametric = CPLX * ((2.0 * P + 1.0) * (4.0 * P + 2.0) * nw * nw +
+                                  Sp * Sp);
     }
-    out->bytes = ST_MOVING_BASE_BYTES + out->lattice + out->hill +
-                 out->parametric;
+    if (c->solver.doppler) {
+        rc = doppler_parts(c, &ch, f_max, delta, out->frequencies, parametric, T,
+                           out, err);
+        if (rc != ST_OK)
+            return rc;
+    }
+    /* the steps after the lattice hold their parts one at a time */
+    double step = fmax(out->doppler, fmax(out->hill, out->parametric));
+    out->bytes = ST_MOVING_BASE_BYTES + out->lattice + step;
     /* the key that shrinks the largest part */
-    if (out->hill > out->lattice && out->hill > out->parametric)
-        out->key = "solver.harmonics";
-    else if (out->parametric > out->lattice)
-        out->key = "solver.harmonics (the parametric lines')";
-    else
+    if (out->lattice >= step || step == out->doppler)
         out->key = "solver.df";
+    else if (step == out->hill)
+        out->key = "solver.harmonics";
+    else
+        out->key = "solver.harmonics (the parametric lines')";
     return ST_OK;
 }
