@@ -292,6 +292,34 @@ class Case:
         finally:
             lib.st_moving_spectra_free(sp)
 
+    def moving_memory(self, fmax=None, df=None, parametric=True, threads=1):
+        """The peak memory of a moving-formulation run up to fmax (Hz) on
+        a grid of step df (default the case's solver.fmax and solver.df)
+        on `threads` OpenMP threads, with the parametric lines if
+        parametric (st_moving_memory_estimate, docs/MOVING.md "Memory":
+        within 0.8-1.25x of the measured peak RSS; it builds the track to
+        size the Doppler rings).  Returns {"bytes" (the estimate),
+        "lattice", "doppler", "hill", "parametric" (its parts, bytes: the
+        lattice plus the largest of the other three, plus a fixed part),
+        "frequencies", "harmonics", "par_harmonics", "ring", "par_ring"
+        (units), "threads", "key" (the case key that shrinks the largest
+        part)}."""
+        fmax = self.get("solver.fmax") if fmax is None else float(fmax)
+        df = self.get("solver.df") if df is None else float(df)
+        m = _lib.StMovingMemory()
+        err = _lib.StError()
+        _check(lib.st_moving_memory_estimate(self._ptr, fmax, df,
+                                             1 if parametric else 0,
+                                             int(threads), ctypes.byref(m),
+                                             ctypes.byref(err)), err)
+        out = {k: getattr(m, k) for k in ("bytes", "lattice", "doppler",
+                                          "hill", "parametric",
+                                          "frequencies", "harmonics",
+                                          "par_harmonics", "ring",
+                                          "par_ring", "threads")}
+        out["key"] = m.key.decode() if m.key else ""
+        return out
+
     # ----------------------------------------------------------- power
     def power(self, freqs_hz=None, near=None, threads=0):
         """Stationary power flow (`slabtrack power`), PSDs in W/Hz per rail

@@ -153,6 +153,16 @@ class StTdResult(ctypes.Structure):
                 ("hist", c_double_p)]
 
 
+class StMovingMemory(ctypes.Structure):
+    _fields_ = [("bytes", ctypes.c_double), ("lattice", ctypes.c_double),
+                ("doppler", ctypes.c_double), ("hill", ctypes.c_double),
+                ("parametric", ctypes.c_double),
+                ("frequencies", ctypes.c_size_t),
+                ("harmonics", ctypes.c_int), ("par_harmonics", ctypes.c_int),
+                ("ring", ctypes.c_int), ("par_ring", ctypes.c_int),
+                ("threads", ctypes.c_int), ("key", ctypes.c_char_p)]
+
+
 MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_wheel_input": StWheelInput, "st_power_opts": StPowerOpts,
            "st_power_spectra": StPowerSpectra, "st_cm_opts": StCmOpts,
@@ -161,7 +171,8 @@ MIRRORS = {"st_error": StError, "st_point": StPoint,
            "st_moving_spectra": StMovingSpectra,
            "st_study_opts": StStudyOpts,
            "st_design_metrics": StDesignMetrics,
-           "st_td_opts": StTdOpts, "st_td_result": StTdResult}
+           "st_td_opts": StTdOpts, "st_td_result": StTdResult,
+           "st_moving_memory": StMovingMemory}
 
 ST_LOAD_SYMMETRIC, ST_LOAD_SINGLE = 0, 1
 
@@ -261,6 +272,8 @@ def _declare(lib):
             I, [P, c_double_p, S, ctypes.POINTER(StMovingSpectraOpts),
                 ctypes.POINTER(ctypes.POINTER(StMovingSpectra)), E]),
         "st_moving_spectra_free": (None, [ctypes.POINTER(StMovingSpectra)]),
+        "st_moving_memory_estimate": (I, [P, D, D, I, I,
+                                          ctypes.POINTER(StMovingMemory), E]),
         "st_study_alloc": (I, [P, ctypes.POINTER(cs), S,
                                ctypes.POINTER(StStudyOpts), pp, E]),
         "st_study_free": (None, [P]),

@@ -80,6 +80,48 @@ def test_force_moving(tmp_path):
     assert lines.shape == (10, 8) and np.all(np.isfinite(lines))
 
 
+def test_moving_memory(tmp_path):
+    """The estimate's lattice against the closed form of the moving grid
+    (docs/MOVING.md "Memory"), and its total against the CLI's refusal
+    of the same run (--max-memory below it prints the estimate)."""
+    import os
+    import re
+    import subprocess
+    c = slabtrack.load(REF, sets=["solver.fmin=20", "solver.fmax=200",
+                                  "solver.df=1"])
+    m1 = c.moving_memory(threads=1)
+    m2 = c.moving_memory(threads=2)
+    # the lattice from the case alone: f_L = v/L_u, delta = f_L/round(f_L/df)
+    fl = c.get("vehicle.speed") / c.period()
+    msub = np.floor(fl / 1.0 + 0.5)
+    nk = np.floor(200.0 / (fl / msub) - 0.5) + 1
+    N, nw = m1["harmonics"], 8
+    ni = nk + N * msub
+    want = 16.0 * (ni * (4 * N + 1) * nw ** 2 + ni * nw ** 2 +
+                   nk * nw * (2 * N + 1))
+    close("frequencies", m1["frequencies"], ni, 0.0)
+    close("lattice bytes", m1["lattice"], want, 1e-12)
+    close("bytes = 18 MB + lattice + largest step", m1["bytes"],
+          18e6 + m1["lattice"] + max(m1["doppler"], m1["hill"],
+                                     m1["parametric"]), 1e-12)
+    assert m2["threads"] == 2 and m2["doppler"] > m1["doppler"]
+    assert m1["key"] == "solver.df" and m1["ring"] >= 12
+    exe = os.environ.get("SLABTRACK_CLI", os.path.join(
+        os.path.dirname(REF), "..", "build", "slabtrack"))
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    r = subprocess.run([exe, "force", REF, "--formulation", "moving",
+                        "--set", "solver.fmin=20", "--set", "solver.fmax=200",
+                        "--set", "solver.df=1", "--max-memory", "1K", "-o",
+                        str(tmp_path / "no.csv")], env=env,
+                       capture_output=True, text=True)
+    got = re.search(r"needs about ([0-9.e+]+) GB", r.stderr)
+    assert r.returncode == 1 and got, r.stderr
+    close("CLI's estimate (3 digits)", float(got.group(1)) * 1e9,
+          m1["bytes"], 5e-3)
+    with pytest.raises(slabtrack.Error):
+        c.moving_memory(df=0.0)
+
+
 def test_study(tmp_path):
     """Two designs: against the CLI's study (the binding), and the impact
     power against a second path, the trapezoidal integral of Case.power's

@@ -30,6 +30,7 @@ size_t st_struct_size(const char *name)
         {"st_design_metrics", sizeof(st_design_metrics)},
         {"st_td_opts", sizeof(st_td_opts)},
         {"st_td_result", sizeof(st_td_result)},
+        {"st_moving_memory", sizeof(st_moving_memory)},
     };
     for (size_t i = 0; name && i < sizeof sizes / sizeof sizes[0]; i++)
         if (strcmp(name, sizes[i].name) == 0)
