@@ -98,10 +98,14 @@ typedef struct {
     int max_iter;      /* trust-region iterations per pairing pass */
     int max_passes;    /* re-pairing passes */
     /* optional, NULL: none.  Called in the calling thread after each model
-     * evaluation with the evaluations so far and the pairing pass
-     * (1-based); the total is not known beforehand.  For a progress line:
+     * evaluation with the evaluations so far, at_most: a bound of the
+     * fit's total (the optimiser's budget: max_passes passes of at most
+     * max_iter trust-region iterations, each at most 16 trial steps and a
+     * Jacobian of n_keys evaluations, src/calib/calibrate.c), tightened
+     * as iterations and passes end (never rising; at the last evaluation
+     * equal to it), and the pairing pass (1-based).  For a progress line:
      * the library prints nothing. */
-    void (*progress)(int evaluations, int pass, void *ctx);
+    void (*progress)(int evaluations, int at_most, int pass, void *ctx);
     void *progress_ctx;
 } st_calib_opts;
 

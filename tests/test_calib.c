@@ -335,18 +335,24 @@ static void no_effect(void)
     st_sensors_free(s);
 }
 
-/* The progress callback's record: calls, the last count, passes seen in
- * order. */
+/* The progress callback's record: calls, the last count and bound,
+ * passes seen in order, the bound never below the count nor rising, and
+ * the first bound (the budget before the fit). */
 typedef struct {
-    int calls, last, pass, ordered;
+    int calls, last, last_most, first_most, pass, ordered, bounded;
 } progress_log;
 
-static void on_progress(int evaluations, int pass, void *ctx)
+static void on_progress(int evaluations, int at_most, int pass, void *ctx)
 {
     progress_log *p = ctx;
     p->ordered &= evaluations == p->last + 1 && pass >= p->pass;
+    p->bounded &= at_most >= evaluations &&
+                  (p->calls == 0 || at_most <= p->last_most);
+    if (p->calls == 0)
+        p->first_most = at_most;
     p->calls++;
     p->last = evaluations;
+    p->last_most = at_most;
     p->pass = pass;
 }
 
@@ -380,7 +386,7 @@ static void close_modes(void)
     st_calib_key_parse("isolating_layer.k", &c, &k, &err);
     st_calib_opts o;
     st_calib_opts_init(&o);
-    progress_log pl = {0, 0, 0, 1};
+    progress_log pl = {0, 0, 0, 0, 0, 1, 1};
     o.progress = on_progress;
     o.progress_ctx = &pl;
     st_calib_result *r = NULL;
@@ -393,6 +399,16 @@ static void close_modes(void)
                  "%d model evaluations; last pass %d of %d",
                  pl.calls, pl.ordered ? "yes" : "no", r ? r->evaluations : -1,
                  pl.pass, r ? r->passes : -1);
+    /* the budget from the options alone: 1 + passes (1 + nk + iterations
+     * (16 + nk) + 1) + 1 + 2 nk, nk = 1 */
+    int budget = 1 + o.max_passes * (1 + 1 + o.max_iter * (16 + 1) + 1) + 3;
+    st_test_true(r && pl.bounded && pl.first_most == budget &&
+                     pl.last_most == r->evaluations,
+                 "progress bound: first %d = the budget %d of %d passes x "
+                 "%d iterations, never below the count nor rising (%s), "
+                 "last %d = the %d evaluations", pl.first_most, budget,
+                 o.max_passes, o.max_iter, pl.bounded ? "yes" : "no",
+                 pl.last_most, r ? r->evaluations : -1);
     if (!rc && r) {
         const st_calib_state *b = &r->before;
         static const char *const want[3] = {"bounce", "pitch", "roll"};

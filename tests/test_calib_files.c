@@ -279,14 +279,16 @@ static void test_cli(void)
     while (b && b > rep && (b[-1] == ' ' || (b[-1] >= '0' && b[-1] <= '9')))
         b--;
     int n_eval = b ? atoi(b) : -1;
-    char want[96];
-    snprintf(want, sizeof want, "calibrate: pass 1, %d model evaluations\n",
-             n_eval / 10 * 10);
+    /* the first evaluation against the budget, the last against itself */
+    char want[96], last[96];
+    snprintf(want, sizeof want, "calibrate: pass 1, 1 of at most ");
+    snprintf(last, sizeof last, ", %d of at most %d model evaluations (100 %%)",
+             n_eval, n_eval);
     st_test_true(st == 0 && n_eval >= 10 && strstr(e, want) &&
-                 !strstr(rep, "calibrate: pass"),
-                 "--progress: a line every 10 of the report's %d evaluations "
-                 "on stderr (has \"%.*s\"), none on stdout", n_eval,
-                 (int)strlen(want) - 1, want);
+                 strstr(e, last) && !strstr(rep, "calibrate: pass"),
+                 "--progress: lines on stderr from \"%s\" to \"%s\" (the "
+                 "report's %d evaluations), none on stdout", want, last + 2,
+                 n_eval);
     char p[128];
     snprintf(p, sizeof p, "%s/fit.ini", dir);
     st_case c;

@@ -67,9 +67,74 @@ typedef struct {
     int have_last;
     int evaluations, full_solves;
     int pass;                  /* the pairing pass, 0-based */
+    /* the evaluation budget (progress): where the fit is, for the bound
+     * of the evaluations still to come (evals_left) */
+    int phase;            /* PHASE_* */
+    int block_start;      /* evaluations when the current block began */
+    int block_allow;      /* its most evaluations: the trust region's init
+                           * 1 + nk, an iteration TRUST_TRIALS + nk */
+    int iters_begun;      /* trust-region iterations of the pass begun */
     int hard;             /* a failure that must end the fit */
     st_error *err;
 } calib_ctx;
+
+/* The evaluation budget.  GSL's trust region (multifit_nlinear/trust.c)
+ * evaluates f once at init and the Jacobian (nk evaluations here, fit_df
+ * re-using the last f) at init and after each accepted step; an iteration
+ * tries at most TRUST_TRIALS steps (it stops with GSL_ENOPROG after more
+ * than 15 rejected ones).  So a pass takes at most 1 + nk + max_iter
+ * (TRUST_TRIALS + nk) evaluations and its state 1 more; the fit 1 before
+ * the passes and 1 + 2 nk after them (jacobian_theta). */
+#define TRUST_TRIALS 16
+enum { PHASE_BEFORE, PHASE_FIT, PHASE_STATE, PHASE_FINAL };
+
+static int pass_allow(const calib_ctx *x)
+{
+    int nk = (int)x->nk;
+    return 1 + nk + x->o->max_iter * (TRUST_TRIALS + nk) + 1;
+}
+
+/* The most evaluations still to come after the current one. */
+static int evals_left(const calib_ctx *x)
+{
+    int nk = (int)x->nk, final = 1 + 2 * nk;
+    int later = (x->o->max_passes - x->pass - 1) * pass_allow(x) + final;
+    int used = x->evaluations - x->block_start;
+    switch (x->phase) {
+    case PHASE_BEFORE:
+        return x->o->max_passes * pass_allow(x) + final;
+    case PHASE_FIT: {
+        int left = x->block_allow - used;
+        int iters = x->o->max_iter - x->iters_begun;
+        return (left > 0 ? left : 0) + (iters > 0 ? iters : 0) *
+                                           (TRUST_TRIALS + nk) + 1 + later;
+    }
+    case PHASE_STATE:
+        return later;
+    default:
+        return used < final ? final - used : 0;
+    }
+}
+
+/* Enter a block of the budget (phase, its most evaluations). */
+static void budget_block(calib_ctx *x, int phase, int allow)
+{
+    x->phase = phase;
+    x->block_start = x->evaluations;
+    x->block_allow = allow;
+}
+
+/* gsl_multifit_nlinear_driver's callback, after each iteration: the next
+ * one begins. */
+static void iteration_done(const size_t iter, void *params,
+                           const gsl_multifit_nlinear_workspace *w)
+{
+    (void)iter, (void)w;
+    calib_ctx *x = params;
+    x->iters_begun++;
+    budget_block(x, PHASE_FIT, x->iters_begun > x->o->max_iter
+                                   ? 0 : TRUST_TRIALS + (int)x->nk);
+}
 
 void st_calib_opts_init(st_calib_opts *o)
 {
@@ -126,7 +191,8 @@ static int model_at(calib_ctx *x, const double *theta)
         *key_slot(&w, x->key[k]) = exp(theta[k]);
     x->evaluations++;
     if (x->o->progress)
-        x->o->progress(x->evaluations, x->pass + 1, x->o->progress_ctx);
+        x->o->progress(x->evaluations, x->evaluations + evals_left(x),
+                       x->pass + 1, x->o->progress_ctx);
     int rc = st_case_validate(&w, x->err);
     if (rc)
         return ST_EINVAL;
@@ -532,10 +598,15 @@ static int fit_pass(calib_ctx *x, gsl_vector *u, st_calib_result *res)
     fdf.params = x;
     x->have_last = 0;
     int info = 0, rc = ST_OK;
+    x->iters_begun = 0;
+    budget_block(x, PHASE_FIT, 1 + (int)p);
     int st = gsl_multifit_nlinear_init(u, &fdf, w);
-    if (st == GSL_SUCCESS)
+    if (st == GSL_SUCCESS) {
+        x->iters_begun = 1;
+        budget_block(x, PHASE_FIT, TRUST_TRIALS + (int)p);
         st = gsl_multifit_nlinear_driver((size_t)x->o->max_iter, XTOL, GTOL,
-                                         FTOL, NULL, NULL, &info, w);
+                                         FTOL, iteration_done, x, &info, w);
+    }
     res->iterations += (int)gsl_multifit_nlinear_niter(w);
     if (x->hard)
         rc = x->err->code ? x->err->code : ST_EINVAL;
@@ -695,6 +766,7 @@ static int calibrate(calib_ctx *x, const st_calib_key *keys,
         for (size_t k = 0; k < nk; k++)
             uu[k] = gsl_vector_get(u, k);
         u_to_theta(x, uu, x->theta);
+        budget_block(x, PHASE_STATE, 1);
         if ((rc = take_state(x, x->theta, &res->after)))
             break;
         if (!set_active(x, &res->after))
@@ -706,6 +778,7 @@ static int calibrate(calib_ctx *x, const st_calib_key *keys,
         if (!J || !r)
             rc = ST_ERROR_SET(x->err, ST_ENOMEM, "calibrate: out of memory");
     }
+    budget_block(x, PHASE_FINAL, 1 + 2 * (int)nk);
     if (!rc)
         rc = jacobian_theta(x, x->theta, J, r);
     if (!rc) {

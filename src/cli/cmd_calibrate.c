@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -26,7 +27,9 @@ static const char usage[] =
     "-o: the case file with the fitted values (comments kept).  --plot: the\n"
     "error per mode before/after and the MAC matrix after.  Progress (the\n"
     "pass and model evaluations) on stderr when it is a terminal, or with\n"
-    "--progress a line every 10 evaluations; never in the report.\n";
+    "--progress: in a log, a line per 2 % of the evaluations' bound (the\n"
+    "optimiser's budget, tightened as the fit goes), at each pass and at\n"
+    "the end, with the ETA from that bound; never in the report.\n";
 
 static int parse_fit(const char *list, const st_case *c, st_calib_key *keys,
                      size_t *n)
@@ -267,23 +270,41 @@ static int write_case(const char *path, const st_case *c,
     return rc;
 }
 
-/* The fit's progress on stderr: rewritten in place on a terminal, else
- * (--progress) a line every 10 evaluations, for batch logs. */
+/* The fit's progress on stderr: done of at most (the library's bound of
+ * the total, tightened as the fit goes) with an ETA from that bound,
+ * rewritten in place on a terminal; else (--progress) a line per 2 % of
+ * the bound, at each pass and at the end, for batch logs. */
 typedef struct {
-    int tty, shown;
+    int tty, shown, last_bucket, last_pass;
+    double t0;
 } progress_state;
 
-static void progress(int evaluations, int pass, void *ctx)
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void progress(int evaluations, int at_most, int pass, void *ctx)
 {
     progress_state *p = ctx;
-    if (p->tty)
-        fprintf(stderr, "\rcalibrate: pass %d, %d model evaluations ", pass,
-                evaluations);
-    else if (evaluations % 10 == 0)
-        fprintf(stderr, "calibrate: pass %d, %d model evaluations\n", pass,
-                evaluations);
-    else
+    int bucket = at_most > 0 ? (int)(50.0 * evaluations / at_most) : 50;
+    if (!p->tty && bucket == p->last_bucket && pass == p->last_pass &&
+        evaluations < at_most)
         return;
+    p->last_bucket = bucket, p->last_pass = pass;
+    double t = now_s() - p->t0;
+    double eta = evaluations > 0 ? t / evaluations * (at_most - evaluations)
+                                 : 0.0;
+    if (p->tty)
+        fprintf(stderr, "\rcalibrate [%-25.*s] pass %d, %d of at most %d "
+                "model evaluations, ETA at most %.0f s ", bucket / 2,
+                "#########################", pass, evaluations, at_most, eta);
+    else
+        fprintf(stderr, "calibrate: pass %d, %d of at most %d model "
+                "evaluations (%.0f %%), ETA at most %.0f s\n", pass,
+                evaluations, at_most, 100.0 * evaluations / at_most, eta);
     p->shown = 1;
     fflush(stderr);
 }
@@ -307,7 +328,7 @@ int cmd_calibrate(int argc, char **argv)
     st_calib_opts o;
     st_calib_opts_init(&o);
     o.free_free = cli_opt(&a, "--free") != NULL;
-    progress_state ps = {isatty(STDERR_FILENO), 0};
+    progress_state ps = {isatty(STDERR_FILENO), 0, -1, 0, now_s()};
     if (ps.tty || cli_opt(&a, "--progress")) {
         o.progress = progress;
         o.progress_ctx = &ps;
