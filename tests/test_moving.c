@@ -22,22 +22,12 @@
 #include "long_fe.h"
 #include "slabtrack.h"
 #include "smeared_track.h"
+#include "moving_compare.h"
 #include "st_test.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static st_track *track_of(st_case *c)
-{
-    st_track *t;
-    st_error e;
-    if (st_track_alloc(c, &t, &e) != ST_OK) {
-        st_test_true(0, "track: %s", e.msg);
-        return NULL;
-    }
-    return t;
-}
 
 static void test_convergence(void)
 {
@@ -46,7 +36,7 @@ static void test_convergence(void)
     c.slab.model = ST_BED_BEAM;
     c.vehicle.model = ST_VEHICLE_WHEEL;
     c.solver.fmax = 600.0;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return;
     static const int Ns[4] = {3, 6, 9, 12};
@@ -86,7 +76,7 @@ static double low_speed_gap(double v, double f_target)
     c.slab.model = ST_BED_BEAM;
     c.vehicle.model = ST_VEHICLE_WHEEL;
     c.vehicle.speed = v;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return INFINITY;
     int N = 12;
@@ -109,7 +99,7 @@ static double low_speed_gap(double v, double f_target)
     for (int q = 0; q < nq; q++) {
         st_case cq = c;
         cq.vehicle.wheel_x += st_case_period(&c) * q / nq;
-        st_track *tq = track_of(&cq);
+        st_track *tq = st_test_track(&cq);
         st_force_ws *ws = st_force_ws_alloc(tq, &e);
         double complex F;
         st_force_stationary(tq, ws, f, &F, NULL, &e);
@@ -155,7 +145,7 @@ static void test_parametric_rigid(void)
     c.slab.model = ST_BED_RIGID;
     c.vehicle.model = ST_VEHICLE_WHEEL;
     c.solver.fmax = 2500.0;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return;
     int N = 10, nf = c.slab.fasteners;
@@ -223,21 +213,11 @@ static void test_parametric_rigid(void)
 
 /* ---- Doppler: the smeared track, exact moving-load receptance ---- */
 
-typedef struct {
-    st_smeared_beam b; /* tests/support/smeared_track.h */
-    double Om, v;
-} smeared;
-
-static double complex moving_receptance(smeared *s, gsl_integration_workspace *w)
-{
-    return st_smeared_moving_receptance(&s->b, s->Om, s->v, w);
-}
-
 static void test_doppler(void)
 {
     st_case c;
     st_case_reference(&c);
-    smeared s;
+    st_smeared_load s;
     st_smeared_beam_of(&c, &s.b);
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
     static const double kmh[5] = {100, 200, 300, 400, 500};
@@ -247,9 +227,9 @@ static void test_doppler(void)
         for (double f = 5; f <= 2000; f *= 1.25) {
             s.Om = 2 * M_PI * f;
             s.v = 0;
-            double complex a_qs = moving_receptance(&s, w);
+            double complex a_qs = st_smeared_load_receptance(&s, w);
             s.v = kmh[iv] / 3.6;
-            double complex a_mv = moving_receptance(&s, w);
+            double complex a_mv = st_smeared_load_receptance(&s, w);
             worst[iv] = fmax(worst[iv], cabs(a_mv - a_qs) / cabs(a_mv));
         }
     }
@@ -279,10 +259,10 @@ static void test_doppler_exact(void)
     st_case c;
     double d = st_smeared_case(&c, 9);
     c.vehicle.wheel_x = c.slab.first_fastener + 0.5 * d;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return;
-    smeared s;
+    st_smeared_load s;
     st_smeared_beam_of(&c, &s.b);
     s.v = c.vehicle.speed;
     gsl_integration_workspace *w = gsl_integration_workspace_alloc(2000);
@@ -300,7 +280,7 @@ static void test_doppler_exact(void)
             if (f < 5.0)
                 continue;
             s.Om = 2 * M_PI * f;
-            double complex ref = moving_receptance(&s, w);
+            double complex ref = st_smeared_load_receptance(&s, w);
             double complex b = st_moving_receptance(m, k, 0, 0, 0);
             double err = cabs(b - ref) / cabs(ref);
             if (err > worst[exact])
@@ -334,7 +314,7 @@ static void test_doppler_threads_and_low_speed(void)
     c.isolating_layer.k = 25e6;
     c.vehicle.model = ST_VEHICLE_WHEEL;
     c.solver.fmax = 600.0;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return;
     st_moving *m[2] = {NULL, NULL};
@@ -368,7 +348,7 @@ static void test_doppler_threads_and_low_speed(void)
     for (int iv = 0; iv < 2; iv++) {
         st_case cv = c;
         cv.vehicle.speed = v[iv];
-        st_track *tv = track_of(&cv);
+        st_track *tv = st_test_track(&cv);
         st_moving *mq = NULL, *me = NULL;
         st_moving_opts oq = {.harmonics = 4, .quasi_static = 1};
         st_moving_opts oe = {.harmonics = 4};
@@ -410,7 +390,7 @@ static void test_moving_bed_power_low_speed(void)
     c.vehicle.speed = 1.0;
     double f_top = 60.0;
     c.solver.fmax = f_top + 20.0;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return;
     st_moving_opts o = {.harmonics = 6};
@@ -513,7 +493,7 @@ static void test_many_fasteners(void)
         st_test_true(0, "53 fasteners a unit: %s", e.msg);
         return;
     }
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     if (!t)
         return;
     st_moving_opts o = {.harmonics = 3};

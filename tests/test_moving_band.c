@@ -19,6 +19,7 @@
 #include <stdlib.h>
 
 #include "slabtrack.h"
+#include "moving_compare.h"
 #include "st_test.h"
 
 typedef struct {
@@ -72,10 +73,7 @@ static void guard(st_bed_model bed, const char *name, double kmh, double fmin,
                   double ftop, double df, int power)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = bed;
-    c.vehicle.speed = kmh / 3.6;
-    c.solver.fmax = ftop + 11.0 * c.vehicle.speed / st_case_period(&c);
+    st_test_moving_case(&c, bed, kmh, ftop);
     st_track *t;
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {

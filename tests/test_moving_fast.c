@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "moving_compare.h"
 #include "slabtrack.h"
 #include "st_test.h"
 
@@ -27,24 +28,7 @@ static double worst_band_db(const double *f, const double *a, const double *b,
                             size_t nk, size_t nc, size_t j, int band_hi,
                             double *at)
 {
-    double *ca = malloc(nk * sizeof *ca), *cb = malloc(nk * sizeof *cb);
-    double worst = 0.0;
-    for (size_t k = 0; k < nk; k++) {
-        ca[k] = a[k * nc + j];
-        cb[k] = b[k * nc + j];
-    }
-    for (int band = -17; band <= band_hi; band++) { /* from 20 Hz */
-        double fc = st_third_octave_centre(band);
-        double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
-        double d = fabs(10.0 * log10(st_band_integral(f, ca, nk, lo, hi) /
-                                     st_band_integral(f, cb, nk, lo, hi)));
-        if (!(d <= worst)) {
-            worst = d;
-            *at = fc;
-        }
-    }
-    free(ca), free(cb);
-    return worst;
+    return st_test_worst_band_db(f, a, b, nk, nc, j, -17, band_hi, at);
 }
 
 /* The moving bed power and the impact power of wheel 1, fast path (the
@@ -92,35 +76,8 @@ static void guard_power(const st_track *t, st_moving *const m[2],
 static double worst_db(const st_moving *a, const st_moving *b, int band_hi,
                        double *at)
 {
-    size_t nk = st_moving_n_freq(a), nw = st_moving_n_wheels(a);
-    double *sr = malloc(nk * sizeof *sr), *f = malloc(nk * sizeof *f);
-    double *pa = malloc(nk * nw * sizeof *pa), *pb = malloc(nk * nw * sizeof *pb);
-    double *ca = malloc(nk * sizeof *ca), *cb = malloc(nk * sizeof *cb);
-    double worst = 0.0;
-    for (size_t k = 0; k < nk; k++) {
-        f[k] = st_moving_freq(a, k);
-        sr[k] = 1.0;
-    }
-    st_moving_psd(a, sr, pa);
-    st_moving_psd(b, sr, pb);
-    for (size_t j = 0; j < nw; j++) {
-        for (size_t k = 0; k < nk; k++) {
-            ca[k] = pa[k * nw + j];
-            cb[k] = pb[k * nw + j];
-        }
-        for (int band = -17; band <= band_hi; band++) { /* from 20 Hz */
-            double fc = st_third_octave_centre(band);
-            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
-            double ea = st_band_integral(f, ca, nk, lo, hi);
-            double eb = st_band_integral(f, cb, nk, lo, hi);
-            double d = fabs(10.0 * log10(ea / eb));
-            if (!(d <= worst)) {
-                worst = d;
-                *at = fc;
-            }
-        }
-    }
-    free(sr), free(f), free(pa), free(pb), free(ca), free(cb);
+    double worst;
+    st_test_moving_psd_worst(a, b, -17, band_hi, &worst, at, NULL, NULL);
     return worst;
 }
 
@@ -128,11 +85,8 @@ static void guard_shift(st_bed_model bed, const char *name, double kmh,
                         double fmax_out, double df, int band_hi, double shift)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = bed;
+    st_test_moving_case(&c, bed, kmh, fmax_out);
     c.slab.first_fastener += shift;
-    c.vehicle.speed = kmh / 3.6;
-    c.solver.fmax = fmax_out + 11.0 * c.vehicle.speed / st_case_period(&c);
     st_track *t;
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {

@@ -15,49 +15,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "moving_compare.h"
 #include "slabtrack.h"
 #include "st_test.h"
 #include "../src/force/force_impl.h"
 
 #define FMAX 200.0
-
-/* Worst one-third octave |ΔL| (dB) over 20–200 Hz and worst row |Δ|/ref
- * over the same range, every wheel, of the force PSDs of a and b. */
-static void compare(const st_moving *a, const st_moving *b, double *band_db,
-                    double *band_at, double *row_rel, double *row_at)
-{
-    size_t nk = st_moving_n_freq(a), nw = st_moving_n_wheels(a);
-    double *f = malloc(nk * sizeof *f), *sr = malloc(nk * sizeof *sr);
-    double *pa = malloc(nk * nw * sizeof *pa), *pb = malloc(nk * nw * sizeof *pb);
-    double *ca = malloc(nk * sizeof *ca), *cb = malloc(nk * sizeof *cb);
-    double lo_edge = st_third_octave_centre(-17) * pow(2.0, -1.0 / 6.0);
-    double hi_edge = st_third_octave_centre(-7) * pow(2.0, 1.0 / 6.0);
-    for (size_t k = 0; k < nk; k++) {
-        f[k] = st_moving_freq(a, k);
-        sr[k] = 1.0;
-    }
-    st_moving_psd(a, sr, pa);
-    st_moving_psd(b, sr, pb);
-    *band_db = 0.0, *row_rel = 0.0, *band_at = 0.0, *row_at = 0.0;
-    for (size_t j = 0; j < nw; j++) {
-        for (size_t k = 0; k < nk; k++) {
-            ca[k] = pa[k * nw + j];
-            cb[k] = pb[k * nw + j];
-            double d = fabs(ca[k] / cb[k] - 1.0);
-            if (f[k] >= lo_edge && f[k] <= hi_edge && !(d <= *row_rel))
-                *row_rel = d, *row_at = f[k];
-        }
-        for (int band = -17; band <= -7; band++) { /* 20 .. 200 Hz */
-            double fc = st_third_octave_centre(band);
-            double lo = fc * pow(2.0, -1.0 / 6.0), hi = fc * pow(2.0, 1.0 / 6.0);
-            double d = fabs(10.0 * log10(st_band_integral(f, ca, nk, lo, hi) /
-                                         st_band_integral(f, cb, nk, lo, hi)));
-            if (!(d <= *band_db))
-                *band_db = d, *band_at = fc;
-        }
-    }
-    free(f), free(sr), free(pa), free(pb), free(ca), free(cb);
-}
 
 static void check(const st_track *t, double df, const char *grid)
 {
@@ -77,7 +40,8 @@ static void check(const st_track *t, double df, const char *grid)
         }
     }
     double bdb, bat, rr, rat;
-    compare(m[0], m[1], &bdb, &bat, &rr, &rat);
+    /* the one-third octaves 20 .. 200 Hz, the rows between their edges */
+    st_test_moving_psd_worst(m[0], m[1], -17, -7, &bdb, &bat, &rr, &rat);
     st_test_le(bdb, 0.01, "damping mat, 300 km/h, 8 wheels, %s: force PSD, "
                "default ring vs twice its units, worst |dL| over the "
                "one-third octaves 20-200 Hz and the wheels, dB (at %g Hz)",

@@ -21,34 +21,14 @@
 
 #include "slabtrack.h"
 #include "smeared_track.h"
+#include "moving_compare.h"
 #include "st_test.h"
 #include "../src/force/force_impl.h"
 
 /* ---- the smeared track's closed form (as tests/test_moving.c) ---- */
 
-typedef struct {
-    st_smeared_beam b; /* tests/support/smeared_track.h */
-    double Om, v;
-} smeared;
-
-static double complex moving_receptance(smeared *s, gsl_integration_workspace *w)
-{
-    return st_smeared_moving_receptance(&s->b, s->Om, s->v, w);
-}
-
-static st_track *track_of(st_case *c)
-{
-    st_track *t;
-    st_error e;
-    if (st_track_alloc(c, &t, &e) != ST_OK) {
-        st_test_true(0, "track: %s", e.msg);
-        return NULL;
-    }
-    return t;
-}
-
 /* The smeared track of tests/test_moving.c: 20 fasteners per span d. */
-static void smeared_case(st_case *c, smeared *s)
+static void smeared_case(st_case *c, st_smeared_load *s)
 {
     double d = st_smeared_case(c, 9);
     c->vehicle.wheel_x = c->slab.first_fastener + 0.5 * d;
@@ -57,10 +37,10 @@ static void smeared_case(st_case *c, smeared *s)
     s->v = c->vehicle.speed;
 }
 
-static st_track *smeared_track(st_case *c, smeared *s)
+static st_track *smeared_track(st_case *c, st_smeared_load *s)
 {
     smeared_case(c, s);
-    return track_of(c);
+    return st_test_track(c);
 }
 
 /* The quasi-stationary a_0 at f: the point receptance averaged over nx
@@ -120,7 +100,7 @@ static int smeared_correction(const st_track *t, const st_case *c, int lines,
 static void test_smeared_closed_form(void)
 {
     st_case c;
-    smeared s;
+    st_smeared_load s;
     st_track *t = smeared_track(&c, &s);
     if (!t)
         return;
@@ -148,7 +128,7 @@ static void test_smeared_closed_form(void)
                 break;
             }
             s.Om = 2 * M_PI * q * fL;
-            double complex ref = moving_receptance(&s, w);
+            double complex ref = st_smeared_load_receptance(&s, w);
             double complex b = a0 + corr[lines][q];
             double err = cabs(b - ref) / cabs(ref),
                    eq = cabs(a0 - ref) / cabs(ref);
@@ -200,7 +180,7 @@ static st_track *rigid_track(st_case *c, double *x0)
     c->vehicle.speed = 300 / 3.6;
     c->solver.fmax = 2500.0;
     *x0 = c->vehicle.wheel_x;
-    return track_of(c);
+    return st_test_track(c);
 }
 
 /* The static row (Ω = 0) continues the rows Ω = δ, 2δ, 3δ: B_m − a_m is
@@ -299,7 +279,7 @@ static void test_thinning_guard(void)
 /* Decay (dB/m) of the slowest wave of the smeared track at f: the roots
  * K = k² of the Timoshenko beam on the pads, D(k, ω) = 0 (st_smeared_symbol),
  * a quadratic in K; the slowest wave has the smallest |Im k|. */
-static double smeared_decay(const smeared *sm, double f)
+static double smeared_decay(const st_smeared_load *sm, double f)
 {
     const st_smeared_beam *s = &sm->b;
     double w = 2 * M_PI * f;
@@ -322,7 +302,7 @@ static double smeared_decay(const smeared *sm, double f)
 static void test_ring_decay(void)
 {
     st_case c;
-    smeared s;
+    st_smeared_load s;
     st_track *t = smeared_track(&c, &s);
     if (!t)
         return;
@@ -376,7 +356,7 @@ static void test_lines_guard(int bed, double kmh)
     c.solver.fmax = 2500.0;
     const char *name = bed ? "damping mat 25 MPa/m" : "rigid base";
     int N = (int)lround(st_case_period(&c) / c.fastener.spacing) + 1;
-    st_track *t = track_of(&c);
+    st_track *t = st_test_track(&c);
     size_t nw = 8, nl = (size_t)(2 * N + 1) * nw;
     double complex *F[2] = {calloc(nl, sizeof **F), calloc(nl, sizeof **F)};
     double cpu[2] = {0.0, 0.0};

@@ -71,10 +71,10 @@ static int n_xi_lines(const st_track *t, const st_moving_choice *ch)
     return half > least ? half : least;
 }
 
-/* Distinct wheel separations X_a − X_b (as doppler.c's correct()). */
-static size_t separations(const double *x0, size_t nw, double L)
+/* Distinct wheel separations X_a − X_b (as doppler.c's correct()), into
+ * sep (nw² values). */
+static size_t separations(const double *x0, size_t nw, double L, double *sep)
 {
-    double sep[64 * 64];
     size_t nu = 0;
     for (size_t a = 0; a < nw; a++)
         for (size_t b = 0; b < nw; b++) {
@@ -82,7 +82,7 @@ static size_t separations(const double *x0, size_t nw, double L)
             size_t u = 0;
             while (u < nu && fabs(sep[u] - s) > 1e-9 * L)
                 u++;
-            if (u == nu && nu < 64 * 64)
+            if (u == nu)
                 sep[nu++] = s;
         }
     return nu;
@@ -107,7 +107,7 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
     if (rc == ST_OK)
         rc = st_vehicle_alloc(&cb, &veh, err);
     size_t nw = rc == ST_OK ? st_vehicle_n_wheels(veh) : 0;
-    double *x0 = rc == ST_OK ? malloc(nw * sizeof *x0) : NULL;
+    double *x0 = rc == ST_OK ? malloc((nw + nw * nw) * sizeof *x0) : NULL;
     if (rc == ST_OK && !x0)
         rc = ST_ERROR_SET(err, ST_ENOMEM, "moving memory estimate: out of "
                           "memory");
@@ -118,7 +118,7 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
         const double *s = st_vehicle_wheel_offsets(veh);
         for (size_t j = 0; j < nw; j++)
             x0[j] = c->vehicle.wheel_x - s[j];
-        nu = separations(x0, nw, L);
+        nu = separations(x0, nw, L, x0 + nw);
     }
     st_moving_ring ring = {0};
     if (rc == ST_OK) {

@@ -73,3 +73,9 @@ double complex st_smeared_moving_receptance(const st_smeared_beam *b,
     }
     return (res[0] + I * res[1]) / (2 * M_PI);
 }
+
+double complex st_smeared_load_receptance(const st_smeared_load *s,
+                                          gsl_integration_workspace *w)
+{
+    return st_smeared_moving_receptance(&s->b, s->Om, s->v, w);
+}

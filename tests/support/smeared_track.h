@@ -40,5 +40,13 @@ double complex st_smeared_symbol(const st_smeared_beam *b, double k, double w);
 double complex st_smeared_moving_receptance(const st_smeared_beam *b,
                                             double Om, double v,
                                             gsl_integration_workspace *w);
+/* A beam with a load's Ω (rad/s) and speed v (m/s), as the checks carry
+ * them, and st_smeared_moving_receptance of it. */
+typedef struct {
+    st_smeared_beam b;
+    double Om, v;
+} st_smeared_load;
+double complex st_smeared_load_receptance(const st_smeared_load *s,
+                                          gsl_integration_workspace *w);
 
 #endif
