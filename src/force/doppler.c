@@ -87,6 +87,27 @@ typedef struct {
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
 
+static long floor_div(long a, long b)
+{
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+/* A chunk's buffer holds the kept Ω_k of rows [k0, k0 + span) only, each
+ * nm × nu (on a refined lattice 1 row in r: the slices of every row were
+ * r times the memory, 71.6 MB peak for the 20–200 Hz run at 1 Hz with
+ * r = 5, sk = 4, against the estimate's limit of 1.5x, 69 MB). */
+static size_t buf_slots(const dop *d, size_t span)
+{
+    return span / (size_t)d->r + 1;
+}
+
+static double complex *buf_slice(const dop *d, double complex *buf, long k0,
+                                 long k)
+{
+    long j0 = -floor_div(d->off - k0, d->r); /* the first kept index ≥ k0 */
+    return buf + (size_t)((k - d->off) / d->r - j0) * nmh(d) * d->nu;
+}
+
 /* Per-thread resources: the samples' travelling-wave responses and their
  * Fourier coefficients over the period. */
 typedef struct {
@@ -129,8 +150,8 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
     w->cm = malloc(d->chunk * nk * nmh(d) * sizeof *w->cm);
-    w->buf = malloc((d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
-                    d->nu * sizeof *w->buf);
+    w->buf = malloc(buf_slots(d, d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) *
+                    nmh(d) * d->nu * sizeof *w->buf);
     w->used = malloc(2 * nk);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
         !w->phase || !w->used)
@@ -176,9 +197,8 @@ static int column_used(const dop *d, long li, int kept, long q, int *mir)
  * i + q sk, is in the lattice), its moving terms (the kept Ω_k,
  * k = i − q sk) and its mirrored ones (k = q sk − i − ½ on the grid
  * (i + ½)δ); their hull [q0, q0 + (nq − 1) step].  A refined lattice's row
- * between the kept Ω needs one residue, q ≡ i − off (mod r; sk = 1 when
- * r > 1), its mirrored terms included (below): the sub-lattice in steps
- * of r.  The rows at
+ * between the kept Ω needs one residue, q sk ≡ i − off (mod r), its
+ * mirrored terms included (below): the sub-lattice in steps of r.  The rows at
  * the top of the lattice, above the last Ω, need only the κ that reach
  * back into the band. */
 static void row_columns(const dop *d, size_t i, long *q0, long *step,
@@ -211,7 +231,13 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
     if (mirrored && (2 * d->off + half) % d->r == 0)
         mirrored = 0;
     if (d->r > 1 && !kept && !mirrored) {
-        *q0 = qa + ((li - d->off - qa) % d->r + d->r) % d->r;
+        /* the moving terms' residue: (i − q sk − off) ≡ 0 (mod r), one q
+         * in r (gcd(r, sk) = 1, lattice_thin) */
+        long q = qa;
+        while (q < qa + d->r && ((li - q * d->sk - d->off) % d->r + d->r) %
+                                        d->r != 0)
+            q++;
+        *q0 = q;
         *step = d->r;
     }
     *nq = *q0 > qb ? 0 : (size_t)((qb - *q0) / *step + 1);
@@ -389,7 +415,7 @@ static int cell_symmetric(const st_track *t, int n_xi, double *xs, int *sym,
     return rc;
 }
 
-/* buf[k − k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
+/* buf[Ω_k from k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
  * κ = −κ_q with neg (a mirrored row at negative frequency, where
  * p_m(−κ, −ω) = conj p_{−m}(κ, ω)).  The wheel factor e^{i2πmX_a/L} is
  * common to every term and applied once at the end. */
@@ -398,7 +424,7 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
 {
     size_t nu = d->nu, nm = nmh(d);
     const double complex *e = d->eq + (size_t)(q + d->Q) * nu;
-    double *out = (double *)(buf + (size_t)(k - k0) * nm * nu);
+    double *out = (double *)buf_slice(d, buf, k0, k);
     for (size_t mi = 0; mi < nm; mi++) {
         double complex cv = sign * (neg ? conj(c[nm - 1 - mi]) : c[mi]);
         double cr = creal(cv), ci = cimag(cv), sg = neg ? -1.0 : 1.0;
@@ -447,7 +473,7 @@ static void row_terms(const dop *d, size_t i, double complex *c,
         if (nq > 0)
             cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
                         (int)nm, (int)nq, &mone, d->eq, (int)nu, c, (int)nm,
-                        &one, buf + (size_t)((long)i - k0) * nm * nu, (int)nu);
+                        &one, buf_slice(d, buf, k0, (long)i), (int)nu);
     }
     for (size_t z = 0; zero && z < nk * nm; z++)
         c[z] *= 0.5;
@@ -458,11 +484,6 @@ static void row_terms(const dop *d, size_t i, double complex *c,
  * product, (nu × n)(n × nm) over its n ≤ CHUNK terms: consecutive rows
  * i hold their column q = i − k at the constant stride (nk + 1) nm, and
  * the factors e^{−iκ_q Δ_u} of consecutive q are contiguous. */
-static long floor_div(long a, long b)
-{
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
 static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
                                const double complex *cm, double complex *buf,
                                long k0)
@@ -494,14 +515,15 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
         cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
                     (int)(qb - qa + 1), &one, e, (int)nu, c,
                     (int)(((size_t)sk * nk + 1) * nm), &one,
-                    buf + (size_t)(k - k0) * nm * nu, (int)nu);
+                    buf_slice(d, buf, k0, k), (int)nu);
     }
 }
 
 /* The lattice is a ring of v/δ (m_sub units, *ring); when the output grid
  * is too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
  * only every r-th Ω (offset *off) is kept: r odd keeps the (k + ½) grid
- * (phi = ½) on the finer one. */
+ * (phi = ½) on the finer one.  The reference path's lattice and the bed
+ * power's; the correction's fast path refines and thins (lattice_thin). */
 static long lattice_refine(double speed, double delta, double L, double phi,
                            long ring_min, long *ring, long *off)
 {
@@ -513,6 +535,61 @@ static long lattice_refine(double speed, double delta, double L, double phi,
         r += phi != 0.0 ? 2 : 1;
     *off = phi != 0.0 ? (r - 1) / 2 : 0;
     return r;
+}
+
+/* The fast path's lattice: rows on δ/r, every r-th (from off) a kept Ω,
+ * the κ step sk rows: a ring of r·ring/sk units.  A refined lattice's row
+ * between the kept Ω solves one residue of the κ (row_columns), a kept
+ * row all of them (half with the mirror), so per Ω the lattice solves
+ * about (w_kept + (r − 1)/r) times the ring's columns: refining by the
+ * least odd r and not thinning (15 -> 45 units for 26 needed, the 1 Hz
+ * grid) solved 2.2x the columns of r = 2 (30 units).  Any r: an even r
+ * puts the (k + ½) grid on the rows jδ/r (phi 0, off r/2); gcd(r, sk) = 1
+ * (a common factor leaves rows that no Ω uses).  The ring keeps
+ * ≥ need_m metres. */
+typedef struct {
+    long r, sk, off;
+    double phi; /* the lattice's rows (i + phi) δ/r */
+} lattice;
+
+static long gcd(long a, long b)
+{
+    while (b) {
+        long t = a % b;
+        a = b, b = t;
+    }
+    return a;
+}
+
+/* A lattice row's set-up (the cell's factorisations at its frequency),
+ * in units of ring: about the columns of half a unit (κ_max L_u/2π of
+ * them; perf, the reference case at 1 Hz). */
+#define LATTICE_ROW_UNITS 0.5
+
+static lattice lattice_thin(long ring, long r_max, double phi, double L,
+                            double need_m, int mirror)
+{
+    lattice best = {1, 1, 0, phi};
+    double best_cost = INFINITY;
+    for (long r = 1; r <= r_max; r++) {
+        long sk = (long)floor((double)(r * ring) * L / need_m);
+        while (sk > 1 && gcd(r, sk) != 1)
+            sk--;
+        if (sk < 1)
+            continue;
+        double units = (double)(r * ring) / (double)sk;
+        double cost = units * ((mirror ? 0.5 : 1.0) + (double)(r - 1) / r) +
+                      LATTICE_ROW_UNITS * (double)r;
+        if (cost < best_cost) {
+            best_cost = cost;
+            best.r = r, best.sk = sk;
+        }
+    }
+    if (phi != 0.0 && best.r % 2 == 0)
+        best.phi = 0.0, best.off = best.r / 2; /* (k + ½)δ = (kr + r/2)δ/r */
+    else
+        best.off = phi != 0.0 ? (best.r - 1) / 2 : 0;
+    return best;
 }
 
 /* The correction's chunk: CHUNK sk rows (at most CHUNK_MAX), divided by
@@ -541,25 +618,38 @@ static int correct(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
                  "speed > 0 and kappa_max > 0");
     double L = st_case_period(c);
+    /* the sample grid: symmetric about the slab's middle fastener(s) when
+     * the cell is mirror-symmetric there (the fast path only) */
+    int mirror = 0;
+    double xs = 0.0;
+    if (thin) {
+        int rc = cell_symmetric(t, n_xi, &xs, &mirror, err);
+        if (rc != ST_OK)
+            return rc;
+        if (!mirror)
+            xs = 0.0;
+    }
     long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
                                        &off);
-    double dd = delta / (double)r;
-    size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
-    /* a ring far longer than needed (a fine output grid): the κ step is
-     * widened so that the ring keeps ≥ ring_min units and
-     * ≥ DOPPLER_RING_MIN_M metres, each row then serving the Ω sk rows
+    double lphi = phi;
+    /* the fast path: a ring far longer than needed (a fine output grid) is
+     * thinned, a short one refined and thinned (lattice_thin), to
+     * ≥ ring_min units and ≥ DOPPLER_RING_MIN_M metres (but no more
+     * metres than the refined ring), each row then serving the Ω sk rows
      * apart */
     long sk = 1;
-    if (thin && r == 1) {
-        double need = fmax((double)ring_min * L, DOPPLER_RING_MIN_M);
-        sk = (long)floor((double)ring * L / need);
-        if (sk < 1)
-            sk = 1;
+    if (thin) {
+        double need = fmax((double)ring_min * L,
+                           fmin(DOPPLER_RING_MIN_M, (double)(r * ring) * L));
+        lattice lat = lattice_thin(ring, 2 * r + 1, phi, L, need, mirror);
+        r = lat.r, sk = lat.sk, off = lat.off, lphi = lat.phi;
     }
-    dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
+    double dd = delta / (double)r;
+    size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
+    dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, lphi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
              chunk_rows(sk, r), r, off,
-             thin, 0, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
+             thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -596,26 +686,15 @@ static int correct(const st_track *t, double speed, const double *x0,
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
                 dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
     free(sep);
-    /* the sample grid: symmetric about the slab's middle fastener(s) when
-     * the cell is mirror-symmetric there (the fast path only) */
     d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
     if (!d.gph) {
         free(d.ph), free(d.pair), free(d.eq);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
-    if (thin) {
-        int rc = cell_symmetric(t, n_xi, &d.xs, &d.mirror, err);
-        if (rc != ST_OK) {
-            free(d.ph), free(d.pair), free(d.eq), free(d.gph);
-            return rc;
-        }
-        if (!d.mirror)
-            d.xs = 0.0;
-    }
     for (int m = -2 * N; m <= 2 * N; m++)
         d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
-    d.n_rows = (size_t)floor(flim / dd - phi) + 1;
+    d.n_rows = (size_t)floor(flim / dd - lphi) + 1;
     if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
         d.n_rows = ni_in + (size_t)d.Q * (size_t)sk; /* no Ω_k < ni reaches
                                                         * further */
@@ -653,7 +732,7 @@ static int correct(const st_track *t, double speed, const double *x0,
                  * it was a tenth of the narrow band's time) */
                 for (size_t sp = 0; sp < span; sp++)
                     if (kept_row(&d, k0 + (long)sp))
-                        memset(w.buf + sp * nm * nu, 0,
+                        memset(buf_slice(&d, w.buf, k0, k0 + (long)sp), 0,
                                nm * nu * sizeof *w.buf);
                 for (size_t i = i0; ok && i < i1; i++) {
                     double complex *cm = w.cm + (i - i0) * nk * nm;
@@ -677,7 +756,8 @@ static int correct(const st_track *t, double speed, const double *x0,
                             continue;
                         double complex *dst =
                             acc + (size_t)((k - off) / r) * nm * nu;
-                        const double complex *src = w.buf + s * nm * nu;
+                        const double complex *src =
+                            buf_slice(&d, w.buf, k0, k);
                         for (size_t z = 0; z < nm * nu; z++)
                             dst[z] += src[z];
                     }
