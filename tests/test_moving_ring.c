@@ -3,17 +3,17 @@
  * wheel separations"): on the damping mat (isolating layer 25 MPa/m, the
  * slab bounce's slow wave, 1.085 dB/m at 33 Hz) the default ring (the
  * decay rule: 21 units) against at least twice its units (the lattice
- * refined and thinned to 42 or more: 43.5 units on the 0.5 Hz grid, 42 on
- * f_L/21, 45 on 1 Hz), reference train at 300 km/h, 8 wheels, to 200 Hz: the force
- * PSD of every wheel within 0.01 dB in every one-third octave 20–200 Hz
+ * refined, and thinned, to 42 or more), reference train at 300 km/h,
+ * 8 wheels, to 200 Hz: the force PSD of every wheel within 0.01 dB in every one-third octave 20–200 Hz
  * and within 1 % at every row of the same range; on the 0.5 Hz grid (v/δ
  * 29 units, no longer thinned to 14.5) and on the grid f_L/21, whose v/δ
  * ring is the rule's 21 units exactly (no slack).  A convergence check:
  * the ring's images are an error the longer ring removes, so the two agree
  * only if the default ring is converged (the 15-unit ring of the 1 Hz grid
- * was 9 % off at single rows).  And on the 1 Hz grid, whose 15-unit v/δ
- * ring is refined and thinned (r = 3, sk = 2: 22.5 units, doppler.c
- * lattice_thin; it was refined to 45). */
+ * was 9 % off at single rows).  And on grids whose v/δ ring is refined
+ * (doppler.c lattice_thin): the 1 Hz grid (15 units, r = 2: 30; it was
+ * refined to 45) and f_L/9 (9 units, r = 5 and thinned by sk = 2: 22.5,
+ * the rows between the kept Ω on the residue q sk ≡ i − off mod r). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -106,7 +106,8 @@ int main(void)
     double fL = c.vehicle.speed / st_case_period(&c);
     check(t, 0.5, "0.5 Hz grid");
     check(t, fL / 21.0, "grid f_L/21 (v/delta ring = the rule's 21 units)");
-    check(t, 1.0, "1 Hz grid (v/delta ring 15 units, refined 3x and "
+    check(t, 1.0, "1 Hz grid (v/delta ring 15 units, refined 2x: 30)");
+    check(t, fL / 9.0, "grid f_L/9 (v/delta ring 9 units, refined 5x and "
           "thinned 2x: 22.5)");
     st_track_free(t);
     return st_test_summary();

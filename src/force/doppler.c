@@ -244,44 +244,52 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
 }
 
 /* p(x_q; κ) for the row's columns c = 0..nq−1, κ = (q0 + c step) dk, into
- * w->u (n_xi × nk): with the mirror, a row of consecutive columns
- * reaching below κ = 0 solves κ ≥ 0 only and reads κ < 0 off the
- * mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the grid symmetric
- * about c. */
+ * w->u (n_xi × nk): with the mirror, a row whose columns reach below κ = 0
+ * and are symmetric about it (step 1, or 2 q0 ≡ 0 mod step: the rows
+ * between the kept Ω of a lattice refined twice) solves κ ≥ 0 only and
+ * reads κ < 0 off the mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the
+ * grid symmetric about c. */
 static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
                        size_t nq, st_error *err)
 {
     size_t nx = (size_t)d->n_xi;
-    if (!d->mirror || step != 1 || q0 >= 0)
+    if (!d->mirror || q0 >= 0 || (2 * q0) % step != 0)
         return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
                                      (double)step * d->dk, nq, w->pts, nx,
                                      w->ws, w->u, w->phase, err);
-    long qb = q0 + (long)nq - 1, qm = qb > -q0 ? qb : -q0;
-    /* κ_0 .. κ_qm at columns −q0 .. −q0 + qm (≤ 2Q: inside w->u) */
-    double complex *u0 = w->u + (size_t)(-q0) * nx;
-    int rc = st_wave_load_periodic(d->t, f, 0.0, d->dk, (size_t)qm + 1,
-                                   w->pts, nx, w->ws, u0, w->phase, err);
+    long qb = q0 + ((long)nq - 1) * step, qm = qb > -q0 ? qb : -q0;
+    long qs = q0 + step * ((-q0 + step - 1) / step); /* the first q ≥ 0 */
+    /* κ_qs .. κ_qm at columns (qs − q0)/step .. (qm − q0)/step (≤ 2Q:
+     * inside w->u) */
+    int rc = st_wave_load_periodic(d->t, f, (double)qs * d->dk,
+                                   (double)step * d->dk,
+                                   (size_t)((qm - qs) / step + 1), w->pts, nx,
+                                   w->ws, w->u + (size_t)((qs - q0) / step) * nx,
+                                   w->phase, err);
     if (rc != ST_OK)
         return rc;
-    for (long q = 1; q <= -q0; q++) {
-        const double complex *src = u0 + (size_t)q * nx;
-        double complex *dst = u0 - (size_t)q * nx;
+    for (long q = q0; q < 0; q += step) {
+        const double complex *src = w->u + (size_t)((-q - q0) / step) * nx;
+        double complex *dst = w->u + (size_t)((q - q0) / step) * nx;
         for (size_t z = 0; z < nx; z++)
             dst[z] = src[nx - 1 - z];
     }
     return ST_OK;
 }
 
-/* p_m of one solved column c of w->ft into column q of cm. */
+/* p_m of one solved column c of w->ft into column q of cm: the
+ * transform's rows n_xi + m (m < 0) and m (m ≥ 0; n_xi ≥ 4N + 1), taken
+ * as two runs (the modulo per entry was 4 % of the Green's row). */
 static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
                                 long q, double complex *cm)
 {
-    size_t nx = (size_t)d->n_xi, qi = (size_t)(q + d->Q);
-    for (int m = -2 * d->N; m <= 2 * d->N; m++) {
-        size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
-        size_t mi = (size_t)(m + 2 * d->N);
-        cm[qi * nmh(d) + mi] = d->gph[mi] * w->ft[row + c * nx] / (double)nx;
-    }
+    size_t nx = (size_t)d->n_xi, nm = nmh(d), h = (size_t)(2 * d->N);
+    const double complex *ft = w->ft + c * nx, *g = d->gph;
+    double complex *out = cm + (size_t)(q + d->Q) * nm;
+    for (size_t mi = 0; mi < h; mi++)
+        out[mi] = g[mi] * ft[nx - h + mi] / (double)nx;
+    for (size_t mi = h; mi < nm; mi++)
+        out[mi] = g[mi] * ft[mi - h] / (double)nx;
 }
 
 /* row_coefficients of a band-limited lattice (d->need): the wanted Ω are
@@ -542,8 +550,9 @@ static long lattice_refine(double speed, double delta, double L, double phi,
  * between the kept Ω solves one residue of the κ (row_columns), a kept
  * row all of them (half with the mirror), so per Ω the lattice solves
  * about (w_kept + (r − 1)/r) times the ring's columns: refining by the
- * least odd r and not thinning (15 -> 45 units for 26 needed, the 1 Hz
- * grid) solved 2.2x the columns of r = 2 (30 units).  Any r: an even r
+ * least odd r and not thinning (15 -> 45 units for 23 needed, the 1 Hz
+ * grid) solved 2.3x the columns of r = 2 (30 units, its rows between
+ * the Ω on the mirror too).  Any r: an even r
  * puts the (k + ½) grid on the rows jδ/r (phi 0, off r/2); gcd(r, sk) = 1
  * (a common factor leaves rows that no Ω uses).  The ring keeps
  * ≥ need_m metres. */
@@ -578,7 +587,12 @@ static lattice lattice_thin(long ring, long r_max, double phi, double L,
         if (sk < 1)
             continue;
         double units = (double)(r * ring) / (double)sk;
-        double cost = units * ((mirror ? 0.5 : 1.0) + (double)(r - 1) / r) +
+        /* with the mirror a kept row solves κ ≥ 0 only, and so do the
+         * rows between of r = 2 (their residue is its own negative) */
+        double between = (double)(r - 1) / (double)r;
+        if (mirror && r == 2)
+            between *= 0.5;
+        double cost = units * ((mirror ? 0.5 : 1.0) + between) +
                       LATTICE_ROW_UNITS * (double)r;
         if (cost < best_cost) {
             best_cost = cost;
