@@ -295,9 +295,10 @@ static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
 /* row_coefficients of a band-limited lattice (d->need): the wanted Ω are
  * scattered (the band's residues modulo f_L), so a row's columns are
  * not one run but several: each run of the columns it uses (folded onto
- * κ ≥ 0 with the mirror) is one travelling-wave solve at the row's
- * frequency (whose set-up the workspace keeps), and only the used columns
- * are transformed. */
+ * κ ≥ 0 with the mirror; in steps of r between the kept Ω of a refined
+ * lattice) is one travelling-wave solve at the row's frequency (whose
+ * set-up the workspace keeps), and only the used columns are
+ * transformed. */
 static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
                                  double complex *cm, st_error *err)
 {
@@ -317,22 +318,32 @@ static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
     double f = ((double)i + d->phi) * d->delta;
     if (f == 0.0)
         f = st_freq_static(d->delta); /* the static row, just above 0 */
-    for (long q = -Q; q <= Q;) {
-        if (!solve[q + Q]) {
-            q++;
-            continue;
+    /* a refined lattice's row between the kept Ω uses one residue of q
+     * (two, folded with the mirror): its runs are taken in steps of r,
+     * solved into w->ft (free until the transforms) and scattered (one
+     * solve per used column was the band path's cost on such a lattice) */
+    long s = d->r > 1 && !kept ? d->r : 1;
+    for (long c0 = 0; c0 < s; c0++)
+        for (long q = -Q + c0; q <= Q;) {
+            if (!solve[q + Q]) {
+                q += s;
+                continue;
+            }
+            long q1 = q;
+            while (q1 + s <= Q && solve[q1 + s + Q])
+                q1 += s;
+            size_t n = (size_t)((q1 - q) / s + 1);
+            double complex *dst = s == 1 ? w->u + (size_t)(q + Q) * nx : w->ft;
+            int rc = st_wave_load_periodic(d->t, f, (double)q * d->dk,
+                                           (double)s * d->dk, n, w->pts, nx,
+                                           w->ws, dst, w->phase, err);
+            if (rc != ST_OK)
+                return rc;
+            for (size_t j = 0; s > 1 && j < n; j++)
+                memcpy(w->u + (size_t)(q + (long)j * s + Q) * nx, dst + j * nx,
+                       nx * sizeof *dst);
+            q = q1 + s;
         }
-        long q1 = q;
-        while (q1 < Q && solve[q1 + 1 + Q])
-            q1++;
-        int rc = st_wave_load_periodic(d->t, f, (double)q * d->dk, d->dk,
-                                       (size_t)(q1 - q + 1), w->pts, nx, w->ws,
-                                       w->u + (size_t)(q + Q) * nx, w->phase,
-                                       err);
-        if (rc != ST_OK)
-            return rc;
-        q = q1 + 1;
-    }
     for (long q = -Q; d->mirror && q < 0; q++)
         if (used[q + Q]) {
             const double complex *src = w->u + (size_t)(-q + Q) * nx;
