@@ -582,8 +582,10 @@ static long gcd(long a, long b)
 }
 
 /* A lattice row's set-up (the cell's factorisations at its frequency),
- * in units of ring: about the columns of half a unit (κ_max L_u/2π of
- * them; perf, the reference case at 1 Hz). */
+ * in units of ring (a unit is κ_max L_u/π columns): perf of the Green's
+ * row (reference case, 1 Hz, r = 2) puts it at 19 µs against 3.5 µs a
+ * column, about 0.25 units; 0.5 leans towards fewer rows (less memory
+ * per row buffer) where two lattices cost about the same. */
 #define LATTICE_ROW_UNITS 0.5
 
 static lattice lattice_thin(long ring, long r_max, double phi, double L,
