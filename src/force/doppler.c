@@ -94,8 +94,9 @@ static long floor_div(long a, long b)
 
 /* A chunk's buffer holds the kept Ω_k of rows [k0, k0 + span) only, each
  * nm × nu (on a refined lattice 1 row in r: the slices of every row were
- * r times the memory, 71.6 MB peak for the 20–200 Hz run at 1 Hz with
- * r = 5, sk = 4, against the estimate's limit of 1.5x, 69 MB). */
+ * r times the memory: 71.6 MB peak for the 20–200 Hz run at 1 Hz on a
+ * lattice of r = 5, sk = 4, above the memory estimate's limit of 1.5x,
+ * 69 MB; 51.1 MB with the kept slices only). */
 static size_t buf_slots(const dop *d, size_t span)
 {
     return span / (size_t)d->r + 1;
@@ -561,7 +562,7 @@ static long lattice_refine(double speed, double delta, double L, double phi,
  * between the kept Ω solves one residue of the κ (row_columns), a kept
  * row all of them (half with the mirror), so per Ω the lattice solves
  * about (w_kept + (r − 1)/r) times the ring's columns: refining by the
- * least odd r and not thinning (15 -> 45 units for 23 needed, the 1 Hz
+ * least odd r and not thinning (15 -> 45 units for 26 needed, the 1 Hz
  * grid) solved 2.3x the columns of r = 2 (30 units, its rows between
  * the Ω on the mirror too).  Any r: an even r
  * puts the (k + ½) grid on the rows jδ/r (phi 0, off r/2); gcd(r, sk) = 1
