@@ -87,6 +87,28 @@ typedef struct {
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
 
+static long floor_div(long a, long b)
+{
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+/* A chunk's buffer holds the kept Ω_k of rows [k0, k0 + span) only, each
+ * nm × nu (on a refined lattice 1 row in r: the slices of every row were
+ * r times the memory: 71.6 MB peak for the 20–200 Hz run at 1 Hz on a
+ * lattice of r = 5, sk = 4, above the memory estimate's limit of 1.5x,
+ * 69 MB; 51.1 MB with the kept slices only). */
+static size_t buf_slots(const dop *d, size_t span)
+{
+    return span / (size_t)d->r + 1;
+}
+
+static double complex *buf_slice(const dop *d, double complex *buf, long k0,
+                                 long k)
+{
+    long j0 = -floor_div(d->off - k0, d->r); /* the first kept index ≥ k0 */
+    return buf + (size_t)((k - d->off) / d->r - j0) * nmh(d) * d->nu;
+}
+
 /* Per-thread resources: the samples' travelling-wave responses and their
  * Fourier coefficients over the period. */
 typedef struct {
@@ -129,8 +151,8 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
     w->cm = malloc(d->chunk * nk * nmh(d) * sizeof *w->cm);
-    w->buf = malloc((d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) * nmh(d) *
-                    d->nu * sizeof *w->buf);
+    w->buf = malloc(buf_slots(d, d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) *
+                    nmh(d) * d->nu * sizeof *w->buf);
     w->used = malloc(2 * nk);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
         !w->phase || !w->used)
@@ -176,9 +198,8 @@ static int column_used(const dop *d, long li, int kept, long q, int *mir)
  * i + q sk, is in the lattice), its moving terms (the kept Ω_k,
  * k = i − q sk) and its mirrored ones (k = q sk − i − ½ on the grid
  * (i + ½)δ); their hull [q0, q0 + (nq − 1) step].  A refined lattice's row
- * between the kept Ω needs one residue, q ≡ i − off (mod r; sk = 1 when
- * r > 1), its mirrored terms included (below): the sub-lattice in steps
- * of r.  The rows at
+ * between the kept Ω needs one residue, q sk ≡ i − off (mod r), its
+ * mirrored terms included (below): the sub-lattice in steps of r.  The rows at
  * the top of the lattice, above the last Ω, need only the κ that reach
  * back into the band. */
 static void row_columns(const dop *d, size_t i, long *q0, long *step,
@@ -211,59 +232,74 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
     if (mirrored && (2 * d->off + half) % d->r == 0)
         mirrored = 0;
     if (d->r > 1 && !kept && !mirrored) {
-        *q0 = qa + ((li - d->off - qa) % d->r + d->r) % d->r;
+        /* the moving terms' residue: (i − q sk − off) ≡ 0 (mod r), one q
+         * in r (gcd(r, sk) = 1, lattice_thin) */
+        long q = qa;
+        while (q < qa + d->r && ((li - q * d->sk - d->off) % d->r + d->r) %
+                                        d->r != 0)
+            q++;
+        *q0 = q;
         *step = d->r;
     }
     *nq = *q0 > qb ? 0 : (size_t)((qb - *q0) / *step + 1);
 }
 
 /* p(x_q; κ) for the row's columns c = 0..nq−1, κ = (q0 + c step) dk, into
- * w->u (n_xi × nk): with the mirror, a row of consecutive columns
- * reaching below κ = 0 solves κ ≥ 0 only and reads κ < 0 off the
- * mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the grid symmetric
- * about c. */
+ * w->u (n_xi × nk): with the mirror, a row whose columns reach below κ = 0
+ * and are symmetric about it (step 1, or 2 q0 ≡ 0 mod step: the rows
+ * between the kept Ω of a lattice refined twice) solves κ ≥ 0 only and
+ * reads κ < 0 off the mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the
+ * grid symmetric about c. */
 static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
                        size_t nq, st_error *err)
 {
     size_t nx = (size_t)d->n_xi;
-    if (!d->mirror || step != 1 || q0 >= 0)
+    if (!d->mirror || q0 >= 0 || (2 * q0) % step != 0)
         return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
                                      (double)step * d->dk, nq, w->pts, nx,
                                      w->ws, w->u, w->phase, err);
-    long qb = q0 + (long)nq - 1, qm = qb > -q0 ? qb : -q0;
-    /* κ_0 .. κ_qm at columns −q0 .. −q0 + qm (≤ 2Q: inside w->u) */
-    double complex *u0 = w->u + (size_t)(-q0) * nx;
-    int rc = st_wave_load_periodic(d->t, f, 0.0, d->dk, (size_t)qm + 1,
-                                   w->pts, nx, w->ws, u0, w->phase, err);
+    long qb = q0 + ((long)nq - 1) * step, qm = qb > -q0 ? qb : -q0;
+    long qs = q0 + step * ((-q0 + step - 1) / step); /* the first q ≥ 0 */
+    /* κ_qs .. κ_qm at columns (qs − q0)/step .. (qm − q0)/step (≤ 2Q:
+     * inside w->u) */
+    int rc = st_wave_load_periodic(d->t, f, (double)qs * d->dk,
+                                   (double)step * d->dk,
+                                   (size_t)((qm - qs) / step + 1), w->pts, nx,
+                                   w->ws, w->u + (size_t)((qs - q0) / step) * nx,
+                                   w->phase, err);
     if (rc != ST_OK)
         return rc;
-    for (long q = 1; q <= -q0; q++) {
-        const double complex *src = u0 + (size_t)q * nx;
-        double complex *dst = u0 - (size_t)q * nx;
+    for (long q = q0; q < 0; q += step) {
+        const double complex *src = w->u + (size_t)((-q - q0) / step) * nx;
+        double complex *dst = w->u + (size_t)((q - q0) / step) * nx;
         for (size_t z = 0; z < nx; z++)
             dst[z] = src[nx - 1 - z];
     }
     return ST_OK;
 }
 
-/* p_m of one solved column c of w->ft into column q of cm. */
+/* p_m of one solved column c of w->ft into column q of cm: the
+ * transform's rows n_xi + m (m < 0) and m (m ≥ 0; n_xi ≥ 4N + 1), taken
+ * as two runs (the modulo per entry was 4 % of the Green's row). */
 static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
                                 long q, double complex *cm)
 {
-    size_t nx = (size_t)d->n_xi, qi = (size_t)(q + d->Q);
-    for (int m = -2 * d->N; m <= 2 * d->N; m++) {
-        size_t row = (size_t)(((m % d->n_xi) + d->n_xi) % d->n_xi);
-        size_t mi = (size_t)(m + 2 * d->N);
-        cm[qi * nmh(d) + mi] = d->gph[mi] * w->ft[row + c * nx] / (double)nx;
-    }
+    size_t nx = (size_t)d->n_xi, nm = nmh(d), h = (size_t)(2 * d->N);
+    const double complex *ft = w->ft + c * nx, *g = d->gph;
+    double complex *out = cm + (size_t)(q + d->Q) * nm;
+    for (size_t mi = 0; mi < h; mi++)
+        out[mi] = g[mi] * ft[nx - h + mi] / (double)nx;
+    for (size_t mi = h; mi < nm; mi++)
+        out[mi] = g[mi] * ft[mi - h] / (double)nx;
 }
 
 /* row_coefficients of a band-limited lattice (d->need): the wanted Ω are
  * scattered (the band's residues modulo f_L), so a row's columns are
  * not one run but several: each run of the columns it uses (folded onto
- * κ ≥ 0 with the mirror) is one travelling-wave solve at the row's
- * frequency (whose set-up the workspace keeps), and only the used columns
- * are transformed. */
+ * κ ≥ 0 with the mirror; in steps of r between the kept Ω of a refined
+ * lattice) is one travelling-wave solve at the row's frequency (whose
+ * set-up the workspace keeps), and only the used columns are
+ * transformed. */
 static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
                                  double complex *cm, st_error *err)
 {
@@ -283,22 +319,32 @@ static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
     double f = ((double)i + d->phi) * d->delta;
     if (f == 0.0)
         f = st_freq_static(d->delta); /* the static row, just above 0 */
-    for (long q = -Q; q <= Q;) {
-        if (!solve[q + Q]) {
-            q++;
-            continue;
+    /* a refined lattice's row between the kept Ω uses one residue of q
+     * (two, folded with the mirror): its runs are taken in steps of r,
+     * solved into w->ft (free until the transforms) and scattered (one
+     * solve per used column was the band path's cost on such a lattice) */
+    long s = d->r > 1 && !kept ? d->r : 1;
+    for (long c0 = 0; c0 < s; c0++)
+        for (long q = -Q + c0; q <= Q;) {
+            if (!solve[q + Q]) {
+                q += s;
+                continue;
+            }
+            long q1 = q;
+            while (q1 + s <= Q && solve[q1 + s + Q])
+                q1 += s;
+            size_t n = (size_t)((q1 - q) / s + 1);
+            double complex *dst = s == 1 ? w->u + (size_t)(q + Q) * nx : w->ft;
+            int rc = st_wave_load_periodic(d->t, f, (double)q * d->dk,
+                                           (double)s * d->dk, n, w->pts, nx,
+                                           w->ws, dst, w->phase, err);
+            if (rc != ST_OK)
+                return rc;
+            for (size_t j = 0; s > 1 && j < n; j++)
+                memcpy(w->u + (size_t)(q + (long)j * s + Q) * nx, dst + j * nx,
+                       nx * sizeof *dst);
+            q = q1 + s;
         }
-        long q1 = q;
-        while (q1 < Q && solve[q1 + 1 + Q])
-            q1++;
-        int rc = st_wave_load_periodic(d->t, f, (double)q * d->dk, d->dk,
-                                       (size_t)(q1 - q + 1), w->pts, nx, w->ws,
-                                       w->u + (size_t)(q + Q) * nx, w->phase,
-                                       err);
-        if (rc != ST_OK)
-            return rc;
-        q = q1 + 1;
-    }
     for (long q = -Q; d->mirror && q < 0; q++)
         if (used[q + Q]) {
             const double complex *src = w->u + (size_t)(-q + Q) * nx;
@@ -389,7 +435,7 @@ static int cell_symmetric(const st_track *t, int n_xi, double *xs, int *sym,
     return rc;
 }
 
-/* buf[k − k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
+/* buf[Ω_k from k0][m][u] += sign (δ/v) e^{−iκΔ_u} c_m for κ = κ_q, or for
  * κ = −κ_q with neg (a mirrored row at negative frequency, where
  * p_m(−κ, −ω) = conj p_{−m}(κ, ω)).  The wheel factor e^{i2πmX_a/L} is
  * common to every term and applied once at the end. */
@@ -398,7 +444,7 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
 {
     size_t nu = d->nu, nm = nmh(d);
     const double complex *e = d->eq + (size_t)(q + d->Q) * nu;
-    double *out = (double *)(buf + (size_t)(k - k0) * nm * nu);
+    double *out = (double *)buf_slice(d, buf, k0, k);
     for (size_t mi = 0; mi < nm; mi++) {
         double complex cv = sign * (neg ? conj(c[nm - 1 - mi]) : c[mi]);
         double cr = creal(cv), ci = cimag(cv), sg = neg ? -1.0 : 1.0;
@@ -447,7 +493,7 @@ static void row_terms(const dop *d, size_t i, double complex *c,
         if (nq > 0)
             cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
                         (int)nm, (int)nq, &mone, d->eq, (int)nu, c, (int)nm,
-                        &one, buf + (size_t)((long)i - k0) * nm * nu, (int)nu);
+                        &one, buf_slice(d, buf, k0, (long)i), (int)nu);
     }
     for (size_t z = 0; zero && z < nk * nm; z++)
         c[z] *= 0.5;
@@ -458,11 +504,6 @@ static void row_terms(const dop *d, size_t i, double complex *c,
  * product, (nu × n)(n × nm) over its n ≤ CHUNK terms: consecutive rows
  * i hold their column q = i − k at the constant stride (nk + 1) nm, and
  * the factors e^{−iκ_q Δ_u} of consecutive q are contiguous. */
-static long floor_div(long a, long b)
-{
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
 static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
                                const double complex *cm, double complex *buf,
                                long k0)
@@ -494,14 +535,15 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
         cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
                     (int)(qb - qa + 1), &one, e, (int)nu, c,
                     (int)(((size_t)sk * nk + 1) * nm), &one,
-                    buf + (size_t)(k - k0) * nm * nu, (int)nu);
+                    buf_slice(d, buf, k0, k), (int)nu);
     }
 }
 
 /* The lattice is a ring of v/δ (m_sub units, *ring); when the output grid
  * is too coarse for DOPPLER_RING_MIN units, the lattice runs on δ/r and
  * only every r-th Ω (offset *off) is kept: r odd keeps the (k + ½) grid
- * (phi = ½) on the finer one. */
+ * (phi = ½) on the finer one.  The reference path's lattice and the bed
+ * power's; the correction's fast path refines and thins (lattice_thin). */
 static long lattice_refine(double speed, double delta, double L, double phi,
                            long ring_min, long *ring, long *off)
 {
@@ -513,6 +555,69 @@ static long lattice_refine(double speed, double delta, double L, double phi,
         r += phi != 0.0 ? 2 : 1;
     *off = phi != 0.0 ? (r - 1) / 2 : 0;
     return r;
+}
+
+/* The fast path's lattice: rows on δ/r, every r-th (from off) a kept Ω,
+ * the κ step sk rows: a ring of r·ring/sk units.  A refined lattice's row
+ * between the kept Ω solves one residue of the κ (row_columns), a kept
+ * row all of them (half with the mirror), so per Ω the lattice solves
+ * about (w_kept + (r − 1)/r) times the ring's columns: refining by the
+ * least odd r and not thinning (15 -> 45 units for 26 needed, the 1 Hz
+ * grid) solved 2.3x the columns of r = 2 (30 units, its rows between
+ * the Ω on the mirror too).  Any r: an even r
+ * puts the (k + ½) grid on the rows jδ/r (phi 0, off r/2); gcd(r, sk) = 1
+ * (a common factor leaves rows that no Ω uses).  The ring keeps
+ * ≥ need_m metres. */
+typedef struct {
+    long r, sk, off;
+    double phi; /* the lattice's rows (i + phi) δ/r */
+} lattice;
+
+static long gcd(long a, long b)
+{
+    while (b) {
+        long t = a % b;
+        a = b, b = t;
+    }
+    return a;
+}
+
+/* A lattice row's set-up (the cell's factorisations at its frequency),
+ * in units of ring (a unit is κ_max L_u/π columns): perf of the Green's
+ * row (reference case, 1 Hz, r = 2) puts it at 19 µs against 3.5 µs a
+ * column, about 0.25 units; 0.5 leans towards fewer rows (less memory
+ * per row buffer) where two lattices cost about the same. */
+#define LATTICE_ROW_UNITS 0.5
+
+static lattice lattice_thin(long ring, long r_max, double phi, double L,
+                            double need_m, int mirror)
+{
+    lattice best = {1, 1, 0, phi};
+    double best_cost = INFINITY;
+    for (long r = 1; r <= r_max; r++) {
+        long sk = (long)floor((double)(r * ring) * L / need_m);
+        while (sk > 1 && gcd(r, sk) != 1)
+            sk--;
+        if (sk < 1)
+            continue;
+        double units = (double)(r * ring) / (double)sk;
+        /* with the mirror a kept row solves κ ≥ 0 only, and so do the
+         * rows between of r = 2 (their residue is its own negative) */
+        double between = (double)(r - 1) / (double)r;
+        if (mirror && r == 2)
+            between *= 0.5;
+        double cost = units * ((mirror ? 0.5 : 1.0) + between) +
+                      LATTICE_ROW_UNITS * (double)r;
+        if (cost < best_cost) {
+            best_cost = cost;
+            best.r = r, best.sk = sk;
+        }
+    }
+    if (phi != 0.0 && best.r % 2 == 0)
+        best.phi = 0.0, best.off = best.r / 2; /* (k + ½)δ = (kr + r/2)δ/r */
+    else
+        best.off = phi != 0.0 ? (best.r - 1) / 2 : 0;
+    return best;
 }
 
 /* The correction's chunk: CHUNK sk rows (at most CHUNK_MAX), divided by
@@ -541,25 +646,38 @@ static int correct(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
                  "speed > 0 and kappa_max > 0");
     double L = st_case_period(c);
+    /* the sample grid: symmetric about the slab's middle fastener(s) when
+     * the cell is mirror-symmetric there (the fast path only) */
+    int mirror = 0;
+    double xs = 0.0;
+    if (thin) {
+        int rc = cell_symmetric(t, n_xi, &xs, &mirror, err);
+        if (rc != ST_OK)
+            return rc;
+        if (!mirror)
+            xs = 0.0;
+    }
     long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
                                        &off);
-    double dd = delta / (double)r;
-    size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
-    /* a ring far longer than needed (a fine output grid): the κ step is
-     * widened so that the ring keeps ≥ ring_min units and
-     * ≥ DOPPLER_RING_MIN_M metres, each row then serving the Ω sk rows
+    double lphi = phi;
+    /* the fast path: a ring far longer than needed (a fine output grid) is
+     * thinned, a short one refined and thinned (lattice_thin), to
+     * ≥ ring_min units and ≥ DOPPLER_RING_MIN_M metres (but no more
+     * metres than the refined ring), each row then serving the Ω sk rows
      * apart */
     long sk = 1;
-    if (thin && r == 1) {
-        double need = fmax((double)ring_min * L, DOPPLER_RING_MIN_M);
-        sk = (long)floor((double)ring * L / need);
-        if (sk < 1)
-            sk = 1;
+    if (thin) {
+        double need = fmax((double)ring_min * L,
+                           fmin(DOPPLER_RING_MIN_M, (double)(r * ring) * L));
+        lattice lat = lattice_thin(ring, 2 * r + 1, phi, L, need, mirror);
+        r = lat.r, sk = lat.sk, off = lat.off, lphi = lat.phi;
     }
-    dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, phi, x0,
+    double dd = delta / (double)r;
+    size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
+    dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, lphi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
              chunk_rows(sk, r), r, off,
-             thin, 0, 0.0, NULL, NULL, 0, NULL, NULL, NULL};
+             thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -596,26 +714,15 @@ static int correct(const st_track *t, double speed, const double *x0,
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
                 dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
     free(sep);
-    /* the sample grid: symmetric about the slab's middle fastener(s) when
-     * the cell is mirror-symmetric there (the fast path only) */
     d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
     if (!d.gph) {
         free(d.ph), free(d.pair), free(d.eq);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
-    if (thin) {
-        int rc = cell_symmetric(t, n_xi, &d.xs, &d.mirror, err);
-        if (rc != ST_OK) {
-            free(d.ph), free(d.pair), free(d.eq), free(d.gph);
-            return rc;
-        }
-        if (!d.mirror)
-            d.xs = 0.0;
-    }
     for (int m = -2 * N; m <= 2 * N; m++)
         d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
-    d.n_rows = (size_t)floor(flim / dd - phi) + 1;
+    d.n_rows = (size_t)floor(flim / dd - lphi) + 1;
     if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
         d.n_rows = ni_in + (size_t)d.Q * (size_t)sk; /* no Ω_k < ni reaches
                                                         * further */
@@ -653,7 +760,7 @@ static int correct(const st_track *t, double speed, const double *x0,
                  * it was a tenth of the narrow band's time) */
                 for (size_t sp = 0; sp < span; sp++)
                     if (kept_row(&d, k0 + (long)sp))
-                        memset(w.buf + sp * nm * nu, 0,
+                        memset(buf_slice(&d, w.buf, k0, k0 + (long)sp), 0,
                                nm * nu * sizeof *w.buf);
                 for (size_t i = i0; ok && i < i1; i++) {
                     double complex *cm = w.cm + (i - i0) * nk * nm;
@@ -677,7 +784,8 @@ static int correct(const st_track *t, double speed, const double *x0,
                             continue;
                         double complex *dst =
                             acc + (size_t)((k - off) / r) * nm * nu;
-                        const double complex *src = w.buf + s * nm * nu;
+                        const double complex *src =
+                            buf_slice(&d, w.buf, k0, k);
                         for (size_t z = 0; z < nm * nu; z++)
                             dst[z] += src[z];
                     }
