@@ -632,6 +632,26 @@ static size_t chunk_rows(long sk, long r)
     return (size_t)(rows < 1 ? 1 : rows);
 }
 
+/* The correction's lattice: the v/δ ring refined to ≥ ring_min units
+ * (lattice_refine); on the fast path a ring far longer than needed (a fine
+ * output grid) is thinned, a short one refined and thinned (lattice_thin),
+ * to ≥ ring_min units and ≥ DOPPLER_RING_MIN_M metres (but no more metres
+ * than the refined ring), each row then serving the Ω sk rows apart.
+ * correct() and the memory estimate (st_doppler_correct_bytes) both take
+ * it from here, so the estimate follows the lattice that is solved. */
+static lattice correct_lattice(double speed, double delta, double L,
+                               double phi, long ring_min, int thin,
+                               int mirror)
+{
+    long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
+                                       &off);
+    if (!thin)
+        return (lattice){r, 1, off, phi};
+    double need = fmax((double)ring_min * L,
+                       fmin(DOPPLER_RING_MIN_M, (double)(r * ring) * L));
+    return lattice_thin(ring, 2 * r + 1, phi, L, need, mirror);
+}
+
 /* The Doppler correction (st_doppler_correct_band) with a lattice ring of
  * at least ring_min units. */
 static int correct(const st_track *t, double speed, const double *x0,
@@ -657,21 +677,10 @@ static int correct(const st_track *t, double speed, const double *x0,
         if (!mirror)
             xs = 0.0;
     }
-    long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
-                                       &off);
-    double lphi = phi;
-    /* the fast path: a ring far longer than needed (a fine output grid) is
-     * thinned, a short one refined and thinned (lattice_thin), to
-     * ≥ ring_min units and ≥ DOPPLER_RING_MIN_M metres (but no more
-     * metres than the refined ring), each row then serving the Ω sk rows
-     * apart */
-    long sk = 1;
-    if (thin) {
-        double need = fmax((double)ring_min * L,
-                           fmin(DOPPLER_RING_MIN_M, (double)(r * ring) * L));
-        lattice lat = lattice_thin(ring, 2 * r + 1, phi, L, need, mirror);
-        r = lat.r, sk = lat.sk, off = lat.off, lphi = lat.phi;
-    }
+    lattice lat = correct_lattice(speed, delta, L, phi, ring_min, thin,
+                                  mirror);
+    long r = lat.r, sk = lat.sk, off = lat.off;
+    double lphi = lat.phi;
     double dd = delta / (double)r;
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, lphi, x0,
@@ -1239,59 +1248,47 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
 
 /* ---- The correction's memory (st_moving_memory_estimate) ----
  *
- * What correct() allocates for these arguments, from its own layout
- * (lattice_refine, the thinning, chunk_rows, Q; the thinning's rule is
- * correct()'s, repeated here): *shared the sums of the kept Ω (acc),
- * *per_thread one thread's workspace (ws_alloc: the chunk's p_m, its row
- * buffer of chunk + 2Q sk rows, the samples' responses and their
- * transform, the wave-load scratch; not the receptance workspace), as
- * resident: a thread's kept slices of the row buffer move through it by
- * the chunk·threads rows between its chunks, so of every r slices it
- * touches r / gcd(r, chunk·threads) (a malloc'ed page never touched is not
- * resident: the parametric lattice, r = 26, one row a chunk, holds all its
- * buffer on one thread and half of each on two).  Bytes; nu the distinct
- * wheel separations. */
-static long gcd_long(long a, long b)
-{
-    while (b) {
-        long t = a % b;
-        a = b, b = t;
-    }
-    return a;
-}
-
-void st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
-                              int N, int n_xi, double delta, double phi,
-                              size_t ni, double kappa_max, int thin,
-                              long ring_min, int n_threads, double *shared,
-                              double *per_thread)
+ * What correct() allocates for these arguments, on its own lattice
+ * (correct_lattice, chunk_rows, Q, buf_slots): *shared the sums of the
+ * kept Ω (acc), *per_thread one thread's workspace (ws_alloc: the chunk's
+ * p_m, its row buffer of the kept Ω among chunk + 2Q sk rows, the samples'
+ * responses and their transform, the wave-load scratch; not the receptance
+ * workspace).  The mirror symmetry changes the lattice chosen, so it is
+ * tested as correct() tests it (four travelling-wave solves).  Bytes; nu
+ * the distinct wheel separations. */
+int st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
+                             int N, int n_xi, double delta, double phi,
+                             size_t ni, double kappa_max, int thin,
+                             long ring_min, double *shared,
+                             double *per_thread, st_error *err)
 {
     const st_case *c = st_track_case(t);
     double L = st_case_period(c);
     if (ring_min < DOPPLER_RING_MIN)
         ring_min = DOPPLER_RING_MIN;
-    long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
-                                       &off);
-    long sk = 1;
-    if (thin && r == 1) {
-        double need = fmax((double)ring_min * L, DOPPLER_RING_MIN_M);
-        sk = (long)floor((double)ring * L / need);
-        if (sk < 1)
-            sk = 1;
+    int mirror = 0;
+    if (thin) {
+        double xs;
+        int rc = cell_symmetric(t, n_xi, &xs, &mirror, err);
+        if (rc != ST_OK)
+            return rc;
     }
-    double dd = delta / (double)r, dk = 2.0 * M_PI * dd * (double)sk / speed;
+    lattice lat = correct_lattice(speed, delta, L, phi, ring_min, thin,
+                                  mirror);
+    double dd = delta / (double)lat.r;
+    double dk = 2.0 * M_PI * dd * (double)lat.sk / speed;
     double Q = floor(kappa_max / dk);
     if (Q < 1.0)
         Q = 1.0;
     double nk = 2.0 * Q + 1.0, nm = 4.0 * N + 1.0, nx = n_xi;
-    size_t chunk = chunk_rows(sk, r);
-    long g = gcd_long(r, (long)chunk * (n_threads > 0 ? n_threads : 1));
+    size_t chunk = chunk_rows(lat.sk, lat.r);
+    size_t span = chunk + 2 * (size_t)Q * (size_t)lat.sk;
+    double slots = (double)(span / (size_t)lat.r + 1);
     double cplx = sizeof(double complex), ch = (double)chunk;
     *shared = cplx * (double)ni * nm * (double)nu;
-    *per_thread = cplx * (ch * nk * nm +
-                          (ch + 2.0 * Q * (double)sk) / (double)g * nm *
-                              (double)nu +
+    *per_thread = cplx * (ch * nk * nm + slots * nm * (double)nu +
                           2.0 * nx * nk +
                           (double)st_wave_load_scratch(t, (size_t)n_xi,
                                                        (size_t)nk));
+    return ST_OK;
 }

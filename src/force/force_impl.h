@@ -106,15 +106,16 @@ static inline double st_freq_static(double delta)
     return f < ST_FREQ_STATIC_HZ ? f : ST_FREQ_STATIC_HZ;
 }
 
-/* doppler.c: the resident bytes st_doppler_correct_band (ring_min) or
+/* doppler.c: the bytes st_doppler_correct_band (ring_min) or
  * st_doppler_correct_lines (delta = f_pass, phi = 0, ring_min = ring,
- * thin = 1) allocate on n_threads threads: *shared once, *per_thread on
- * every thread; nu the distinct wheel separations
- * (st_moving_memory_estimate). */
-void st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
-                              int N, int n_xi, double delta, double phi,
-                              size_t ni, double kappa_max, int thin,
-                              long ring_min, int n_threads, double *shared,
-                              double *per_thread);
+ * thin = 1) allocate, on the lattice correct() chooses: *shared once,
+ * *per_thread on every thread; nu the distinct wheel separations
+ * (st_moving_memory_estimate).  ST_OK, or the error of the cell's
+ * symmetry test. */
+int st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
+                             int N, int n_xi, double delta, double phi,
+                             size_t ni, double kappa_max, int thin,
+                             long ring_min, double *shared,
+                             double *per_thread, st_error *err);
 
 #endif /* MOVING_LOAD_IMPL_H */

@@ -130,11 +130,11 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
         rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
     }
     if (rc == ST_OK) {
-        double sh, pt;
-        st_doppler_correct_bytes(t, v, nu, ch->harmonics,
-                                 n_xi_doppler(t, ch->harmonics), delta, 0.5, ni,
-                                 ch->kappa_max, 1, ring.units, (int)T, &sh,
-                                 &pt);
+        double sh = 0.0, pt = 0.0;
+        rc = st_doppler_correct_bytes(t, v, nu, ch->harmonics,
+                                      n_xi_doppler(t, ch->harmonics), delta,
+                                      0.5, ni, ch->kappa_max, 1, ring.units,
+                                      &sh, &pt, err);
         out->doppler = sh + T * pt;
         out->ring = ring.units;
     }
@@ -145,10 +145,11 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
                             band);
         rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
         if (rc == ST_OK) {
-            double sh, pt;
-            st_doppler_correct_bytes(t, v, nu, P, n_xi_lines(t, ch), fL, 0.0,
-                                     (size_t)(2 * P + 1), ch->par_kappa_max, 1,
-                                     ring.units, (int)T, &sh, &pt);
+            double sh = 0.0, pt = 0.0;
+            rc = st_doppler_correct_bytes(t, v, nu, P, n_xi_lines(t, ch), fL,
+                                          0.0, (size_t)(2 * P + 1),
+                                          ch->par_kappa_max, 1, ring.units,
+                                          &sh, &pt, err);
             out->parametric += sh + T * pt;
             out->par_ring = ring.units;
         }
