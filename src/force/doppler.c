@@ -536,9 +536,9 @@ static int correct(const st_track *t, double speed, const double *x0,
                    st_error *err)
 {
     const st_case *c = st_track_case(t);
-    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0) ||
+    if (nw == 0 || !(speed > 0.0) || !(kappa_max > 0.0) ||
         (phi != 0.0 && phi != 0.5))
-        ST_ERROR(err, ST_EINVAL, "Doppler correction: need <= 64 wheels, "
+        ST_ERROR(err, ST_EINVAL, "Doppler correction: need a wheel, "
                  "speed > 0 and kappa_max > 0");
     double L = st_case_period(c);
     long ring, off, r = lattice_refine(speed, delta, L, phi, ring_min, &ring,
@@ -869,8 +869,8 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          double *psd, double *in_psd, st_error *err)
 {
     const st_case *c = st_track_case(t);
-    if (nw > 64 || !(speed > 0.0) || !(kappa_max > 0.0))
-        ST_ERROR(err, ST_EINVAL, "moving bed power: need <= 64 wheels, speed "
+    if (nw == 0 || !(speed > 0.0) || !(kappa_max > 0.0))
+        ST_ERROR(err, ST_EINVAL, "moving bed power: need a wheel, speed "
                  "> 0 and kappa_max > 0");
     /* a mirror-symmetric cell (as for the correction): the rows solve
      * κ ≥ 0 only, on the position grid xs + zL/n_xi symmetric about c,

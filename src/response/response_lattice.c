@@ -229,10 +229,10 @@ int st_response_esd(const st_track *t, const st_response_lattice *in,
                     double *esd, st_error *err)
 {
     const st_case *c = st_track_case(t);
-    if (in->n_wheels == 0 || in->n_wheels > 64 || !(in->speed > 0.0) ||
+    if (in->n_wheels == 0 || !(in->speed > 0.0) ||
         !(in->kappa_max > 0.0) || !(in->delta > 0.0) || in->ring < 1 ||
         in->harmonics < 0 || in->n_at == 0)
-        ST_ERROR(err, ST_EINVAL, "fixed-point response: need 1..64 wheels, "
+        ST_ERROR(err, ST_EINVAL, "fixed-point response: need a wheel, "
                  "speed > 0, kappa_max > 0, delta > 0, ring >= 1, N >= 0 and "
                  "a point");
     size_t n_rail = 0;
