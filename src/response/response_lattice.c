@@ -42,7 +42,9 @@ typedef struct {
     st_point *pts;             /* rail points, then fasteners */
     double complex *p, *scr;   /* wave-load output (np × nk), scratch */
     double complex *U;         /* n_at × nk: the field at each point */
-    double complex *G;         /* n_at × R N_f: slab point map */
+    double complex *G;         /* n_at × R N_f: slab point map (R ≤ 2
+                                * rails; st_track_bed_point_map refuses
+                                * more than 128 nodes before writing) */
     double complex *acc;       /* n_at: û_k at one point set */
     double *par;               /* n_at: the bin's parametric ESD */
 } lat_ws;
@@ -63,7 +65,8 @@ static int lat_alloc(const st_track *t, size_t np, size_t nk, size_t n_at,
     w->p = malloc(np * nk * sizeof *w->p);
     w->scr = malloc(st_wave_load_scratch(t, np, nk) * sizeof *w->scr);
     w->U = malloc(n_at * nk * sizeof *w->U);
-    w->G = malloc(n_at * 128 * sizeof *w->G);
+    size_t nodes = 2 * (size_t)st_track_case(t)->slab.fasteners;
+    w->G = malloc(n_at * nodes * sizeof *w->G);
     w->acc = malloc(n_at * sizeof *w->acc);
     w->par = malloc(n_at * sizeof *w->par);
     if (!w->ws || !w->pts || !w->p || !w->scr || !w->U || !w->G || !w->acc ||
