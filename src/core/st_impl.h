@@ -26,6 +26,15 @@ int st_error_set(st_error *err, int code, const char *src_file, int src_line,
 #define ST_ERROR_SET(err, code, ...)                                          \
     st_error_set((err), (code), __FILE__, __LINE__, __VA_ARGS__)
 
+/* A X = B for a small complex system, in place (src/core/small_solve.c):
+ * A is n × n column-major (ld n), overwritten by its LU factors; B is
+ * n × nrhs (ld n), overwritten by X.  Partial pivoting as LAPACK's zgesv,
+ * without its call overhead (which dominates at n = 4).  0, or k + 1 when
+ * the k-th pivot is exactly zero (zgesv's info), or −1 for n outside
+ * 1..ST_SMALL_SOLVE_MAX. */
+#define ST_SMALL_SOLVE_MAX 8
+int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B);
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif

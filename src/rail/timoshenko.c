@@ -9,7 +9,8 @@
  * root pair contributes the two *decaying* functions e^{−s x} (anchored at
  * the left end) and e^{s (x − L)} (anchored at the right end), Re s ≥ 0.
  * All entries of the end-value matrix D and end-force matrix F are then
- * bounded by one, and K = F D⁻¹ is computed by one 4×4 LU solve.
+ * bounded by one, and K = F D⁻¹ is computed by one 4×4 LU solve
+ * (st_small_zsolve: partial pivoting, as LAPACK).
  *
  * With W = κGA σ the amplitudes are polynomial in σ, no division:
  *     Ψ = κGA σ² + ρA ω²,  Q = κGA (w' − ψ) = −κGA ρA ω²,  M = EI ψ' = EI σ Ψ.
@@ -20,8 +21,6 @@
  * solvers keep every segment shorter than st_rail_max_segment(), so that its
  * first clamped–clamped resonance lies well above the band. */
 #include <math.h>
-
-#include <lapacke.h>
 
 #include "st_impl.h"
 
@@ -98,10 +97,9 @@ int st_timoshenko_segment(const st_rail_params *r, double omega, double len,
         Ft[k + 2 * 4] = Q * fl;
         Ft[k + 3 * 4] = M * fl;
     }
-    /* K = F D⁻¹  <=>  Dᵀ Kᵀ = Fᵀ. */
-    lapack_int ipiv[4];
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 4, Dt, 4, ipiv, Ft, 4);
-    if (info != 0)
+    /* K = F D⁻¹  <=>  Dᵀ Kᵀ = Fᵀ (zgesv's elimination without its call
+     * overhead, which was two thirds of a segment's cost). */
+    if (st_small_zsolve(4, Dt, 4, Ft) != 0)
         ST_ERROR(err, ST_ESING, "timoshenko segment of %.4g m at %.6g Hz: "
                  "singular end-value matrix (clamped-clamped resonance)",
                  len, omega / (2.0 * M_PI));

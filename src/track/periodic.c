@@ -151,7 +151,12 @@ static double nrm(int n, const double complex *A)
 static int solve(int n, int nrhs, double complex *M, double complex *X,
                  int *ipiv, st_error *err, const char *what, double omega)
 {
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, nrhs, M, n, ipiv, X, n);
+    /* n = nd, the DOFs of a boundary (2 or 4): LAPACK's call overhead
+     * would dominate such a solve (st_small_zsolve is its elimination) */
+    lapack_int info = n <= ST_SMALL_SOLVE_MAX
+                          ? st_small_zsolve(n, M, nrhs, X)
+                          : LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, nrhs, M, n,
+                                               ipiv, X, n);
     if (info != 0)
         ST_ERROR(err, ST_ESING, "%s singular at %.6g Hz", what,
                  omega / (2.0 * M_PI));

@@ -18,8 +18,6 @@
 #include <math.h>
 #include <string.h>
 
-#include <lapacke.h>
-
 #include "track_impl.h"
 
 #define PROP_MAX_CELLS 100000 /* farthest response, in cells from the force */
@@ -182,8 +180,7 @@ static int same_segment_g(const st_track *t, double omega, const point_op *p,
             M[(2 + i) + 4 * j] = K1[(2 + i) + 4 * j];
         }
     rhs[swap ? 2 : 0] = 1.0; /* unit force at p's w */
-    lapack_int piv[4];
-    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 1, M, 4, piv, rhs, 4) != 0)
+    if (st_small_zsolve(4, M, 1, rhs) != 0)
         ST_ERROR(err, ST_ESING, "segment with two points singular");
     *g = rhs[swap ? 0 : 2];
     return ST_OK;

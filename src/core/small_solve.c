@@ -1,0 +1,74 @@
+/* src/core/small_solve.c — A X = B for tiny complex systems (n <= 8).
+ *
+ * The rail's exact segments (src/rail/timoshenko.c) and the line's 4 × 4
+ * boundary blocks solve systems of order 4, up to 16 times per frequency
+ * and wheel set.  LAPACKE_zgesv_work spends about 6 600 instructions on a
+ * 4 × 4 with 4 right-hand sides, of which the arithmetic is under 1 000:
+ * the rest is call overhead (the work buffer cleared by zgetrf, ilaenv,
+ * the blocked drivers).  This is zgetf2 + zgetrs unrolled for small n: the
+ * same Gaussian elimination with partial pivoting, the pivot chosen by
+ * |Re| + |Im| as izamax does, so it is as stable as LAPACK's; results
+ * differ from it in the last bits only (tests/test_small_solve.c). */
+#include <math.h>
+
+#include "st_impl.h"
+
+static double abs1(double complex z)
+{
+    return fabs(creal(z)) + fabs(cimag(z));
+}
+
+int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
+{
+    if (n < 1 || n > ST_SMALL_SOLVE_MAX || nrhs < 0)
+        return -1;
+    int piv[ST_SMALL_SOLVE_MAX];
+    for (int k = 0; k < n; k++) {
+        int p = k;
+        double best = abs1(A[k + k * n]);
+        for (int i = k + 1; i < n; i++) {
+            double a = abs1(A[i + k * n]);
+            if (a > best) {
+                best = a;
+                p = i;
+            }
+        }
+        piv[k] = p;
+        if (!(best > 0.0))
+            return k + 1; /* an exactly singular pivot, as zgetrf's info */
+        if (p != k)
+            for (int j = 0; j < n; j++) {
+                double complex t = A[k + j * n];
+                A[k + j * n] = A[p + j * n];
+                A[p + j * n] = t;
+            }
+        double complex r = 1.0 / A[k + k * n];
+        for (int i = k + 1; i < n; i++)
+            A[i + k * n] *= r;
+        for (int j = k + 1; j < n; j++) {
+            double complex a = A[k + j * n];
+            if (a == 0.0)
+                continue;
+            for (int i = k + 1; i < n; i++)
+                A[i + j * n] -= A[i + k * n] * a;
+        }
+    }
+    for (int c = 0; c < nrhs; c++) {
+        double complex *b = B + (size_t)c * (size_t)n;
+        for (int k = 0; k < n; k++)
+            if (piv[k] != k) {
+                double complex t = b[k];
+                b[k] = b[piv[k]];
+                b[piv[k]] = t;
+            }
+        for (int k = 0; k < n; k++) /* L y = b, unit diagonal */
+            for (int i = k + 1; i < n; i++)
+                b[i] -= A[i + k * n] * b[k];
+        for (int k = n - 1; k >= 0; k--) { /* U x = y */
+            b[k] /= A[k + k * n];
+            for (int i = 0; i < k; i++)
+                b[i] -= A[i + k * n] * b[k];
+        }
+    }
+    return 0;
+}
