@@ -18,11 +18,26 @@ static double abs1(double complex z)
     return fabs(creal(z)) + fabs(cimag(z));
 }
 
+/* 1 / z by Smith's scaling (no overflow for |z| up to the double range),
+ * without the C library's Annex G division (__divdc3: its inf/NaN
+ * recovery was a fifth of the solve's time); z is a non-zero pivot. */
+static double complex recip(double complex z)
+{
+    double a = creal(z), b = cimag(z);
+    if (fabs(a) >= fabs(b)) {
+        double t = b / a, d = a + b * t;
+        return CMPLX(1.0 / d, -t / d);
+    }
+    double t = a / b, d = a * t + b;
+    return CMPLX(t / d, -1.0 / d);
+}
+
 int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
 {
     if (n < 1 || n > ST_SMALL_SOLVE_MAX || nrhs < 0)
         return -1;
     int piv[ST_SMALL_SOLVE_MAX];
+    double complex rdiag[ST_SMALL_SOLVE_MAX]; /* 1 / U(k, k) */
     for (int k = 0; k < n; k++) {
         int p = k;
         double best = abs1(A[k + k * n]);
@@ -42,7 +57,7 @@ int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
                 A[k + j * n] = A[p + j * n];
                 A[p + j * n] = t;
             }
-        double complex r = 1.0 / A[k + k * n];
+        double complex r = rdiag[k] = recip(A[k + k * n]);
         for (int i = k + 1; i < n; i++)
             A[i + k * n] *= r;
         for (int j = k + 1; j < n; j++) {
@@ -65,7 +80,7 @@ int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
             for (int i = k + 1; i < n; i++)
                 b[i] -= A[i + k * n] * b[k];
         for (int k = n - 1; k >= 0; k--) { /* U x = y */
-            b[k] /= A[k + k * n];
+            b[k] *= rdiag[k];
             for (int i = 0; i < k; i++)
                 b[i] -= A[i + k * n] * b[k];
         }
