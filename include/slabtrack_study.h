@@ -79,6 +79,19 @@ typedef struct st_study st_study;
 int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
                    const st_study_opts *o, st_study **out, st_error *err);
 void st_study_free(st_study *s);
+/* st_study_alloc with the free–free track-bed modes given: free_modes
+ * must be st_bed_modes_for_case(c, 0) of this case (computed elsewhere,
+ * e.g. by another MPI rank, and sent); it is copied when the study uses a
+ * free–free set (a plate or beam bed, no [slab] or [foundation] key
+ * varied) and ignored otherwise.  NULL: st_study_alloc.  ST_EINVAL for a
+ * supported set or one of another track (its node count). */
+int st_study_alloc_with_bed(const st_case *c, const char *const *keys,
+                            size_t n_keys, const st_study_opts *o,
+                            const st_bed_modes *free_modes, st_study **out,
+                            st_error *err);
+/* The study's free–free track-bed modes (NULL when it builds the bed per
+ * design or the bed is rigid): what st_study_alloc_with_bed takes. */
+const st_bed_modes *st_study_free_modes(const st_study *s);
 
 /* The case of design values[0..n_keys-1] (SI): a copy of the study's case
  * with its keys set, range- and cross-checked.  Errors: ST_EINVAL with the

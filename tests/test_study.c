@@ -361,6 +361,51 @@ done:
     st_study_free(s[0]), st_study_free(s[1]);
 }
 
+/* A study given its free–free bed set (st_study_alloc_with_bed, what
+ * rank 0 of an MPI study gets from rank 1) computes the designs of one
+ * that built the set itself, bit for bit; the set is copied (freed by the
+ * caller before the run); a supported set is refused. */
+static void test_given_bed(void)
+{
+    st_case c;
+    if (load(NULL, 0, &c))
+        return;
+    const char *keys[1] = {"isolating_layer.k"};
+    double v[3] = {25e6, 200e6, 900e6};
+    st_study_opts o;
+    st_study_opts_init(&o);
+    o.near_dist = 5.67;
+    o.n_threads = 1;
+    st_bed_modes *free_set = NULL, *supported = NULL;
+    st_study *own = NULL, *given = NULL, *bad = NULL;
+    collected a = {0}, b = {0};
+    st_error e;
+    if (st_bed_modes_for_case(&c, 0, &free_set, &e) != ST_OK ||
+        st_bed_modes_for_case(&c, 1, &supported, &e) != ST_OK ||
+        st_study_alloc(&c, keys, 1, &o, &own, &e) != ST_OK ||
+        st_study_alloc_with_bed(&c, keys, 1, &o, free_set, &given, &e) !=
+            ST_OK) {
+        st_test_true(0, "given bed set-up: %s", e.msg);
+        goto done;
+    }
+    st_bed_modes_free(free_set);
+    free_set = NULL;
+    if (run(own, v, 3, &a) || run(given, v, 3, &b))
+        goto done;
+    st_test_true(memcmp(a.m, b.m, 3 * sizeof *a.m) == 0 &&
+                 st_study_free_modes(given) != NULL,
+                 "3 designs with the free-free bed set given (then freed) and "
+                 "built by the study: metrics identical bit for bit (P_s %.9e"
+                 " W)", b.m[1].bed);
+    int rc = st_study_alloc_with_bed(&c, keys, 1, &o, supported, &bad, &e);
+    st_test_true(rc == ST_EINVAL && !bad, "a supported set given as the "
+                 "free-free one refused: %s", rc ? e.msg : "accepted");
+done:
+    free(a.m), free(b.m);
+    st_bed_modes_free(free_set), st_bed_modes_free(supported);
+    st_study_free(own), st_study_free(given), st_study_free(bad);
+}
+
 static void test_moving(void)
 {
     const char *extra[5] = {"solver.points=0", "solver.log=0", "solver.fmin=5",
@@ -554,6 +599,7 @@ int main(void)
     test_thirds_add_up();
     test_threads();
     test_model_reuse();
+    test_given_bed();
     test_against_sweep();
     test_moving();
     test_moving_deflection();

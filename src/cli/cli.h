@@ -42,6 +42,9 @@ int cli_parse(int argc, char **argv, int first, const char *const *cmd_opts,
 const char *cli_opt(const cli_args *a, const char *name);
 int cli_opt_double(const cli_args *a, const char *name, double *v, int required);
 int cli_load_case(const cli_args *a, st_case *c);
+/* cli_load_case without the plate-basis warning (and its two Ritz
+ * solves): for a process that prints nothing (an MPI rank but 0). */
+int cli_load_case_unchecked(const cli_args *a, st_case *c);
 /* The case file and the files it names, as inputs (cli_input_add). */
 void cli_case_inputs(const char *path, const st_case *c);
 /* cli_basis.c: a warning on stderr when the plate basis does not resolve

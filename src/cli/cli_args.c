@@ -172,12 +172,19 @@ void cli_case_inputs(const char *path, const st_case *c)
         }
 }
 
-int cli_load_case(const cli_args *a, st_case *c)
+int cli_load_case_unchecked(const cli_args *a, st_case *c)
 {
     st_error err;
     if (st_case_load(a->case_path, a->sets, a->n_sets, c, &err) != ST_OK)
         return cli_fail("%s", err.msg);
     cli_case_inputs(a->case_path, c);
+    return 0;
+}
+
+int cli_load_case(const cli_args *a, st_case *c)
+{
+    if (cli_load_case_unchecked(a, c))
+        return 1;
     cli_warn_plate_basis(c);
     return 0;
 }

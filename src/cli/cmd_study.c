@@ -270,7 +270,12 @@ static int alloc_study(study_run *r)
         return cli_fail("--near %g: must be >= 0 m", o.near_dist);
     o.n_threads = nt;
     st_error e;
-    if (st_study_alloc(&r->c, r->key, r->n_keys, &o, &r->st, &e) != ST_OK)
+    st_bed_modes *given = study_mpi_bed_recv(r);
+    int rc = st_study_alloc_with_bed(&r->c, r->key, r->n_keys, &o, given,
+                                     &r->st, &e);
+    st_bed_modes_free(given);
+    study_mpi_bed_send(r);
+    if (rc != ST_OK)
         return cli_fail("study: %s", e.msg);
     return 0;
 }
@@ -635,6 +640,7 @@ int cmd_study(int argc, char **argv)
     if (rc == 0) {
         r->jfd = -1;
         r->rank = rank;
+        r->n_ranks = size;
         r->tty = isatty(STDERR_FILENO);
         rc = cli_parse(argc, argv, 2, opts, flags, &r->a);
     }
@@ -657,7 +663,9 @@ int cmd_study(int argc, char **argv)
             rc = cli_fail("study: -o -: give a file (the study is journalled "
                           "beside it)");
         if (rc == 0)
-            rc = cli_load_case(&r->a, &r->c) || parse_bands(r) ||
+            rc = (rank == 0 ? cli_load_case(&r->a, &r->c)
+                            : cli_load_case_unchecked(&r->a, &r->c)) ||
+                 parse_bands(r) ||
                  make_designs(r, names);
         if (rc == 0)
             rc = columns(r);

@@ -36,6 +36,7 @@ typedef struct {
     size_t n_run, n_todo;  /* designs computed in this run / to compute */
     int tty, last_step;
     int rank;              /* MPI rank (0 without MPI) */
+    int n_ranks;           /* MPI ranks (1 without MPI) */
 } study_run;
 
 /* cmd_study.c: the row text of design i (malloc'ed, no newline) and the
@@ -62,5 +63,12 @@ void study_mpi_finalize(void);
 int study_mpi_run(study_run *r, int size, st_error *err);
 /* Rank 0's status to every rank (after the journal is read). */
 void study_mpi_bcast_rc(int size, int *rc);
+/* The free–free bed set shared (st_study_alloc_with_bed): rank 1 builds
+ * it and sends it to rank 0, which meanwhile checks the plate basis for
+ * its warning.  study_mpi_bed_recv: on rank 0 of several, the set rank 1
+ * sent (NULL: none, build it); elsewhere NULL.  study_mpi_bed_send: on
+ * rank 1, r->st's set (or "none").  Both reached by every rank alike. */
+st_bed_modes *study_mpi_bed_recv(const study_run *r);
+void study_mpi_bed_send(const study_run *r);
 
 #endif

@@ -41,11 +41,22 @@ int study_mpi_run(study_run *r, int size, st_error *err)
     return -1;
 }
 
+st_bed_modes *study_mpi_bed_recv(const study_run *r)
+{
+    (void)r;
+    return NULL;
+}
+
+void study_mpi_bed_send(const study_run *r)
+{
+    (void)r;
+}
+
 #else
 
 #include <mpi.h>
 
-enum { TAG_WORK = 1, TAG_ROWS = 2 };
+enum { TAG_WORK = 1, TAG_ROWS = 2, TAG_BED = 3 };
 
 static int we_initialised;
 
@@ -81,6 +92,97 @@ void study_mpi_bcast_rc(int size, int *rc)
 {
     if (size > 1)
         MPI_Bcast(rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+}
+
+/* The free–free bed set from rank 1 to rank 0 (study_cli.h).  Every rank
+ * used to solve the plate modes before its first design; rank 0 also
+ * checks the plate basis for the warning, another Ritz solve of about the
+ * same cost, so rank 1 builds the set while rank 0 checks, and sends it.
+ * The set's bytes are sent as they are, so rank 0's designs are those of
+ * a set it built itself.  A set with a baseplate (opaque) is not sent. */
+enum { BED_OK, BED_MODES, BED_NODES, BED_MW, BED_GRID, BED_HEAD };
+
+static size_t bed_doubles(const unsigned long long *h)
+{
+    size_t n = h[BED_MODES], g = h[BED_GRID];
+    return 5 * n + h[BED_NODES] * n + (h[BED_MW] ? n * n : 0) + 2 * g + g * n;
+}
+
+/* The arrays of m in the order they travel: pointers and lengths. */
+static size_t bed_arrays(st_bed_modes *m, double **p, size_t *len)
+{
+    size_t n = m->n_modes, k = 0;
+    double *a[] = {m->omega2, m->eta_omega2, m->modal_mass, m->zeta, m->peak,
+                   m->shape, m->mw, m->grid_xy, m->grid_shape};
+    size_t l[] = {n, n, n, n, n, m->n_nodes * n, m->mw ? n * n : 0,
+                  2 * m->n_grid, m->n_grid * n};
+    for (size_t i = 0; i < sizeof l / sizeof *l; i++)
+        if (l[i]) {
+            p[k] = a[i];
+            len[k++] = l[i];
+        }
+    return k;
+}
+
+void study_mpi_bed_send(const study_run *r)
+{
+    if (r->rank != 1)
+        return;
+    const st_bed_modes *m = r->st ? st_study_free_modes(r->st) : NULL;
+    unsigned long long h[BED_HEAD] = {0};
+    size_t nd = 0;
+    double *buf = NULL;
+    if (m && !m->base && (m->n_grid == 0 || (m->grid_xy && m->grid_shape))) {
+        h[BED_MODES] = m->n_modes;
+        h[BED_NODES] = m->n_nodes;
+        h[BED_MW] = m->mw != NULL;
+        h[BED_GRID] = m->n_grid;
+        nd = bed_doubles(h);
+        buf = malloc((nd ? nd : 1) * sizeof *buf);
+        h[BED_OK] = buf != NULL && nd <= (size_t)1 << 30;
+    }
+    MPI_Send(h, BED_HEAD, MPI_UNSIGNED_LONG_LONG, 0, TAG_BED, MPI_COMM_WORLD);
+    if (h[BED_OK]) {
+        double *p[9];
+        size_t len[9], off = 0, k = bed_arrays((st_bed_modes *)m, p, len);
+        for (size_t i = 0; i < k; i++, off += len[i - 1])
+            memcpy(buf + off, p[i], len[i] * sizeof *buf);
+        MPI_Send(buf, (int)nd, MPI_DOUBLE, 0, TAG_BED, MPI_COMM_WORLD);
+        MPI_Send(m->label, (int)(m->n_modes * sizeof *m->label), MPI_CHAR, 0,
+                 TAG_BED, MPI_COMM_WORLD);
+    }
+    free(buf);
+}
+
+st_bed_modes *study_mpi_bed_recv(const study_run *r)
+{
+    if (r->rank != 0 || r->n_ranks < 2)
+        return NULL;
+    unsigned long long h[BED_HEAD];
+    MPI_Recv(h, BED_HEAD, MPI_UNSIGNED_LONG_LONG, 1, TAG_BED, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    if (!h[BED_OK])
+        return NULL;
+    size_t nd = bed_doubles(h), n = h[BED_MODES], g = h[BED_GRID];
+    st_bed_modes *m = st_bed_modes_alloc(n, h[BED_NODES], (int)h[BED_MW]);
+    double *buf = malloc((nd ? nd : 1) * sizeof *buf);
+    if (m && g) {
+        m->n_grid = g;
+        m->grid_xy = malloc(2 * g * sizeof *m->grid_xy);
+        m->grid_shape = malloc(g * (n ? n : 1) * sizeof *m->grid_shape);
+    }
+    if (!m || !buf || (g && (!m->grid_xy || !m->grid_shape)))
+        MPI_Abort(MPI_COMM_WORLD, 1); /* out of memory: as the dealing */
+    MPI_Recv(buf, (int)nd, MPI_DOUBLE, 1, TAG_BED, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
+    MPI_Recv(m->label, (int)(n * sizeof *m->label), MPI_CHAR, 1, TAG_BED,
+             MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    double *p[9];
+    size_t len[9], off = 0, k = bed_arrays(m, p, len);
+    for (size_t i = 0; i < k; i++, off += len[i - 1])
+        memcpy(p[i], buf + off, len[i] * sizeof *buf);
+    free(buf);
+    return m;
 }
 
 /* The rows of one chunk, collected as "INDEX<TAB>ROW\n" text. */

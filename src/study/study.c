@@ -112,8 +112,48 @@ static void thirds(st_study *s)
     }
 }
 
+/* Whether the study of case c over its keys uses one free–free bed set
+ * (re-supported per design): a plate or beam bed with the slab and what
+ * lies under the layer fixed (a free–free set carries the baseplate and
+ * its foundation). */
+static int uses_free_modes(const st_study *s, const st_case *c)
+{
+    return !varies_section(s, "slab") && !varies_section(s, "foundation") &&
+           (c->slab.model == ST_BED_PLATE || c->slab.model == ST_BED_BEAM);
+}
+
+/* The study's free–free set: a copy of given (checked) or built. */
+static int free_set(st_study *s, const st_case *c, const st_bed_modes *given,
+                    st_error *err)
+{
+    if (!given)
+        return st_bed_modes_for_case(c, 0, &s->free_modes, err);
+    size_t n_nodes = 2 * (size_t)c->slab.fasteners;
+    if (given->supported || given->n_nodes != n_nodes)
+        ST_ERROR(err, ST_EINVAL, "study: the given track-bed modes are not "
+                 "the free-free set of this case (%s, %zu nodes for %zu)",
+                 given->supported ? "supported" : "free-free",
+                 given->n_nodes, n_nodes);
+    if (!(s->free_modes = st_bed_modes_copy(given)))
+        ST_ERROR(err, ST_ENOMEM, "study: out of memory");
+    return ST_OK;
+}
+
 int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
                    const st_study_opts *o, st_study **out, st_error *err)
+{
+    return st_study_alloc_with_bed(c, keys, n_keys, o, NULL, out, err);
+}
+
+const st_bed_modes *st_study_free_modes(const st_study *s)
+{
+    return s->free_modes;
+}
+
+int st_study_alloc_with_bed(const st_case *c, const char *const *keys,
+                            size_t n_keys, const st_study_opts *o,
+                            const st_bed_modes *free_modes, st_study **out,
+                            st_error *err)
 {
     *out = NULL;
     st_study *s = calloc(1, sizeof *s);
@@ -151,11 +191,8 @@ int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
         thirds(s);
     if (rc == ST_OK && !varies_section(s, "roughness"))
         rc = st_roughness_alloc(c, &s->rough, err);
-    /* a free–free set carries the baseplate and its foundation */
-    if (rc == ST_OK && !varies_section(s, "slab") &&
-        !varies_section(s, "foundation") &&
-        (c->slab.model == ST_BED_PLATE || c->slab.model == ST_BED_BEAM))
-        rc = st_bed_modes_for_case(c, 0, &s->free_modes, err);
+    if (rc == ST_OK && uses_free_modes(s, c))
+        rc = free_set(s, c, free_modes, err);
     if (rc != ST_OK) {
         st_study_free(s);
         return rc;
