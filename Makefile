@@ -108,6 +108,9 @@ $(BUILD)/src/track/wave_load.o $(BUILD)/src/force/doppler.o: CFLAGS += $(CX_LIMI
 $(BUILD)/src/track/periodic.o $(BUILD)/src/track/cell_interior.o \
 $(BUILD)/src/track/receptance_eval.o $(BUILD)/src/power/power_flow.o: \
     CFLAGS += $(CX_LIMITED)
+# The small solves and the rail segment (issue 11): K is checked finite.
+$(BUILD)/src/core/small_solve.o $(BUILD)/src/rail/timoshenko.o: \
+    CFLAGS += $(CX_LIMITED)
 $(BUILD)/tests/%.o: CFLAGS += -Itests/support
 $(BUILD)/tests/support/%.o: CFLAGS += -Itests/support
 $(BUILD)/bench/%.o: CFLAGS += -Itests/support

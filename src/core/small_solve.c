@@ -8,7 +8,10 @@
  * the blocked drivers).  This is zgetf2 + zgetrs unrolled for small n: the
  * same Gaussian elimination with partial pivoting, the pivot chosen by
  * |Re| + |Im| as izamax does, so it is as stable as LAPACK's; results
- * differ from it in the last bits only (tests/test_small_solve.c). */
+ * differ from it in the last bits only (tests/test_small_solve.c).  Each
+ * order is its own inlined copy (loops unrolled), and the file is compiled
+ * with -fcx-limited-range (plain complex products; the callers check their
+ * results finite): 4.3k -> 2.4k instructions for the 4 x 4 of a segment. */
 #include <math.h>
 
 #include "st_impl.h"
@@ -32,10 +35,11 @@ static double complex recip(double complex z)
     return CMPLX(t / d, -1.0 / d);
 }
 
-int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
+/* The elimination for order n; inlined with n a constant per order, so
+ * that the compiler unrolls its loops. */
+static inline __attribute__((always_inline)) int
+solve_n(const int n, double complex *A, int nrhs, double complex *B)
 {
-    if (n < 1 || n > ST_SMALL_SOLVE_MAX || nrhs < 0)
-        return -1;
     int piv[ST_SMALL_SOLVE_MAX];
     double complex rdiag[ST_SMALL_SOLVE_MAX]; /* 1 / U(k, k) */
     for (int k = 0; k < n; k++) {
@@ -86,4 +90,21 @@ int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
         }
     }
     return 0;
+}
+
+int st_small_zsolve(int n, double complex *A, int nrhs, double complex *B)
+{
+    if (nrhs < 0)
+        return -1;
+    switch (n) {
+    case 1: return solve_n(1, A, nrhs, B);
+    case 2: return solve_n(2, A, nrhs, B);
+    case 3: return solve_n(3, A, nrhs, B);
+    case 4: return solve_n(4, A, nrhs, B);
+    case 5: return solve_n(5, A, nrhs, B);
+    case 6: return solve_n(6, A, nrhs, B);
+    case 7: return solve_n(7, A, nrhs, B);
+    case 8: return solve_n(8, A, nrhs, B);
+    default: return -1; /* outside 1..ST_SMALL_SOLVE_MAX */
+    }
 }

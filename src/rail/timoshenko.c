@@ -78,9 +78,10 @@ int st_timoshenko_segment(const st_rail_params *r, double omega, double len,
     st_rail_wavenumbers(r, omega, s);
     /* Columns k = 0..3: σ = −s1 (left), +s1 (right), −s2, +s2. */
     double complex Dt[16], Ft[16]; /* transposed: row k = basis function k */
+    double complex far[2] = {cexp(-s[0] * len), cexp(-s[1] * len)};
     for (int k = 0; k < 4; k++) {
         double complex sig = (k % 2 == 0) ? -s[k / 2] : s[k / 2];
-        double complex e = cexp(-s[k / 2] * len); /* value at far end */
+        double complex e = far[k / 2]; /* value at the far end */
         double complex f0 = (k % 2 == 0) ? 1.0 : e; /* f_k(0) */
         double complex fl = (k % 2 == 0) ? e : 1.0; /* f_k(L) */
         double complex W = p.kga * sig;
