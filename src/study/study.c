@@ -27,6 +27,7 @@
 #include "slabtrack_study.h"
 #include "../case/case_impl.h"
 #include "../power/power_impl.h"
+#include "../track/track_impl.h" /* st_rail_memo */
 
 
 struct st_study {
@@ -51,7 +52,14 @@ struct st_study {
 typedef struct {
     st_cmodel *cm;
     st_bed_modes *bed;
+    st_rail_memo *rail; /* the wheels' rail shape functions by frequency */
 } model_cache;
+
+/* Entries of a thread's rail memo per frequency (a wheel off the nodes
+ * takes one; more wheels are computed as without a memo), and the most
+ * memory it may take: 16 × 2000 frequencies of the 1 Hz grid = 23 MB. */
+#define RAIL_MEMO_PER_F 16
+#define RAIL_MEMO_MAX_BYTES (64u << 20)
 
 static const char *const grid_keys[] = {"solver.fmin", "solver.fmax",
                                         "solver.df", "solver.points",
@@ -274,13 +282,16 @@ static void band_totals(const st_study *s, const double *f, size_t n,
  * the bands, the RMS rail deflection at the contacts. */
 static int stationary(const st_study *s, const st_case *c,
                       const st_bed_modes *bed, const st_roughness *rough,
-                      st_design_metrics *m, st_error *err)
+                      st_rail_memo *memo, st_design_metrics *m,
+                      st_error *err)
 {
     st_track *t = NULL;
     st_power_spectra *p = NULL;
     st_power_opts po = {s->o.near_dist, 1};
     int rc = bed ? st_track_alloc_with_bed(c, bed, &t, err)
                  : st_track_alloc(c, &t, err);
+    if (rc == ST_OK && memo) /* one thread: po.n_threads = 1 */
+        st_track_lend_rail_memo(t, memo);
     if (rc == ST_OK)
         rc = st_power_spectra_compute(t, rough, s->f, s->nf, &po, &p, err);
     st_track_free(t);
@@ -428,10 +439,16 @@ static int design(const st_study *s, const double *values,
     rc = design_bed(s, &c, &bed, err);
     if (rc == ST_OK && !rough)
         rc = st_roughness_alloc(&c, &rough, err);
+    /* a thread's designs share its rail memo (the first fills it) */
+    if (rc == ST_OK && mc && !mc->rail &&
+        s->o.formulation == ST_STUDY_STATIONARY &&
+        s->nf * RAIL_MEMO_PER_F * sizeof(shape_cache) <= RAIL_MEMO_MAX_BYTES)
+        mc->rail = st_rail_memo_alloc(s->f, s->nf, RAIL_MEMO_PER_F);
     if (rc == ST_OK)
         rc = s->o.formulation == ST_STUDY_MOVING
                  ? moving(s, &c, bed, rough, m, err)
-                 : stationary(s, &c, bed, rough, m, err);
+                 : stationary(s, &c, bed, rough, mc ? mc->rail : NULL, m,
+                              err);
     if (rc == ST_OK && s->o.modes)
         rc = modes(s, &c, &bed, mc, m, err);
     if (rc == ST_OK && !s->o.modes) {
@@ -470,7 +487,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
     {
         st_error e = {0};
         st_design_metrics m;
-        model_cache mc = {NULL, NULL};
+        model_cache mc = {NULL, NULL, NULL};
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n_designs; i++) {
             if ((skip && skip[i]) || stop)
@@ -489,6 +506,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
         }
         st_cmodel_free(mc.cm);
         st_bed_modes_free(mc.bed);
+        st_rail_memo_free(mc.rail);
     }
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",

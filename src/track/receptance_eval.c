@@ -16,6 +16,7 @@
  * The sub-segments are shorter than their segment: their own
  * clamped–clamped poles lie further above the band. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "track_impl.h"
@@ -56,6 +57,103 @@ static int base_segments(const st_track *t, double omega, st_rec_ws *ws,
     return ST_OK;
 }
 
+struct st_rail_memo {
+    st_rail_params rail; /* the rail of the entries */
+    int have_rail;
+    double *f;           /* ascending frequencies (Hz) */
+    size_t nf, per_f;
+    size_t *count;       /* entries at frequency i */
+    shape_cache *e;      /* nf × per_f */
+};
+
+st_rail_memo *st_rail_memo_alloc(const double *f, size_t nf, size_t per_f)
+{
+    for (size_t i = 1; i < nf; i++)
+        if (!(f[i] > f[i - 1]))
+            return NULL; /* a binary search needs them ascending */
+    st_rail_memo *m = calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    m->nf = nf;
+    m->per_f = per_f;
+    m->f = malloc((nf ? nf : 1) * sizeof *m->f);
+    m->count = calloc(nf ? nf : 1, sizeof *m->count);
+    size_t ne = nf * per_f;
+    m->e = malloc((ne ? ne : 1) * sizeof *m->e);
+    if (!m->f || !m->count || !m->e) {
+        st_rail_memo_free(m);
+        return NULL;
+    }
+    memcpy(m->f, f, nf * sizeof *m->f);
+    return m;
+}
+
+void st_rail_memo_free(st_rail_memo *m)
+{
+    if (!m)
+        return;
+    free(m->f), free(m->count), free(m->e);
+    free(m);
+}
+
+size_t st_rail_memo_entries(const st_rail_memo *m)
+{
+    size_t n = 0;
+    for (size_t i = 0; m && i < m->nf; i++)
+        n += m->count[i];
+    return n;
+}
+
+void st_track_lend_rail_memo(st_track *t, st_rail_memo *m)
+{
+    t->rail_memo = m;
+}
+
+/* The memo's entries at f_hz for t's rail (ws->memo_e, memo_n), if any. */
+static void memo_select(const st_track *t, double f_hz, st_rec_ws *ws)
+{
+    st_rail_memo *m = t->rail_memo;
+    ws->memo_e = NULL;
+    ws->memo_n = NULL;
+    if (!m || m->nf == 0)
+        return;
+    const st_rail_params *r = &t->c.rail;
+    int same = m->have_rail && m->rail.mass == r->mass &&
+               m->rail.youngs_modulus == r->youngs_modulus &&
+               m->rail.poisson_ratio == r->poisson_ratio &&
+               m->rail.density == r->density &&
+               m->rail.second_moment == r->second_moment &&
+               m->rail.shear_coefficient == r->shear_coefficient &&
+               m->rail.loss_factor == r->loss_factor;
+    if (!same) { /* another rail: start afresh */
+        memset(m->count, 0, m->nf * sizeof *m->count);
+        m->rail = *r;
+        m->have_rail = 1;
+    }
+    size_t lo = 0, hi = m->nf;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (m->f[mid] <= f_hz)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    if (m->f[lo] != f_hz)
+        return;
+    ws->memo_e = m->e + lo * m->per_f;
+    ws->memo_n = m->count + lo;
+}
+
+/* A shape_cache entry for the split d1, d2 in entries e[0..n-1], or NULL. */
+static const shape_cache *shape_find(const shape_cache *e, size_t n,
+                                     double d1, double d2, double tol)
+{
+    for (size_t k = 0; k < n; k++)
+        if (fabs(e[k].d1 - d1) <= tol && fabs(e[k].d2 - d2) <= tol)
+            return &e[k];
+    return NULL;
+}
+
 /* Shape functions of the point in its segment (one rail; same for all). */
 static int point_prepare(const st_track *t, double omega, const st_point *pt,
                          st_rec_ws *ws, point_op *p, st_error *err)
@@ -91,13 +189,16 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
     /* Points at the same place within segments of the same length share
      * their shape functions (a position sweep hits few distinct ones). */
     double tol = 1e-12 * t->period;
-    for (size_t k = 0; k < ws->n_cache; k++) {
-        const shape_cache *sc = &ws->cache[k];
-        if (fabs(sc->d1 - d1) <= tol && fabs(sc->d2 - d2) <= tol) {
-            memcpy(p->T, sc->T, sizeof p->T);
-            memcpy(p->G, sc->G, sizeof p->G);
-            return ST_OK;
-        }
+    const shape_cache *sc = shape_find(ws->cache, ws->n_cache, d1, d2, tol);
+    if (!sc && ws->memo_e) { /* kept by an earlier track of this rail */
+        sc = shape_find(ws->memo_e, *ws->memo_n, d1, d2, tol);
+        if (sc && ws->n_cache < ws->cap_cache)
+            ws->cache[ws->n_cache++] = *sc; /* st_rec_split_segment's K1, K2 */
+    }
+    if (sc) {
+        memcpy(p->T, sc->T, sizeof p->T);
+        memcpy(p->G, sc->G, sizeof p->G);
+        return ST_OK;
     }
     double complex K1[16], K2[16];
     int rc = st_timoshenko_segment(&t->c.rail, omega, d1, K1, err);
@@ -123,15 +224,17 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
     for (int k = 0; k < 4; k++)
         for (int i = 0; i < 2; i++)
             p->T[i + 2 * k] = p->G[i] * R[2 * k] + p->G[i + 2] * R[1 + 2 * k];
-    if (ws->n_cache < ws->cap_cache) {
-        shape_cache *sc = &ws->cache[ws->n_cache++];
-        sc->d1 = d1;
-        sc->d2 = d2;
-        memcpy(sc->T, p->T, sizeof p->T);
-        memcpy(sc->G, p->G, sizeof p->G);
-        memcpy(sc->K1, K1, sizeof K1);
-        memcpy(sc->K2, K2, sizeof K2);
-    }
+    shape_cache e;
+    e.d1 = d1;
+    e.d2 = d2;
+    memcpy(e.T, p->T, sizeof p->T);
+    memcpy(e.G, p->G, sizeof p->G);
+    memcpy(e.K1, K1, sizeof K1);
+    memcpy(e.K2, K2, sizeof K2);
+    if (ws->n_cache < ws->cap_cache)
+        ws->cache[ws->n_cache++] = e;
+    if (ws->memo_e && *ws->memo_n < t->rail_memo->per_f)
+        ws->memo_e[(*ws->memo_n)++] = e;
     return ST_OK;
 }
 
@@ -140,14 +243,12 @@ int st_rec_split_segment(const st_track *t, double omega, const point_op *p,
                          double complex *K2, st_error *err)
 {
     double d1 = p->s - t->base_s[p->seg], d2 = t->base_s[p->seg + 1] - p->s;
-    double tol = 1e-12 * t->period;
-    for (size_t k = 0; k < ws->n_cache; k++) {
-        const shape_cache *sc = &ws->cache[k];
-        if (fabs(sc->d1 - d1) <= tol && fabs(sc->d2 - d2) <= tol) {
-            memcpy(K1, sc->K1, sizeof sc->K1);
-            memcpy(K2, sc->K2, sizeof sc->K2);
-            return ST_OK;
-        }
+    const shape_cache *sc = shape_find(ws->cache, ws->n_cache, d1, d2,
+                                       1e-12 * t->period);
+    if (sc) {
+        memcpy(K1, sc->K1, sizeof sc->K1);
+        memcpy(K2, sc->K2, sizeof sc->K2);
+        return ST_OK;
     }
     int rc = st_timoshenko_segment(&t->c.rail, omega, d1, K1, err);
     return rc == ST_OK ? st_timoshenko_segment(&t->c.rail, omega, d2, K2, err)
@@ -385,6 +486,7 @@ int st_rec_begin(const st_track *t, double f_hz, size_t n_force,
     ws->prep_lines = 0;
     ws->n_cache = 0;
     ws->n_last = 0;
+    memo_select(t, f_hz, ws);
     int rc = base_segments(t, 2.0 * M_PI * f_hz, ws, err);
     if (rc == ST_OK) {
         ws->prep_f = f_hz;

@@ -34,6 +34,8 @@ struct st_track {
     size_t n_base;       /* base nodes of a cell, both boundaries included */
     double *base_s;      /* their positions from the cell start, ascending */
     int *base_fastener;  /* fastener index at a base node, or -1 */
+    struct st_rail_memo *rail_memo; /* lent point shape functions, or NULL
+                                     * (st_track_lend_rail_memo) */
 };
 
 /* cell_interior.c: the interior D_II of the base cell (boundaries clamped)
@@ -121,12 +123,32 @@ typedef struct {
     double complex K1[16], K2[16]; /* the two parts' exact stiffnesses */
 } shape_cache;
 
+/* receptance_eval.c: the point shape functions (shape_cache entries, the
+ * two exact segments of a point inside a rail segment) kept by frequency
+ * from track to track.  They depend on the rail and on where the point
+ * lies in its segment (the key d1, d2) only, not on the fasteners or the
+ * bed: a study of the isolating layer computes a wheel's split segments
+ * once per thread instead of once per design.  An entry is what
+ * point_prepare computes, so a track gives the same bits with or without
+ * a memo.  A memo of another rail is emptied on first use.  Frequencies
+ * not in f (exactly) are not kept.  One thread at a time. */
+typedef struct st_rail_memo st_rail_memo;
+st_rail_memo *st_rail_memo_alloc(const double *f, size_t nf, size_t per_f);
+void st_rail_memo_free(st_rail_memo *m);
+/* Entries kept over all frequencies. */
+size_t st_rail_memo_entries(const st_rail_memo *m);
+/* t's evaluations take and keep shape functions in m (NULL: none) until
+ * t is freed; t is then used by one thread at a time. */
+void st_track_lend_rail_memo(struct st_track *t, st_rail_memo *m);
+
 struct st_rec_ws {
     double prep_f;           /* frequency the segments/lines are set up for */
     const struct st_track *prep_t; /* ... and the track */
     int prep_lines;          /* lines set up at prep_f (bit 0 sym/full, 1 anti) */
     shape_cache *cache;
     size_t n_cache, cap_cache;
+    shape_cache *memo_e;     /* the lent memo's entries at prep_f, or NULL */
+    size_t *memo_n;          /* ... and their count */
     size_t max_points;
     int nf;
     line_state line[2];      /* [0]: sym or full, [1]: anti */
