@@ -21,6 +21,16 @@ static double abs1(double complex z)
     return fabs(creal(z)) + fabs(cimag(z));
 }
 
+/* re + i im (glibc's CMPLX is GCC's only: clang builds the fuzzers) */
+static double complex make(double re, double im)
+{
+    double complex z;
+    double *p = (double *)&z; /* C11 6.2.5: an array of its two parts */
+    p[0] = re;
+    p[1] = im;
+    return z;
+}
+
 /* 1 / z by Smith's scaling (no overflow for |z| up to the double range),
  * without the C library's Annex G division (__divdc3: its inf/NaN
  * recovery was a fifth of the solve's time); z is a non-zero pivot. */
@@ -29,10 +39,10 @@ static double complex recip(double complex z)
     double a = creal(z), b = cimag(z);
     if (fabs(a) >= fabs(b)) {
         double t = b / a, d = a + b * t;
-        return CMPLX(1.0 / d, -t / d);
+        return make(1.0 / d, -t / d);
     }
     double t = a / b, d = a * t + b;
-    return CMPLX(t / d, -1.0 / d);
+    return make(t / d, -1.0 / d);
 }
 
 /* The elimination for order n; inlined with n a constant per order, so
