@@ -9,8 +9,9 @@ for b in "$build"/bench/bench_*; do
 done
 # Design study across MPI ranks (docs/STUDY.md): 2 ranks x 1 thread
 # against 1 rank x 1 thread (target speed-up >= 1.8).  A run has a fixed
-# cost that no rank shares out: mpirun and MPI_Init, the case, the study's
-# set-up (the free-free plate modes, on every rank at once); it is timed
+# cost: mpirun and MPI_Init, the case, the study's set-up (rank 0 checks
+# the plate basis while rank 1 solves the free-free plate modes and sends
+# them, docs/STUDY.md); it is timed
 # with one design and printed, and the designs are enough (64 on the
 # screening grid of 400 log-spaced frequencies) for the dealt work to
 # dominate it.  Each figure is the best of two runs.
