@@ -27,6 +27,7 @@
 #include "slabtrack_study.h"
 #include "../case/case_impl.h"
 #include "../power/power_impl.h"
+#include "../track/track_impl.h" /* st_rail_memo */
 
 
 struct st_study {
@@ -51,7 +52,14 @@ struct st_study {
 typedef struct {
     st_cmodel *cm;
     st_bed_modes *bed;
+    st_rail_memo *rail; /* the wheels' rail shape functions by frequency */
 } model_cache;
+
+/* Entries of a thread's rail memo per frequency (a wheel off the nodes
+ * takes one; more wheels are computed as without a memo), and the most
+ * memory it may take: 16 × 2000 frequencies of the 1 Hz grid = 23 MB. */
+#define RAIL_MEMO_PER_F 16
+#define RAIL_MEMO_MAX_BYTES (64u << 20)
 
 static const char *const grid_keys[] = {"solver.fmin", "solver.fmax",
                                         "solver.df", "solver.points",
@@ -112,8 +120,48 @@ static void thirds(st_study *s)
     }
 }
 
+/* Whether the study of case c over its keys uses one free–free bed set
+ * (re-supported per design): a plate or beam bed with the slab and what
+ * lies under the layer fixed (a free–free set carries the baseplate and
+ * its foundation). */
+static int uses_free_modes(const st_study *s, const st_case *c)
+{
+    return !varies_section(s, "slab") && !varies_section(s, "foundation") &&
+           (c->slab.model == ST_BED_PLATE || c->slab.model == ST_BED_BEAM);
+}
+
+/* The study's free–free set: a copy of given (checked) or built. */
+static int free_set(st_study *s, const st_case *c, const st_bed_modes *given,
+                    st_error *err)
+{
+    if (!given)
+        return st_bed_modes_for_case(c, 0, &s->free_modes, err);
+    size_t n_nodes = 2 * (size_t)c->slab.fasteners;
+    if (given->supported || given->n_nodes != n_nodes)
+        ST_ERROR(err, ST_EINVAL, "study: the given track-bed modes are not "
+                 "the free-free set of this case (%s, %zu nodes for %zu)",
+                 given->supported ? "supported" : "free-free",
+                 given->n_nodes, n_nodes);
+    if (!(s->free_modes = st_bed_modes_copy(given)))
+        ST_ERROR(err, ST_ENOMEM, "study: out of memory");
+    return ST_OK;
+}
+
 int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
                    const st_study_opts *o, st_study **out, st_error *err)
+{
+    return st_study_alloc_with_bed(c, keys, n_keys, o, NULL, out, err);
+}
+
+const st_bed_modes *st_study_free_modes(const st_study *s)
+{
+    return s->free_modes;
+}
+
+int st_study_alloc_with_bed(const st_case *c, const char *const *keys,
+                            size_t n_keys, const st_study_opts *o,
+                            const st_bed_modes *free_modes, st_study **out,
+                            st_error *err)
 {
     *out = NULL;
     st_study *s = calloc(1, sizeof *s);
@@ -151,11 +199,8 @@ int st_study_alloc(const st_case *c, const char *const *keys, size_t n_keys,
         thirds(s);
     if (rc == ST_OK && !varies_section(s, "roughness"))
         rc = st_roughness_alloc(c, &s->rough, err);
-    /* a free–free set carries the baseplate and its foundation */
-    if (rc == ST_OK && !varies_section(s, "slab") &&
-        !varies_section(s, "foundation") &&
-        (c->slab.model == ST_BED_PLATE || c->slab.model == ST_BED_BEAM))
-        rc = st_bed_modes_for_case(c, 0, &s->free_modes, err);
+    if (rc == ST_OK && uses_free_modes(s, c))
+        rc = free_set(s, c, free_modes, err);
     if (rc != ST_OK) {
         st_study_free(s);
         return rc;
@@ -237,13 +282,16 @@ static void band_totals(const st_study *s, const double *f, size_t n,
  * the bands, the RMS rail deflection at the contacts. */
 static int stationary(const st_study *s, const st_case *c,
                       const st_bed_modes *bed, const st_roughness *rough,
-                      st_design_metrics *m, st_error *err)
+                      st_rail_memo *memo, st_design_metrics *m,
+                      st_error *err)
 {
     st_track *t = NULL;
     st_power_spectra *p = NULL;
     st_power_opts po = {s->o.near_dist, 1};
     int rc = bed ? st_track_alloc_with_bed(c, bed, &t, err)
                  : st_track_alloc(c, &t, err);
+    if (rc == ST_OK && memo) /* one thread: po.n_threads = 1 */
+        st_track_lend_rail_memo(t, memo);
     if (rc == ST_OK)
         rc = st_power_spectra_compute(t, rough, s->f, s->nf, &po, &p, err);
     st_track_free(t);
@@ -391,10 +439,16 @@ static int design(const st_study *s, const double *values,
     rc = design_bed(s, &c, &bed, err);
     if (rc == ST_OK && !rough)
         rc = st_roughness_alloc(&c, &rough, err);
+    /* a thread's designs share its rail memo (the first fills it) */
+    if (rc == ST_OK && mc && !mc->rail &&
+        s->o.formulation == ST_STUDY_STATIONARY &&
+        s->nf * RAIL_MEMO_PER_F * sizeof(shape_cache) <= RAIL_MEMO_MAX_BYTES)
+        mc->rail = st_rail_memo_alloc(s->f, s->nf, RAIL_MEMO_PER_F);
     if (rc == ST_OK)
         rc = s->o.formulation == ST_STUDY_MOVING
                  ? moving(s, &c, bed, rough, m, err)
-                 : stationary(s, &c, bed, rough, m, err);
+                 : stationary(s, &c, bed, rough, mc ? mc->rail : NULL, m,
+                              err);
     if (rc == ST_OK && s->o.modes)
         rc = modes(s, &c, &bed, mc, m, err);
     if (rc == ST_OK && !s->o.modes) {
@@ -433,7 +487,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
     {
         st_error e = {0};
         st_design_metrics m;
-        model_cache mc = {NULL, NULL};
+        model_cache mc = {NULL, NULL, NULL};
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n_designs; i++) {
             if ((skip && skip[i]) || stop)
@@ -452,6 +506,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
         }
         st_cmodel_free(mc.cm);
         st_bed_modes_free(mc.bed);
+        st_rail_memo_free(mc.rail);
     }
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",
