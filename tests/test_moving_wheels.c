@@ -19,6 +19,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <gsl/gsl_errno.h>
 
@@ -237,11 +238,43 @@ static void test_power_response(void)
     st_response_free(r);
 }
 
+/* A train too long for the lattice ring on a slowly decaying track (17
+ * cars 60 m apart, 1.3 km, on the damping mat's beam bed, whose slab
+ * bounce decays by 1.08 dB/m) is refused before any lattice is built, and
+ * the message names both ways out: the quasi-static Doppler term and the
+ * train's keys. */
+static void test_ring_refused(void)
+{
+    st_case c;
+    base_case(&c, ST_BED_BEAM, N_CARS);
+    c.vehicle.car_gap = 60.0;
+    st_track *t = track_of(&c);
+    if (!t)
+        return;
+    st_moving_opts o;
+    st_moving_opts_init(&o);
+    o.harmonics = 2;
+    o.kappa_max = KAPPA;
+    st_moving *m = NULL;
+    st_error e = {0};
+    int rc = st_moving_solve(t, &o, F_TOP, DF, &m, &e);
+    st_test_true(rc == ST_EINVAL && strstr(e.msg, "solver.doppler = "
+                                                  "quasi-static") &&
+                     strstr(e.msg, "vehicle.n_cars") &&
+                     strstr(e.msg, "vehicle.car_gap"),
+                 "17 cars 60 m apart on the damping mat: refused (rc %d, "
+                 "ST_EINVAL %d) naming solver.doppler and the train's keys: "
+                 "%s", rc, ST_EINVAL, rc ? e.msg : "computed");
+    st_moving_free(m);
+    st_track_free(t);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     test_irregular_pairs();
     test_decoupled_cars();
     test_power_response();
+    test_ring_refused();
     return st_test_summary();
 }

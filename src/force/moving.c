@@ -858,7 +858,8 @@ static int ring_for(const st_track *t, const double *x0, size_t nw,
         ST_ERROR(err, ST_EINVAL, "%s: the slowest wave of "
                  "the track decays by only %.3g dB/m (at %.4g Hz): a Doppler "
                  "ring of more than %d units would be needed for %g dB beyond "
-                 "the wheels' %.3g m; use solver.doppler = quasi-static",
+                 "the wheels' %.3g m; use solver.doppler = quasi-static or "
+                 "a shorter train (vehicle.n_cars, vehicle.car_gap)",
                  what, ring->decay_db_m, ring->decay_hz, PARAMETRIC_RING_MAX,
                  margin_db, ring->sep_m);
     ring->units = (int)ceil(need - 1e-9);
