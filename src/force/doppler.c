@@ -632,6 +632,24 @@ static size_t chunk_rows(long sk, long r)
     return (size_t)(rows < 1 ? 1 : rows);
 }
 
+size_t st_doppler_separations(const double *x0, size_t nw, double L,
+                              double *sep, int *pair)
+{
+    size_t nu = 0;
+    for (size_t a = 0; a < nw; a++)
+        for (size_t b = 0; b < nw; b++) {
+            double s = x0[a] - x0[b];
+            size_t u = 0;
+            while (u < nu && fabs(sep[u] - s) > 1e-9 * L)
+                u++;
+            if (u == nu)
+                sep[nu++] = s;
+            if (pair)
+                pair[a + b * nw] = (int)u;
+        }
+    return nu;
+}
+
 /* The correction's lattice: the v/δ ring refined to ≥ ring_min units
  * (lattice_refine); on the fast path a ring far longer than needed (a fine
  * output grid) is thinned, a short one refined and thinned (lattice_thin),
@@ -699,16 +717,7 @@ static int correct(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     /* the integrand depends on a wheel pair through X_a − X_b only */
-    for (size_t a = 0; a < nw; a++)
-        for (size_t b = 0; b < nw; b++) {
-            double s = x0[a] - x0[b];
-            size_t u = 0;
-            while (u < d.nu && fabs(sep[u] - s) > 1e-9 * d.period)
-                u++;
-            if (u == d.nu)
-                sep[d.nu++] = s;
-            d.pair[a + b * nw] = (int)u;
-        }
+    d.nu = st_doppler_separations(x0, nw, d.period, sep, d.pair);
     d.eq = malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq);
     if (!d.eq) {
         free(d.ph), free(d.pair), free(sep);

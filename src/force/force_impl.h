@@ -106,6 +106,22 @@ static inline double st_freq_static(double delta)
     return f < ST_FREQ_STATIC_HZ ? f : ST_FREQ_STATIC_HZ;
 }
 
+/* doppler.c: the distinct wheel separations X_a − X_b (equal within
+ * 1e-9 L) into sep (nw² values), their count returned; pair[a + b nw]
+ * (if not NULL) the index of the pair's separation.  The Doppler
+ * correction's grouping, and the memory estimate's count of it. */
+size_t st_doppler_separations(const double *x0, size_t nw, double L,
+                              double *sep, int *pair);
+
+/* moving.c's rules that the memory estimate (moving_memory.c) needs as
+ * the run applies them: positions per period of the Doppler correction
+ * (≥ 4N + 1 and ≥ 64, a multiple of the segments), of the parametric
+ * lines' correction (half the harmonics' n_xi, at least the former), and
+ * the band the track is built for (st_rec_begin's limit). */
+int st_moving_n_xi_doppler(const st_track *t, int N);
+int st_moving_correction_n_xi(const st_track *t, int N, int n_xi);
+double st_moving_design_band(const st_case *c);
+
 /* doppler.c: the bytes st_doppler_correct_band (ring_min) or
  * st_doppler_correct_lines (delta = f_pass, phi = 0, ring_min = ring,
  * thin = 1) allocate, on the lattice correct() chooses: *shared once,

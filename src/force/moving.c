@@ -342,7 +342,7 @@ static int hill_solve(const st_moving *m, size_t k, hill_ws *h,
  * receptance) carries its aliasing (docs/MOVING.md). */
 #define N_XI_DOPPLER_MIN 64
 
-static int auto_n_xi_doppler(const st_track *t, int N)
+int st_moving_n_xi_doppler(const st_track *t, int N)
 {
     int nseg = (int)st_track_n_segments(t);
     int want = 4 * N + 1 > N_XI_DOPPLER_MIN ? 4 * N + 1 : N_XI_DOPPLER_MIN;
@@ -493,7 +493,7 @@ double st_moving_track_fmax(const st_case *c, double fmax_out)
 }
 
 /* The band the track was built for (st_rec_begin's limit). */
-static double design_band(const st_case *c)
+double st_moving_design_band(const st_case *c)
 {
     return fmax(c->solver.fmax, 2500.0);
 }
@@ -506,7 +506,7 @@ static int check_band(const st_case *c, const char *what, int N, double f_top,
 {
     double reach = f_top + (quasi_static ? 0.0
                             : c->vehicle.speed * kappa_max / (2.0 * M_PI));
-    if (reach > design_band(c) * (1.0 + 1e-12))
+    if (reach > st_moving_design_band(c) * (1.0 + 1e-12))
         ST_ERROR(err, ST_EINVAL, "%s: %d harmonics of f_L = %g Hz%s reach "
                  "%.6g Hz, above the band the track was built for "
                  "(max(solver.fmax, 2500 Hz) = %g Hz): raise solver.fmax to "
@@ -514,7 +514,7 @@ static int check_band(const st_case *c, const char *what, int N, double f_top,
                  c->vehicle.speed / st_case_period(c),
                  quasi_static ? "" : " and the moving-load lattice "
                                      "(v kappa_max / 2 pi)",
-                 reach, design_band(c), reach);
+                 reach, st_moving_design_band(c), reach);
     return ST_OK;
 }
 
@@ -647,7 +647,7 @@ int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
         st_moving_ring ring;
         double f_top = fmin((double)m->ni * m->delta +
                                 m->speed * kmax / (2.0 * M_PI),
-                            design_band(c));
+                            st_moving_design_band(c));
         rc = ring_for(t, x0, m->nw, f_top, MOVING_RING_DB,
                       "moving formulation", &ring, err);
         if (rc == ST_OK)
@@ -660,7 +660,7 @@ int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
     if (rc == ST_OK && !o->quasi_static)
         rc = st_doppler_correct_band(t, m->speed, x0, m->nw, m->N,
                                      o->n_xi ? m->n_xi
-                                             : auto_n_xi_doppler(t, m->N),
+                                             : st_moving_n_xi_doppler(t, m->N),
                                      m->delta, 0.5, m->ni, kmax,
                                      !o->reference, m->ring_min, m->need_i,
                                      m->coef, err);
@@ -737,7 +737,7 @@ int st_moving_power_psd(const st_track *t, const st_moving *m,
     for (size_t j = 0; j < m->nw; j++)
         x0[j] = st_track_case(t)->vehicle.wheel_x - m->s[j];
     int rc = st_doppler_bed_power(t, m->speed, x0, m->nw, m->N,
-                                  auto_n_xi_doppler(t, m->N), m->delta, m->nk,
+                                  st_moving_n_xi_doppler(t, m->N), m->delta, m->nk,
                                   m->F, sr_used ? sr_used : sr, kmax,
                                   !m->reference, bed, impact, err);
     free(x0), free(sr_used);
@@ -927,9 +927,9 @@ int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
  * positions moved the first three lines by at most 0.02 % and cut the
  * parametric step 3.06 → 2.09 s CPU; for four lines 864 → 432, 0.01 %,
  * 12.1 → 7.5 s (docs/MOVING.md, "The parametric lattice's rows"). */
-static int correction_n_xi(const st_track *t, int N, int n_xi)
+int st_moving_correction_n_xi(const st_track *t, int N, int n_xi)
 {
-    int least = auto_n_xi_doppler(t, N), nseg = (int)st_track_n_segments(t);
+    int least = st_moving_n_xi_doppler(t, N), nseg = (int)st_track_n_segments(t);
     if (n_xi <= 0)
         return least;
     int half = nseg * ((n_xi / 2 + nseg - 1) / nseg);
@@ -1037,8 +1037,8 @@ int st_moving_parametric_lattice(const st_track *t, const st_moving_opts *o,
          * the regression guard compares with). */
         double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
         double f_top = fmin(2.0 * m.N * m.fL + m.speed * kmax / (2.0 * M_PI),
-                            design_band(c));
-        int nxd = correction_n_xi(t, m.N, o->n_xi);
+                            st_moving_design_band(c));
+        int nxd = st_moving_correction_n_xi(t, m.N, o->n_xi);
         st_moving_ring ring;
         rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
         if (rc == ST_OK && !full_lattice)

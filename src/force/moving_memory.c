@@ -20,11 +20,14 @@
  *   - a fixed part, ST_MOVING_BASE_BYTES: the program, the case, the track
  *     and its bed (the reference track built to 2321 Hz: 16.2 MB).
  * The two rings need the track's wave decay, so the track is built here
- * (0.2-0.7 s on the reference case) and freed.  The rules of moving.c
- * this mirrors (its static auto_n_xi_doppler, correction_n_xi, the rough
- * ring's f_top and 80 dB, st_moving_spectra_compute's track fmax) are
- * marked "as moving.c"; docs/MOVING.md, "Memory", has the estimate
- * against measured peaks (0.8-1.25x). */
+ * (0.2-0.7 s on the reference case) and freed.  The run's own rules are
+ * called, not copied: the positions per period and the design band
+ * (st_moving_n_xi_doppler, st_moving_correction_n_xi,
+ * st_moving_design_band), the wheel separations (st_doppler_separations)
+ * and the correction's lattice (st_doppler_correct_bytes); the rough
+ * ring's f_top and st_moving_spectra_compute's track fmax are still
+ * repeated, marked "as moving.c".  docs/MOVING.md, "Memory", has the
+ * estimate against measured peaks (0.8-1.25x). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -50,42 +53,12 @@ static double lattice_bytes(double fL, double fmax, double df, int N,
                    nk * nw * (2.0 * N + 1.0));
 }
 
-/* Positions per period of the Doppler correction (as moving.c's
- * auto_n_xi_doppler: ≥ 4N + 1 and ≥ 64, a multiple of the segments). */
-static int n_xi_doppler(const st_track *t, int N)
-{
-    int nseg = (int)st_track_n_segments(t);
-    int want = 4 * N + 1 > 64 ? 4 * N + 1 : 64;
-    return nseg * ((want + nseg - 1) / nseg);
-}
-
-/* ... of the parametric lines' correction (as moving.c's correction_n_xi
- * with the n_xi of st_moving_choice_n_xi). */
+/* Positions per period of the parametric lines' correction: moving.c's
+ * rule on the n_xi of st_moving_choice_n_xi. */
 static int n_xi_lines(const st_track *t, const st_moving_choice *ch)
 {
-    int least = n_xi_doppler(t, ch->par_harmonics);
-    int n_xi = st_moving_choice_n_xi(ch, t), nseg = (int)st_track_n_segments(t);
-    if (n_xi <= 0)
-        return least;
-    int half = nseg * ((n_xi / 2 + nseg - 1) / nseg);
-    return half > least ? half : least;
-}
-
-/* Distinct wheel separations X_a − X_b (as doppler.c's correct()), into
- * sep (nw² values). */
-static size_t separations(const double *x0, size_t nw, double L, double *sep)
-{
-    size_t nu = 0;
-    for (size_t a = 0; a < nw; a++)
-        for (size_t b = 0; b < nw; b++) {
-            double s = x0[a] - x0[b];
-            size_t u = 0;
-            while (u < nu && fabs(sep[u] - s) > 1e-9 * L)
-                u++;
-            if (u == nu)
-                sep[nu++] = s;
-        }
-    return nu;
+    return st_moving_correction_n_xi(t, ch->par_harmonics,
+                                     st_moving_choice_n_xi(ch, t));
 }
 
 /* The Doppler parts: the rough-rail correction's (*rough) and the
@@ -112,13 +85,13 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
         rc = ST_ERROR_SET(err, ST_ENOMEM, "moving memory estimate: out of "
                           "memory");
     double v = c->vehicle.speed, L = st_case_period(c);
-    double band = fmax(cb.solver.fmax, 2500.0); /* as moving.c's design_band */
+    double band = st_moving_design_band(&cb);
     size_t nu = 0;
     if (rc == ST_OK) {
         const double *s = st_vehicle_wheel_offsets(veh);
         for (size_t j = 0; j < nw; j++)
             x0[j] = c->vehicle.wheel_x - s[j];
-        nu = separations(x0, nw, L, x0 + nw);
+        nu = st_doppler_separations(x0, nw, L, x0 + nw, NULL);
     }
     st_moving_ring ring = {0};
     if (rc == ST_OK) {
@@ -132,7 +105,7 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
     if (rc == ST_OK) {
         double sh = 0.0, pt = 0.0;
         rc = st_doppler_correct_bytes(t, v, nu, ch->harmonics,
-                                      n_xi_doppler(t, ch->harmonics), delta,
+                                      st_moving_n_xi_doppler(t, ch->harmonics), delta,
                                       0.5, ni, ch->kappa_max, 1, ring.units,
                                       &sh, &pt, err);
         out->doppler = sh + T * pt;
