@@ -117,6 +117,22 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
                  const unsigned char *skip, st_study_cb cb, void *ctx,
                  st_error *err);
 
+/* A study's per-thread caches (each thread's coupled model, re-bedded from
+ * design to design, and the rail's shape functions by frequency), kept
+ * across calls: a caller that runs one study in pieces, as an MPI rank
+ * dealt a few designs at a time, keeps them warm instead of rebuilding
+ * them per piece (st_study_run builds and frees them per call).  One
+ * workspace belongs to one study and serves one call at a time; it holds
+ * o->n_threads (0: the OpenMP default) threads' caches.  The results do
+ * not depend on it.  Errors: ST_ENOMEM. */
+typedef struct st_study_ws st_study_ws;
+int st_study_ws_alloc(const st_study *s, st_study_ws **out, st_error *err);
+void st_study_ws_free(st_study_ws *w);
+/* st_study_run with the caches of w (NULL: as st_study_run). */
+int st_study_run_ws(const st_study *s, st_study_ws *w, const double *values,
+                    size_t n_designs, const unsigned char *skip,
+                    st_study_cb cb, void *ctx, st_error *err);
+
 /* The one-third-octave bands of the metrics: every IEC 61260-1 band k
  * (st_third_octave_edges) whose edges lie inside the study's grid. */
 size_t st_study_n_thirds(const st_study *s);

@@ -361,6 +361,66 @@ done:
     st_study_free(s[0]), st_study_free(s[1]);
 }
 
+/* A study run in pieces through one workspace (as an MPI rank runs the
+ * designs it is dealt): its caches (the re-bedded coupled model, the rail
+ * memo) carry over from piece to piece, the metrics do not change: one
+ * design a call through a workspace equals one call over all designs, bit
+ * for bit, on 1 and 2 threads; a workspace of another study is refused. */
+static int run_pieces(const st_study *s, st_study_ws *w, const double *v,
+                      size_t n, size_t nk, collected *out)
+{
+    out->n = n;
+    out->calls = 0;
+    out->m = calloc(n, sizeof *out->m);
+    for (size_t i = 0; i < n; i++) {
+        collected one = {1, 0, out->m + i};
+        st_error e;
+        if (st_study_run_ws(s, w, v + i * nk, 1, NULL, keep, &one, &e) !=
+            ST_OK) {
+            st_test_true(0, "st_study_run_ws: %s", e.msg);
+            return 1;
+        }
+        out->calls += one.calls;
+    }
+    return 0;
+}
+
+static void test_workspace(void)
+{
+    st_case c;
+    if (load(NULL, 0, &c))
+        return;
+    const char *keys[2] = {"isolating_layer.k", "isolating_layer.loss_factor"};
+    double v[8] = {900e6, 0.1, 25e6, 0.3, 200e6, 0.2, 60e6, 0.1};
+    for (int nt = 1; nt <= 2; nt++) {
+        st_study *s = study(&c, keys, 2, ST_STUDY_STATIONARY, 1, nt, NULL, 0);
+        st_study *other = study(&c, keys, 2, ST_STUDY_STATIONARY, 1, nt, NULL, 0);
+        st_study_ws *w = NULL;
+        st_error e;
+        collected a = {0}, b = {0};
+        if (!s || !other || st_study_ws_alloc(s, &w, &e) != ST_OK) {
+            st_test_true(0, "st_study_ws_alloc: %s", s ? e.msg : "no study");
+            goto next;
+        }
+        if (run(s, v, 4, &a) || run_pieces(s, w, v, 4, 2, &b))
+            goto next;
+        st_test_true(b.calls == 4 && memcmp(a.m, b.m, 4 * sizeof *a.m) == 0,
+                     "4 designs on %d thread(s), one st_study_run_ws call a "
+                     "design through one workspace (%zu callbacks) against "
+                     "one st_study_run: metrics identical bit for bit "
+                     "(p_bed %.6g W, p2_index %.6f ...)", nt, b.calls,
+                     b.m[3].bed, b.m[3].p2_index);
+        int rc = st_study_run_ws(other, w, v, 1, NULL, keep, &a, &e);
+        st_test_true(rc == ST_EINVAL && strstr(e.msg, "another study"),
+                     "a workspace run on another study: refused (%d, \"%s\")",
+                     rc, rc ? e.msg : "");
+    next:
+        free(a.m), free(b.m);
+        st_study_ws_free(w);
+        st_study_free(s), st_study_free(other);
+    }
+}
+
 /* A study given its free–free bed set (st_study_alloc_with_bed, what
  * rank 0 of an MPI study gets from rank 1) computes the designs of one
  * that built the set itself, bit for bit; the set is copied (freed by the
@@ -599,6 +659,7 @@ int main(void)
     test_thirds_add_up();
     test_threads();
     test_model_reuse();
+    test_workspace();
     test_given_bed();
     test_against_sweep();
     test_moving();

@@ -219,8 +219,9 @@ static int collect(size_t i, const st_design_metrics *m, void *ctx)
 }
 
 /* Run the designs idx[0..m-1]: rows into c (text), status returned. */
-static int run_chunk(study_run *r, const unsigned long long *idx, size_t m,
-                     chunk_rows *c, st_error *err)
+static int run_chunk(study_run *r, st_study_ws *ws,
+                     const unsigned long long *idx, size_t m, chunk_rows *c,
+                     st_error *err)
 {
     double *v = malloc(m * r->n_keys * sizeof *v);
     if (!v)
@@ -231,14 +232,14 @@ static int run_chunk(study_run *r, const unsigned long long *idx, size_t m,
     memset(c, 0, sizeof *c);
     c->r = r;
     c->idx = idx;
-    int rc = st_study_run(r->st, v, m, NULL, collect, c, err);
+    int rc = st_study_run_ws(r->st, ws, v, m, NULL, collect, c, err);
     free(v);
     if (rc == ST_OK && c->bad)
         rc = ST_ERROR_SET(err, ST_ENOMEM, "out of memory");
     return rc;
 }
 
-static int worker(study_run *r)
+static int worker(study_run *r, st_study_ws *ws)
 {
     for (;;) {
         MPI_Status st;
@@ -256,7 +257,7 @@ static int worker(study_run *r)
         }
         chunk_rows c;
         st_error e;
-        int rc = run_chunk(r, idx, (size_t)m, &c, &e);
+        int rc = run_chunk(r, ws, idx, (size_t)m, &c, &e);
         free(idx);
         if (rc != ST_OK) {
             char msg[sizeof e.msg + 2];
@@ -342,7 +343,7 @@ static void poll_rows(dealer *d, int size)
     }
 }
 
-static int master(study_run *r, int size, st_error *err)
+static int master(study_run *r, st_study_ws *ws, int size, st_error *err)
 {
     dealer d = {0};
     d.r = r;
@@ -372,7 +373,7 @@ static int master(study_run *r, int size, st_error *err)
             d.next += m;
             chunk_rows c;
             st_error e;
-            if (run_chunk(r, idx, m, &c, &e) != ST_OK) {
+            if (run_chunk(r, ws, idx, m, &c, &e) != ST_OK) {
                 if (!d.bad)
                     d.first = e;
                 d.bad = 1;
@@ -407,7 +408,14 @@ int study_mpi_run(study_run *r, int size, st_error *err)
 {
     if (size < 2)
         return -1;
-    int rc = r->rank == 0 ? master(r, size, err) : worker(r);
+    /* a rank's caches outlive the chunks it is dealt (they were rebuilt
+     * per chunk: 34 % more CPU than one process, docs/STUDY.md) */
+    st_study_ws *ws = NULL;
+    st_error e;
+    if (st_study_ws_alloc(r->st, &ws, &e) != ST_OK)
+        MPI_Abort(MPI_COMM_WORLD, 1); /* out of memory: as the dealing */
+    int rc = r->rank == 0 ? master(r, ws, size, err) : worker(r, ws);
+    st_study_ws_free(ws);
     MPI_Barrier(MPI_COMM_WORLD);
     return rc;
 }

@@ -467,10 +467,65 @@ int st_study_design(const st_study *s, const double *values,
     return design(s, values, m, NULL, err);
 }
 
+static void cache_free(model_cache *mc)
+{
+    st_cmodel_free(mc->cm);
+    st_bed_modes_free(mc->bed);
+    st_rail_memo_free(mc->rail);
+    memset(mc, 0, sizeof *mc);
+}
+
+struct st_study_ws {
+    const st_study *s;
+    int n_threads;
+    model_cache *mc; /* one a thread */
+};
+
+static int study_threads(const st_study *s)
+{
+    return s->o.n_threads > 0 ? s->o.n_threads : omp_get_max_threads();
+}
+
+int st_study_ws_alloc(const st_study *s, st_study_ws **out, st_error *err)
+{
+    *out = NULL;
+    st_study_ws *w = calloc(1, sizeof *w);
+    int nt = study_threads(s);
+    if (w)
+        w->mc = calloc((size_t)nt, sizeof *w->mc);
+    if (!w || !w->mc) {
+        free(w);
+        ST_ERROR(err, ST_ENOMEM, "study: out of memory");
+    }
+    w->s = s;
+    w->n_threads = nt;
+    *out = w;
+    return ST_OK;
+}
+
+void st_study_ws_free(st_study_ws *w)
+{
+    if (!w)
+        return;
+    for (int i = 0; i < w->n_threads; i++)
+        cache_free(&w->mc[i]);
+    free(w->mc);
+    free(w);
+}
+
 int st_study_run(const st_study *s, const double *values, size_t n_designs,
                  const unsigned char *skip, st_study_cb cb, void *ctx,
                  st_error *err)
 {
+    return st_study_run_ws(s, NULL, values, n_designs, skip, cb, ctx, err);
+}
+
+int st_study_run_ws(const st_study *s, st_study_ws *w, const double *values,
+                    size_t n_designs, const unsigned char *skip,
+                    st_study_cb cb, void *ctx, st_error *err)
+{
+    if (w && w->s != s)
+        ST_ERROR(err, ST_EINVAL, "study: the workspace is another study's");
     for (size_t i = 0; i < n_designs; i++) {
         st_case c;
         st_error e;
@@ -478,7 +533,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
             st_study_design_case(s, values + i * s->n_keys, &c, &e) != ST_OK)
             ST_ERROR(err, ST_EINVAL, "design %zu: %s", i + 1, e.msg);
     }
-    int nt = s->o.n_threads > 0 ? s->o.n_threads : omp_get_max_threads();
+    int nt = w ? w->n_threads : study_threads(s);
     /* BLAS threads are the caller's (docs/LIBRARY.md) */
     int bad = 0, stop = 0;
     size_t bad_i = n_designs;
@@ -487,12 +542,15 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
     {
         st_error e = {0};
         st_design_metrics m;
-        model_cache mc = {NULL, NULL, NULL};
+        model_cache own = {NULL, NULL, NULL};
+        int tid = omp_get_thread_num();
+        /* the team may be smaller than asked (nested, thread limit) */
+        model_cache *mc = w && tid < w->n_threads ? &w->mc[tid] : &own;
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n_designs; i++) {
             if ((skip && skip[i]) || stop)
                 continue;
-            int rc = design(s, values + i * s->n_keys, &m, &mc, &e);
+            int rc = design(s, values + i * s->n_keys, &m, mc, &e);
 #pragma omp critical(st_study_done)
             {
                 if (rc != ST_OK && (!bad || i < bad_i)) {
@@ -504,9 +562,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
                 }
             }
         }
-        st_cmodel_free(mc.cm);
-        st_bed_modes_free(mc.bed);
-        st_rail_memo_free(mc.rail);
+        cache_free(&own);
     }
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",
