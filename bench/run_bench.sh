@@ -12,9 +12,10 @@ done
 # cost: mpirun and MPI_Init, the case, the study's set-up (rank 0 checks
 # the plate basis while rank 1 solves the free-free plate modes and sends
 # them, docs/STUDY.md); it is timed
-# with one design and printed, and the designs are enough (64 on the
-# screening grid of 400 log-spaced frequencies) for the dealt work to
-# dominate it.  Each figure is the best of two runs.
+# with one design and printed, and the designs are enough (256 on the
+# screening grid of 400 log-spaced frequencies, about 10 times the fixed
+# cost on one rank; 64 were 2-3 times it, which capped the speed-up near
+# 1.5 even for a perfect dealing) for the dealt work to dominate it.  Each figure is the best of two runs.
 if [ -x "$build/slabtrack-mpi" ] && command -v mpirun >/dev/null 2>&1; then
     echo "=== study across MPI ranks"
     d=$(mktemp -d)
@@ -34,9 +35,9 @@ if [ -x "$build/slabtrack-mpi" ] && command -v mpirun >/dev/null 2>&1; then
     }
     for np in 1 2; do
         f=$(best $np 1 "$d/one$np.csv") || exit 1
-        t=$(best $np 64 "$d/np$np.csv") || exit 1
+        t=$(best $np 256 "$d/np$np.csv") || exit 1
         eval "f$np=$f t$np=$t"
-        echo "study, 64 designs, $np rank(s) x 1 thread: $t s (fixed cost" \
+        echo "study, 256 designs, $np rank(s) x 1 thread: $t s (fixed cost" \
              "of a run, timed with 1 design: $f s)"
     done
     echo "study across MPI ranks: speed-up $(echo "scale=2; $t1 / $t2" | bc)" \
