@@ -179,6 +179,71 @@ static void test_irregular_pairs(void)
     st_track_free(t);
 }
 
+/* The grouping of the wheel separations (st_doppler_separations, sorted)
+ * against its definition, the greedy one: every pair in turn joins the
+ * first separation found so far within 1e-9 L, or opens a new one.  Same
+ * count, same representative values, same pair table, on the reference
+ * two-car train (8 wheels, regular) and on 200 irregular wheels (every difference
+ * distinct but the zero ones); and every pair lies within 1e-9 L of its
+ * representative. */
+static size_t greedy(const double *x, size_t nw, double L, double *sep,
+                     int *pair)
+{
+    size_t nu = 0;
+    for (size_t a = 0; a < nw; a++)
+        for (size_t b = 0; b < nw; b++) {
+            double s = x[a] - x[b];
+            size_t u = 0;
+            while (u < nu && fabs(sep[u] - s) > 1e-9 * L)
+                u++;
+            if (u == nu)
+                sep[nu++] = s;
+            pair[a + b * nw] = (int)u;
+        }
+    return nu;
+}
+
+static void test_separations(void)
+{
+    st_case c;
+    base_case(&c, ST_BED_RIGID, 2);
+    double L = st_case_period(&c);
+    enum { NW_MAX = 200 };
+    static double x[NW_MAX];
+    size_t n2 = (size_t)NW_MAX * NW_MAX;
+    double *s1 = malloc(n2 * sizeof *s1), *s2 = malloc(n2 * sizeof *s2);
+    int *p1 = malloc(n2 * sizeof *p1), *p2 = malloc(n2 * sizeof *p2);
+    if (!s1 || !s2 || !p1 || !p2) {
+        st_test_true(0, "separations: out of memory");
+        free(s1), free(s2), free(p1), free(p2);
+        return;
+    }
+    for (int train = 0; train < 2; train++) {
+        size_t nw = train ? NW_MAX : 8;
+        if (train)
+            for (size_t j = 0; j < nw; j++)
+                x[j] = 3.115 - 0.9 * (double)j - 0.013 * (double)(j * j);
+        else /* two cars of two bogies (wheelbase 2.5 m), 45 m in all */
+            for (size_t j = 0; j < nw; j++)
+                x[j] = 3.115 - (double)(j / 4) * 25.0 -
+                       (double)((j % 4) / 2) * 17.5 - (double)(j % 2) * 2.5;
+        size_t nu = st_doppler_separations(x, nw, L, s1, p1);
+        size_t ng = greedy(x, nw, L, s2, p2);
+        int same = nu == ng && memcmp(s1, s2, nu * sizeof *s1) == 0 &&
+                   memcmp(p1, p2, nw * nw * sizeof *p1) == 0;
+        double off = 0.0;
+        for (size_t a = 0; a < nw; a++)
+            for (size_t b = 0; b < nw; b++)
+                off = fmax(off, fabs(s1[p1[a + b * nw]] - (x[a] - x[b])));
+        st_test_true(same && off <= 1e-9 * L, "%zu wheels (%s): %zu distinct "
+                     "separations, the greedy grouping %zu; values and pair "
+                     "table %s; worst pair off its representative %.1e m",
+                     nw, train ? "irregular" : "two cars", nu, ng,
+                     same ? "identical" : "DIFFER", off);
+    }
+    free(s1), free(s2), free(p1), free(p2);
+}
+
 static void test_power_response(void)
 {
     st_case c;
@@ -272,6 +337,7 @@ static void test_ring_refused(void)
 int main(void)
 {
     gsl_set_error_handler_off();
+    test_separations();
     test_irregular_pairs();
     test_decoupled_cars();
     test_power_response();

@@ -632,15 +632,39 @@ static size_t chunk_rows(long sk, long r)
     return (size_t)(rows < 1 ? 1 : rows);
 }
 
-size_t st_doppler_separations(const double *x0, size_t nw, double L,
-                              double *sep, int *pair)
+/* A pair's separation and its place in the a-major pair order. */
+typedef struct {
+    double s;
+    size_t i;
+} pair_sep;
+
+static int by_separation(const void *a, const void *b)
+{
+    const pair_sep *p = a, *q = b;
+    if (p->s != q->s)
+        return p->s < q->s ? -1 : 1;
+    return p->i < q->i ? -1 : p->i > q->i;
+}
+
+static int by_first_pair(const void *a, const void *b)
+{
+    const pair_sep *p = a, *q = b;
+    return p->i < q->i ? -1 : p->i > q->i;
+}
+
+/* The greedy grouping: each pair against every separation found so far,
+ * O(nw² nu) — seconds for 200 irregular wheels (40 000 pairs, up to as
+ * many separations); kept for when the sorted grouping's table cannot be
+ * allocated. */
+static size_t separations_greedy(const double *x0, size_t nw, double tol,
+                                 double *sep, int *pair)
 {
     size_t nu = 0;
     for (size_t a = 0; a < nw; a++)
         for (size_t b = 0; b < nw; b++) {
             double s = x0[a] - x0[b];
             size_t u = 0;
-            while (u < nu && fabs(sep[u] - s) > 1e-9 * L)
+            while (u < nu && fabs(sep[u] - s) > tol)
                 u++;
             if (u == nu)
                 sep[nu++] = s;
@@ -648,6 +672,62 @@ size_t st_doppler_separations(const double *x0, size_t nw, double L,
                 pair[a + b * nw] = (int)u;
         }
     return nu;
+}
+
+/* Sorted: the pairs' separations in order, a group being those within tol
+ * of its smallest; the groups numbered in the order of their first pair
+ * and each represented by that pair's separation, as the greedy grouping
+ * does (the same groups and numbers whenever distinct separations lie
+ * more than 2 tol apart, as a train's do).  O(nw² log nw). */
+size_t st_doppler_separations(const double *x0, size_t nw, double L,
+                              double *sep, int *pair)
+{
+    double tol = 1e-9 * L;
+    size_t np = nw * nw;
+    pair_sep *ps = malloc(np * sizeof *ps);
+    size_t *group = malloc(np * sizeof *group);
+    if (!ps || !group) {
+        free(ps), free(group);
+        return separations_greedy(x0, nw, tol, sep, pair);
+    }
+    for (size_t a = 0; a < nw; a++)
+        for (size_t b = 0; b < nw; b++)
+            ps[a * nw + b] = (pair_sep){x0[a] - x0[b], a * nw + b};
+    qsort(ps, np, sizeof *ps, by_separation);
+    /* heads: each group's first pair (its smallest index), in ps[0..ng) */
+    size_t ng = 0;
+    for (size_t j = 0; j < np;) {
+        size_t k = j, first = ps[j].i;
+        while (k < np && ps[k].s - ps[j].s <= tol) {
+            group[ps[k].i] = ng; /* the group's rank by value, for now */
+            if (ps[k].i < first)
+                first = ps[k].i;
+            k++;
+        }
+        ps[ng++] = (pair_sep){x0[first / nw] - x0[first % nw], first};
+        j = k;
+    }
+    /* number the groups by their first pair: rank[value order] = u */
+    size_t *rank = malloc(ng * sizeof *rank);
+    pair_sep *heads = malloc(ng * sizeof *heads);
+    if (!rank || !heads) {
+        free(ps), free(group), free(rank), free(heads);
+        return separations_greedy(x0, nw, tol, sep, pair);
+    }
+    for (size_t g = 0; g < ng; g++)
+        heads[g] = (pair_sep){(double)g, ps[g].i};
+    qsort(heads, ng, sizeof *heads, by_first_pair);
+    for (size_t u = 0; u < ng; u++) {
+        size_t g = (size_t)heads[u].s;
+        rank[g] = u;
+        sep[u] = ps[g].s;
+    }
+    if (pair)
+        for (size_t a = 0; a < nw; a++)
+            for (size_t b = 0; b < nw; b++)
+                pair[a + b * nw] = (int)rank[group[a * nw + b]];
+    free(ps), free(group), free(rank), free(heads);
+    return ng;
 }
 
 /* The correction's lattice: the v/δ ring refined to ≥ ring_min units
