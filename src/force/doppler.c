@@ -652,33 +652,13 @@ static int by_first_pair(const void *a, const void *b)
     return p->i < q->i ? -1 : p->i > q->i;
 }
 
-/* The greedy grouping: each pair against every separation found so far,
- * O(nw² nu) — seconds for 200 irregular wheels (40 000 pairs, up to as
- * many separations); kept for when the sorted grouping's table cannot be
- * allocated. */
-static size_t separations_greedy(const double *x0, size_t nw, double tol,
-                                 double *sep, int *pair)
-{
-    size_t nu = 0;
-    for (size_t a = 0; a < nw; a++)
-        for (size_t b = 0; b < nw; b++) {
-            double s = x0[a] - x0[b];
-            size_t u = 0;
-            while (u < nu && fabs(sep[u] - s) > tol)
-                u++;
-            if (u == nu)
-                sep[nu++] = s;
-            if (pair)
-                pair[a + b * nw] = (int)u;
-        }
-    return nu;
-}
-
 /* Sorted: the pairs' separations in order, a group being those within tol
  * of its smallest; the groups numbered in the order of their first pair
  * and each represented by that pair's separation, as the greedy grouping
  * does (the same groups and numbers whenever distinct separations lie
- * more than 2 tol apart, as a train's do).  O(nw² log nw). */
+ * more than 2 tol apart, as a train's do).  O(nw² log nw); the greedy
+ * search it replaced was O(nw² nu), 1.4 s for 200 irregular wheels.
+ * Returns 0 when out of memory (a train always has the separation 0). */
 size_t st_doppler_separations(const double *x0, size_t nw, double L,
                               double *sep, int *pair)
 {
@@ -688,7 +668,7 @@ size_t st_doppler_separations(const double *x0, size_t nw, double L,
     size_t *group = malloc(np * sizeof *group);
     if (!ps || !group) {
         free(ps), free(group);
-        return separations_greedy(x0, nw, tol, sep, pair);
+        return 0;
     }
     for (size_t a = 0; a < nw; a++)
         for (size_t b = 0; b < nw; b++)
@@ -712,7 +692,7 @@ size_t st_doppler_separations(const double *x0, size_t nw, double L,
     pair_sep *heads = malloc(ng * sizeof *heads);
     if (!rank || !heads) {
         free(ps), free(group), free(rank), free(heads);
-        return separations_greedy(x0, nw, tol, sep, pair);
+        return 0;
     }
     for (size_t g = 0; g < ng; g++)
         heads[g] = (pair_sep){(double)g, ps[g].i};
@@ -798,7 +778,7 @@ static int correct(const st_track *t, double speed, const double *x0,
     }
     /* the integrand depends on a wheel pair through X_a − X_b only */
     d.nu = st_doppler_separations(x0, nw, d.period, sep, d.pair);
-    d.eq = malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq);
+    d.eq = d.nu ? malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq) : NULL;
     if (!d.eq) {
         free(d.ph), free(d.pair), free(sep);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");

@@ -108,8 +108,9 @@ static inline double st_freq_static(double delta)
 
 /* doppler.c: the distinct wheel separations X_a − X_b (equal within
  * 1e-9 L) into sep (nw² values), their count returned; pair[a + b nw]
- * (if not NULL) the index of the pair's separation.  The Doppler
- * correction's grouping, and the memory estimate's count of it. */
+ * (if not NULL) the index of the pair's separation; 0 when out of memory.
+ * The Doppler correction's grouping, and the memory estimate's count of
+ * it. */
 size_t st_doppler_separations(const double *x0, size_t nw, double L,
                               double *sep, int *pair);
 

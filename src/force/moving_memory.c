@@ -92,6 +92,9 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
         for (size_t j = 0; j < nw; j++)
             x0[j] = c->vehicle.wheel_x - s[j];
         nu = st_doppler_separations(x0, nw, L, x0 + nw, NULL);
+        if (!nu)
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "moving memory estimate: out "
+                              "of memory");
     }
     st_moving_ring ring = {0};
     if (rc == ST_OK) {
