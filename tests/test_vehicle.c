@@ -8,6 +8,10 @@
  *    the natural frequencies of a car with its wheels fixed (2-DOF hand
  *    formulas: A_W is singular there), the
  *    high-frequency unsprung-mass limit, and uncoupled cars;
+ *  - the receptance memo of a study thread (vehicle_memo.c): the wheel
+ *    model's closed form through it, entries equal to the direct solve bit
+ *    for bit, frequencies off its grid solved directly, and a memo met by
+ *    another vehicle emptied (its entries that vehicle's);
  *  - contact patch: circular closed form, the ellipse against Hertz's
  *    integral relations (GSL quadrature), the filter's long-wave limit,
  *    first zero and first side lobe. */
@@ -591,6 +595,76 @@ static void test_contact_filter(void)
                  "(\"%s\")", st == ST_OK ? "" : err.msg);
 }
 
+static void test_memo(void)
+{
+    st_case c;
+    st_case_reference(&c);
+    c.vehicle.model = ST_VEHICLE_WHEEL;
+    const double f[] = {0.7, 7.3, 25.6, 118.4, 1234.5, 2000.0};
+    const size_t nf = sizeof f / sizeof f[0];
+    st_vehicle_memo *m = st_vehicle_memo_alloc(f, nf);
+    st_vehicle *v = make(&c);
+    st_error err;
+    if (!m || !v) {
+        st_test_true(0, "vehicle memo: allocation");
+        st_vehicle_memo_free(m);
+        st_vehicle_free(v);
+        return;
+    }
+    const st_vehicle_params *p = &c.vehicle;
+    double worst = 0.0;
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < nf; i++) {
+            double w = 2 * M_PI * f[i];
+            double complex ref = 1.0 / (p->primary_stiffness +
+                                        I * w * p->primary_damping -
+                                        w * w * 0.5 * p->wheelset_mass);
+            double complex a = NAN;
+            if (st_vehicle_receptance_memo(v, m, f[i], &a, &err) != ST_OK)
+                st_test_true(0, "memo at %g Hz: %s", f[i], err.msg);
+            worst = fmax(worst, cabs(a - ref) / cabs(ref));
+        }
+    st_test_le(worst, 1e-12, "wheel model through the memo (computed, then "
+               "looked up) vs 1/(k1 + i w c1 - w^2 Mw/2), %zu frequencies", nf);
+    st_test_true(st_vehicle_memo_filled(m) == nf, "memo holds the %zu grid "
+                 "frequencies (%zu)", nf, st_vehicle_memo_filled(m));
+    st_vehicle_free(v);
+
+    /* the train: entries equal the direct solve; then another train */
+    st_case_reference(&c);
+    double complex A[NW_MAX * NW_MAX], B[NW_MAX * NW_MAX];
+    for (int variant = 0; variant < 2; variant++) {
+        if (variant)
+            c.vehicle.primary_stiffness *= 1.5;
+        v = make(&c);
+        if (!v)
+            break;
+        size_t nw = st_vehicle_n_wheels(v), diff = 0;
+        for (int pass = 0; pass < 2; pass++)
+            for (size_t i = 0; i < nf; i++) {
+                if (st_vehicle_receptance_memo(v, m, f[i], A, &err) != ST_OK ||
+                    recept(v, f[i], B) != ST_OK) {
+                    st_test_true(0, "memo at %g Hz: %s", f[i], err.msg);
+                    continue;
+                }
+                diff += memcmp(A, B, nw * nw * sizeof *A) != 0;
+            }
+        st_test_true(diff == 0 && st_vehicle_memo_filled(m) == nf,
+                     "train %d (k1 = %g N/m): memo = direct solve bit for bit "
+                     "at %zu frequencies twice (%zu differ), %zu entries",
+                     variant, c.vehicle.primary_stiffness, nf, diff,
+                     st_vehicle_memo_filled(m));
+        double off = 55.5; /* not on the grid: solved directly */
+        int ok = st_vehicle_receptance_memo(v, m, off, A, &err) == ST_OK &&
+                 recept(v, off, B) == ST_OK &&
+                 memcmp(A, B, nw * nw * sizeof *A) == 0;
+        st_test_true(ok && st_vehicle_memo_filled(m) == nf, "train %d: %g Hz "
+                     "off the grid = direct solve, not kept", variant, off);
+        st_vehicle_free(v);
+    }
+    st_vehicle_memo_free(m);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -603,6 +677,7 @@ int main(void)
     test_high_frequency();
     test_uncoupled_cars();
     test_errors();
+    test_memo();
     test_contact_patch();
     test_contact_filter();
     return st_test_summary();

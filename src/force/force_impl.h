@@ -134,4 +134,10 @@ int st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
                              long ring_min, double *shared,
                              double *per_thread, st_error *err);
 
+/* stationary.c: lend the force workspace a vehicle receptance memo
+ * (vehicle_impl.h; NULL: none): A_W is then looked up per frequency
+ * instead of solved.  The memo stays the caller's and serves one thread. */
+struct st_vehicle_memo;
+void st_force_ws_lend_vehicle_memo(st_force_ws *w, struct st_vehicle_memo *m);
+
 #endif /* MOVING_LOAD_IMPL_H */

@@ -15,10 +15,12 @@
 
 #include <lapacke.h>
 
-#include "st_impl.h"
+#include "force_impl.h"
+#include "../vehicle/vehicle_impl.h" /* st_vehicle_memo */
 
 struct st_force_ws {
     st_vehicle *veh;
+    st_vehicle_memo *vmemo; /* lent, or NULL */
     st_rec_ws *rec;
     size_t nw;
     double *x;          /* track positions of the wheels */
@@ -79,6 +81,11 @@ void st_force_ws_free(st_force_ws *w)
     free(w);
 }
 
+void st_force_ws_lend_vehicle_memo(st_force_ws *w, st_vehicle_memo *m)
+{
+    w->vmemo = m;
+}
+
 size_t st_force_n_wheels(const st_force_ws *w)
 {
     return w->nw;
@@ -105,7 +112,7 @@ int st_force_stationary(const st_track *t, st_force_ws *w, double f_hz,
 {
     size_t n = w->nw;
     double omega = 2.0 * M_PI * f_hz;
-    int rc = st_vehicle_receptance(w->veh, f_hz, w->AW, err);
+    int rc = st_vehicle_receptance_memo(w->veh, w->vmemo, f_hz, w->AW, err);
     if (rc == ST_OK)
         rc = st_receptance_eval(t, f_hz, ST_LOAD_SYMMETRIC, w->pts, n, w->pts,
                                 n, w->rec, w->AR, err);
@@ -117,8 +124,13 @@ int st_force_stationary(const st_track *t, st_force_ws *w, double f_hz,
         w->M[j + j * n] += 1.0 / w->kc;
         F[j] = cexp(-I * omega * w->s[j] / w->speed);
     }
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, w->M,
-                                    (lapack_int)n, w->ipiv, F, (lapack_int)n);
+    /* up to 8 wheels (two cars) LAPACK's call overhead is most of the
+     * solve: 46 k instructions of zgesv for the reference train's 8 × 8 */
+    lapack_int info =
+        n <= ST_SMALL_SOLVE_MAX
+            ? st_small_zsolve((int)n, w->M, 1, F)
+            : LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, w->M,
+                                 (lapack_int)n, w->ipiv, F, (lapack_int)n);
     if (info != 0)
         ST_ERROR(err, ST_ESING, "wheel-rail system singular at %g Hz", f_hz);
     for (size_t j = 0; j < n; j++)

@@ -24,6 +24,16 @@ double st_power_force_peak(const double *f, const double complex *F,
  * grid, peaks, balance; P2 = the |F/r| peak).  row->value is left alone. */
 void st_power_row_fill(const st_power_spectra *s, st_sweep_row *row);
 
+/* st_power_spectra_compute with the vehicle receptance memo vmemo
+ * (vehicle_impl.h; NULL: none) lent to the force on one thread
+ * (o->n_threads = 1, else ST_EINVAL): a study thread's designs share it. */
+struct st_vehicle_memo;
+int st_power_spectra_compute_memo(const st_track *t,
+                                  const st_roughness *rough, const double *f,
+                                  size_t nf, const st_power_opts *o,
+                                  struct st_vehicle_memo *vmemo,
+                                  st_power_spectra **out, st_error *err);
+
 /* power_flow_reference.c: st_track_power as it was before
  * issue 10 (1 to 64 forces), the refactoring guard's reference. */
 int st_track_power_reference(const st_track *t, double f_hz,

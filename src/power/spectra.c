@@ -17,6 +17,7 @@
 
 #include "first_error.h"
 #include "power_impl.h"
+#include "../force/force_impl.h" /* st_force_ws_lend_vehicle_memo */
 
 void st_power_spectra_free(st_power_spectra *s)
 {
@@ -71,12 +72,13 @@ static void worker_free(worker *w)
 }
 
 static int worker_alloc(const st_track *t, const st_power_spectra *s,
-                        worker *w, st_error *err)
+                        struct st_vehicle_memo *vmemo, worker *w, st_error *err)
 {
     memset(w, 0, sizeof *w);
     w->fws = st_force_ws_alloc(t, err);
     if (!w->fws)
         return err->code ? err->code : ST_ENOMEM;
+    st_force_ws_lend_vehicle_memo(w->fws, vmemo);
     w->pw = st_power_flow_ws_alloc(t, s->nw, err);
     if (!w->pw) {
         worker_free(w);
@@ -155,7 +157,19 @@ int st_power_spectra_compute(const st_track *t, const st_roughness *rough,
                              const st_power_opts *o, st_power_spectra **out,
                              st_error *err)
 {
+    return st_power_spectra_compute_memo(t, rough, f, nf, o, NULL, out, err);
+}
+
+int st_power_spectra_compute_memo(const st_track *t,
+                                  const st_roughness *rough, const double *f,
+                                  size_t nf, const st_power_opts *o,
+                                  struct st_vehicle_memo *vmemo,
+                                  st_power_spectra **out, st_error *err)
+{
     *out = NULL;
+    if (vmemo && !(o && o->n_threads == 1))
+        ST_ERROR(err, ST_EINVAL, "power spectra: a vehicle memo serves one "
+                 "thread (n_threads = 1)");
     int rc = check_grid(f, nf, err);
     if (rc != ST_OK)
         return rc;
@@ -189,7 +203,7 @@ int st_power_spectra_compute(const st_track *t, const st_roughness *rough,
         st_error e = {0};
         worker w;
         double b_loc = 0.0, w_loc = 0.0;
-        int ok = worker_alloc(t, s, &w, &e) == ST_OK;
+        int ok = worker_alloc(t, s, vmemo, &w, &e) == ST_OK;
         if (!ok)
             st_first_error_set(&fe, 0, &e);
 #pragma omp for schedule(static)

@@ -28,6 +28,7 @@
 #include "../case/case_impl.h"
 #include "../power/power_impl.h"
 #include "../track/track_impl.h" /* st_rail_memo */
+#include "../vehicle/vehicle_impl.h" /* st_vehicle_memo */
 
 
 struct st_study {
@@ -53,6 +54,7 @@ typedef struct {
     st_cmodel *cm;
     st_bed_modes *bed;
     st_rail_memo *rail; /* the wheels' rail shape functions by frequency */
+    st_vehicle_memo *veh; /* the wheel receptance A_W by frequency */
 } model_cache;
 
 /* Entries of a thread's rail memo per frequency (a wheel off the nodes
@@ -282,8 +284,8 @@ static void band_totals(const st_study *s, const double *f, size_t n,
  * the bands, the RMS rail deflection at the contacts. */
 static int stationary(const st_study *s, const st_case *c,
                       const st_bed_modes *bed, const st_roughness *rough,
-                      st_rail_memo *memo, st_design_metrics *m,
-                      st_error *err)
+                      st_rail_memo *memo, st_vehicle_memo *vmemo,
+                      st_design_metrics *m, st_error *err)
 {
     st_track *t = NULL;
     st_power_spectra *p = NULL;
@@ -293,7 +295,8 @@ static int stationary(const st_study *s, const st_case *c,
     if (rc == ST_OK && memo) /* one thread: po.n_threads = 1 */
         st_track_lend_rail_memo(t, memo);
     if (rc == ST_OK)
-        rc = st_power_spectra_compute(t, rough, s->f, s->nf, &po, &p, err);
+        rc = st_power_spectra_compute_memo(t, rough, s->f, s->nf, &po, vmemo,
+                                           &p, err);
     st_track_free(t);
     if (rc != ST_OK)
         return rc;
@@ -444,11 +447,15 @@ static int design(const st_study *s, const double *values,
         s->o.formulation == ST_STUDY_STATIONARY &&
         s->nf * RAIL_MEMO_PER_F * sizeof(shape_cache) <= RAIL_MEMO_MAX_BYTES)
         mc->rail = st_rail_memo_alloc(s->f, s->nf, RAIL_MEMO_PER_F);
+    /* and its vehicle memo (emptied by a design of another vehicle) */
+    if (rc == ST_OK && mc && !mc->veh &&
+        s->o.formulation == ST_STUDY_STATIONARY)
+        mc->veh = st_vehicle_memo_alloc(s->f, s->nf);
     if (rc == ST_OK)
         rc = s->o.formulation == ST_STUDY_MOVING
                  ? moving(s, &c, bed, rough, m, err)
-                 : stationary(s, &c, bed, rough, mc ? mc->rail : NULL, m,
-                              err);
+                 : stationary(s, &c, bed, rough, mc ? mc->rail : NULL,
+                              mc ? mc->veh : NULL, m, err);
     if (rc == ST_OK && s->o.modes)
         rc = modes(s, &c, &bed, mc, m, err);
     if (rc == ST_OK && !s->o.modes) {
@@ -487,7 +494,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
     {
         st_error e = {0};
         st_design_metrics m;
-        model_cache mc = {NULL, NULL, NULL};
+        model_cache mc = {NULL, NULL, NULL, NULL};
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n_designs; i++) {
             if ((skip && skip[i]) || stop)
@@ -507,6 +514,7 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
         st_cmodel_free(mc.cm);
         st_bed_modes_free(mc.bed);
         st_rail_memo_free(mc.rail);
+        st_vehicle_memo_free(mc.veh);
     }
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",

@@ -36,20 +36,6 @@ typedef struct {
     double k, c;
 } spring;
 
-struct st_vehicle {
-    int model;
-    size_t n_w, n_dof;
-    int bw;               /* half-bandwidth of K, C, M */
-    double p0;            /* N, static load per wheel */
-    double *offset;       /* n_w, m behind the leading wheel */
-    size_t *wdof;         /* n_w, DOF of each wheel */
-    double *kb, *cb;      /* (2 bw + 1) × n_dof, band storage */
-    double *m;            /* n_dof, diagonal mass */
-    double complex *ab;   /* (3 bw + 1) × n_dof, zgbsv band + fill-in */
-    double complex *x;    /* n_dof × n_w, right-hand sides / solutions */
-    lapack_int *ipiv;     /* n_dof */
-};
-
 /* ------------------------------------------------------------ checks */
 
 typedef struct {

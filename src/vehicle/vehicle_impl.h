@@ -4,7 +4,48 @@
 #ifndef ST_VEHICLE_IMPL_H
 #define ST_VEHICLE_IMPL_H
 
+#include <complex.h>
+#include <lapacke.h>
+
 #include "st_impl.h"
+
+/* The vehicle (st_vehicle of slabtrack.h, vehicle.c). */
+struct st_vehicle {
+    int model;
+    size_t n_w, n_dof;
+    int bw;               /* half-bandwidth of K, C, M */
+    double p0;            /* N, static load per wheel */
+    double *offset;       /* n_w, m behind the leading wheel */
+    size_t *wdof;         /* n_w, DOF of each wheel */
+    double *kb, *cb;      /* (2 bw + 1) × n_dof, band storage */
+    double *m;            /* n_dof, diagonal mass */
+    double complex *ab;   /* (3 bw + 1) × n_dof, zgbsv band + fill-in */
+    double complex *x;    /* n_dof × n_w, right-hand sides / solutions */
+    lapack_int *ipiv;     /* n_dof */
+};
+
+/* ------------------------------------------- the receptance memo (vehicle_memo.c) */
+
+/* A_W by frequency for one vehicle, kept by a study thread from design to
+ * design (the receptance does not depend on the track).  The memo holds a
+ * grid of ascending frequencies; st_vehicle_receptance_memo answers a
+ * frequency of the grid from the memo (computing it the first time), any
+ * other directly.  A memo met with another vehicle (other matrices, other
+ * wheels) is emptied and refilled: entries are those st_vehicle_receptance
+ * computes for that vehicle, bit for bit.  Not thread safe: one memo per
+ * thread. */
+typedef struct st_vehicle_memo st_vehicle_memo;
+
+/* A memo over the nf frequencies f (copied); NULL when out of memory. */
+st_vehicle_memo *st_vehicle_memo_alloc(const double *f, size_t nf);
+void st_vehicle_memo_free(st_vehicle_memo *m);
+
+/* Frequencies of the grid answered from the memo so far (for tests). */
+size_t st_vehicle_memo_filled(const st_vehicle_memo *m);
+
+/* st_vehicle_receptance through memo m (NULL: directly). */
+int st_vehicle_receptance_memo(st_vehicle *v, st_vehicle_memo *m, double f_hz,
+                               double complex *A, st_error *err);
 
 /* Gravity for the static wheel load P_0 = g (M_c/8 + M_b/4 + M_w/2). */
 #define ST_GRAVITY 9.81
