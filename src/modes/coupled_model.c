@@ -44,7 +44,15 @@ void st_cmodel_free(st_cmodel *m)
     free(m->bed_mode);
     free(m->idx);
     free(m->coef);
+    st_eig_cache_free(m->eig);
     free(m);
+}
+
+int st_cmodel_keep_reduction(st_cmodel *m, st_error *err)
+{
+    if (!m->eig && !(m->eig = st_eig_cache_alloc()))
+        ST_ERROR(err, ST_ENOMEM, "modes: out of memory");
+    return ST_OK;
 }
 
 /* A spring k between two linear combinations of DOFs: adds k v vᵀ to A,

@@ -51,26 +51,113 @@ static size_t lumped_tail(size_t n, const double *M)
     return nc;
 }
 
+/* The reduced leading block of one solve kept for the next (a study
+ * thread's model, re-bedded per design): the leading block [0, nc) holds
+ * the rail, baseplates and their springs, which a new isolating layer
+ * does not change, so its Cholesky factor U_c and U_c⁻ᵀ K_cc U_c⁻¹ are
+ * those of the design before.  Known by the blocks themselves: used only
+ * when M_cc and K_cc equal, bit for bit, the ones they were made from. */
+struct st_eig_cache {
+    size_t n, nc;
+    double *Mcc, *Kcc; /* nc × nc (ld nc): the blocks of the entries */
+    double *Uc, *Acc;  /* nc × nc: chol(M_cc), U_c⁻ᵀ K_cc U_c⁻¹ (upper) */
+    size_t hits;
+};
+
+st_eig_cache *st_eig_cache_alloc(void)
+{
+    return calloc(1, sizeof(st_eig_cache));
+}
+
+static void cache_clear(st_eig_cache *c)
+{
+    free(c->Mcc), free(c->Kcc), free(c->Uc), free(c->Acc);
+    c->Mcc = c->Kcc = c->Uc = c->Acc = NULL;
+    c->n = c->nc = 0;
+}
+
+void st_eig_cache_free(st_eig_cache *c)
+{
+    if (!c)
+        return;
+    cache_clear(c);
+    free(c);
+}
+
+size_t st_eig_cache_hits(const st_eig_cache *c)
+{
+    return c ? c->hits : 0;
+}
+
+/* Whether the leading nc × nc blocks of A (ld n) and B (ld nc) are equal. */
+static int block_equal(size_t n, size_t nc, const double *A, const double *B)
+{
+    for (size_t j = 0; j < nc; j++)
+        if (memcmp(A + j * n, B + j * nc, nc * sizeof *A) != 0)
+            return 0;
+    return 1;
+}
+
+static void block_copy(size_t nc, const double *src, size_t lds, double *dst,
+                       size_t ldd)
+{
+    for (size_t j = 0; j < nc; j++)
+        memcpy(dst + j * ldd, src + j * lds, nc * sizeof *dst);
+}
+
+/* Keeps U's and A's leading blocks (made from M and K) in c; a cache that
+ * cannot be allocated is left empty (the next solve computes afresh). */
+static void cache_store(st_eig_cache *c, size_t n, size_t nc, const double *M,
+                        const double *K, const double *U, const double *A)
+{
+    cache_clear(c);
+    size_t bytes = (nc ? nc * nc : 1) * sizeof(double);
+    c->Mcc = malloc(bytes), c->Kcc = malloc(bytes);
+    c->Uc = malloc(bytes), c->Acc = malloc(bytes);
+    if (!c->Mcc || !c->Kcc || !c->Uc || !c->Acc) {
+        cache_clear(c);
+        return;
+    }
+    block_copy(nc, M, n, c->Mcc, nc);
+    block_copy(nc, K, n, c->Kcc, nc);
+    block_copy(nc, U, n, c->Uc, nc);
+    block_copy(nc, A, n, c->Acc, nc);
+    c->n = n;
+    c->nc = nc;
+}
+
 /* A = U⁻ᵀ K U⁻¹ (upper triangle) for M = UᵀU, U = diag(U_c, D^{1/2}):
  * the Cholesky factor of a mass whose tail [nc, n) is diagonal is block
  * diagonal, so the reduction is dsygst on the leading block, a triangular
  * solve for the coupling block and a scaling of the tail — the transform
- * of the full dpotrf + dsygst at a fraction of the cost. */
-static int reduce(size_t n, size_t nc, const double *M, double *U, double *A,
-                  double *dl, st_error *err)
+ * of the full dpotrf + dsygst at a fraction of the cost.  With a cache
+ * whose blocks are M's and K's, U_c and the leading block are its own. */
+static int reduce(size_t n, size_t nc, const double *M, const double *K,
+                  double *U, double *A, double *dl, st_eig_cache *cache,
+                  st_error *err)
 {
     lapack_int ln = (lapack_int)n, lc = (lapack_int)nc, info;
     size_t nl = n - nc;
     for (size_t i = nc; i < n; i++)
         dl[i - nc] = 1.0 / sqrt(M[i + i * n]);
     if (nc > 0) {
-        for (size_t j = 0; j < nc; j++)
-            memcpy(U + j * n, M + j * n, nc * sizeof *U);
-        if ((info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', lc, U, ln)) != 0)
-            ST_ERROR(err, ST_ESING, "modes: mass matrix not positive definite "
-                     "(dpotrf info %d)", (int)info);
-        if ((info = LAPACKE_dsygst(LAPACK_COL_MAJOR, 1, 'U', lc, A, ln, U, ln)))
-            ST_ERROR(err, ST_ESING, "modes: dsygst info %d", (int)info);
+        if (cache && cache->n == n && cache->nc == nc &&
+            block_equal(n, nc, M, cache->Mcc) &&
+            block_equal(n, nc, K, cache->Kcc)) {
+            block_copy(nc, cache->Uc, nc, U, n);
+            block_copy(nc, cache->Acc, nc, A, n);
+            cache->hits++;
+        } else {
+            block_copy(nc, M, n, U, n);
+            if ((info = LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'U', lc, U, ln)) != 0)
+                ST_ERROR(err, ST_ESING, "modes: mass matrix not positive "
+                         "definite (dpotrf info %d)", (int)info);
+            if ((info = LAPACKE_dsygst(LAPACK_COL_MAJOR, 1, 'U', lc, A, ln, U,
+                                       ln)))
+                ST_ERROR(err, ST_ESING, "modes: dsygst info %d", (int)info);
+            if (cache)
+                cache_store(cache, n, nc, M, K, U, A);
+        }
         if (nl > 0)
             cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasTrans,
                         CblasNonUnit, (int)nc, (int)nl, 1.0, U, (int)n,
@@ -89,6 +176,14 @@ int st_eig_undamped(size_t n, const double *M, const double *K,
                     double omega2_max, double *w2, double *X, size_t *m_out,
                     st_error *err)
 {
+    return st_eig_undamped_cached(n, M, K, omega2_max, NULL, w2, X, m_out,
+                                  err);
+}
+
+int st_eig_undamped_cached(size_t n, const double *M, const double *K,
+                           double omega2_max, st_eig_cache *cache, double *w2,
+                           double *X, size_t *m_out, st_error *err)
+{
     *m_out = 0;
     lapack_int ln = (lapack_int)n, info, nf = 0;
     size_t nc = lumped_tail(n, M);
@@ -101,7 +196,7 @@ int st_eig_undamped(size_t n, const double *M, const double *K,
         goto done;
     }
     memcpy(A, K, n * n * sizeof *A);
-    if ((rc = reduce(n, nc, M, U, A, dl, err)))
+    if ((rc = reduce(n, nc, M, K, U, A, dl, cache, err)))
         goto done;
     info = LAPACKE_dsyevr(LAPACK_COL_MAJOR, X ? 'V' : 'N', 'V', 'U', ln, A,
                           ln, -omega2_max, omega2_max, 0, 0, 0.0, &nf, w2, X,

@@ -245,7 +245,8 @@ static int undamped(const st_cmodel *cm, double wmax, double **w2, double **X,
     *X = malloc(n * n * sizeof **X);
     if (!*w2 || !*X)
         ST_ERROR(err, ST_ENOMEM, "modes: out of memory (%zu DOFs)", n);
-    return st_eig_undamped(n, cm->M, cm->K, wmax * wmax, *w2, *X, m, err);
+    return st_eig_undamped_cached(n, cm->M, cm->K, wmax * wmax, cm->eig, *w2,
+                                  *X, m, err);
 }
 
 static int fill(const st_cmodel *cm, const st_modes_opts *o, const double *w2,

@@ -56,7 +56,16 @@ struct st_cmodel {
     double d;          /* m, fastener spacing */
     long *idx;         /* assembly scratch, n_bed + 2 entries */
     double *coef;
+    struct st_eig_cache *eig; /* the reduction kept across solves, or NULL
+                               * (st_cmodel_keep_reduction) */
 };
+
+/* Keep the eigen solver's reduction of the model's leading block (rail,
+ * baseplates, fasteners: what a new isolating layer leaves alone) from
+ * one st_modes_solve to the next, for a model re-bedded per design
+ * (st_cmodel_set_bed).  The results are those without it, bit for bit.
+ * A model that keeps it must not be solved by two threads at once. */
+int st_cmodel_keep_reduction(st_cmodel *m, st_error *err);
 
 /* Bed deflection (complex, m) under fastener j of unit u on rail r for the
  * DOF vector x of model m. */
@@ -74,6 +83,19 @@ double complex st_cmodel_bed_w(const st_cmodel *m, const double complex *x,
 int st_eig_undamped(size_t n, const double *M, const double *K,
                     double omega2_max, double *w2, double *X, size_t *m_out,
                     st_error *err);
+
+/* st_eig_undamped with a cache of the reduction's leading block (NULL:
+ * none): when M's and K's leading blocks [0, nc) (nc: DOFs before the
+ * diagonal-mass tail) equal those of the cache's last fill, their Cholesky
+ * factor and reduced block are the cache's (no dpotrf, no dsygst); else
+ * they are computed and kept.  The same results as without, bit for bit. */
+typedef struct st_eig_cache st_eig_cache;
+st_eig_cache *st_eig_cache_alloc(void);
+void st_eig_cache_free(st_eig_cache *c);
+size_t st_eig_cache_hits(const st_eig_cache *c); /* solves that reused it */
+int st_eig_undamped_cached(size_t n, const double *M, const double *K,
+                           double omega2_max, st_eig_cache *cache, double *w2,
+                           double *X, size_t *m_out, st_error *err);
 
 /* Damped modes in the basis of m undamped M-orthonormal modes (w2, X):
  * the first-order form of  ÿ + C̃ ẏ + Λ y = 0  with

@@ -174,6 +174,9 @@ static int model_fast(const shared *sh, double v, worker *w, st_error *err)
         st_cm_opts co;
         model_opts(sh->o, &co);
         rc = st_cmodel_alloc(&cv, bed, &co, &w->cm, err);
+        /* the rail block's reduction serves every value of the thread */
+        if (!rc)
+            rc = st_cmodel_keep_reduction(w->cm, err);
     } else {
         rc = st_cmodel_set_bed(w->cm, &cv, bed, err);
     }

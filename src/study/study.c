@@ -29,6 +29,7 @@
 #include "../power/power_impl.h"
 #include "../track/track_impl.h" /* st_rail_memo */
 #include "../vehicle/vehicle_impl.h" /* st_vehicle_memo */
+#include "../modes/modes_impl.h" /* st_cmodel_keep_reduction */
 
 
 struct st_study {
@@ -404,6 +405,9 @@ static int modes(const st_study *s, const st_case *c, st_bed_modes **bed,
     if (mc && s->reuse_model) {
         rc = mc->cm ? st_cmodel_set_bed(mc->cm, c, *bed, err)
                     : st_cmodel_alloc(c, *bed, &co, &mc->cm, err);
+        /* the rail block's reduction serves every design of the thread */
+        if (rc == ST_OK)
+            rc = st_cmodel_keep_reduction(mc->cm, err);
         if (rc == ST_OK) {
             st_bed_modes_free(mc->bed); /* the model now points at *bed */
             mc->bed = *bed;
