@@ -34,7 +34,7 @@
 
 /* DOFs [*nc, n) whose mass rows are diagonal only (the bed's modal
  * coordinates and the wheel: the model puts them last); M_ii > 0 there. */
-static size_t lumped_tail(size_t n, const double *M)
+size_t st_eig_lumped_tail(size_t n, const double *M)
 {
     size_t nc = n;
     while (nc > 0) {
@@ -186,7 +186,7 @@ int st_eig_undamped_cached(size_t n, const double *M, const double *K,
 {
     *m_out = 0;
     lapack_int ln = (lapack_int)n, info, nf = 0;
-    size_t nc = lumped_tail(n, M);
+    size_t nc = st_eig_lumped_tail(n, M);
     double *U = malloc(n * n * sizeof *U), *A = malloc(n * n * sizeof *A);
     double *dl = malloc((n - nc + 1) * sizeof *dl);
     lapack_int *isuppz = malloc(2 * (n ? n : 1) * sizeof *isuppz);

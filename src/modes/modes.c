@@ -99,23 +99,41 @@ static int expand(size_t n, size_t m, size_t k, const double *X,
     return bad;
 }
 
-/* Energy fractions of every shape, then the shapes scaled to a largest
- * entry of 1 (real). */
+/* y = M x for k columns (ld n): dsymm on the leading block [0, nc), the
+ * diagonal tail (the bed's modal coordinates, the wheel) entry by entry. */
+static void mass_times(const st_cmodel *cm, size_t nc, size_t k,
+                       const double *x, double *y)
+{
+    size_t n = cm->n;
+    if (nc > 0)
+        cblas_dsymm(CblasColMajor, CblasLeft, CblasUpper, (int)nc, (int)k, 1.0,
+                    cm->M, (int)n, x, (int)n, 0.0, y, (int)n);
+    for (size_t r = 0; r < k; r++)
+        for (size_t i = nc; i < n; i++)
+            y[i + r * n] = cm->M[i + i * n] * x[i + r * n];
+}
+
+/* Energies e = xᴴ M x by part of every shape, then the shapes scaled to a
+ * largest entry of 1 (real).  Real shapes (the undamped modes) skip the
+ * imaginary product: it is zero. */
 static int energies(const st_cmodel *cm, st_modes *s)
 {
-    size_t n = cm->n, k = s->n_modes;
+    size_t n = cm->n, k = s->n_modes, nc = st_eig_lumped_tail(n, cm->M);
     double *pr = malloc(n * k * sizeof *pr), *pi = malloc(n * k * sizeof *pi);
     double *mr = malloc(n * k * sizeof *mr), *mi = malloc(n * k * sizeof *mi);
     int bad = !pr || !pi || !mr || !mi;
     if (!bad) {
+        int real = 1;
         for (size_t i = 0; i < n * k; i++) {
             pr[i] = creal(s->shape[i]);
             pi[i] = cimag(s->shape[i]);
+            real = real && pi[i] == 0.0;
         }
-        cblas_dsymm(CblasColMajor, CblasLeft, CblasUpper, (int)n, (int)k, 1.0,
-                    cm->M, (int)n, pr, (int)n, 0.0, mr, (int)n);
-        cblas_dsymm(CblasColMajor, CblasLeft, CblasUpper, (int)n, (int)k, 1.0,
-                    cm->M, (int)n, pi, (int)n, 0.0, mi, (int)n);
+        mass_times(cm, nc, k, pr, mr);
+        if (real)
+            memset(mi, 0, n * k * sizeof *mi);
+        else
+            mass_times(cm, nc, k, pi, mi);
         for (size_t r = 0; r < k; r++) {
             double e[3] = {0.0, 0.0, 0.0}, big = -1.0;
             size_t arg = 0;

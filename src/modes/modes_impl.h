@@ -84,6 +84,11 @@ int st_eig_undamped(size_t n, const double *M, const double *K,
                     double omega2_max, double *w2, double *X, size_t *m_out,
                     st_error *err);
 
+/* The first DOF nc of the diagonal-mass tail [nc, n) of M (n × n): rows
+ * there hold their diagonal entry (> 0) only.  The model puts the bed's
+ * modal coordinates and the wheel last. */
+size_t st_eig_lumped_tail(size_t n, const double *M);
+
 /* st_eig_undamped with a cache of the reduction's leading block (NULL:
  * none): when M's and K's leading blocks [0, nc) (nc: DOFs before the
  * diagonal-mass tail) equal those of the cache's last fill, their Cholesky
