@@ -12,6 +12,7 @@
  * modes keep their shapes and shift, ω² + k_g/μ, with η_g k_g/μ. */
 #include <complex.h>
 #include <lapacke.h>
+#include <cblas.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,19 +56,33 @@ static int shift_only(const st_bed_modes *f, double kmu, double eta_g,
 }
 
 /* dst (rows × nc) = src (rows × nk) diag(scale) Q, Q nk × nc with leading
- * dimension ldq (scale NULL: the identity). */
+ * dimension ldq (scale NULL: the identity): one dgemm on diag(scale) Q
+ * (the triple loop it replaces was 28 M instructions a study design on
+ * the reference plate's grid).  A scratch that cannot be allocated falls
+ * back to the loop. */
 static void combine_ld(const double *src, size_t rows, size_t nk,
                        const double *scale, const double *Q, size_t ldq,
                        size_t nc, double *dst)
 {
-    for (size_t j = 0; j < nc; j++)
-        for (size_t r = 0; r < rows; r++) {
-            double v = 0.0;
+    double *sq = malloc((nk && nc ? nk * nc : 1) * sizeof *sq);
+    if (sq && rows > 0 && nc > 0 && nk > 0) {
+        for (size_t j = 0; j < nc; j++)
             for (size_t k = 0; k < nk; k++)
-                v += src[r + k * rows] * (scale ? scale[k] : 1.0) *
-                     Q[k + j * ldq];
-            dst[r + j * rows] = v;
-        }
+                sq[k + j * nk] = (scale ? scale[k] : 1.0) * Q[k + j * ldq];
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)rows,
+                    (int)nc, (int)nk, 1.0, src, (int)rows, sq, (int)nk, 0.0,
+                    dst, (int)rows);
+    } else {
+        for (size_t j = 0; j < nc; j++)
+            for (size_t r = 0; r < rows; r++) {
+                double v = 0.0;
+                for (size_t k = 0; k < nk; k++)
+                    v += src[r + k * rows] * (scale ? scale[k] : 1.0) *
+                         Q[k + j * ldq];
+                dst[r + j * rows] = v;
+            }
+    }
+    free(sq);
 }
 
 /* dst (rows × nm) = src (rows × nm) diag(scale) Q; Q is nm × nm. */
