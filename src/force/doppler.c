@@ -952,15 +952,27 @@ static double component_power(const bp_row *g, long base, long sgn, long ko,
     /* input power of each wheel's load over the cell:
      * Re iω L Σ_h c_hj* Σ_h' c_h' p_{h−h'}(κ_h') (the L cancels the
      * period of the cell average) */
-    for (long h = ha; h <= hb; h++) { /* the other h carry no load */
-        double complex v = 0.0;
-        for (long h2 = ha; h2 <= hb; h2++) {
-            if (w->ch[h2 + N] == 0.0)
-                continue;
-            const double complex *pq = g->pm + (size_t)(base + sgn * h2 * Mh + Q) * nm;
-            v += w->ch[h2 + N] * pq[(size_t)(h - h2 + 2 * N)];
+    /* v_h = Σ_h' c_h' p_{h−h'}(κ_h') for h in [ha, hb] (the other h carry
+     * no load), h' outer: for one h' the p_{h−h'} of consecutive h are
+     * consecutive in pm, so the inner loop runs over contiguous real and
+     * imaginary parts (the h-outer loop strode Mh nm through pm per term);
+     * every v_h still sums its terms in ascending h', the same bits */
+    double *vr = (double *)(w->vh + N);
+    for (long h = ha; h <= hb; h++)
+        vr[2 * h] = vr[2 * h + 1] = 0.0;
+    for (long h2 = ha; h2 <= hb; h2++) {
+        double complex c = w->ch[h2 + N];
+        if (c == 0.0)
+            continue;
+        const double *pq = (const double *)(g->pm +
+                                            (size_t)(base + sgn * h2 * Mh + Q) * nm +
+                                            (size_t)(2 * N - h2));
+        double cr = creal(c), ci = cimag(c);
+        for (long h = ha; h <= hb; h++) {
+            double pr = pq[2 * h], pi = pq[2 * h + 1];
+            vr[2 * h] += cr * pr - ci * pi;
+            vr[2 * h + 1] += cr * pi + ci * pr;
         }
-        w->vh[h + N] = v;
     }
     double fac = -sr * g->om_scale; /* Re(i ω s) = −ω Im s */
     for (long h = ha; h <= hb; h++) {
@@ -1169,17 +1181,23 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 }
             }
             fftw_execute_dft(plan, (fftw_complex *)(p + n), (fftw_complex *)ft);
+            /* p_m, m = −2N..2N: the transform's rows n_xi + m (m < 0) and
+             * m (n_xi ≥ 4N + 1), as two runs */
+            for (size_t q = 0; q < nk; q++) {
+                const double complex *fq = ft + q * (size_t)n_xi;
+                double complex *pq = pm + q * nm;
+                size_t h2 = (size_t)(2 * N);
+                for (size_t mi = 0; mi < h2; mi++)
+                    pq[mi] = gph[mi] * fq[(size_t)n_xi - h2 + mi] / n_xi;
+                for (size_t mi = h2; mi < nm; mi++)
+                    pq[mi] = gph[mi] * fq[mi - h2] / n_xi;
+            }
             for (size_t q = 0; q < nk; q++)
-                for (int mm = -2 * N; mm <= 2 * N; mm++)
-                    pm[q * nm + (size_t)(mm + 2 * N)] =
-                        gph[mm + 2 * N] *
-                        ft[q * (size_t)n_xi +
-                           (size_t)(((mm % n_xi) + n_xi) % n_xi)] / n_xi;
-            for (size_t q = 0; q < nk; q++)
-                for (int z = 0; z < n; z++)
-                    ur[q * (size_t)n + (size_t)z] =
-                        efx[q * (size_t)nf + (size_t)(z % nf)] *
-                        p[(size_t)z + q * nr];
+                for (int rr = 0; rr < R; rr++)
+                    for (int j = 0; j < nf; j++)
+                        ur[q * (size_t)n + (size_t)(rr * nf + j)] =
+                            efx[q * (size_t)nf + (size_t)j] *
+                            p[(size_t)(rr * nf + j) + q * nr];
             double acc = 0.0;
             long span = Q + (long)N * Mh;
             if ((long)i < span) {
