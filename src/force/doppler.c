@@ -1014,13 +1014,13 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
      * κ ≥ 0 only, on the position grid xs + zL/n_xi symmetric about c,
      * and read κ < 0 off the mirrored points (fastener j ↔ nf − 1 − j) */
     int sym = 0;
-    double xs = 0.0;
+    double xs = 0.0, cc = 0.0;
     if (thin) {
         int rc0 = cell_symmetric(t, n_xi, &xs, &sym, err);
         if (rc0 != ST_OK)
             return rc0;
-        double cc = 0.5 * (st_case_fastener_x(c, 0) +
-                           st_case_fastener_x(c, c->slab.fasteners - 1));
+        cc = 0.5 * (st_case_fastener_x(c, 0) +
+                    st_case_fastener_x(c, c->slab.fasteners - 1));
         for (int j = 0; sym && j < c->slab.fasteners; j++)
             sym = fabs(st_case_fastener_x(c, j) +
                           st_case_fastener_x(c, c->slab.fasteners - 1 - j) -
@@ -1064,14 +1064,21 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         for (size_t j = 0; j < nw; j++)
             exc[(size_t)(q + Q) * nw + j] =
                 conj(ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]));
-    /* the position grid's shift to x = 0 for the Fourier coefficients */
-    double complex *gph = malloc(nm * sizeof *gph);
+    /* the position grid's shift to x = 0 for the Fourier coefficients,
+     * and (mph) the mirror's phase e^{−i4πmc/L}: on the grid symmetric
+     * about c, p(x; −κ) = p(2c − x; κ) makes p_m(−κ) = e^{−i4πmc/L}
+     * p_{−m}(κ), so with the mirror only the κ ≥ 0 columns are
+     * transformed (the transforms were 13 % of the bed power's
+     * instructions, half of them of the mirrored columns) */
+    double complex *gph = malloc(2 * nm * sizeof *gph), *mph = gph + nm;
     if (!gph) {
         free(prow), free(ex), free(pin);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
     }
-    for (int m = -2 * N; m <= 2 * N; m++)
+    for (int m = -2 * N; m <= 2 * N; m++) {
         gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * xs / L);
+        mph[m + 2 * N] = cexp(-I * 4.0 * M_PI * m * cc / L);
+    }
     /* e^{−iκ_q x_j} at the fasteners, the same for every row */
     double complex *efx = malloc(nk * (size_t)nf * sizeof *efx);
     if (!efx) {
@@ -1156,22 +1163,24 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 continue;
             }
             for (long q = 1; sym && q <= Q; q++) {
-                /* p(x; −κ) = p(2c − x; κ) */
+                /* p(x; −κ) = p(2c − x; κ) at the fasteners (the samples'
+                 * coefficients by mph below) */
                 const double complex *src = p + (size_t)(Q + q) * nr;
                 double complex *dst = p + (size_t)(Q - q) * nr;
                 for (int rr = 0; rr < R; rr++)
                     for (int j = 0; j < nf; j++)
                         dst[rr * nf + j] = src[rr * nf + nf - 1 - j];
-                for (int z = 0; z < n_xi; z++)
-                    dst[n + z] = src[n + n_xi - 1 - z];
             }
+            /* the transformed columns: κ ≥ 0 with the mirror, else all */
+            size_t q_ft = sym ? (size_t)Q : 0;
             if (!plan) {
                 int len = n_xi;
 #pragma omp critical(st_fftw_planner)
-                plan = fftw_plan_many_dft(1, &len, (int)nk,
-                                          (fftw_complex *)(p + n), NULL, 1,
-                                          (int)nr, (fftw_complex *)ft, NULL, 1,
-                                          n_xi, FFTW_FORWARD,
+                plan = fftw_plan_many_dft(1, &len, (int)(nk - q_ft),
+                                          (fftw_complex *)(p + q_ft * nr + n),
+                                          NULL, 1, (int)nr,
+                                          (fftw_complex *)(ft + q_ft * (size_t)n_xi),
+                                          NULL, 1, n_xi, FFTW_FORWARD,
                                           FFTW_ESTIMATE | FFTW_UNALIGNED);
                 if (!plan) {
                     ST_ERROR_SET(&e, ST_EINVAL, "moving bed power: FFTW could "
@@ -1180,10 +1189,11 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                     continue;
                 }
             }
-            fftw_execute_dft(plan, (fftw_complex *)(p + n), (fftw_complex *)ft);
+            fftw_execute_dft(plan, (fftw_complex *)(p + q_ft * nr + n),
+                             (fftw_complex *)(ft + q_ft * (size_t)n_xi));
             /* p_m, m = −2N..2N: the transform's rows n_xi + m (m < 0) and
              * m (n_xi ≥ 4N + 1), as two runs */
-            for (size_t q = 0; q < nk; q++) {
+            for (size_t q = q_ft; q < nk; q++) {
                 const double complex *fq = ft + q * (size_t)n_xi;
                 double complex *pq = pm + q * nm;
                 size_t h2 = (size_t)(2 * N);
@@ -1191,6 +1201,12 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                     pq[mi] = gph[mi] * fq[(size_t)n_xi - h2 + mi] / n_xi;
                 for (size_t mi = h2; mi < nm; mi++)
                     pq[mi] = gph[mi] * fq[mi - h2] / n_xi;
+            }
+            for (size_t q = 0; q < q_ft; q++) { /* κ_q < 0: the mirror's */
+                const double complex *src = pm + (2 * (size_t)Q - q) * nm;
+                double complex *pq = pm + q * nm;
+                for (size_t mi = 0; mi < nm; mi++)
+                    pq[mi] = mph[mi] * src[nm - 1 - mi];
             }
             for (size_t q = 0; q < nk; q++)
                 for (int rr = 0; rr < R; rr++)
