@@ -1012,15 +1012,27 @@ static double component_power(const bp_row *g, long base, long sgn, long ko,
     /* input power of each wheel's load over the cell:
      * Re iω L Σ_h c_hj* Σ_h' c_h' p_{h−h'}(κ_h') (the L cancels the
      * period of the cell average) */
-    for (long h = ha; h <= hb; h++) { /* the other h carry no load */
-        double complex v = 0.0;
-        for (long h2 = ha; h2 <= hb; h2++) {
-            if (w->ch[h2 + N] == 0.0)
-                continue;
-            const double complex *pq = g->pm + (size_t)(base + sgn * h2 * Mh + Q) * nm;
-            v += w->ch[h2 + N] * pq[(size_t)(h - h2 + 2 * N)];
+    /* v_h = Σ_h' c_h' p_{h−h'}(κ_h') for h in [ha, hb] (the other h carry
+     * no load), h' outer: for one h' the p_{h−h'} of consecutive h are
+     * consecutive in pm, so the inner loop runs over contiguous real and
+     * imaginary parts (the h-outer loop strode Mh nm through pm per term);
+     * every v_h still sums its terms in ascending h', the same bits */
+    double *vr = (double *)(w->vh + N);
+    for (long h = ha; h <= hb; h++)
+        vr[2 * h] = vr[2 * h + 1] = 0.0;
+    for (long h2 = ha; h2 <= hb; h2++) {
+        double complex c = w->ch[h2 + N];
+        if (c == 0.0)
+            continue;
+        const double *pq = (const double *)(g->pm +
+                                            (size_t)(base + sgn * h2 * Mh + Q) * nm +
+                                            (size_t)(2 * N - h2));
+        double cr = creal(c), ci = cimag(c);
+        for (long h = ha; h <= hb; h++) {
+            double pr = pq[2 * h], pi = pq[2 * h + 1];
+            vr[2 * h] += cr * pr - ci * pi;
+            vr[2 * h + 1] += cr * pi + ci * pr;
         }
-        w->vh[h + N] = v;
     }
     double fac = -sr * g->om_scale; /* Re(i ω s) = −ω Im s */
     for (long h = ha; h <= hb; h++) {
@@ -1062,13 +1074,13 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
      * κ ≥ 0 only, on the position grid xs + zL/n_xi symmetric about c,
      * and read κ < 0 off the mirrored points (fastener j ↔ nf − 1 − j) */
     int sym = 0;
-    double xs = 0.0;
+    double xs = 0.0, cc = 0.0;
     if (thin) {
         int rc0 = cell_symmetric(t, n_xi, &xs, &sym, err);
         if (rc0 != ST_OK)
             return rc0;
-        double cc = 0.5 * (st_case_fastener_x(c, 0) +
-                           st_case_fastener_x(c, c->slab.fasteners - 1));
+        cc = 0.5 * (st_case_fastener_x(c, 0) +
+                    st_case_fastener_x(c, c->slab.fasteners - 1));
         for (int j = 0; sym && j < c->slab.fasteners; j++)
             sym = fabs(st_case_fastener_x(c, j) +
                           st_case_fastener_x(c, c->slab.fasteners - 1 - j) -
@@ -1112,14 +1124,21 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         for (size_t j = 0; j < nw; j++)
             exc[(size_t)(q + Q) * nw + j] =
                 conj(ex[(size_t)(q + Q) * nw + j] = cexp(I * (double)q * dk * x0[j]));
-    /* the position grid's shift to x = 0 for the Fourier coefficients */
-    double complex *gph = malloc(nm * sizeof *gph);
+    /* the position grid's shift to x = 0 for the Fourier coefficients,
+     * and (mph) the mirror's phase e^{−i4πmc/L}: on the grid symmetric
+     * about c, p(x; −κ) = p(2c − x; κ) makes p_m(−κ) = e^{−i4πmc/L}
+     * p_{−m}(κ), so with the mirror only the κ ≥ 0 columns are
+     * transformed (the transforms were 13 % of the bed power's
+     * instructions, half of them of the mirrored columns) */
+    double complex *gph = malloc(2 * nm * sizeof *gph), *mph = gph + nm;
     if (!gph) {
         free(prow), free(ex), free(pin);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
     }
-    for (int m = -2 * N; m <= 2 * N; m++)
+    for (int m = -2 * N; m <= 2 * N; m++) {
         gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * xs / L);
+        mph[m + 2 * N] = cexp(-I * 4.0 * M_PI * m * cc / L);
+    }
     /* e^{−iκ_q x_j} at the fasteners, the same for every row */
     double complex *efx = malloc(nk * (size_t)nf * sizeof *efx);
     if (!efx) {
@@ -1204,22 +1223,24 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                 continue;
             }
             for (long q = 1; sym && q <= Q; q++) {
-                /* p(x; −κ) = p(2c − x; κ) */
+                /* p(x; −κ) = p(2c − x; κ) at the fasteners (the samples'
+                 * coefficients by mph below) */
                 const double complex *src = p + (size_t)(Q + q) * nr;
                 double complex *dst = p + (size_t)(Q - q) * nr;
                 for (int rr = 0; rr < R; rr++)
                     for (int j = 0; j < nf; j++)
                         dst[rr * nf + j] = src[rr * nf + nf - 1 - j];
-                for (int z = 0; z < n_xi; z++)
-                    dst[n + z] = src[n + n_xi - 1 - z];
             }
+            /* the transformed columns: κ ≥ 0 with the mirror, else all */
+            size_t q_ft = sym ? (size_t)Q : 0;
             if (!plan) {
                 int len = n_xi;
 #pragma omp critical(st_fftw_planner)
-                plan = fftw_plan_many_dft(1, &len, (int)nk,
-                                          (fftw_complex *)(p + n), NULL, 1,
-                                          (int)nr, (fftw_complex *)ft, NULL, 1,
-                                          n_xi, FFTW_FORWARD,
+                plan = fftw_plan_many_dft(1, &len, (int)(nk - q_ft),
+                                          (fftw_complex *)(p + q_ft * nr + n),
+                                          NULL, 1, (int)nr,
+                                          (fftw_complex *)(ft + q_ft * (size_t)n_xi),
+                                          NULL, 1, n_xi, FFTW_FORWARD,
                                           FFTW_ESTIMATE | FFTW_UNALIGNED);
                 if (!plan) {
                     ST_ERROR_SET(&e, ST_EINVAL, "moving bed power: FFTW could "
@@ -1228,18 +1249,31 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                     continue;
                 }
             }
-            fftw_execute_dft(plan, (fftw_complex *)(p + n), (fftw_complex *)ft);
+            fftw_execute_dft(plan, (fftw_complex *)(p + q_ft * nr + n),
+                             (fftw_complex *)(ft + q_ft * (size_t)n_xi));
+            /* p_m, m = −2N..2N: the transform's rows n_xi + m (m < 0) and
+             * m (n_xi ≥ 4N + 1), as two runs */
+            for (size_t q = q_ft; q < nk; q++) {
+                const double complex *fq = ft + q * (size_t)n_xi;
+                double complex *pq = pm + q * nm;
+                size_t h2 = (size_t)(2 * N);
+                for (size_t mi = 0; mi < h2; mi++)
+                    pq[mi] = gph[mi] * fq[(size_t)n_xi - h2 + mi] / n_xi;
+                for (size_t mi = h2; mi < nm; mi++)
+                    pq[mi] = gph[mi] * fq[mi - h2] / n_xi;
+            }
+            for (size_t q = 0; q < q_ft; q++) { /* κ_q < 0: the mirror's */
+                const double complex *src = pm + (2 * (size_t)Q - q) * nm;
+                double complex *pq = pm + q * nm;
+                for (size_t mi = 0; mi < nm; mi++)
+                    pq[mi] = mph[mi] * src[nm - 1 - mi];
+            }
             for (size_t q = 0; q < nk; q++)
-                for (int mm = -2 * N; mm <= 2 * N; mm++)
-                    pm[q * nm + (size_t)(mm + 2 * N)] =
-                        gph[mm + 2 * N] *
-                        ft[q * (size_t)n_xi +
-                           (size_t)(((mm % n_xi) + n_xi) % n_xi)] / n_xi;
-            for (size_t q = 0; q < nk; q++)
-                for (int z = 0; z < n; z++)
-                    ur[q * (size_t)n + (size_t)z] =
-                        efx[q * (size_t)nf + (size_t)(z % nf)] *
-                        p[(size_t)z + q * nr];
+                for (int rr = 0; rr < R; rr++)
+                    for (int j = 0; j < nf; j++)
+                        ur[q * (size_t)n + (size_t)(rr * nf + j)] =
+                            efx[q * (size_t)nf + (size_t)j] *
+                            p[(size_t)(rr * nf + j) + q * nr];
             double acc = 0.0;
             long span = Q + (long)N * Mh;
             if ((long)i < span) {
