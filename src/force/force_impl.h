@@ -80,6 +80,23 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
                               double f_top, st_moving_ring *ring,
                               st_error *err);
 
+/* moving_auto.c: the solver.fmax of the track st_moving_spectra_compute
+ * builds for a band up to fmax with the choice ch (the parametric lines'
+ * track when they are asked for, else the rough rail's); the memory
+ * estimate builds the same one. */
+double st_moving_spectra_track_fmax(const st_case *c,
+                                    const st_moving_choice *ch, double fmax,
+                                    int parametric);
+
+/* moving.c: the ring of st_moving_solve's rough-rail Doppler correction
+ * (its ring_min before the ring_scale of st_moving_solve_ring) for ni
+ * lattice rows of δ (Hz) and κ up to kappa_max: the parametric ring's rule
+ * for the slowest wave below the lattice's top row ni δ + v κ_max/2π (at
+ * most the track's design band).  The memory estimate sizes it so. */
+int st_moving_rough_ring(const st_track *t, const double *x0, size_t nw,
+                         size_t ni, double delta, double kappa_max,
+                         st_moving_ring *ring, st_error *err);
+
 /* moving.c: st_moving_parametric, whose Doppler lattice is with
  * full_lattice the one before st_doppler_correct_lines (every κ of every
  * row; o->reference sets it, with square groups of point receptances):

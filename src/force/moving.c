@@ -574,6 +574,18 @@ static int ring_for(const st_track *t, const double *x0, size_t nw,
                     double f_top, double margin_db, const char *what,
                     st_moving_ring *ring, st_error *err);
 
+int st_moving_rough_ring(const st_track *t, const double *x0, size_t nw,
+                         size_t ni, double delta, double kappa_max,
+                         st_moving_ring *ring, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    double f_top = fmin((double)ni * delta +
+                            c->vehicle.speed * kappa_max / (2.0 * M_PI),
+                        st_moving_design_band(c));
+    return ring_for(t, x0, nw, f_top, MOVING_RING_DB, "moving formulation",
+                    ring, err);
+}
+
 int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                     double df, st_moving **out, st_error *err)
 {
@@ -645,11 +657,8 @@ int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
     m->ring_min = 12;
     if (rc == ST_OK && !o->quasi_static) {
         st_moving_ring ring;
-        double f_top = fmin((double)m->ni * m->delta +
-                                m->speed * kmax / (2.0 * M_PI),
-                            st_moving_design_band(c));
-        rc = ring_for(t, x0, m->nw, f_top, MOVING_RING_DB,
-                      "moving formulation", &ring, err);
+        rc = st_moving_rough_ring(t, x0, m->nw, m->ni, m->delta, kmax, &ring,
+                                  err);
         if (rc == ST_OK)
             m->ring_min = (long)ceil(ring_scale * ring.units - 1e-9);
     }

@@ -146,3 +146,15 @@ int st_moving_choice_n_xi(const st_moving_choice *ch, const st_track *t)
         n += nseg;
     return n;
 }
+
+double st_moving_spectra_track_fmax(const st_case *c,
+                                    const st_moving_choice *ch, double fmax,
+                                    int parametric)
+{
+    if (parametric)
+        return ch->track_fmax;
+    st_case cr = *c;
+    cr.solver.harmonics = ch->harmonics;
+    cr.solver.kappa_max = ch->kappa_max;
+    return st_moving_track_fmax(&cr, fmax);
+}

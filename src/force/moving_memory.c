@@ -24,9 +24,9 @@
  * called, not copied: the positions per period and the design band
  * (st_moving_n_xi_doppler, st_moving_correction_n_xi,
  * st_moving_design_band), the wheel separations (st_doppler_separations)
- * and the correction's lattice (st_doppler_correct_bytes); the rough
- * ring's f_top and st_moving_spectra_compute's track fmax are still
- * repeated, marked "as moving.c".  docs/MOVING.md, "Memory", has the
+ * the correction's lattice (st_doppler_correct_bytes) and the rough ring
+ * (st_moving_rough_ring) and the track st_moving_spectra_compute builds
+ * (st_moving_spectra_track_fmax).  docs/MOVING.md, "Memory", has the
  * estimate against measured peaks (0.8-1.25x). */
 #include <math.h>
 #include <stdlib.h>
@@ -68,12 +68,9 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
                          double f_max, double delta, size_t ni, int parametric,
                          double T, st_moving_memory *out, st_error *err)
 {
-    /* the track the run builds (as st_moving_spectra_compute) */
+    /* the track the run builds */
     st_case cb = *c;
-    st_case cr = *c;
-    cr.solver.harmonics = ch->harmonics;
-    cr.solver.kappa_max = ch->kappa_max;
-    cb.solver.fmax = parametric ? ch->track_fmax : st_moving_track_fmax(&cr, f_max);
+    cb.solver.fmax = st_moving_spectra_track_fmax(c, ch, f_max, parametric);
     st_track *t = NULL;
     st_vehicle *veh = NULL;
     int rc = st_track_alloc(&cb, &t, err);
@@ -98,12 +95,9 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
     }
     st_moving_ring ring = {0};
     if (rc == ST_OK) {
-        /* the rough-rail ring: 80 dB beyond the wheels for the slowest
-         * wave below the lattice's top row (as moving.c's ring_for with
-         * MOVING_RING_DB, the parametric ring's rule) */
-        double f_top = fmin((double)ni * delta + v * ch->kappa_max / (2.0 * M_PI),
-                            band);
-        rc = st_moving_parametric_ring(t, x0, nw, f_top, &ring, err);
+        /* the rough-rail ring, by moving.c's rule */
+        rc = st_moving_rough_ring(t, x0, nw, ni, delta, ch->kappa_max, &ring,
+                                  err);
     }
     if (rc == ST_OK) {
         double sh = 0.0, pt = 0.0;

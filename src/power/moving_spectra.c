@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "power_impl.h"
+#include "../force/force_impl.h" /* st_moving_spectra_track_fmax */
 
 void st_moving_spectra_free(st_moving_spectra *s)
 {
@@ -169,11 +170,7 @@ int st_moving_spectra_compute(const st_case *c0, const double *f, size_t nf,
                           (o->power && c.solver.doppler)};
     step(&sp, "track, vehicle and roughness");
     /* every frequency used; the parametric lines' only when asked for */
-    st_case cr = c;
-    cr.solver.harmonics = ch.harmonics;
-    cr.solver.kappa_max = ch.kappa_max;
-    c.solver.fmax = o->parametric ? ch.track_fmax
-                                  : st_moving_track_fmax(&cr, fmax);
+    c.solver.fmax = st_moving_spectra_track_fmax(&c, &ch, fmax, o->parametric);
     st_roughness *rough = NULL;
     st_track *t = NULL;
     st_vehicle *veh = NULL;
