@@ -24,7 +24,6 @@
 #include <string.h>
 
 #include <cblas.h>
-#include <lapacke.h>
 
 #include "track_impl.h"
 
@@ -98,10 +97,13 @@ static void segment_loads(const double complex g[4], double complex ph,
 size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa)
 {
     size_t nt = 4 * t->n_base; /* two rails at most */
-    return 6 * n_resp + 4 * t->n_base + (nt + 8 + 2) * n_kappa;
+    /* points 2 n_resp, segments 4 n_base (phases) + 2·4 n_base (their
+     * d − d_p, two rails at most), cells nt, boundaries 8, W and Ψ 2, and
+     * the segments' node phases and e^{−iκh} 2 n_base per κ */
+    return 2 * n_resp + 12 * t->n_base + (nt + 8 + 2 + 2 * t->n_base) * n_kappa;
 }
 
-/* z[0..1] = e^{±iκa}, e^{±iκb}; z[2..3] their steps; re-seeded or advanced. */
+/* z[0..1] = e^{iκa}, e^{iκb}; z[2..3] their steps; re-seeded or advanced. */
 static void phase_step(double complex *z, double sa, double sb, double k,
                        double dk, int reseed)
 {
@@ -136,11 +138,13 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     const point_op *pr = ws->pts + ws->max_points;
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
     size_t nseg = t->n_base - 1, nk = n_kappa;
-    double complex *zp = scratch;                 /* 6 n_resp: points */
-    double complex *zs = zp + 6 * n_resp;         /* 4 n_base: segments */
-    double complex *U = zs + 4 * t->n_base;       /* nt × nk: cells */
+    double complex *zp = scratch;                 /* 2 n_resp: points */
+    double complex *zs = zp + 2 * n_resp;         /* 4 n_base: segments */
+    double complex *rs = zs + 4 * t->n_base;      /* 8 n_base: d − d_p */
+    double complex *U = rs + 8 * t->n_base;       /* nt × nk: cells */
     double complex *G = U + (size_t)nt * nk;      /* nb × nk: boundary */
     double complex *WP = G + (size_t)nb * nk;     /* 2 × nk: W, Ψ */
+    double complex *ZS = WP + 2 * nk;             /* 2 nseg × nk: phases */
     /* 1. equivalent nodal loads of every κ */
     memset(U, 0, (size_t)nt * nk * sizeof *U);
     for (size_t q = 0; q < nk; q++) {
@@ -155,6 +159,8 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             double h = t->base_s[b + 1] - t->base_s[b];
             phase_step(z, -(t->x0 + t->base_s[b]), -h, k, dk,
                        q % PHASE_RESEED == 0);
+            ZS[2 * (b + q * nseg)] = z[0];
+            ZS[2 * (b + q * nseg) + 1] = z[1];
             if (fabs(h - h_last) > 1e-12 * h) {
                 segment_load_shape(&wp, ws->kseg + 16 * b, z[1], g);
                 h_last = h;
@@ -169,10 +175,12 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     const double complex one = 1.0, mone = -1.0;
     cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, (int)nk, ni, &mone,
                 ls->X, ni, U + nd, nt, &one, G, nb);
-    /* 3. Floquet closure per κ: u_B = (u_L, λ u_L) into G */
+    /* 3. Floquet closure per κ: u_B = (u_L, λ u_L) into G (the nd × nd
+     * system by st_small_zsolve: LAPACKE_zgesv_work's call overhead was
+     * several times its arithmetic) */
     for (size_t q = 0; q < nk; q++) {
         double k = k0 + dk * (double)q;
-        double complex lam = cexp(-I * k * t->period), il = 1.0 / lam;
+        double complex lam = cexp(-I * k * t->period), il = conj(lam);
         double complex M[16], rhs[4], *g = G + q * nb;
         for (int j = 0; j < nd; j++) {
             for (int i = 0; i < nd; i++)
@@ -180,8 +188,7 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                                 lam * ls->B[i + j * nd] + il * ls->B[j + i * nd];
             rhs[j] = g[j] + il * g[nd + j];
         }
-        lapack_int piv[4];
-        if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, nd, 1, M, nd, piv, rhs, nd))
+        if (st_small_zsolve(nd, M, 1, rhs))
             ST_ERROR(err, ST_ESING, "travelling-wave load: Floquet cell "
                      "singular at kappa = %g rad/m", k);
         for (int j = 0; j < nd; j++) {
@@ -199,45 +206,50 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             U[q * nt + j] = G[q * nb + j];
             U[q * nt + nt - nd + j] = G[q * nb + nd + j];
         }
-    /* 5. the response points; non-finite values are caught by one running
-     * sum of 0·v (NaN for an inf or NaN, never an overflow) */
+    /* 5. the response points.  Per segment b (and rail) and κ the
+     * phase-free end values r_b = e^{iκ(x0+s_b)} d − d_p⁰ are formed once;
+     * a point at d1 in it then reads p = W + e^{iκd1} (T r_b) and a node
+     * e^{iκ(x0+s)} d, so the point's own work is one phase step and a dot
+     * product of 4.  Non-finite values are caught by one running sum of
+     * 0·v (NaN for an inf or NaN, never an overflow). */
     double bad = 0.0;
     for (size_t q = 0; q < nk; q++) {
         double k = k0 + dk * (double)q;
         int reseed = q % PHASE_RESEED == 0;
         const double complex *cell = U + q * (size_t)nt;
+        const double complex *zq = ZS + 2 * q * nseg;
         double complex W = WP[2 * q], Psi = WP[2 * q + 1];
+        for (size_t b = 0; b < nseg; b++) {
+            double complex zn = conj(zq[2 * b]), e = zq[2 * b + 1];
+            double complex eW = e * W, ePsi = e * Psi;
+            for (int r = 0; r < R; r++) {
+                const double complex *ca = cell + b * nd + 2 * r;
+                double complex *o = rs + 4 * (b * R + r);
+                o[0] = zn * ca[0] - W;
+                o[1] = zn * ca[1] - Psi;
+                o[2] = zn * ca[nd] - eW;
+                o[3] = zn * ca[nd + 1] - ePsi;
+            }
+        }
         for (size_t i = 0; i < n_resp; i++) {
             const point_op *qp = &pr[i];
-            double complex *z = zp + 6 * i;
-            int sg = qp->seg, r = R == 2 ? qp->rail : 0;
-            /* z: e^{iκ(x0+s)}, e^{iκd1} and steps; z[4], z[5]: e^{−iκh} */
-            if (reseed) {
-                double d1 = qp->node >= 0 ? 0.0 : qp->s - t->base_s[sg];
-                double h = qp->node >= 0 ? 0.0
-                                         : t->base_s[sg + 1] - t->base_s[sg];
-                z[0] = cexp(I * k * (t->x0 + qp->s));
-                z[1] = cexp(I * k * d1);
-                z[2] = cexp(I * dk * (t->x0 + qp->s));
-                z[3] = cexp(I * dk * d1);
-                z[4] = cexp(-I * k * h);
-                z[5] = cexp(-I * dk * h);
-            } else {
-                z[0] *= z[2];
-                z[1] *= z[3];
-                z[4] *= z[5];
-            }
+            int r = R == 2 ? qp->rail : 0;
             double complex v;
             if (qp->node >= 0) {
-                v = z[0] * cell[qp->node * nd + 2 * r];
+                v = conj(zq[2 * qp->node]) * cell[qp->node * nd + 2 * r];
             } else {
-                double complex e = z[4];
-                int a0 = sg * nd + 2 * r, b0 = (sg + 1) * nd + 2 * r;
-                double complex td = qp->T[0] * cell[a0] + qp->T[2] * cell[a0 + 1] +
-                                    qp->T[4] * cell[b0] + qp->T[6] * cell[b0 + 1];
-                double complex tp = (qp->T[0] + qp->T[4] * e) * W +
-                                    (qp->T[2] + qp->T[6] * e) * Psi;
-                v = W + z[0] * td - z[1] * tp;
+                /* z: e^{iκd1} and its step */
+                double complex *z = zp + 2 * i;
+                if (reseed) {
+                    double d1 = qp->s - t->base_s[qp->seg];
+                    z[0] = cexp(I * k * d1);
+                    z[1] = cexp(I * dk * d1);
+                } else {
+                    z[0] *= z[1];
+                }
+                const double complex *o = rs + 4 * ((size_t)qp->seg * R + r);
+                v = W + z[0] * (qp->T[0] * o[0] + qp->T[2] * o[1] +
+                                qp->T[4] * o[2] + qp->T[6] * o[3]);
             }
             bad += 0.0 * creal(v) + 0.0 * cimag(v);
             p[i + q * n_resp] = v;
