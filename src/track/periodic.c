@@ -63,11 +63,14 @@ static st_rec_ws *ws_alloc(const st_track *t, size_t max_points,
     ws->n_anti = n_anti;
     ws->cap_cache = 2 * max_points < 4096 ? 2 * max_points : 4096;
     ws->cache = malloc(ws->cap_cache * sizeof *ws->cache);
+    ws->cache_key = malloc(2 * ws->cap_cache * sizeof *ws->cache_key);
+    ws->cache_ord = malloc(ws->cap_cache * sizeof *ws->cache_ord);
     size_t nm = t->bed ? t->bed->n_modes : 0;
     ws->bedw = malloc((nk * (2 * nm + 2 * nk) + 1) * sizeof *ws->bedw);
     int ok = ws->kseg && ws->mat && ws->rhs && ws->tmp && ws->sm1 &&
              ws->sm2 && ws->sm3 && ws->ipiv && ws->node_s && ws->node_f &&
              ws->pts && ws->u && ws->anti && ws->cache && ws->last_pts &&
+             ws->cache_key && ws->cache_ord &&
              ws->bedw;
     for (int l = 0; l < 2 && ok; l++) {
         line_state *ls = &ws->line[l];
@@ -121,7 +124,7 @@ void st_rec_ws_free(st_rec_ws *ws)
     free(ws->sm1), free(ws->sm2), free(ws->sm3), free(ws->ipiv);
     free(ws->node_s), free(ws->node_f), free(ws->pts), free(ws->u), free(ws->anti);
     free(ws->last_pts);
-    free(ws->cache);
+    free(ws->cache), free(ws->cache_key), free(ws->cache_ord);
     free(ws->bedw);
     free(ws);
 }

@@ -144,7 +144,8 @@ static void memo_select(const st_track *t, double f_hz, st_rec_ws *ws)
     ws->memo_n = m->count + lo;
 }
 
-/* A shape_cache entry for the split d1, d2 in entries e[0..n-1], or NULL. */
+/* A shape_cache entry for the split d1, d2 in entries e[0..n-1], or NULL
+ * (the lent memo's entries, searched only when the workspace's miss). */
 static const shape_cache *shape_find(const shape_cache *e, size_t n,
                                      double d1, double d2, double tol)
 {
@@ -152,6 +153,51 @@ static const shape_cache *shape_find(const shape_cache *e, size_t n,
         if (fabs(e[k].d1 - d1) <= tol && fabs(e[k].d2 - d2) <= tol)
             return &e[k];
     return NULL;
+}
+
+/* The first of the workspace's sorted keys with d1 ≥ lo. */
+static size_t cache_lower(const st_rec_ws *ws, double lo)
+{
+    size_t a = 0, b = ws->n_cache;
+    while (a < b) {
+        size_t mid = (a + b) / 2;
+        if (ws->cache_key[2 * mid] < lo)
+            a = mid + 1;
+        else
+            b = mid;
+    }
+    return a;
+}
+
+/* The workspace's entry for the split d1, d2, or NULL: its keys are kept
+ * sorted by d1 and searched by bisection (a linear search over the
+ * entries, 704 bytes apart, was most of point_prepare in the moving
+ * formulation's sweep of hundreds of positions and separations). */
+static const shape_cache *cache_find(const st_rec_ws *ws, double d1,
+                                     double d2, double tol)
+{
+    for (size_t k = cache_lower(ws, d1 - tol);
+         k < ws->n_cache && ws->cache_key[2 * k] <= d1 + tol; k++)
+        if (fabs(ws->cache_key[2 * k + 1] - d2) <= tol)
+            return &ws->cache[ws->cache_ord[k]];
+    return NULL;
+}
+
+/* Append e to the workspace's entries (if there is room) and its key. */
+static void cache_add(st_rec_ws *ws, const shape_cache *e)
+{
+    if (ws->n_cache >= ws->cap_cache)
+        return;
+    size_t k = cache_lower(ws, e->d1), n = ws->n_cache;
+    memmove(ws->cache_key + 2 * (k + 1), ws->cache_key + 2 * k,
+            2 * (n - k) * sizeof *ws->cache_key);
+    memmove(ws->cache_ord + k + 1, ws->cache_ord + k,
+            (n - k) * sizeof *ws->cache_ord);
+    ws->cache_key[2 * k] = e->d1;
+    ws->cache_key[2 * k + 1] = e->d2;
+    ws->cache_ord[k] = n;
+    ws->cache[n] = *e;
+    ws->n_cache = n + 1;
 }
 
 /* Shape functions of the point in its segment (one rail; same for all). */
@@ -189,11 +235,11 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
     /* Points at the same place within segments of the same length share
      * their shape functions (a position sweep hits few distinct ones). */
     double tol = 1e-12 * t->period;
-    const shape_cache *sc = shape_find(ws->cache, ws->n_cache, d1, d2, tol);
+    const shape_cache *sc = cache_find(ws, d1, d2, tol);
     if (!sc && ws->memo_e) { /* kept by an earlier track of this rail */
         sc = shape_find(ws->memo_e, *ws->memo_n, d1, d2, tol);
-        if (sc && ws->n_cache < ws->cap_cache)
-            ws->cache[ws->n_cache++] = *sc; /* st_rec_split_segment's K1, K2 */
+        if (sc)
+            cache_add(ws, sc); /* st_rec_split_segment's K1, K2 */
     }
     if (sc) {
         memcpy(p->T, sc->T, sizeof p->T);
@@ -231,8 +277,7 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
     memcpy(e.G, p->G, sizeof p->G);
     memcpy(e.K1, K1, sizeof K1);
     memcpy(e.K2, K2, sizeof K2);
-    if (ws->n_cache < ws->cap_cache)
-        ws->cache[ws->n_cache++] = e;
+    cache_add(ws, &e);
     if (ws->memo_e && *ws->memo_n < t->rail_memo->per_f)
         ws->memo_e[(*ws->memo_n)++] = e;
     return ST_OK;
@@ -243,8 +288,7 @@ int st_rec_split_segment(const st_track *t, double omega, const point_op *p,
                          double complex *K2, st_error *err)
 {
     double d1 = p->s - t->base_s[p->seg], d2 = t->base_s[p->seg + 1] - p->s;
-    const shape_cache *sc = shape_find(ws->cache, ws->n_cache, d1, d2,
-                                       1e-12 * t->period);
+    const shape_cache *sc = cache_find(ws, d1, d2, 1e-12 * t->period);
     if (sc) {
         memcpy(K1, sc->K1, sizeof sc->K1);
         memcpy(K2, sc->K2, sizeof sc->K2);

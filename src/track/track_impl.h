@@ -147,6 +147,8 @@ struct st_rec_ws {
     int prep_lines;          /* lines set up at prep_f (bit 0 sym/full, 1 anti) */
     shape_cache *cache;
     size_t n_cache, cap_cache;
+    double *cache_key;       /* (d1, d2) of the entries, ascending in d1 */
+    size_t *cache_ord;       /* ... and the entry each key belongs to */
     shape_cache *memo_e;     /* the lent memo's entries at prep_f, or NULL */
     size_t *memo_n;          /* ... and their count */
     size_t max_points;
