@@ -301,46 +301,104 @@ void st_interior_x(const cell_interior *in, int n_nodes, double complex *X)
     }
 }
 
-/* One chunk of columns: x (ni × nc, leading dimension ld) in place. */
+/* The coarse DOF offset of a span's end node, or −1 on a boundary. */
+static int end_offset(const cell_interior *in, int node, int n_nodes)
+{
+    return node == 0 || node == n_nodes - 1 ? -1 : in->coarse[node] * in->nd;
+}
+
+/* Forward step of one span over nc columns: z_s = K_s⁻¹ b_s in place and
+ * g_f −= D_fs z_s at its two end nodes (ca, cb: coarse offsets or −1).
+ * Inlined with s and nd constant for the common spans, so that the
+ * products of order 4 are unrolled; the span's blocks are reused over
+ * all the columns (they were reloaded per column and span). */
+static inline __attribute__((always_inline)) void
+span_forward(const int s, const int nd, const double complex *ki,
+             const double complex *de, int ca, int cb, double complex *x,
+             int ld, double complex *g, int m, int nc)
+{
+    const int ne = 2 * nd;
+    for (int c = 0; c < nc; c++) {
+        double complex *xs = x + (size_t)c * ld, *gc = g + (size_t)c * m;
+        double complex z[ST_INTERIOR_SPAN_MAX];
+        int zero = 1; /* a point load leaves most spans unloaded */
+        for (int p = 0; p < s && zero; p++)
+            zero = xs[p] == 0.0;
+        if (zero)
+            continue;
+        for (int p = 0; p < s; p++) {
+            double complex v = 0.0;
+            for (int q = 0; q < s; q++)
+                v += ki[p + q * s] * xs[q];
+            z[p] = v;
+        }
+        for (int p = 0; p < s; p++)
+            xs[p] = z[p];
+        for (int e = 0; e < ne; e++) {
+            int off = e < nd ? ca : cb;
+            if (off < 0)
+                continue;
+            double complex v = 0.0;
+            for (int p = 0; p < s; p++)
+                v += de[e + p * ne] * z[p];
+            gc[off + e % nd] -= v;
+        }
+    }
+}
+
+/* Back step of one span: x_s −= Y x_e, x_e the end nodes' coarse solution
+ * (0 on a boundary). */
+static inline __attribute__((always_inline)) void
+span_back(const int s, const int nd, const double complex *y, int ca, int cb,
+          double complex *x, int ld, const double complex *g, int m, int nc)
+{
+    const int ne = 2 * nd;
+    for (int c = 0; c < nc; c++) {
+        double complex *xs = x + (size_t)c * ld;
+        const double complex *gc = g + (size_t)c * m;
+        double complex xe[8];
+        for (int e = 0; e < ne; e++) {
+            int off = e < nd ? ca : cb;
+            xe[e] = off < 0 ? 0.0 : gc[off + e % nd];
+        }
+        for (int p = 0; p < s; p++) {
+            double complex v = 0.0;
+            for (int e = 0; e < ne; e++)
+                v += y[p + e * s] * xe[e];
+            xs[p] -= v;
+        }
+    }
+}
+
+/* One chunk of columns: x (ni × nc, leading dimension ld) in place, span
+ * by span over all the columns. */
 static int solve_chunk(const cell_interior *in, double complex *x, int ld,
                        int nc, int n_nodes)
 {
-    int nd = in->nd, m = in->m, ne = 2 * nd;
+    int nd = in->nd, m = in->m;
     double complex *g = in->scr;
-    /* z_s = K_s⁻¹ b_s in place; g_f = b_f − Σ D_fs z_s */
+    /* g_f = b_f */
     for (int c = 0; c < nc; c++) {
-        double complex *xc = x + (size_t)c * ld, *gc = g + (size_t)c * m;
+        const double complex *xc = x + (size_t)c * ld;
+        double complex *gc = g + (size_t)c * m;
         for (int node = 1; node < n_nodes - 1; node++)
             if (in->coarse[node] >= 0)
                 for (int d = 0; d < nd; d++)
                     gc[in->coarse[node] * nd + d] = xc[(node - 1) * nd + d];
-        for (int j = 0; j < in->n_span; j++) {
-            int a = in->span_a[j], b = in->span_b[j], s = (b - a - 1) * nd;
-            const double complex *ki = in->kinv + in->span_koff[j];
-            const double complex *de = in->dend + in->span_off[j];
-            double complex *xs = xc + a * nd, z[ST_INTERIOR_SPAN_MAX];
-            int zero = 1; /* a point load leaves most spans unloaded */
-            for (int p = 0; p < s && zero; p++)
-                zero = xs[p] == 0.0;
-            if (zero)
-                continue;
-            for (int p = 0; p < s; p++) {
-                double complex v = 0.0;
-                for (int q = 0; q < s; q++)
-                    v += ki[p + q * s] * xs[q];
-                z[p] = v;
-            }
-            memcpy(xs, z, (size_t)s * sizeof *z);
-            for (int e = 0; e < ne; e++) {
-                int node = e < nd ? a : b;
-                if (node == 0 || node == n_nodes - 1)
-                    continue;
-                double complex v = 0.0;
-                for (int p = 0; p < s; p++)
-                    v += de[e + p * ne] * z[p];
-                gc[in->coarse[node] * nd + e % nd] -= v;
-            }
-        }
+    }
+    /* z_s = K_s⁻¹ b_s in place; g_f −= Σ D_fs z_s */
+    for (int j = 0; j < in->n_span; j++) {
+        int a = in->span_a[j], b = in->span_b[j], s = (b - a - 1) * nd;
+        const double complex *ki = in->kinv + in->span_koff[j];
+        const double complex *de = in->dend + in->span_off[j];
+        int ca = end_offset(in, a, n_nodes), cb = end_offset(in, b, n_nodes);
+        double complex *xs = x + a * nd;
+        if (nd == 2 && s == 4)
+            span_forward(4, 2, ki, de, ca, cb, xs, ld, g, m, nc);
+        else if (nd == 4 && s == 8)
+            span_forward(8, 4, ki, de, ca, cb, xs, ld, g, m, nc);
+        else
+            span_forward(s, nd, ki, de, ca, cb, xs, ld, g, m, nc);
     }
     if (m > 0 && LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', m, nc, in->kff, m,
                                      in->pf, g, m) != 0)
@@ -353,24 +411,18 @@ static int solve_chunk(const cell_interior *in, double complex *x, int ld,
             if (in->coarse[node] >= 0)
                 for (int d = 0; d < nd; d++)
                     xc[(node - 1) * nd + d] = gc[in->coarse[node] * nd + d];
-        for (int j = 0; j < in->n_span; j++) {
-            int a = in->span_a[j], b = in->span_b[j], s = (b - a - 1) * nd;
-            const double complex *y = in->y + in->span_off[j];
-            double complex xe[8];
-            for (int e = 0; e < ne; e++) {
-                int node = e < nd ? a : b;
-                xe[e] = node == 0 || node == n_nodes - 1
-                            ? 0.0
-                            : gc[in->coarse[node] * nd + e % nd];
-            }
-            double complex *xs = xc + a * nd;
-            for (int p = 0; p < s; p++) {
-                double complex v = 0.0;
-                for (int e = 0; e < ne; e++)
-                    v += y[p + e * s] * xe[e];
-                xs[p] -= v;
-            }
-        }
+    }
+    for (int j = 0; j < in->n_span; j++) {
+        int a = in->span_a[j], b = in->span_b[j], s = (b - a - 1) * nd;
+        const double complex *y = in->y + in->span_off[j];
+        int ca = end_offset(in, a, n_nodes), cb = end_offset(in, b, n_nodes);
+        double complex *xs = x + a * nd;
+        if (nd == 2 && s == 4)
+            span_back(4, 2, y, ca, cb, xs, ld, g, m, nc);
+        else if (nd == 4 && s == 8)
+            span_back(8, 4, y, ca, cb, xs, ld, g, m, nc);
+        else
+            span_back(s, nd, y, ca, cb, xs, ld, g, m, nc);
     }
     return ST_OK;
 }
