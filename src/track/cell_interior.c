@@ -372,6 +372,7 @@ span_back(const int s, const int nd, const double complex *y, int ca, int cb,
 
 /* One chunk of columns: x (ni × nc, leading dimension ld) in place, span
  * by span over all the columns. */
+ST_HOT_CLONES
 static int solve_chunk(const cell_interior *in, double complex *x, int ld,
                        int nc, int n_nodes)
 {

@@ -38,6 +38,17 @@ struct st_track {
                                      * (st_track_lend_rail_memo) */
 };
 
+/* The travelling-wave solve's kernels (wave_load.c, cell_interior.c's
+ * solve_chunk) are built twice, for x86-64-v3 (AVX2 + FMA) and for the
+ * baseline, and the loader picks the one the CPU runs (an ifunc): complex
+ * products of order 4 are latency-bound in SSE2.  Results differ between
+ * the two in the last bits only (FMA contraction). */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__)
+#define ST_HOT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define ST_HOT_CLONES
+#endif
+
 /* cell_interior.c: the interior D_II of the base cell (boundaries clamped)
  * factorised by substructuring: each span's sub-nodes condensed on its two
  * end nodes, then the coarse matrix on the fastener nodes. */

@@ -31,7 +31,8 @@ typedef struct {
     double complex W, Psi, Q, M; /* particular field at x = 0 of its phase */
 } wave_part;
 
-static wave_part particular(const st_rail_params *r, double omega, double k)
+static inline __attribute__((always_inline)) wave_part
+particular(const st_rail_params *r, double omega, double k)
 {
     double area = r->mass / r->density;
     double g = r->youngs_modulus / (2.0 * (1.0 + r->poisson_ratio));
@@ -55,7 +56,8 @@ static wave_part particular(const st_rail_params *r, double omega, double k)
  * (−Q, −M, eQ, eM), e = e^{−iκh_b}.  They depend on the segment's length
  * only, so a run of equal segments (every span is cut into equal ones)
  * shares them: the caller keeps the last length's. */
-static void segment_load_shape(const wave_part *wp, const double complex *K,
+static inline __attribute__((always_inline)) void
+segment_load_shape(const wave_part *wp, const double complex *K,
                                double complex e, double complex g[4])
 {
     double complex dp[4] = {wp->W, wp->Psi, e * wp->W, e * wp->Psi};
@@ -70,9 +72,15 @@ static void segment_load_shape(const wave_part *wp, const double complex *K,
 
 /* Add the loads ph·g of base segment b to the cell load vector u (every
  * rail of the line loaded alike). */
-static void segment_loads(const double complex g[4], double complex ph,
+static inline __attribute__((always_inline)) void
+segment_loads(const double complex g[4], double complex ph,
                           size_t b, int R, int nd, double complex *u)
 {
+    if (R == 1) { /* nd = 2: the segment's four DOFs are contiguous */
+        for (int i = 0; i < 4; i++)
+            u[2 * b + (size_t)i] += ph * g[i];
+        return;
+    }
     for (int i = 0; i < 4; i++) {
         double complex v = ph * g[i];
         int node = (int)b + i / 2;
@@ -104,7 +112,8 @@ size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa)
 }
 
 /* z[0..1] = e^{iκa}, e^{iκb}; z[2..3] their steps; re-seeded or advanced. */
-static void phase_step(double complex *z, double sa, double sb, double k,
+static inline __attribute__((always_inline)) void
+phase_step(double complex *z, double sa, double sb, double k,
                        double dk, int reseed)
 {
     if (reseed) {
@@ -118,6 +127,7 @@ static void phase_step(double complex *z, double sa, double sb, double k,
     }
 }
 
+ST_HOT_CLONES
 int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                           double dk, size_t n_kappa, const st_point *resp,
                           size_t n_resp, st_rec_ws *ws, double complex *p,
