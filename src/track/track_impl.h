@@ -43,7 +43,8 @@ struct st_track {
  * baseline, and the loader picks the one the CPU runs (an ifunc): complex
  * products of order 4 are latency-bound in SSE2.  Results differ between
  * the two in the last bits only (FMA contraction). */
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+    !defined(__clang__) /* clang 14 leaves an external clone undefined */
 #define ST_HOT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define ST_HOT_CLONES
