@@ -38,6 +38,18 @@ struct st_track {
                                      * (st_track_lend_rail_memo) */
 };
 
+/* The travelling-wave solve's kernels (wave_load.c, cell_interior.c's
+ * solve_chunk) are built twice, for x86-64-v3 (AVX2 + FMA) and for the
+ * baseline, and the loader picks the one the CPU runs (an ifunc): complex
+ * products of order 4 are latency-bound in SSE2.  Results differ between
+ * the two in the last bits only (FMA contraction). */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+    !defined(__clang__) /* clang 14 leaves an external clone undefined */
+#define ST_HOT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define ST_HOT_CLONES
+#endif
+
 /* cell_interior.c: the interior D_II of the base cell (boundaries clamped)
  * factorised by substructuring: each span's sub-nodes condensed on its two
  * end nodes, then the coarse matrix on the fastener nodes. */
@@ -147,6 +159,8 @@ struct st_rec_ws {
     int prep_lines;          /* lines set up at prep_f (bit 0 sym/full, 1 anti) */
     shape_cache *cache;
     size_t n_cache, cap_cache;
+    double *cache_key;       /* (d1, d2) of the entries, ascending in d1 */
+    size_t *cache_ord;       /* ... and the entry each key belongs to */
     shape_cache *memo_e;     /* the lent memo's entries at prep_f, or NULL */
     size_t *memo_n;          /* ... and their count */
     size_t max_points;
