@@ -32,6 +32,7 @@
  * accumulates into its own buffer, added to the result in chunk order: the
  * same sums in the same order whatever the number of threads. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -641,20 +642,13 @@ typedef struct {
 static int by_separation(const void *a, const void *b)
 {
     const pair_sep *p = a, *q = b;
-    if (p->s != q->s)
-        return p->s < q->s ? -1 : 1;
-    return p->i < q->i ? -1 : p->i > q->i;
-}
-
-static int by_first_pair(const void *a, const void *b)
-{
-    const pair_sep *p = a, *q = b;
-    return p->i < q->i ? -1 : p->i > q->i;
+    return (p->s > q->s) - (p->s < q->s);
 }
 
 /* Sorted: the pairs' separations in order, a group being those within tol
- * of its smallest; the groups numbered in the order of their first pair
- * and each represented by that pair's separation, as the greedy grouping
+ * of its smallest; then the pairs in their own order (a-major, as the
+ * greedy grouping visits them) number the groups as they first meet them
+ * and give each the separation of its first pair, as the greedy grouping
  * does (the same groups and numbers whenever distinct separations lie
  * more than 2 tol apart, as a train's do).  O(nw² log nw); the greedy
  * search it replaced was O(nw² nu), 1.4 s for 200 irregular wheels.
@@ -665,49 +659,37 @@ size_t st_doppler_separations(const double *x0, size_t nw, double L,
     double tol = 1e-9 * L;
     size_t np = nw * nw;
     pair_sep *ps = malloc(np * sizeof *ps);
-    size_t *group = malloc(np * sizeof *group);
+    size_t *group = malloc(np * sizeof *group); /* by value, then number */
     if (!ps || !group) {
         free(ps), free(group);
         return 0;
     }
-    for (size_t a = 0; a < nw; a++)
-        for (size_t b = 0; b < nw; b++)
-            ps[a * nw + b] = (pair_sep){x0[a] - x0[b], a * nw + b};
+    for (size_t i = 0; i < np; i++)
+        ps[i] = (pair_sep){x0[i / nw] - x0[i % nw], i};
     qsort(ps, np, sizeof *ps, by_separation);
-    /* heads: each group's first pair (its smallest index), in ps[0..ng) */
     size_t ng = 0;
-    for (size_t j = 0; j < np;) {
-        size_t k = j, first = ps[j].i;
-        while (k < np && ps[k].s - ps[j].s <= tol) {
-            group[ps[k].i] = ng; /* the group's rank by value, for now */
-            if (ps[k].i < first)
-                first = ps[k].i;
-            k++;
-        }
-        ps[ng++] = (pair_sep){x0[first / nw] - x0[first % nw], first};
-        j = k;
-    }
-    /* number the groups by their first pair: rank[value order] = u */
-    size_t *rank = malloc(ng * sizeof *rank);
-    pair_sep *heads = malloc(ng * sizeof *heads);
-    if (!rank || !heads) {
-        free(ps), free(group), free(rank), free(heads);
+    for (size_t j = 0, k = 0; j < np; j = k, ng++)
+        for (k = j; k < np && ps[k].s - ps[j].s <= tol; k++)
+            group[ps[k].i] = ng;
+    free(ps);
+    size_t *number = malloc(ng * sizeof *number), nu = 0;
+    if (!number) {
+        free(group);
         return 0;
     }
     for (size_t g = 0; g < ng; g++)
-        heads[g] = (pair_sep){(double)g, ps[g].i};
-    qsort(heads, ng, sizeof *heads, by_first_pair);
-    for (size_t u = 0; u < ng; u++) {
-        size_t g = (size_t)heads[u].s;
-        rank[g] = u;
-        sep[u] = ps[g].s;
+        number[g] = SIZE_MAX;
+    for (size_t i = 0; i < np; i++) {
+        size_t g = group[i];
+        if (number[g] == SIZE_MAX) {
+            number[g] = nu;
+            sep[nu++] = x0[i / nw] - x0[i % nw];
+        }
+        if (pair)
+            pair[i / nw + (i % nw) * nw] = (int)number[g];
     }
-    if (pair)
-        for (size_t a = 0; a < nw; a++)
-            for (size_t b = 0; b < nw; b++)
-                pair[a + b * nw] = (int)rank[group[a * nw + b]];
-    free(ps), free(group), free(rank), free(heads);
-    return ng;
+    free(group), free(number);
+    return nu;
 }
 
 /* The correction's lattice: the v/δ ring refined to ≥ ring_min units
