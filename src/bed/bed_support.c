@@ -56,40 +56,42 @@ static int shift_only(const st_bed_modes *f, double kmu, double eta_g,
 }
 
 /* dst (rows × nc) = src (rows × nk) diag(scale) Q, Q nk × nc with leading
- * dimension ldq (scale NULL: the identity): one dgemm on diag(scale) Q
- * (the triple loop it replaces was 28 M instructions a study design on
- * the reference plate's grid).  A scratch that cannot be allocated falls
- * back to the loop. */
-static void combine_ld(const double *src, size_t rows, size_t nk,
-                       const double *scale, const double *Q, size_t ldq,
-                       size_t nc, double *dst)
+ * dimension ldq (scale NULL: the identity): one dgemm, on diag(scale) Q
+ * formed in a scratch when there is a scale (the triple loop it replaces
+ * was 28 M instructions a study design on the reference plate's grid).
+ * ST_ENOMEM if the scratch cannot be allocated. */
+static int combine_ld(const double *src, size_t rows, size_t nk,
+                      const double *scale, const double *Q, size_t ldq,
+                      size_t nc, double *dst, st_error *err)
 {
-    double *sq = malloc((nk && nc ? nk * nc : 1) * sizeof *sq);
-    if (sq && rows > 0 && nc > 0 && nk > 0) {
+    if (rows == 0 || nc == 0)
+        return ST_OK;
+    if (nk == 0) {
+        memset(dst, 0, rows * nc * sizeof *dst);
+        return ST_OK;
+    }
+    double *sq = NULL;
+    if (scale) {
+        if (!(sq = malloc(nk * nc * sizeof *sq)))
+            ST_ERROR(err, ST_ENOMEM, "support: out of memory (%zu x %zu)", nk,
+                     nc);
         for (size_t j = 0; j < nc; j++)
             for (size_t k = 0; k < nk; k++)
-                sq[k + j * nk] = (scale ? scale[k] : 1.0) * Q[k + j * ldq];
-        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)rows,
-                    (int)nc, (int)nk, 1.0, src, (int)rows, sq, (int)nk, 0.0,
-                    dst, (int)rows);
-    } else {
-        for (size_t j = 0; j < nc; j++)
-            for (size_t r = 0; r < rows; r++) {
-                double v = 0.0;
-                for (size_t k = 0; k < nk; k++)
-                    v += src[r + k * rows] * (scale ? scale[k] : 1.0) *
-                         Q[k + j * ldq];
-                dst[r + j * rows] = v;
-            }
+                sq[k + j * nk] = scale[k] * Q[k + j * ldq];
     }
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)rows, (int)nc,
+                (int)nk, 1.0, src, (int)rows, sq ? sq : Q,
+                (int)(sq ? nk : ldq), 0.0, dst, (int)rows);
     free(sq);
+    return ST_OK;
 }
 
 /* dst (rows × nm) = src (rows × nm) diag(scale) Q; Q is nm × nm. */
-static void combine(const double *src, size_t rows, size_t nm,
-                    const double *scale, const double *Q, double *dst)
+static int combine(const double *src, size_t rows, size_t nm,
+                   const double *scale, const double *Q, double *dst,
+                   st_error *err)
 {
-    combine_ld(src, rows, nm, scale, Q, nm, nm, dst);
+    return combine_ld(src, rows, nm, scale, Q, nm, nm, dst, err);
 }
 
 static double col_peak(const double *a, size_t rows)
@@ -142,11 +144,13 @@ static int modal_solve(const st_bed_modes *f, double kmu, double eta_g,
                           (int)info);
         goto done;
     }
-    combine(f->shape, nn, nm, sc, A, s->shape);
+    if ((rc = combine(f->shape, nn, nm, sc, A, s->shape, err)))
+        goto done;
     if ((rc = copy_grid(f, s, err)))
         goto done;
-    if (s->n_grid)
-        combine(f->grid_shape, s->n_grid, nm, sc, A, s->grid_shape);
+    if (s->n_grid &&
+        (rc = combine(f->grid_shape, s->n_grid, nm, sc, A, s->grid_shape, err)))
+        goto done;
     for (size_t i = 0; i < nm; i++) {
         const double *qi = A + i * nm;
         double qmq = 0.0, big = -1.0;
@@ -225,7 +229,8 @@ static int coupled_solve(const st_bed_modes *f, double k_g, double mu,
         goto done;
     }
     /* slab part of the shapes at the nodes and on the grid */
-    combine_ld(f->shape, nn, ns, sc, A, n, n, s->shape);
+    if ((rc = combine_ld(f->shape, nn, ns, sc, A, n, n, s->shape, err)))
+        goto done;
     if (f->n_grid && f->grid_xy && f->grid_shape) {
         s->n_grid = f->n_grid;
         s->grid_xy = malloc(2 * f->n_grid * sizeof *s->grid_xy);
@@ -235,7 +240,9 @@ static int coupled_solve(const st_bed_modes *f, double k_g, double mu,
             goto done;
         }
         memcpy(s->grid_xy, f->grid_xy, 2 * f->n_grid * sizeof *s->grid_xy);
-        combine_ld(f->grid_shape, s->n_grid, ns, sc, A, n, n, s->grid_shape);
+        if ((rc = combine_ld(f->grid_shape, s->n_grid, ns, sc, A, n, n,
+                             s->grid_shape, err)))
+            goto done;
     }
     /* baseplate part on its grid */
     s->n_base = b->n_grid;
@@ -248,7 +255,9 @@ static int coupled_solve(const st_bed_modes *f, double k_g, double mu,
         goto done;
     }
     memcpy(s->base_xy, b->grid_xy, 2 * b->n_grid * sizeof *s->base_xy);
-    combine_ld(b->grid_shape, b->n_grid, nb, NULL, A + ns, n, n, s->base_shape);
+    if ((rc = combine_ld(b->grid_shape, b->n_grid, nb, NULL, A + ns, n, n,
+                         s->base_shape, err)))
+        goto done;
     for (size_t i = 0; i < n; i++) {
         const double *qi = A + i * n;
         double layer = 0.0, found = 0.0, big = -1.0;
