@@ -532,12 +532,32 @@ int st_study_run(const st_study *s, const double *values, size_t n_designs,
     return st_study_run_ws(s, NULL, values, n_designs, skip, cb, ctx, err);
 }
 
+static int run_designs(const st_study *s, st_study_ws *w,
+                       const double *values, size_t n_designs,
+                       const unsigned char *skip, st_study_cb cb, void *ctx,
+                       st_error *err);
+
+/* Without a workspace, one for this call. */
 int st_study_run_ws(const st_study *s, st_study_ws *w, const double *values,
                     size_t n_designs, const unsigned char *skip,
                     st_study_cb cb, void *ctx, st_error *err)
 {
     if (w && w->s != s)
         ST_ERROR(err, ST_EINVAL, "study: the workspace is another study's");
+    st_study_ws *own = NULL;
+    if (!w && st_study_ws_alloc(s, &own, err) != ST_OK)
+        return err->code;
+    int rc = run_designs(s, w ? w : own, values, n_designs, skip, cb, ctx,
+                         err);
+    st_study_ws_free(own);
+    return rc;
+}
+
+static int run_designs(const st_study *s, st_study_ws *w,
+                       const double *values, size_t n_designs,
+                       const unsigned char *skip, st_study_cb cb, void *ctx,
+                       st_error *err)
+{
     for (size_t i = 0; i < n_designs; i++) {
         st_case c;
         st_error e;
@@ -545,7 +565,7 @@ int st_study_run_ws(const st_study *s, st_study_ws *w, const double *values,
             st_study_design_case(s, values + i * s->n_keys, &c, &e) != ST_OK)
             ST_ERROR(err, ST_EINVAL, "design %zu: %s", i + 1, e.msg);
     }
-    int nt = w ? w->n_threads : study_threads(s);
+    int nt = w->n_threads;
     /* BLAS threads are the caller's (docs/LIBRARY.md) */
     int bad = 0, stop = 0;
     size_t bad_i = n_designs;
@@ -554,10 +574,8 @@ int st_study_run_ws(const st_study *s, st_study_ws *w, const double *values,
     {
         st_error e = {0};
         st_design_metrics m;
-        model_cache own = {NULL, NULL, NULL, NULL};
-        int tid = omp_get_thread_num();
-        /* the team may be smaller than asked (nested, thread limit) */
-        model_cache *mc = w && tid < w->n_threads ? &w->mc[tid] : &own;
+        /* a team is never larger than asked: one cache a thread */
+        model_cache *mc = &w->mc[omp_get_thread_num()];
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n_designs; i++) {
             if ((skip && skip[i]) || stop)
@@ -574,7 +592,6 @@ int st_study_run_ws(const st_study *s, st_study_ws *w, const double *values,
                 }
             }
         }
-        cache_free(&own);
     }
     if (bad)
         ST_ERROR(err, first.code ? first.code : ST_EINVAL, "design %zu: %s",
