@@ -45,12 +45,28 @@ void st_cmodel_free(st_cmodel *m)
     free(m->idx);
     free(m->coef);
     st_eig_cache_free(m->eig);
+    st_lanczos_free(m->lz);
     free(m);
 }
 
 int st_cmodel_keep_reduction(st_cmodel *m, st_error *err)
 {
     if (!m->eig && !(m->eig = st_eig_cache_alloc()))
+        ST_ERROR(err, ST_ENOMEM, "modes: out of memory");
+    return ST_OK;
+}
+
+int st_cmodel_use_lanczos(st_cmodel *m, st_error *err)
+{
+    if (m->lz)
+        return ST_OK;
+    st_lanczos_opts o;
+    st_lanczos_opts_init(&o);
+    /* one vector more than the units: their near-degenerate clusters */
+    o.block = (size_t)m->n_units + 1;
+    if (o.block > ST_LANCZOS_MAX_BLOCK)
+        o.block = ST_LANCZOS_MAX_BLOCK;
+    if (!(m->lz = st_lanczos_alloc(&o)))
         ST_ERROR(err, ST_ENOMEM, "modes: out of memory");
     return ST_OK;
 }

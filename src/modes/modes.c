@@ -263,6 +263,9 @@ static int undamped(const st_cmodel *cm, double wmax, double **w2, double **X,
     *X = malloc(n * n * sizeof **X);
     if (!*w2 || !*X)
         ST_ERROR(err, ST_ENOMEM, "modes: out of memory (%zu DOFs)", n);
+    if (cm->lz && st_eig_lanczos(cm->lz, n, cm->M, cm->K, wmax * wmax, *w2,
+                                 *X, m))
+        return ST_OK;
     return st_eig_undamped_cached(n, cm->M, cm->K, wmax * wmax, cm->eig, *w2,
                                   *X, m, err);
 }

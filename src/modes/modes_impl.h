@@ -58,6 +58,8 @@ struct st_cmodel {
     double *coef;
     struct st_eig_cache *eig; /* the reduction kept across solves, or NULL
                                * (st_cmodel_keep_reduction) */
+    struct st_lanczos *lz;    /* undamped solves by block Lanczos, or NULL
+                               * (st_cmodel_use_lanczos) */
 };
 
 /* Keep the eigen solver's reduction of the model's leading block (rail,
@@ -66,6 +68,13 @@ struct st_cmodel {
  * (st_cmodel_set_bed).  The results are those without it, bit for bit.
  * A model that keeps it must not be solved by two threads at once. */
 int st_cmodel_keep_reduction(st_cmodel *m, st_error *err);
+
+/* Solve the undamped modes of st_modes_solve by shift-invert block
+ * Lanczos (lanczos.c; the dense solver whenever it is not verified), its
+ * rail-block factors kept from one solve to the next, for a model
+ * re-bedded per design.  Agrees with the dense solver to rounding, not bit
+ * for bit.  One thread at a time. */
+int st_cmodel_use_lanczos(st_cmodel *m, st_error *err);
 
 /* Bed deflection (complex, m) under fastener j of unit u on rail r for the
  * DOF vector x of model m. */
@@ -101,6 +110,51 @@ size_t st_eig_cache_hits(const st_eig_cache *c); /* solves that reused it */
 int st_eig_undamped_cached(size_t n, const double *M, const double *K,
                            double omega2_max, st_eig_cache *cache, double *w2,
                            double *X, size_t *m_out, st_error *err);
+
+/* ----------------------- shift-invert block Lanczos (lanczos.c) */
+
+/* The modes with ω² <= ω²_max of a model whose mass has a diagonal tail
+ * (st_eig_lumped_tail) by shift-invert block Lanczos on the leading
+ * block's kept factors and a Schur complement on the tail, proved
+ * complete by Sylvester's inertia of K − ω²_max M and checked (residuals,
+ * M-orthonormality); see lanczos.c.  Results agree with the dense solver
+ * to rounding (docs/MODES.md), not bit for bit. */
+#define ST_LANCZOS_MAX_BLOCK 16
+#define ST_LANCZOS_SHIFT_RATIO 0.16 /* σ / ω²_max: (80 Hz / 200 Hz)² */
+#define ST_LANCZOS_TOL 1e-12        /* Ritz residual / |θ| to converge */
+#define ST_LANCZOS_BACKWARD 1e-12   /* backward error accepted */
+#define ST_LANCZOS_RELATIVE 1e-8    /* |K x − λ M x| / (λ |M x|) accepted */
+#define ST_LANCZOS_ORTH 1e-12       /* |XᵀMX − I| accepted */
+
+typedef struct {
+    size_t block;       /* p, vectors a block (> the slab units' count) */
+    double shift_ratio; /* σ = shift_ratio ω²_max */
+    size_t max_basis;   /* 0: 4 m + 6 p for the m modes the inertia counts */
+    double tol;         /* convergence: ‖R y_last‖ <= tol |θ| */
+    double check_backward, check_relative, check_orth; /* the checks */
+} st_lanczos_opts;
+
+typedef struct {
+    size_t solves, fallbacks; /* calls, and calls not verified */
+    size_t reused;      /* calls that reused the kept rail-block factors */
+    size_t m_inertia;   /* last call: modes below ω²_max by the inertia */
+    size_t blocks, basis; /* last call: blocks run, basis size */
+    double backward, relative, orth; /* last call's checks (when reached) */
+    const char *why;    /* last call: why not verified, NULL if it was */
+} st_lanczos_stats;
+
+typedef struct st_lanczos st_lanczos;
+void st_lanczos_opts_init(st_lanczos_opts *o);
+st_lanczos *st_lanczos_alloc(const st_lanczos_opts *o); /* NULL: no memory */
+void st_lanczos_free(st_lanczos *L);
+const st_lanczos_stats *st_lanczos_get_stats(const st_lanczos *L);
+
+/* 1 with the modes in w2 (ascending), X (n × m, M-orthonormal; both with
+ * room for n) and *m_out when found and verified; 0 when not (why in the
+ * stats): the caller solves densely.  L keeps the rail block's factors
+ * for the next call (one thread at a time). */
+int st_eig_lanczos(st_lanczos *L, size_t n, const double *M, const double *K,
+                   double omega2_max, double *w2, double *X, size_t *m_out);
 
 /* Damped modes in the basis of m undamped M-orthonormal modes (w2, X):
  * the first-order form of  ÿ + C̃ ẏ + Λ y = 0  with

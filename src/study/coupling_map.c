@@ -174,9 +174,12 @@ static int model_fast(const shared *sh, double v, worker *w, st_error *err)
         st_cm_opts co;
         model_opts(sh->o, &co);
         rc = st_cmodel_alloc(&cv, bed, &co, &w->cm, err);
-        /* the rail block's reduction serves every value of the thread */
+        /* the rail block's reduction serves every value of the thread,
+         * and its factors the Lanczos solve below f_max */
         if (!rc)
             rc = st_cmodel_keep_reduction(w->cm, err);
+        if (!rc)
+            rc = st_cmodel_use_lanczos(w->cm, err);
     } else {
         rc = st_cmodel_set_bed(w->cm, &cv, bed, err);
     }
@@ -205,6 +208,9 @@ static int model_full(const shared *sh, double v, worker *w, st_case *cv,
     model_opts(o, &co);
     if (!rc)
         rc = st_cmodel_alloc(cv, w->bed, &co, &w->cm, err);
+    /* the fast path's solver (the same numbers for the same model) */
+    if (!rc)
+        rc = st_cmodel_use_lanczos(w->cm, err);
     return rc;
 }
 

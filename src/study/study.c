@@ -405,9 +405,13 @@ static int modes(const st_study *s, const st_case *c, st_bed_modes **bed,
     if (mc && s->reuse_model) {
         rc = mc->cm ? st_cmodel_set_bed(mc->cm, c, *bed, err)
                     : st_cmodel_alloc(c, *bed, &co, &mc->cm, err);
-        /* the rail block's reduction serves every design of the thread */
+        /* the rail block's reduction serves every design of the thread,
+         * and its factors the Lanczos solve of the modes below the limit
+         * (the dense solve, with the reduction, where it is not verified) */
         if (rc == ST_OK)
             rc = st_cmodel_keep_reduction(mc->cm, err);
+        if (rc == ST_OK)
+            rc = st_cmodel_use_lanczos(mc->cm, err);
         if (rc == ST_OK) {
             st_bed_modes_free(mc->bed); /* the model now points at *bed */
             mc->bed = *bed;
@@ -416,6 +420,10 @@ static int modes(const st_study *s, const st_case *c, st_bed_modes **bed,
         cm = mc->cm;
     } else {
         rc = st_cmodel_alloc(c, *bed, &co, &cm, err);
+        /* the same solver as a re-bedded model's: a design's numbers do
+         * not depend on the path */
+        if (rc == ST_OK)
+            rc = st_cmodel_use_lanczos(cm, err);
     }
     if (rc == ST_OK)
         rc = st_modes_solve(cm, &mo, &md, err);
