@@ -98,6 +98,10 @@ static void check_pencil(const st_cmodel *cm, double k)
                  "%zu, backward error %.2e, relative residual %.2e, "
                  "|X^T M X - I| %.2e", k / 1e6, st->why ? st->why : "yes",
                  st->blocks, st->basis, st->backward, st->relative, st->orth);
+    st_test_true(st->band > 0 && st->band < 16, "k = %g MPa/m: the rail "
+                 "block's operator by its band Cholesky factor, half-bandwidth "
+                 "%zu of %zu DOFs", k / 1e6, st->band,
+                 st_eig_lumped_tail(n, cm->M));
     memcpy(A, cm->K, n * n * sizeof *A);
     memcpy(B, cm->M, n * n * sizeof *B);
     if (LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', (lapack_int)n, A,

@@ -59,11 +59,15 @@ typedef struct {
     double *G;    /* np × np */
     double *Ainv; /* nc × nc, upper, or NULL */
     double *Z;    /* nc × np, or NULL */
+    double *AB;   /* the band Cholesky factor of A_cc in the order perm
+                   * ((kd + 1) × nc, 'U'), or NULL: Ainv is used */
 } shift_block;
 
 struct st_lanczos {
     st_lanczos_opts o;
     size_t n, nc, np;
+    size_t *perm, kd;   /* a band ordering of the leading block (RCM):
+                         * position k holds DOF perm[k]; half-bandwidth */
     size_t *P;          /* the coupling rows, ascending */
     double *Mcc, *Kcc;  /* the blocks the kept parts were made from */
     shift_block op, top;
@@ -84,14 +88,15 @@ void st_lanczos_opts_init(st_lanczos_opts *o)
 
 static void shift_clear(shift_block *b)
 {
-    free(b->G), free(b->Ainv), free(b->Z);
+    free(b->G), free(b->Ainv), free(b->Z), free(b->AB);
     memset(b, 0, sizeof *b);
 }
 
 static void kept_clear(st_lanczos *L)
 {
-    free(L->P), free(L->Mcc), free(L->Kcc);
-    L->P = NULL, L->Mcc = L->Kcc = NULL;
+    free(L->P), free(L->Mcc), free(L->Kcc), free(L->perm);
+    L->P = L->perm = NULL, L->Mcc = L->Kcc = NULL;
+    L->kd = 0;
     shift_clear(&L->op);
     shift_clear(&L->top);
     L->n = L->nc = L->np = 0;
@@ -211,6 +216,134 @@ static size_t coupling_rows(size_t n, size_t nc, const double *K, size_t *P)
     return np;
 }
 
+/* Entry (i, j) of a symmetric matrix stored by its upper triangle. */
+static double upper(const double *A, size_t ld, size_t i, size_t j)
+{
+    return i <= j ? A[i + j * ld] : A[j + i * ld];
+}
+
+/* A band ordering of the leading block (reverse Cuthill–McKee on the
+ * pattern of K_cc and M_cc: the rail's nodes side by side, the
+ * baseplates next to their node) into L->perm, its half-bandwidth in
+ * L->kd.  1 on no memory. */
+static int band_order(st_lanczos *L)
+{
+    size_t nc = L->nc, ne = 0;
+    for (size_t j = 0; j < nc; j++)
+        for (size_t i = 0; i < j; i++)
+            ne += L->Kcc[i + j * nc] != 0.0 || L->Mcc[i + j * nc] != 0.0;
+    size_t *start = calloc(nc + 1, sizeof *start);
+    size_t *adj = malloc((2 * ne + 1) * sizeof *adj);
+    size_t *fill = malloc((nc + 1) * sizeof *fill);
+    size_t *inv = malloc((nc + 1) * sizeof *inv);
+    L->perm = malloc((nc + 1) * sizeof *L->perm);
+    int bad = !start || !adj || !fill || !inv || !L->perm;
+    if (!bad) {
+        for (size_t j = 0; j < nc; j++)
+            for (size_t i = 0; i < j; i++)
+                if (L->Kcc[i + j * nc] != 0.0 || L->Mcc[i + j * nc] != 0.0)
+                    start[i + 1]++, start[j + 1]++;
+        for (size_t i = 0; i < nc; i++)
+            start[i + 1] += start[i];
+        memcpy(fill, start, nc * sizeof *fill);
+        for (size_t j = 0; j < nc; j++)
+            for (size_t i = 0; i < j; i++)
+                if (L->Kcc[i + j * nc] != 0.0 || L->Mcc[i + j * nc] != 0.0)
+                    adj[fill[i]++] = j, adj[fill[j]++] = i;
+        size_t *order = L->perm, head = 0, tail = 0;
+        for (size_t i = 0; i < nc; i++)
+            inv[i] = nc; /* not placed */
+        while (tail < nc) {
+            size_t root = nc; /* an unplaced DOF of least degree */
+            for (size_t i = 0; i < nc; i++)
+                if (inv[i] == nc && (root == nc || start[i + 1] - start[i] <
+                                                       start[root + 1] - start[root]))
+                    root = i;
+            inv[root] = tail, order[tail++] = root;
+            while (head < tail) {
+                size_t v = order[head++], first = tail;
+                for (size_t e = start[v]; e < start[v + 1]; e++)
+                    if (inv[adj[e]] == nc)
+                        inv[adj[e]] = tail, order[tail++] = adj[e];
+                for (size_t a = first + 1; a < tail; a++) /* by degree */
+                    for (size_t b = a; b > first; b--) {
+                        size_t x = order[b - 1], y = order[b];
+                        if (start[x + 1] - start[x] <= start[y + 1] - start[y])
+                            break;
+                        order[b - 1] = y, order[b] = x;
+                    }
+                for (size_t a = first; a < tail; a++)
+                    inv[order[a]] = a;
+            }
+        }
+        for (size_t a = 0; a < nc / 2; a++) { /* reversed */
+            size_t x = order[a];
+            order[a] = order[nc - 1 - a], order[nc - 1 - a] = x;
+        }
+        for (size_t a = 0; a < nc; a++)
+            inv[order[a]] = a;
+        L->kd = 0;
+        for (size_t v = 0; v < nc; v++)
+            for (size_t e = start[v]; e < start[v + 1]; e++) {
+                size_t d = inv[v] > inv[adj[e]] ? inv[v] - inv[adj[e]]
+                                                : inv[adj[e]] - inv[v];
+                L->kd = d > L->kd ? d : L->kd;
+            }
+    }
+    free(start), free(adj), free(fill), free(inv);
+    return bad;
+}
+
+/* The band Cholesky factor of A_cc = K_cc − s M_cc in the band order
+ * (dpbtrf), and Z = A_cc⁻¹ P, G = Pᵀ Z from it.  1 when A_cc is not
+ * positive definite (the dense path is then used) or on no memory. */
+static int band_make(const st_lanczos *L, double s, shift_block *b)
+{
+    size_t nc = L->nc, np = L->np, kd = L->kd, ld = kd + 1;
+    double *AB = calloc(ld * nc + 1, sizeof *AB);
+    double *Zp = calloc(nc * np + 1, sizeof *Zp);
+    double *G = malloc((np * np + 1) * sizeof *G);
+    double *Z = malloc((nc * np + 1) * sizeof *Z);
+    int bad = !AB || !Zp || !G || !Z;
+    for (size_t j = 0; !bad && j < nc; j++)
+        for (size_t i = j > kd ? j - kd : 0; i <= j; i++) {
+            size_t a = L->perm[i], c = L->perm[j];
+            AB[(kd + i - j) + j * ld] = upper(L->Kcc, nc, a, c) -
+                                        s * upper(L->Mcc, nc, a, c);
+        }
+    if (!bad)
+        bad = LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'U', (lapack_int)nc,
+                             (lapack_int)kd, AB, (lapack_int)ld) != 0;
+    if (!bad) {
+        size_t *inv = malloc((nc + 1) * sizeof *inv);
+        if (!(bad = !inv)) {
+            for (size_t k = 0; k < nc; k++)
+                inv[L->perm[k]] = k;
+            for (size_t a = 0; a < np; a++)
+                Zp[inv[L->P[a]] + a * nc] = 1.0;
+            bad = np > 0 &&
+                  LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', (lapack_int)nc,
+                                 (lapack_int)kd, (lapack_int)np, AB,
+                                 (lapack_int)ld, Zp, (lapack_int)nc) != 0;
+            for (size_t a = 0; !bad && a < np; a++)
+                for (size_t k = 0; k < nc; k++)
+                    Z[L->perm[k] + a * nc] = Zp[k + a * nc];
+            for (size_t a = 0; !bad && a < np; a++)
+                for (size_t c = 0; c < np; c++)
+                    G[a + c * np] = 0.5 * (Z[L->P[a] + c * nc] +
+                                           Z[L->P[c] + a * nc]);
+            free(inv);
+        }
+    }
+    free(Zp);
+    if (bad) {
+        free(AB), free(G), free(Z);
+        return 1;
+    }
+    b->s = s, b->AB = AB, b->G = G, b->Z = Z;
+    return 0;
+}
+
 /* The kept parts of one shift: A_cc = K_cc − s M_cc, LDLᵀ, ν, G (and with
  * want_inv A_cc⁻¹, Z).  1 on a singular block or no memory. */
 static int shift_make(const st_lanczos *L, double s, int want_inv,
@@ -295,7 +428,16 @@ static int kept_ready(st_lanczos *L, size_t n, size_t nc, const double *M,
         memcpy(L->Kcc + j * nc, K + j * n, nc * sizeof *K);
     }
     L->n = n, L->nc = nc, L->np = np;
-    if (shift_make(L, sigma, 1, &L->op) || shift_make(L, top, 0, &L->top)) {
+    if (band_order(L)) {
+        kept_clear(L);
+        return 1;
+    }
+    /* the operator's shift by the band factor where A_cc(σ) is positive
+     * definite and banded (σ below the rail-on-pad modes), else dense */
+    int banded = 4 * L->kd < nc && band_make(L, sigma, &L->op) == 0;
+    L->st.band = banded ? L->kd : 0;
+    if ((!banded && shift_make(L, sigma, 1, &L->op)) ||
+        shift_make(L, top, 0, &L->top)) {
         kept_clear(L);
         return 1;
     }
@@ -311,7 +453,9 @@ typedef struct {
     double *E;       /* np × nt: K[P, t] */
     double *S;       /* nt × nt: LDLᵀ of S at the operator's shift */
     lapack_int *ipiv;
-    double *Y, *YP, *EX; /* scratch: nc × p, np × p, np × p */
+    const size_t *perm; /* the band order, and its half-bandwidth */
+    size_t kd;
+    double *Y, *YB, *YP, *EX; /* scratch: nc × p (2), np × p (2) */
 } op_ctx;
 
 /* S = K_tt − s M_tt − Eᵀ G E into S (full), its LDLᵀ; *neg its ν. */
@@ -350,8 +494,22 @@ static int op_solve(const op_ctx *o, const double *B, double *W)
 {
     size_t n = o->n, nc = o->nc, nt = o->nt, np = o->np, p = o->p;
     int in = (int)n, ic = (int)nc;
-    cblas_dsymm(CblasColMajor, CblasLeft, CblasUpper, ic, (int)p, 1.0,
-                o->sb->Ainv, ic, B, in, 0.0, o->Y, ic);
+    if (o->sb->AB) { /* y = A_cc⁻¹ b_c through the band order */
+        for (size_t r = 0; r < p; r++)
+            for (size_t k = 0; k < nc; k++)
+                o->YB[k + r * nc] = B[o->perm[k] + r * n];
+        if (LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'U', (lapack_int)nc,
+                           (lapack_int)o->kd, (lapack_int)p, o->sb->AB,
+                           (lapack_int)(o->kd + 1), o->YB,
+                           (lapack_int)nc) != 0)
+            return 1;
+        for (size_t r = 0; r < p; r++)
+            for (size_t k = 0; k < nc; k++)
+                o->Y[o->perm[k] + r * nc] = o->YB[k + r * nc];
+    } else {
+        cblas_dsymm(CblasColMajor, CblasLeft, CblasUpper, ic, (int)p, 1.0,
+                    o->sb->Ainv, ic, B, in, 0.0, o->Y, ic);
+    }
     for (size_t r = 0; r < p; r++) {
         for (size_t a = 0; a < np; a++)
             o->YP[a + r * np] = o->Y[o->P[a] + r * nc];
@@ -361,9 +519,10 @@ static int op_solve(const op_ctx *o, const double *B, double *W)
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)nt, (int)p,
                     (int)np, -1.0, o->E, (int)np, o->YP, (int)np, 1.0, W + nc,
                     in);
-    if (nt > 0 && LAPACKE_dsytrs(LAPACK_COL_MAJOR, 'U', (lapack_int)nt,
-                                 (lapack_int)p, o->S, (lapack_int)nt, o->ipiv,
-                                 W + nc, (lapack_int)n) != 0)
+    /* dsytrs2: the triangular solves as dtrsm on the p columns */
+    if (nt > 0 && LAPACKE_dsytrs2(LAPACK_COL_MAJOR, 'U', (lapack_int)nt,
+                                  (lapack_int)p, o->S, (lapack_int)nt,
+                                  o->ipiv, W + nc, (lapack_int)n) != 0)
         return 1;
     if (np > 0) {
         cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)np, (int)p,
@@ -468,7 +627,7 @@ static void scratch_free(scratch *w, op_ctx *o)
     free(w->KX0), free(w->Ks), free(w->Ms), free(w->S), free(w->St);
     free(w->ipiv), free(w->ipt);
     sparse_free(&w->Ms_), sparse_free(&w->Ks_);
-    free(o->E), free(o->Y), free(o->YP), free(o->EX);
+    free(o->E), free(o->Y), free(o->YB), free(o->YP), free(o->EX);
 }
 
 /* Whether Ritz value θ gives a wanted λ = σ + 1/θ in (0, top]. */
@@ -569,7 +728,9 @@ static int iterate(st_lanczos *L, const op_ctx *o, size_t m_want, double top,
         L->st.why = "the start block is rank deficient";
         return 1;
     }
-    size_t first_check = 2 * m_want > p ? 2 * m_want : p, checks = 0;
+    /* the Ritz pairs are checked from a basis of 3.5 m on (converged at
+     * about 4 m: docs/MODES.md), every second block */
+    size_t first_check = 7 * m_want / 2 > p ? 7 * m_want / 2 : p, checks = 0;
     for (size_t j = 0; (j + 1) * p <= kmax; j++) {
         size_t k = (j + 1) * p;
         double *W = w->V + k * n, *MW = w->MV + k * n;
@@ -641,16 +802,17 @@ int st_eig_lanczos(st_lanczos *L, size_t n, const double *M, const double *K,
     }
     size_t np = L->np;
     o = (op_ctx){.n = n, .nc = nc, .nt = nt, .np = np, .p = p, .P = L->P,
-                 .sb = &L->op};
+                 .sb = &L->op, .perm = L->perm, .kd = L->kd};
     o.E = malloc((np * nt + 1) * sizeof *o.E);
     o.Y = malloc((nc * p + 1) * sizeof *o.Y);
+    o.YB = malloc((nc * p + 1) * sizeof *o.YB);
     o.YP = malloc((np * p + 1) * sizeof *o.YP);
     o.EX = malloc((np * p + 1) * sizeof *o.EX);
     w.S = malloc((nt * nt + 1) * sizeof *w.S);
     w.St = malloc((nt * nt + 1) * sizeof *w.St);
     w.ipiv = malloc((nt + 1) * sizeof *w.ipiv);
     w.ipt = malloc((nt + 1) * sizeof *w.ipt);
-    if (!o.E || !o.Y || !o.YP || !o.EX || !w.S || !w.St || !w.ipiv || !w.ipt ||
+    if (!o.E || !o.Y || !o.YB || !o.YP || !o.EX || !w.S || !w.St || !w.ipiv || !w.ipt ||
         sparse_from(n, M, &w.Ms_) || sparse_from(n, K, &w.Ks_)) {
         L->st.why = "out of memory";
         goto done;

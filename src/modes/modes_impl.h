@@ -137,6 +137,8 @@ typedef struct {
 typedef struct {
     size_t solves, fallbacks; /* calls, and calls not verified */
     size_t reused;      /* calls that reused the kept rail-block factors */
+    size_t band;        /* half-bandwidth of the operator's band factor of
+                         * the rail block, 0: its dense inverse is used */
     size_t m_inertia;   /* last call: modes below ω²_max by the inertia */
     size_t blocks, basis; /* last call: blocks run, basis size */
     double backward, relative, orth; /* last call's checks (when reached) */
