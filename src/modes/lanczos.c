@@ -71,6 +71,7 @@ struct st_lanczos {
     size_t *P;          /* the coupling rows, ascending */
     double *Mcc, *Kcc;  /* the blocks the kept parts were made from */
     shift_block op, top;
+    sym_sparse Kc, Mc;  /* the nonzeros of K_cc and M_cc */
     st_lanczos_stats st;
 };
 
@@ -86,6 +87,8 @@ void st_lanczos_opts_init(st_lanczos_opts *o)
     o->check_orth = ST_LANCZOS_ORTH;
 }
 
+static void sparse_free(sym_sparse *s);
+
 static void shift_clear(shift_block *b)
 {
     free(b->G), free(b->Ainv), free(b->Z), free(b->AB);
@@ -99,6 +102,7 @@ static void kept_clear(st_lanczos *L)
     L->kd = 0;
     shift_clear(&L->op);
     shift_clear(&L->top);
+    sparse_free(&L->Kc), sparse_free(&L->Mc);
     L->n = L->nc = L->np = 0;
 }
 
@@ -137,41 +141,63 @@ static void sparse_free(sym_sparse *s)
     memset(s, 0, sizeof *s);
 }
 
-/* The nonzeros of A's upper triangle (n × n, ld n). */
-static int sparse_from(size_t n, const double *A, sym_sparse *s)
+/* The nonzeros of the upper triangle of columns [j0, j1) of A (ld ld)
+ * appended to s.  1 on no memory. */
+static int sparse_add(sym_sparse *s, const double *A, size_t ld, size_t j0,
+                      size_t j1)
 {
-    size_t nnz = 0;
-    for (size_t j = 0; j < n; j++)
+    size_t nnz = s->nnz;
+    for (size_t j = j0; j < j1; j++)
         for (size_t i = 0; i <= j; i++)
-            nnz += A[i + j * n] != 0.0;
-    s->i = malloc((nnz + 1) * sizeof *s->i);
-    s->j = malloc((nnz + 1) * sizeof *s->j);
-    s->a = malloc((nnz + 1) * sizeof *s->a);
-    if (!s->i || !s->j || !s->a)
-        return 1;
-    for (size_t j = 0; j < n; j++)
+            nnz += A[i + j * ld] != 0.0;
+    if (nnz + 1 > s->cap) {
+        size_t *ni = realloc(s->i, (nnz + 1) * sizeof *ni);
+        if (ni)
+            s->i = ni;
+        size_t *nj = realloc(s->j, (nnz + 1) * sizeof *nj);
+        if (nj)
+            s->j = nj;
+        double *na = realloc(s->a, (nnz + 1) * sizeof *na);
+        if (na)
+            s->a = na;
+        if (!ni || !nj || !na)
+            return 1;
+        s->cap = nnz + 1;
+    }
+    for (size_t j = j0; j < j1; j++)
         for (size_t i = 0; i <= j; i++)
-            if (A[i + j * n] != 0.0) {
+            if (A[i + j * ld] != 0.0) {
                 s->i[s->nnz] = i, s->j[s->nnz] = j;
-                s->a[s->nnz++] = A[i + j * n];
+                s->a[s->nnz++] = A[i + j * ld];
             }
     return 0;
 }
 
-/* Y = A X for k columns (ld n each). */
-static void sparse_times(const sym_sparse *s, size_t n, size_t k,
-                         const double *X, double *Y)
+/* Y = A X for k columns (ld n each): the leading block's nonzeros c (kept
+ * across designs) and the tail's t. */
+static void sparse_times(const sym_sparse *c, const sym_sparse *t, size_t n,
+                         size_t k, const double *X, double *Y)
 {
     memset(Y, 0, n * k * sizeof *Y);
-    for (size_t e = 0; e < s->nnz; e++) {
-        size_t i = s->i[e], j = s->j[e];
-        double a = s->a[e];
-        for (size_t r = 0; r < k; r++) {
-            Y[i + r * n] += a * X[j + r * n];
-            if (i != j)
-                Y[j + r * n] += a * X[i + r * n];
+    for (const sym_sparse *s = c; s; s = s == c ? t : NULL)
+        for (size_t e = 0; e < s->nnz; e++) {
+            size_t i = s->i[e], j = s->j[e];
+            double a = s->a[e];
+            for (size_t r = 0; r < k; r++) {
+                Y[i + r * n] += a * X[j + r * n];
+                if (i != j)
+                    Y[j + r * n] += a * X[i + r * n];
+            }
         }
-    }
+}
+
+/* ‖A‖²_F of the symmetric matrix whose upper nonzeros s holds. */
+static double sparse_norm2(const sym_sparse *s)
+{
+    double f = 0.0;
+    for (size_t e = 0; e < s->nnz; e++)
+        f += (s->i[e] == s->j[e] ? 1.0 : 2.0) * s->a[e] * s->a[e];
+    return f;
 }
 
 /* Negative eigenvalues of the D of a Bunch–Kaufman LDLᵀ ('U', dsytrf) of
@@ -428,7 +454,8 @@ static int kept_ready(st_lanczos *L, size_t n, size_t nc, const double *M,
         memcpy(L->Kcc + j * nc, K + j * n, nc * sizeof *K);
     }
     L->n = n, L->nc = nc, L->np = np;
-    if (band_order(L)) {
+    if (band_order(L) || sparse_add(&L->Kc, L->Kcc, nc, 0, nc) ||
+        sparse_add(&L->Mc, L->Mcc, nc, 0, nc)) {
         kept_clear(L);
         return 1;
     }
@@ -519,10 +546,9 @@ static int op_solve(const op_ctx *o, const double *B, double *W)
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)nt, (int)p,
                     (int)np, -1.0, o->E, (int)np, o->YP, (int)np, 1.0, W + nc,
                     in);
-    /* dsytrs2: the triangular solves as dtrsm on the p columns */
-    if (nt > 0 && LAPACKE_dsytrs2(LAPACK_COL_MAJOR, 'U', (lapack_int)nt,
-                                  (lapack_int)p, o->S, (lapack_int)nt,
-                                  o->ipiv, W + nc, (lapack_int)n) != 0)
+    if (nt > 0 && LAPACKE_dsytrs(LAPACK_COL_MAJOR, 'U', (lapack_int)nt,
+                                 (lapack_int)p, o->S, (lapack_int)nt, o->ipiv,
+                                 W + nc, (lapack_int)n) != 0)
         return 1;
     if (np > 0) {
         cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)np, (int)p,
@@ -617,7 +643,8 @@ typedef struct {
     double *X0, *MX0, *KX0, *Ks, *Ms;
     double *S, *St;
     lapack_int *ipiv, *ipt;
-    sym_sparse Ms_, Ks_;
+    sym_sparse Mt, Kt; /* the nonzeros of M's and K's tail columns */
+    const sym_sparse *Mc, *Kc; /* and of their leading blocks (kept) */
 } scratch;
 
 static void scratch_free(scratch *w, op_ctx *o)
@@ -626,7 +653,7 @@ static void scratch_free(scratch *w, op_ctx *o)
     free(w->res), free(w->work), free(w->H), free(w->X0), free(w->MX0);
     free(w->KX0), free(w->Ks), free(w->Ms), free(w->S), free(w->St);
     free(w->ipiv), free(w->ipt);
-    sparse_free(&w->Ms_), sparse_free(&w->Ks_);
+    sparse_free(&w->Mt), sparse_free(&w->Kt);
     free(o->E), free(o->Y), free(o->YB), free(o->YP), free(o->EX);
 }
 
@@ -651,7 +678,7 @@ static int refine(st_lanczos *L, size_t n, size_t k, size_t m, double top,
                 w->V, in, w->H, ik, 0.0, w->X0, in);
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, in, im, ik, 1.0,
                 w->MV, in, w->H, ik, 0.0, w->MX0, in);
-    sparse_times(&w->Ks_, n, m, w->X0, w->KX0);
+    sparse_times(w->Kc, &w->Kt, n, m, w->X0, w->KX0);
     cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, im, im, in, 1.0,
                 w->X0, in, w->KX0, in, 0.0, w->Ks, im);
     cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, im, im, in, 1.0,
@@ -670,13 +697,8 @@ static int refine(st_lanczos *L, size_t n, size_t k, size_t m, double top,
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, in, im, im, 1.0,
                 w->MX0, in, w->Ks, im, 0.0, MX, in);
     double nk = 0.0, nm = 0.0;
-    for (size_t e = 0; e < w->Ks_.nnz; e++)
-        nk += (w->Ks_.i[e] == w->Ks_.j[e] ? 1.0 : 2.0) * w->Ks_.a[e] *
-              w->Ks_.a[e];
-    for (size_t e = 0; e < w->Ms_.nnz; e++)
-        nm += (w->Ms_.i[e] == w->Ms_.j[e] ? 1.0 : 2.0) * w->Ms_.a[e] *
-              w->Ms_.a[e];
-    nk = sqrt(nk), nm = sqrt(nm);
+    nk = sqrt(sparse_norm2(w->Kc) + sparse_norm2(&w->Kt));
+    nm = sqrt(sparse_norm2(w->Mc) + sparse_norm2(&w->Mt));
     double back = 0.0, rel = 0.0, orth = 0.0;
     size_t below = 0;
     for (size_t r = 0; r < m; r++) {
@@ -723,7 +745,7 @@ static int iterate(st_lanczos *L, const op_ctx *o, size_t m_want, double top,
     int in = (int)n, ip = (int)p;
     double R[ST_LANCZOS_MAX_BLOCK * ST_LANCZOS_MAX_BLOCK];
     start_block(n, p, w->V);
-    sparse_times(&w->Ms_, n, p, w->V, w->MV);
+    sparse_times(w->Mc, &w->Mt, n, p, w->V, w->MV);
     if (chol_qr(n, p, w->V, w->MV, R)) {
         L->st.why = "the start block is rank deficient";
         return 1;
@@ -747,7 +769,7 @@ static int iterate(st_lanczos *L, const op_ctx *o, size_t m_want, double top,
                 for (size_t i = 0; i < k; i++)
                     w->T[i + (j * p + c) * ldt] += w->H[i + c * k];
         }
-        sparse_times(&w->Ms_, n, p, W, MW);
+        sparse_times(w->Mc, &w->Mt, n, p, W, MW);
         if (chol_qr(n, p, W, MW, R)) {
             L->st.why = "a Lanczos block broke down (rank deficient)";
             return 1;
@@ -801,6 +823,7 @@ int st_eig_lanczos(st_lanczos *L, size_t n, const double *M, const double *K,
         goto done;
     }
     size_t np = L->np;
+    w.Mc = &L->Mc, w.Kc = &L->Kc;
     o = (op_ctx){.n = n, .nc = nc, .nt = nt, .np = np, .p = p, .P = L->P,
                  .sb = &L->op, .perm = L->perm, .kd = L->kd};
     o.E = malloc((np * nt + 1) * sizeof *o.E);
@@ -813,7 +836,7 @@ int st_eig_lanczos(st_lanczos *L, size_t n, const double *M, const double *K,
     w.ipiv = malloc((nt + 1) * sizeof *w.ipiv);
     w.ipt = malloc((nt + 1) * sizeof *w.ipt);
     if (!o.E || !o.Y || !o.YB || !o.YP || !o.EX || !w.S || !w.St || !w.ipiv || !w.ipt ||
-        sparse_from(n, M, &w.Ms_) || sparse_from(n, K, &w.Ks_)) {
+        sparse_add(&w.Mt, M, n, nc, n) || sparse_add(&w.Kt, K, n, nc, n)) {
         L->st.why = "out of memory";
         goto done;
     }
