@@ -62,8 +62,9 @@ int st_cmodel_use_lanczos(st_cmodel *m, st_error *err)
         return ST_OK;
     st_lanczos_opts o;
     st_lanczos_opts_init(&o);
-    /* one vector more than the units: their near-degenerate clusters */
-    o.block = (size_t)m->n_units + 1;
+    /* one vector more than the units on the rails modelled: the
+     * near-degenerate clusters of identical units */
+    o.block = (size_t)(m->R * m->n_units) + 1;
     if (o.block > ST_LANCZOS_MAX_BLOCK)
         o.block = ST_LANCZOS_MAX_BLOCK;
     if (!(m->lz = st_lanczos_alloc(&o)))
