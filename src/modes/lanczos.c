@@ -9,8 +9,11 @@
  * P of c only (the fastener and contact rows), K_ct = P E.  For a shift s,
  * A = K − s M and
  *
- *     A_cc fixed across designs: its LDLᵀ (dsytrf) and, at the operator's
- *          shift, its inverse (dsytri) are kept per thread;
+ *     A_cc fixed across designs, kept per thread: at the operator's
+ *          shift σ its band Cholesky factor in a reverse Cuthill–McKee
+ *          order (dpbtrf; half-bandwidth 3 for a rail: A_cc(σ) is
+ *          positive definite below the rail-on-pad modes), else its
+ *          dense inverse (dsytrf + dsytri); at ω²_max its LDLᵀ inertia;
  *     G = Pᵀ A_cc⁻¹ P  (np × np, kept),  Z = A_cc⁻¹ P  (nc × np, kept);
  *     S = A_tt − Eᵀ G E  (nt × nt, per design: dgemm + dsytrf).
  *
@@ -31,7 +34,8 @@
  * residual ‖R_{j+1} y_last‖ ≤ tol |θ|, and as many below ω²_max as the
  * inertia says.  Then Rayleigh–Ritz on (K, M) in the span of the wanted
  * Ritz vectors (dsygv of m × m) and the checks: the count, every
- * backward error ‖Kx − λMx‖ / ((‖K‖_F + λ‖M‖_F) ‖x‖) and XᵀMX = I.  Any
+ * residual ‖Kx − λMx‖ / (λ‖Mx‖) and backward error
+ * ‖Kx − λMx‖ / ((‖K‖_F + λ‖M‖_F) ‖x‖), and XᵀMX = I.  Any
  * failure (no convergence in the basis, a breakdown, a check) returns
  * "not verified" and the caller solves densely (st_eig_undamped_cached):
  * the result is never wrong, only slower. */
