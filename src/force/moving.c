@@ -30,6 +30,7 @@
 
 #include "first_error.h"
 #include "force_impl.h"
+#include "hill.h"
 #include "../track/track_impl.h"
 
 struct st_moving {
@@ -59,6 +60,9 @@ struct st_moving {
                            * chosen for (opts.power), 0 without */
     long ring_min;        /* the Doppler correction's least ring, in units
                            * (MOVING_RING_DB) */
+    st_hill_stats hill;   /* how the Hill systems were solved */
+    size_t hill_period;   /* the fastener family's harmonic L_u/d (0: the
+                           * units are no whole number of spans) */
 };
 
 static size_t nm(const st_moving *m) { return (size_t)(4 * m->N + 1); }
@@ -208,89 +212,23 @@ static int coefficients(const st_track *t, const st_moving *m, double f_hz,
     return veh ? st_vehicle_receptance(veh, f_hz, aw, err) : ST_OK;
 }
 
-/* Per-thread buffers of the Hill solves. */
-typedef struct {
-    double complex *H, *blk, *rhs, *r;
-    float complex *Hs, *rs;
-    int *piv;
-} hill_ws;
-
-static void hill_ws_free(hill_ws *h)
+/* The harmonic distance of the fastener family, L_u/d, when whole: the
+ * Hill system's strongest coupling above a few hundred Hz (docs/MOVING.md,
+ * "Session 9"); 0 otherwise. */
+static size_t hill_period(const st_case *c)
 {
-    free(h->H), free(h->blk), free(h->rhs), free(h->r), free(h->Hs);
-    free(h->rs), free(h->piv);
+    double q = st_case_period(c) / c->fastener.spacing;
+    return fabs(q - round(q)) < 1e-6 * q && q >= 2.0 ? (size_t)round(q) : 0;
 }
 
-static int hill_ws_alloc(hill_ws *h, size_t S, size_t nw, st_error *err)
-{
-    h->H = malloc(S * S * sizeof *h->H);
-    h->blk = malloc(2 * nw * nw * sizeof *h->blk);
-    h->rhs = malloc(S * sizeof *h->rhs);
-    h->r = malloc(S * sizeof *h->r);
-    h->Hs = malloc(S * S * sizeof *h->Hs);
-    h->rs = malloc(S * sizeof *h->rs);
-    h->piv = malloc(S * sizeof *h->piv);
-    if (!h->H || !h->blk || !h->rhs || !h->r || !h->Hs || !h->rs || !h->piv)
-        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
-    return ST_OK;
-}
-
-static double norm1_max(const double complex *v, size_t n)
-{
-    double s = 0.0;
-    for (size_t i = 0; i < n; i++)
-        s = fmax(s, fabs(creal(v[i])) + fabs(cimag(v[i])));
-    return s;
-}
-
-/* Refinement steps of the single-precision Hill solve before it gives up
- * and factorises in double. */
-#define HILL_REFINE_MAX 6
-
-/* Solve H x = h->rhs (S unknowns; H intact) by a single-precision LU and
- * iterative refinement with double residuals (LAPACK cgetrf/cgetrs, BLAS
- * zgemv), to the backward error of a double solve: ‖r‖ ≤ √S ε ‖H‖ ‖x‖
- * (the test of LAPACK's zcgesv, with the norm |re| + |im|, which needs no
- * square roots).  Falls back to zgesv when the refinement stalls.  0 or
- * the LAPACK info of the double solve. */
-static lapack_int hill_mixed(hill_ws *h, size_t S, double anrm,
-                             double complex *x)
-{
-    lapack_int n = (lapack_int)S;
-    for (size_t q = 0; q < S * S; q++)
-        h->Hs[q] = (float complex)h->H[q];
-    int ok = LAPACKE_cgetrf_work(LAPACK_COL_MAJOR, n, n, h->Hs, n, h->piv) == 0;
-    memset(x, 0, S * sizeof *x);
-    memcpy(h->r, h->rhs, S * sizeof *h->r);
-    double tol = sqrt((double)S) * DBL_EPSILON * anrm;
-    const double complex one = 1.0, mone = -1.0;
-    for (int it = 0; ok && it < HILL_REFINE_MAX; it++) {
-        for (size_t i = 0; i < S; i++)
-            h->rs[i] = (float complex)h->r[i];
-        if (LAPACKE_cgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, h->Hs, n, h->piv,
-                                h->rs, n) != 0)
-            break;
-        for (size_t i = 0; i < S; i++)
-            x[i] += (double complex)h->rs[i];
-        memcpy(h->r, h->rhs, S * sizeof *h->r);
-        cblas_zgemv(CblasColMajor, CblasNoTrans, n, n, &mone, h->H, n, x, 1,
-                    &one, h->r, 1);
-        if (!isfinite(norm1_max(x, S)))
-            break;
-        if (norm1_max(h->r, S) <= tol * norm1_max(x, S))
-            return 0;
-    }
-    memcpy(x, h->rhs, S * sizeof *x);
-    return LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, h->H, n, h->piv, x, n);
-}
-
-/* Assemble and solve the Hill system of Ω_k with right-hand side h->rhs
- * (S = nw(2N+1) entries) into x. */
-static int hill_solve(const st_moving *m, size_t k, hill_ws *h,
-                      double complex *x, st_error *err)
+/* Assemble the Hill system of Ω_k into h->H (S = nw(2N+1) unknowns,
+ * harmonic-major: block (n, n') is a_{n−n'}(Ω_n'), plus A_W(Ω_n) + 1/k_c
+ * on the diagonal). */
+static void hill_assemble(const st_moving *m, size_t k, st_hill_ws *h,
+                          double complex *blk)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
-    double complex *H = h->H, *blk = h->blk;
+    double complex *H = h->H;
     for (size_t b = 0; b < nh; b++) {     /* column block n' */
         long ib = (long)k + ((long)b - m->N) * m->m_sub;
         for (size_t a = 0; a < nh; a++) { /* row block n */
@@ -308,25 +246,55 @@ static int hill_solve(const st_moving *m, size_t k, hill_ws *h,
                     H[(a * nw + i) + (b * nw + j) * S] = blk[i + j * nw];
         }
     }
+}
+
+int st_moving_hill_matrix(const st_moving *m, size_t k, st_hill_ws *h,
+                          st_error *err)
+{
+    double complex *blk = malloc(2 * m->nw * m->nw * sizeof *blk);
+    if (!blk)
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    hill_assemble(m, k, h, blk);
+    free(blk);
+    return ST_OK;
+}
+
+/* Assemble and solve the Hill system of Ω_k with right-hand side h->rhs
+ * into x (st_hill_solve; the reference path: zgesv). */
+static int hill_solve(st_moving *m, size_t k, st_hill_ws *h,
+                      double complex *blk, double complex *x, st_error *err)
+{
+    size_t S = h->S;
+    hill_assemble(m, k, h, blk);
     lapack_int n = (lapack_int)S, info;
     if (m->reference) {
         memcpy(x, h->rhs, S * sizeof *x);
-        info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, H, n, h->piv, x, n);
+        info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, h->H, n, h->piv, x, n);
     } else {
-        /* ‖H‖∞ in the |re| + |im| norm */
-        double anrm = 0.0;
-        for (size_t i = 0; i < S; i++) {
-            double rs = 0.0;
-            for (size_t j = 0; j < S; j++)
-                rs += fabs(creal(H[i + j * S])) + fabs(cimag(H[i + j * S]));
-            anrm = fmax(anrm, rs);
+        st_hill_info how;
+        info = st_hill_solve(h, st_hill_norm(h), ST_HILL_ITER_MAX, x, &how);
+#pragma omp atomic
+        m->hill.iterations += how.iterations;
+        if (how.path != ST_HILL_GMRES) {
+#pragma omp atomic
+            m->hill.fallback++;
         }
-        info = hill_mixed(h, S, anrm, x);
+        if (how.path == ST_HILL_ZGESV) {
+#pragma omp atomic
+            m->hill.zgesv++;
+        }
+#pragma omp atomic
+        m->hill.systems++;
     }
     if (info != 0)
         ST_ERROR(err, ST_ESING, "moving formulation: Hill system singular at "
                  "%g Hz", (k + 0.5) * m->delta);
     return ST_OK;
+}
+
+void st_moving_hill_stats(const st_moving *m, st_hill_stats *s)
+{
+    *s = m->hill;
 }
 
 /* Positions per period: a multiple of the segments per period, so that
@@ -444,18 +412,24 @@ static int sweep(const st_track *t, st_moving *m, st_error *err)
     return st_first_error_raise(&fail, err);
 }
 
-/* The Hill systems: single-precision LU refined to double (hill_mixed),
- * the same answer at about half the cost of the double LU. */
+/* The Hill systems: GMRES preconditioned by the harmonics' diagonal
+ * blocks, the single-precision LU refined to double where it does not
+ * settle (hill.c). */
 static int hill_all(st_moving *m, st_error *err)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
     st_first_error fail;
     st_first_error_init(&fail);
+    memset(&m->hill, 0, sizeof m->hill);
 #pragma omp parallel
     {
         st_error e;
-        hill_ws h;
-        int rc = hill_ws_alloc(&h, S, nw, &e);
+        st_hill_ws h;
+        double complex *blk = malloc(2 * nw * nw * sizeof *blk);
+        int rc = st_hill_ws_alloc(&h, nw, nh, m->hill_period, &e);
+        if (rc == ST_OK && !blk)
+            rc = ST_ERROR_SET(&e, ST_ENOMEM, "moving formulation: out of "
+                              "memory");
         if (rc != ST_OK)
             st_first_error_set(&fail, 0, &e);
 #pragma omp for schedule(dynamic, 8)
@@ -471,10 +445,11 @@ static int hill_all(st_moving *m, st_error *err)
             memset(h.rhs, 0, S * sizeof *h.rhs);
             for (size_t j = 0; j < nw; j++)
                 h.rhs[(size_t)m->N * nw + j] = cexp(-I * om * m->s[j] / m->speed);
-            if (hill_solve(m, k, &h, rhs, &e) != ST_OK)
+            if (hill_solve(m, k, &h, blk, rhs, &e) != ST_OK)
                 st_first_error_set(&fail, k, &e);
         }
-        hill_ws_free(&h);
+        free(blk);
+        st_hill_ws_free(&h);
     }
     return st_first_error_raise(&fail, err);
 }
@@ -633,6 +608,7 @@ int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
         m->m_sub = 1;
     m->delta = m->fL / m->m_sub;
     m->kc = st_contact_stiffness(c, st_vehicle_static_load(veh));
+    m->hill_period = hill_period(c);
     m->nk = (size_t)floor(fmax / m->delta - 0.5) + 1;
     m->ni = m->nk + (size_t)m->N * (size_t)m->m_sub;
     size_t n2 = m->nw * m->nw, S = m->nw * (size_t)(2 * m->N + 1);
