@@ -154,7 +154,9 @@ static int class_factor(st_hill_ws *h)
     return 1;
 }
 
-/* v ← M⁻¹ v, M the classes' restrictions of H (h->w2 the gather buffer). */
+/* v ← M⁻¹ v, M the classes' restrictions of H: the row interchanges and
+ * two triangular solves per class (BLAS ztrsv; zgetrs on one column goes
+ * through OpenBLAS's blocked trsm, several times dearer at this size). */
 static void class_apply(const st_hill_ws *h, double complex *v)
 {
     size_t nw = h->nw, p = h->p;
@@ -165,8 +167,15 @@ static void class_apply(const st_hill_ws *h, double complex *v)
         size_t g = class_size(h->nh, p, r), ng = g * nw;
         for (size_t a = 0; a < g; a++)
             memcpy(t + a * nw, v + (r + a * p) * nw, nw * sizeof *t);
-        LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)ng, 1, d,
-                            (lapack_int)ng, piv, t, (lapack_int)ng);
+        for (size_t i = 0; i < ng; i++) { /* LAPACK's ipiv: 1-based */
+            size_t q = (size_t)piv[i] - 1;
+            double complex s = t[i];
+            t[i] = t[q], t[q] = s;
+        }
+        cblas_ztrsv(CblasColMajor, CblasLower, CblasNoTrans, CblasUnit,
+                    (lapack_int)ng, d, (lapack_int)ng, t, 1);
+        cblas_ztrsv(CblasColMajor, CblasUpper, CblasNoTrans, CblasNonUnit,
+                    (lapack_int)ng, d, (lapack_int)ng, t, 1);
         for (size_t a = 0; a < g; a++)
             memcpy(v + (r + a * p) * nw, t + a * nw, nw * sizeof *t);
         d += ng * ng, piv += ng;

@@ -24,8 +24,8 @@ typedef struct {
     int kmax;                  /* Krylov basis size (≥ the cap used) */
     double complex *H;         /* S × S, column-major, the caller's */
     double complex *rhs, *r;
-    /* GMRES: the preconditioner's factors (one per class of harmonics
-     * n ≡ r mod p), the basis (S × (kmax+1)), the rotated Hessenberg
+    /* GMRES: the preconditioner's LU (one per class of harmonics
+     * n ≡ r mod p) and its scratch, the basis (S × (kmax+1)), the rotated Hessenberg
      * ((kmax+1) × kmax), rotations, work */
     double complex *dlu, *V, *R, *g, *sn, *w, *w2, *hc;
     double *cs;
