@@ -223,12 +223,15 @@ static size_t hill_period(const st_case *c)
 
 /* Assemble the Hill system of Ω_k into h->H (S = nw(2N+1) unknowns,
  * harmonic-major: block (n, n') is a_{n−n'}(Ω_n'), plus A_W(Ω_n) + 1/k_c
- * on the diagonal). */
-static void hill_assemble(const st_moving *m, size_t k, st_hill_ws *h,
-                          double complex *blk)
+ * on the diagonal); ‖H‖∞ in the |re| + |im| norm, summed while copying
+ * (h->r holds the row sums: st_hill_solve overwrites it). */
+static double hill_assemble(const st_moving *m, size_t k, st_hill_ws *h,
+                            double complex *blk)
 {
     size_t nw = m->nw, nh = (size_t)(2 * m->N + 1), S = nw * nh;
     double complex *H = h->H;
+    double *rs = (double *)h->r; /* S doubles fit in S complex */
+    memset(rs, 0, S * sizeof *rs);
     for (size_t b = 0; b < nh; b++) {     /* column block n' */
         long ib = (long)k + ((long)b - m->N) * m->m_sub;
         for (size_t a = 0; a < nh; a++) { /* row block n */
@@ -242,10 +245,17 @@ static void hill_assemble(const st_moving *m, size_t k, st_hill_ws *h,
                     blk[j + j * nw] += 1.0 / m->kc;
             }
             for (size_t j = 0; j < nw; j++)
-                for (size_t i = 0; i < nw; i++)
-                    H[(a * nw + i) + (b * nw + j) * S] = blk[i + j * nw];
+                for (size_t i = 0; i < nw; i++) {
+                    double complex v = blk[i + j * nw];
+                    H[(a * nw + i) + (b * nw + j) * S] = v;
+                    rs[a * nw + i] += fabs(creal(v)) + fabs(cimag(v));
+                }
         }
     }
+    double anrm = 0.0;
+    for (size_t i = 0; i < S; i++)
+        anrm = fmax(anrm, rs[i]);
+    return anrm;
 }
 
 int st_moving_hill_matrix(const st_moving *m, size_t k, st_hill_ws *h,
@@ -265,14 +275,14 @@ static int hill_solve(st_moving *m, size_t k, st_hill_ws *h,
                       double complex *blk, double complex *x, st_error *err)
 {
     size_t S = h->S;
-    hill_assemble(m, k, h, blk);
+    double anrm = hill_assemble(m, k, h, blk);
     lapack_int n = (lapack_int)S, info;
     if (m->reference) {
         memcpy(x, h->rhs, S * sizeof *x);
         info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, h->H, n, h->piv, x, n);
     } else {
         st_hill_info how;
-        info = st_hill_solve(h, st_hill_norm(h), ST_HILL_ITER_MAX, x, &how);
+        info = st_hill_solve(h, anrm, ST_HILL_ITER_MAX, x, &how);
 #pragma omp atomic
         m->hill.iterations += how.iterations;
         if (how.path != ST_HILL_GMRES) {
