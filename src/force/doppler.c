@@ -45,12 +45,12 @@
 #include "../track/track_impl.h"
 
 #define CHUNK 16 /* lattice rows per chunk (bed power; the correction's
-                  * chunk_rows) */
-/* The correction's chunk: CHUNK sk rows, at most CHUNK_MAX.  Each chunk
+                  * block_rows) */
+/* The correction's block: CHUNK sk rows, at most CHUNK_MAX.  Each chunk
  * adds a buffer of its rows ± Q sk Ω into the result, so with a thinned
  * lattice (sk > 1) a chunk of CHUNK rows spent 5× more on that sum than
  * on its terms (the narrow band at 0.05 Hz, sk = 21); CHUNK sk rows keep
- * the sum below a third of them. */
+ * the sum below a third of them (and chunk_blocks groups blocks). */
 #define CHUNK_MAX 256
 /* The lattice's ring, in units: its images are this far away, where the
  * slowest wave of the reference track has decayed by ≥ 55 dB (4.6 dB per
@@ -69,7 +69,9 @@ typedef struct {
     size_t nw, ni, n_rows;
     int N, n_xi, Q;
     long sk;            /* lattice rows per κ step (the ring thinned) */
-    size_t chunk;       /* lattice rows per chunk */
+    size_t block;       /* lattice rows per block: the p_m held at once */
+    size_t chunk;       /* lattice rows per chunk (whole blocks): the unit
+                         * of the parallel loop and of its row buffer */
     long r, off;        /* refined lattice: Ω kept every r-th row from off */
     int sub;            /* 1: rows that are no kept Ω solve only the κ
                          * their moving terms use (row_columns) */
@@ -84,6 +86,9 @@ typedef struct {
     double complex *eq; /* nk × nu: (δ/v) e^{−iκ_q Δ_u} */
     const unsigned char *need; /* per kept Ω: 0 = not wanted (a band-limited
                                 * solve); NULL: every kept Ω */
+    int *neg;           /* nu: the separation −Δ_u (with the mirror; NULL:
+                         * the quasi-stationary product in full) */
+    double complex *mph; /* nm: e^{−i4πmc/L}, p_m(−κ) = mph_m p_{−m}(κ) */
 } dop;
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
@@ -118,8 +123,9 @@ typedef struct {
     double *kap;
     double complex *u, *ft; /* n_xi × nk */
     double complex *phase;  /* 6 n_xi */
-    double complex *cm;     /* CHUNK × nk × nm: p_m of the chunk's rows */
-    double complex *buf;    /* (CHUNK + 2Q) × nm × nw² */
+    double complex *cm;     /* block × nk × nm: p_m of the block's rows */
+    double complex *buf;    /* the kept Ω of chunk + 2Q sk rows, nm × nu */
+    double complex *qs;     /* nu × (2N + 1): the mirrored product's half */
     fftw_plan plan;
     fftw_plan plan1;        /* one column (the sub-lattice rows) */
     unsigned char *used;    /* 2 nk: the columns a row uses, and those it
@@ -130,6 +136,7 @@ static void ws_free(dop_ws *w)
 {
     st_rec_ws_free(w->ws);
     free(w->pts), free(w->kap), free(w->cm), free(w->buf), free(w->phase);
+    free(w->qs);
     free(w->used);
 #pragma omp critical(st_fftw_planner)
     {
@@ -151,12 +158,13 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
     w->phase = malloc(st_wave_load_scratch(d->t, nx, nk) * sizeof *w->phase);
     w->u = fftw_malloc(nx * nk * sizeof *w->u);
     w->ft = fftw_malloc(nx * nk * sizeof *w->ft);
-    w->cm = malloc(d->chunk * nk * nmh(d) * sizeof *w->cm);
+    w->cm = malloc(d->block * nk * nmh(d) * sizeof *w->cm);
     w->buf = malloc(buf_slots(d, d->chunk + 2 * (size_t)d->Q * (size_t)d->sk) *
                     nmh(d) * d->nu * sizeof *w->buf);
     w->used = malloc(2 * nk);
+    w->qs = malloc(d->nu * (size_t)(2 * d->N + 1) * sizeof *w->qs);
     if (!w->ws || !w->pts || !w->kap || !w->u || !w->ft || !w->cm || !w->buf ||
-        !w->phase || !w->used)
+        !w->phase || !w->used || !w->qs)
         return ST_ERROR_SET(err, ST_ENOMEM, "Doppler correction: out of memory");
     int n = d->n_xi;
 #pragma omp critical(st_fftw_planner)
@@ -458,6 +466,35 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
     }
 }
 
+/* slice[m][u] −= S(Δ_u, m) = Σ_q eq[q][u] c[q][m] over every κ_q,
+ * |q| ≤ Q, on a mirror-symmetric cell: with c[−q][−m] = mph_{−m} c[q][m]
+ * (p_m(−κ) = mph_m p_{−m}(κ), tests/test_bed_power_mirror.c) and
+ * eq[q][u] = eq[−q][neg u] the sum is
+ *     S(−Δ, −m) = mph_{−m} S(Δ, m),
+ * so only m ≥ 0 is multiplied (2N + 1 of the 4N + 1 columns; the identity
+ * on the κ sum is tests/test_doppler_mirror.c's). */
+static void mirrored_product(const dop *d, const double complex *c,
+                             double complex *slice, double complex *qs)
+{
+    size_t nu = d->nu, nm = nmh(d), h = (size_t)(2 * d->N);
+    const double complex one = 1.0, zero = 0.0;
+    cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)h + 1,
+                2 * d->Q + 1, &one, d->eq, (int)nu, c + h, (int)nm, &zero, qs,
+                (int)nu);
+    for (size_t m = 0; m <= h; m++) {
+        const double complex *s = qs + m * nu;
+        double complex *pos = slice + (h + m) * nu;
+        for (size_t u = 0; u < nu; u++)
+            pos[u] -= s[u];
+        if (m == 0)
+            continue;
+        double complex f = d->mph[h - m];
+        double complex *ngv = slice + (h - m) * nu;
+        for (size_t u = 0; u < nu; u++)
+            ngv[d->neg[u]] -= f * s[u];
+    }
+}
+
 /* Mirror and quasi-stationary terms of lattice row i (its p_m in c) into
  * buf (Ω from k0).  The quasi-stationary terms all go to Ω_i: one matrix
  * product over κ, (nu × nk)(nk × nm).
@@ -469,9 +506,9 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
  * 0+ alone was an error of ½ dk times the jump (0.7 % of the correction
  * at Ω = f_L on the rigid base, proportional to the κ step).  The row's
  * own quasi-stationary terms (Ω = 0+, no jump) keep the full weight; c is
- * halved afterwards for the moving terms of chunk_moving_terms. */
+ * halved afterwards for the moving terms of block_moving_terms. */
 static void row_terms(const dop *d, size_t i, double complex *c,
-                      double complex *buf, long k0)
+                      double complex *buf, long k0, double complex *qs)
 {
     size_t nm = nmh(d), nu = d->nu, nk = (size_t)(2 * d->Q + 1);
     int half = d->phi != 0.0, zero = !half && i == 0;
@@ -491,7 +528,9 @@ static void row_terms(const dop *d, size_t i, double complex *c,
         if (nq > 2 * d->Q + 1)
             nq = 2 * d->Q + 1;
         const double complex mone = -1.0, one = 1.0;
-        if (nq > 0)
+        if (nq == 2 * d->Q + 1 && d->neg)
+            mirrored_product(d, c, buf_slice(d, buf, k0, (long)i), qs);
+        else if (nq > 0)
             cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
                         (int)nm, (int)nq, &mone, d->eq, (int)nu, c, (int)nm,
                         &one, buf_slice(d, buf, k0, (long)i), (int)nu);
@@ -500,12 +539,13 @@ static void row_terms(const dop *d, size_t i, double complex *c,
         c[z] *= 0.5;
 }
 
-/* Moving terms of the chunk's rows [i0, i1) (their p_m in cm, nk × nm
- * each): Ω_k receives row i at κ_q, q = i − k.  Per target one matrix
- * product, (nu × n)(n × nm) over its n ≤ CHUNK terms: consecutive rows
+/* Moving terms of the block's rows [i0, i1) (their p_m in cm, nk × nm
+ * each) into its chunk's buffer (Ω from k0): Ω_k receives row i at κ_q,
+ * q = i − k.  Per target one matrix product, (nu × n)(n × nm) over its
+ * n ≤ block terms: consecutive rows
  * i hold their column q = i − k at the constant stride (nk + 1) nm, and
  * the factors e^{−iκ_q Δ_u} of consecutive q are contiguous. */
-static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
+static void block_moving_terms(const dop *d, size_t i0, size_t i1,
                                const double complex *cm, double complex *buf,
                                long k0)
 {
@@ -520,7 +560,7 @@ static void chunk_moving_terms(const dop *d, size_t i0, size_t i1,
     for (long k = klo; k < khi; k++) {
         if (!kept_row(d, k))
             continue; /* a row of the refined lattice between the Ω */
-        /* rows i = k + q sk of the chunk, |q| ≤ Q */
+        /* rows i = k + q sk of the block, |q| ≤ Q */
         long qa = -floor_div(k - (long)i0, sk); /* ceil((i0 − k)/sk) */
         long qb = floor_div((long)i1 - 1 - k, sk);
         if (qa < -d->Q)
@@ -621,16 +661,30 @@ static lattice lattice_thin(long ring, long r_max, double phi, double L,
     return best;
 }
 
-/* The correction's chunk: CHUNK sk rows (at most CHUNK_MAX), divided by
- * the refinement r: the per-thread row buffers grow with the κ columns,
- * r times more on a refined lattice (the 1 Hz grid refined 15 -> 45
- * units peaked 13 MB higher with CHUNK rows, above the memory estimate's
- * 1.5x; docs/MOVING.md). */
-static size_t chunk_rows(long sk, long r)
+/* The correction's block, the rows whose p_m are held at once: CHUNK sk
+ * rows (at most CHUNK_MAX), divided by the refinement r: the per-thread
+ * p_m grow with the κ columns, r times more on a refined lattice (the
+ * 1 Hz grid refined 15 -> 45 units peaked 13 MB higher with CHUNK rows,
+ * above the memory estimate's 1.5x; docs/MOVING.md). */
+static size_t block_rows(long sk, long r)
 {
     long rows = CHUNK * sk < CHUNK_MAX ? CHUNK * sk : CHUNK_MAX;
     rows /= r;
     return (size_t)(rows < 1 ? 1 : rows);
+}
+
+/* The correction's chunk, in blocks: a chunk's buffer spans its rows
+ * ± Q sk, every kept Ω of which is cleared and added into the result once
+ * per chunk, so a chunk of one block (8 rows on the 1 Hz grid, r = 2,
+ * against a reach of 2 Q sk = 636) cleared and added each Ω about 80
+ * times, 40 per row solved.  Chunks of about reach/CHUNK_REACH_PARTS
+ * rows keep that sum a few times per Ω for a buffer that many parts
+ * longer. */
+#define CHUNK_REACH_PARTS 4
+static size_t chunk_blocks(size_t block, long Q, long sk)
+{
+    size_t n = (size_t)(2 * Q * sk) / (CHUNK_REACH_PARTS * block);
+    return n < 1 ? 1 : n;
 }
 
 /* A pair's separation and its place in the a-major pair order. */
@@ -712,6 +766,39 @@ static lattice correct_lattice(double speed, double delta, double L,
     return lattice_thin(ring, 2 * r + 1, phi, L, need, mirror);
 }
 
+/* The mirrored quasi-stationary product's tables (mirrored_product):
+ * d->neg, the separation −Δ_u of each Δ_u (within the separations' own
+ * 1e-9 L), and d->mph (in the same allocation), on the mirror's centre c,
+ * the middle of the unit's fasteners.  A separation without its negative
+ * (none in a train: (a, b) and (b, a)) leaves d->neg NULL, the product in
+ * full.  ST_ENOMEM when out of memory. */
+static int mirror_tables(dop *d, const double *sep, double L)
+{
+    const st_case *c = st_track_case(d->t);
+    size_t nu = d->nu, nm = nmh(d);
+    double cc = 0.5 * (st_case_fastener_x(c, 0) +
+                       st_case_fastener_x(c, c->slab.fasteners - 1));
+    /* one block: the complex table first (its alignment), then the ints */
+    double complex *mph = malloc(nm * sizeof *mph + nu * sizeof(int));
+    if (!mph)
+        return ST_ENOMEM;
+    int *neg = (int *)(mph + nm);
+    for (size_t u = 0; u < nu; u++) {
+        size_t v = 0;
+        while (v < nu && fabs(sep[v] + sep[u]) > 1e-9 * L)
+            v++;
+        if (v == nu) {
+            free(mph);
+            return ST_OK;
+        }
+        neg[u] = (int)v;
+    }
+    for (int m = -2 * d->N; m <= 2 * d->N; m++)
+        mph[m + 2 * d->N] = cexp(-I * 4.0 * M_PI * m * cc / L);
+    d->mph = mph, d->neg = neg;
+    return ST_OK;
+}
+
 /* The Doppler correction (st_doppler_correct_band) with a lattice ring of
  * at least ring_min units. */
 static int correct(const st_track *t, double speed, const double *x0,
@@ -745,11 +832,12 @@ static int correct(const st_track *t, double speed, const double *x0,
     size_t ni_in = (size_t)r * (ni - 1) + (size_t)off + 1;
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, lphi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
-             chunk_rows(sk, r), r, off,
-             thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL};
+             block_rows(sk, r), 0, r, off,
+             thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL, NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
+    d.chunk = d.block * chunk_blocks(d.block, d.Q, sk);
     d.need = thin ? want : NULL; /* the reference path solves every row */
     d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
     d.pair = malloc(nw * nw * sizeof *d.pair);
@@ -773,12 +861,12 @@ static int correct(const st_track *t, double speed, const double *x0,
         for (size_t u = 0; u < d.nu; u++)
             d.eq[(size_t)(q + d.Q) * d.nu + u] =
                 dd * (double)sk / speed * cexp(-I * q * d.dk * sep[u]);
-    free(sep);
     d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
-    if (!d.gph) {
-        free(d.ph), free(d.pair), free(d.eq);
+    if (!d.gph || (mirror && mirror_tables(&d, sep, L) != ST_OK)) {
+        free(d.ph), free(d.pair), free(d.eq), free(d.gph), free(sep);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
+    free(sep);
     for (int m = -2 * N; m <= 2 * N; m++)
         d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
@@ -794,7 +882,7 @@ static int correct(const st_track *t, double speed, const double *x0,
      * the chunks sum it */
     double complex *acc = calloc(ni * nm * nu, sizeof *acc);
     if (!acc) {
-        free(d.ph), free(d.pair), free(d.eq), free(d.gph);
+        free(d.ph), free(d.pair), free(d.eq), free(d.gph), free(d.mph);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     st_first_error fail;
@@ -822,16 +910,19 @@ static int correct(const st_track *t, double speed, const double *x0,
                     if (kept_row(&d, k0 + (long)sp))
                         memset(buf_slice(&d, w.buf, k0, k0 + (long)sp), 0,
                                nm * nu * sizeof *w.buf);
-                for (size_t i = i0; ok && i < i1; i++) {
-                    double complex *cm = w.cm + (i - i0) * nk * nm;
-                    ok = row_coefficients(&d, &w, i, cm, &e) == ST_OK;
+                for (size_t b0 = i0; ok && b0 < i1; b0 += d.block) {
+                    size_t b1 = b0 + d.block < i1 ? b0 + d.block : i1;
+                    for (size_t i = b0; ok && i < b1; i++) {
+                        double complex *cm = w.cm + (i - b0) * nk * nm;
+                        ok = row_coefficients(&d, &w, i, cm, &e) == ST_OK;
+                        if (ok)
+                            row_terms(&d, i, cm, w.buf, k0, w.qs);
+                        else
+                            st_first_error_set(&fail, ch, &e);
+                    }
                     if (ok)
-                        row_terms(&d, i, cm, w.buf, k0);
-                    else
-                        st_first_error_set(&fail, ch, &e);
+                        block_moving_terms(&d, b0, b1, w.cm, w.buf, k0);
                 }
-                if (ok)
-                    chunk_moving_terms(&d, i0, i1, w.cm, w.buf, k0);
             }
 #pragma omp ordered
             {
@@ -871,7 +962,7 @@ static int correct(const st_track *t, double speed, const double *x0,
                                     src[mi * nu + (size_t)d.pair[z]];
     }
     free(acc);
-    free(d.ph), free(d.eq), free(d.pair), free(d.gph);
+    free(d.ph), free(d.eq), free(d.pair), free(d.gph), free(d.mph);
     return rc;
 }
 
@@ -1334,9 +1425,9 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
 /* ---- The correction's memory (st_moving_memory_estimate) ----
  *
  * What correct() allocates for these arguments, on its own lattice
- * (correct_lattice, chunk_rows, Q, buf_slots): *shared the sums of the
- * kept Ω (acc), *per_thread one thread's workspace (ws_alloc: the chunk's
- * p_m, its row buffer of the kept Ω among chunk + 2Q sk rows, the samples'
+ * (correct_lattice, block_rows, chunk_blocks, Q, buf_slots): *shared the
+ * sums of the kept Ω (acc), *per_thread one thread's workspace (ws_alloc:
+ * the block's p_m, its chunk's row buffer of the kept Ω among chunk + 2Q sk rows, the samples'
  * responses and their transform, the wave-load scratch; not the receptance
  * workspace).  The mirror symmetry changes the lattice chosen, so it is
  * tested as correct() tests it (four travelling-wave solves).  Bytes; nu
@@ -1366,13 +1457,14 @@ int st_doppler_correct_bytes(const st_track *t, double speed, size_t nu,
     if (Q < 1.0)
         Q = 1.0;
     double nk = 2.0 * Q + 1.0, nm = 4.0 * N + 1.0, nx = n_xi;
-    size_t chunk = chunk_rows(lat.sk, lat.r);
-    size_t span = chunk + 2 * (size_t)Q * (size_t)lat.sk;
+    size_t block = block_rows(lat.sk, lat.r);
+    size_t span = block * chunk_blocks(block, (long)Q, lat.sk) +
+                  2 * (size_t)Q * (size_t)lat.sk;
     double slots = (double)(span / (size_t)lat.r + 1);
-    double cplx = sizeof(double complex), ch = (double)chunk;
+    double cplx = sizeof(double complex), ch = (double)block;
     *shared = cplx * (double)ni * nm * (double)nu;
     *per_thread = cplx * (ch * nk * nm + slots * nm * (double)nu +
-                          2.0 * nx * nk +
+                          2.0 * nx * nk + (2.0 * N + 1.0) * (double)nu +
                           (double)st_wave_load_scratch(t, (size_t)n_xi,
                                                        (size_t)nk));
     return ST_OK;
