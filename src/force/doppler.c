@@ -79,7 +79,8 @@ typedef struct {
                          * p(x; −κ) = p(2c − x; κ) */
     double xs;          /* the sample grid xs + qL/n_xi (symmetric about c
                          * when mirror; 0 otherwise) */
-    double complex *gph; /* nm: e^{−i2πm xs/L}, the grid's shift to x = 0 */
+    double complex *gph; /* nm: e^{−i2πm xs/L}/n_xi, the grid's shift to
+                          * x = 0 and the transform's scale */
     double complex *ph; /* nm × nw: e^{i2πmX_a/L} */
     size_t nu;          /* distinct wheel separations X_a − X_b */
     int *pair;          /* nw²: the separation of pair (a, b) */
@@ -128,6 +129,7 @@ typedef struct {
     double complex *qs;     /* nu × (2N + 1): the mirrored product's half */
     fftw_plan plan;
     fftw_plan plan1;        /* one column (the sub-lattice rows) */
+    fftw_plan plan_half;    /* the Q + 1 columns κ ≥ 0 (a mirrored row) */
     unsigned char *used;    /* 2 nk: the columns a row uses, and those it
                              * solves (a band-limited lattice) */
 } dop_ws;
@@ -144,6 +146,8 @@ static void ws_free(dop_ws *w)
             fftw_destroy_plan(w->plan);
         if (w->plan1)
             fftw_destroy_plan(w->plan1);
+        if (w->plan_half)
+            fftw_destroy_plan(w->plan_half);
     }
     fftw_free(w->u), fftw_free(w->ft);
 }
@@ -174,7 +178,14 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
 #pragma omp critical(st_fftw_planner)
     w->plan1 = fftw_plan_dft_1d(n, (fftw_complex *)w->u, (fftw_complex *)w->ft,
                                 FFTW_FORWARD, FFTW_ESTIMATE | FFTW_UNALIGNED);
-    if (!w->plan || !w->plan1)
+    size_t c0 = (size_t)d->Q * nx;
+#pragma omp critical(st_fftw_planner)
+    w->plan_half = fftw_plan_many_dft(1, &n, d->Q + 1,
+                                      (fftw_complex *)(w->u + c0), NULL, 1, n,
+                                      (fftw_complex *)(w->ft + c0), NULL, 1,
+                                      n, FFTW_FORWARD,
+                                      FFTW_ESTIMATE | FFTW_UNALIGNED);
+    if (!w->plan || !w->plan1 || !w->plan_half)
         return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
                             "not plan a transform of %d points", n);
     for (int q = 0; q < n; q++)
@@ -253,17 +264,23 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
     *nq = *q0 > qb ? 0 : (size_t)((qb - *q0) / *step + 1);
 }
 
+/* Does row_samples solve κ ≥ 0 only for these columns (row_columns)? */
+static int row_mirrored(const dop *d, long q0, long step)
+{
+    return d->mirror && d->mph && q0 < 0 && (2 * q0) % step == 0;
+}
+
 /* p(x_q; κ) for the row's columns c = 0..nq−1, κ = (q0 + c step) dk, into
  * w->u (n_xi × nk): with the mirror, a row whose columns reach below κ = 0
- * and are symmetric about it (step 1, or 2 q0 ≡ 0 mod step: the rows
- * between the kept Ω of a lattice refined twice) solves κ ≥ 0 only and
- * reads κ < 0 off the mirrored points, p(x_z; −κ) = p(x_{n−1−z}; κ) on the
- * grid symmetric about c. */
+ * and are symmetric about it (row_mirrored: step 1, or 2 q0 ≡ 0 mod step,
+ * the rows between the kept Ω of a lattice refined twice) solves κ ≥ 0
+ * only, up to max(qb, −q0): row_coefficients takes κ < 0 from their
+ * coefficients. */
 static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
                        size_t nq, st_error *err)
 {
     size_t nx = (size_t)d->n_xi;
-    if (!d->mirror || q0 >= 0 || (2 * q0) % step != 0)
+    if (!row_mirrored(d, q0, step))
         return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
                                      (double)step * d->dk, nq, w->pts, nx,
                                      w->ws, w->u, w->phase, err);
@@ -271,25 +288,17 @@ static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
     long qs = q0 + step * ((-q0 + step - 1) / step); /* the first q ≥ 0 */
     /* κ_qs .. κ_qm at columns (qs − q0)/step .. (qm − q0)/step (≤ 2Q:
      * inside w->u) */
-    int rc = st_wave_load_periodic(d->t, f, (double)qs * d->dk,
-                                   (double)step * d->dk,
-                                   (size_t)((qm - qs) / step + 1), w->pts, nx,
-                                   w->ws, w->u + (size_t)((qs - q0) / step) * nx,
-                                   w->phase, err);
-    if (rc != ST_OK)
-        return rc;
-    for (long q = q0; q < 0; q += step) {
-        const double complex *src = w->u + (size_t)((-q - q0) / step) * nx;
-        double complex *dst = w->u + (size_t)((q - q0) / step) * nx;
-        for (size_t z = 0; z < nx; z++)
-            dst[z] = src[nx - 1 - z];
-    }
-    return ST_OK;
+    return st_wave_load_periodic(d->t, f, (double)qs * d->dk,
+                                 (double)step * d->dk,
+                                 (size_t)((qm - qs) / step + 1), w->pts, nx,
+                                 w->ws, w->u + (size_t)((qs - q0) / step) * nx,
+                                 w->phase, err);
 }
 
 /* p_m of one solved column c of w->ft into column q of cm: the
  * transform's rows n_xi + m (m < 0) and m (m ≥ 0; n_xi ≥ 4N + 1), taken
- * as two runs (the modulo per entry was 4 % of the Green's row). */
+ * as two runs (the modulo per entry was 4 % of the Green's row), the
+ * scale 1/n_xi in d->gph (its division per entry was two). */
 static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
                                 long q, double complex *cm)
 {
@@ -297,9 +306,9 @@ static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
     const double complex *ft = w->ft + c * nx, *g = d->gph;
     double complex *out = cm + (size_t)(q + d->Q) * nm;
     for (size_t mi = 0; mi < h; mi++)
-        out[mi] = g[mi] * ft[nx - h + mi] / (double)nx;
+        out[mi] = g[mi] * ft[nx - h + mi];
     for (size_t mi = h; mi < nm; mi++)
-        out[mi] = g[mi] * ft[mi - h] / (double)nx;
+        out[mi] = g[mi] * ft[mi - h];
 }
 
 /* row_coefficients of a band-limited lattice (d->need): the wanted Ω are
@@ -371,6 +380,37 @@ static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
     return ST_OK;
 }
 
+/* The coefficients of a mirrored row (row_mirrored): the solved κ ≥ 0
+ * transformed (Q + 1 columns in one plan on a kept row), and
+ * p_m(−κ) = mph_m p_{−m}(κ) for κ < 0 (the transforms of the mirrored
+ * samples were as many again; tests/test_bed_power_mirror.c checks the
+ * identity). */
+static void mirrored_coefficients(const dop *d, dop_ws *w, long q0,
+                                  long step, size_t nq, double complex *cm)
+{
+    size_t nx = (size_t)d->n_xi, nm = nmh(d);
+    long qb = q0 + ((long)nq - 1) * step, qm = qb > -q0 ? qb : -q0;
+    long qs = q0 + step * ((-q0 + step - 1) / step); /* the first q ≥ 0 */
+    if (step == 1 && q0 == -d->Q && qm == d->Q) {
+        size_t c0 = (size_t)d->Q * nx;
+        fftw_execute_dft(w->plan_half, (fftw_complex *)(w->u + c0),
+                         (fftw_complex *)(w->ft + c0));
+    } else
+        for (long q = qs; q <= qm; q += step) {
+            size_t c = (size_t)((q - q0) / step) * nx;
+            fftw_execute_dft(w->plan1, (fftw_complex *)(w->u + c),
+                             (fftw_complex *)(w->ft + c));
+        }
+    for (long q = qs; q <= qm; q += step)
+        column_coefficients(d, w, (size_t)((q - q0) / step), q, cm);
+    for (long q = q0; q < 0; q += step) {
+        const double complex *src = cm + (size_t)(-q + d->Q) * nm;
+        double complex *out = cm + (size_t)(q + d->Q) * nm;
+        for (size_t mi = 0; mi < nm; mi++)
+            out[mi] = d->mph[mi] * src[nm - 1 - mi];
+    }
+}
+
 /* p_m(κ_q, ω_i) for the row's columns q (row_columns; every other column
  * of cm is left unset: no term reads it) and |m| ≤ 2N into cm (nk × nm),
  * origin x = 0. */
@@ -390,6 +430,10 @@ static int row_coefficients(const dop *d, dop_ws *w, size_t i,
     int rc = row_samples(d, w, f, q0, step, nq, err);
     if (rc != ST_OK)
         return rc;
+    if (row_mirrored(d, q0, step)) {
+        mirrored_coefficients(d, w, q0, step, nq, cm);
+        return ST_OK;
+    }
     if (nq == (size_t)(2 * d->Q + 1))
         fftw_execute_dft(w->plan, (fftw_complex *)w->u, (fftw_complex *)w->ft);
     else
@@ -677,10 +721,12 @@ static size_t block_rows(long sk, long r)
  * ± Q sk, every kept Ω of which is cleared and added into the result once
  * per chunk, so a chunk of one block (8 rows on the 1 Hz grid, r = 2,
  * against a reach of 2 Q sk = 636) cleared and added each Ω about 80
- * times, 40 per row solved.  Chunks of about reach/CHUNK_REACH_PARTS
- * rows keep that sum a few times per Ω for a buffer that many parts
- * longer. */
-#define CHUNK_REACH_PARTS 4
+ * times, 40 per row solved (the parametric lines' one-row blocks: 1875).
+ * Chunks of about 2 Q sk / CHUNK_REACH_PARTS rows (72 on the 1 Hz grid)
+ * clear and add it about CHUNK_REACH_PARTS + 1 times, for a buffer at
+ * most 1/CHUNK_REACH_PARTS longer; 4 parts measured the same within the
+ * noise, for twice the buffer's growth. */
+#define CHUNK_REACH_PARTS 8
 static size_t chunk_blocks(size_t block, long Q, long sk)
 {
     size_t n = (size_t)(2 * Q * sk) / (CHUNK_REACH_PARTS * block);
@@ -766,12 +812,13 @@ static lattice correct_lattice(double speed, double delta, double L,
     return lattice_thin(ring, 2 * r + 1, phi, L, need, mirror);
 }
 
-/* The mirrored quasi-stationary product's tables (mirrored_product):
- * d->neg, the separation −Δ_u of each Δ_u (within the separations' own
- * 1e-9 L), and d->mph (in the same allocation), on the mirror's centre c,
- * the middle of the unit's fasteners.  A separation without its negative
- * (none in a train: (a, b) and (b, a)) leaves d->neg NULL, the product in
- * full.  ST_ENOMEM when out of memory. */
+/* The mirror's tables: d->mph, the phases of p_m(−κ) = mph_m p_{−m}(κ)
+ * on the mirror's centre c, the middle of the unit's fasteners (the
+ * coefficients of κ < 0, row_coefficients), and d->neg (in the same
+ * allocation), the separation −Δ_u of each Δ_u within the separations'
+ * own 1e-9 L (mirrored_product).  A separation without its negative (none
+ * in a train: (a, b) and (b, a)) leaves d->neg NULL, the product in full.
+ * ST_ENOMEM when out of memory. */
 static int mirror_tables(dop *d, const double *sep, double L)
 {
     const st_case *c = st_track_case(d->t);
@@ -788,8 +835,8 @@ static int mirror_tables(dop *d, const double *sep, double L)
         while (v < nu && fabs(sep[v] + sep[u]) > 1e-9 * L)
             v++;
         if (v == nu) {
-            free(mph);
-            return ST_OK;
+            neg = NULL;
+            break;
         }
         neg[u] = (int)v;
     }
@@ -868,7 +915,7 @@ static int correct(const st_track *t, double speed, const double *x0,
     }
     free(sep);
     for (int m = -2 * N; m <= 2 * N; m++)
-        d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L);
+        d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L) / n_xi;
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
     d.n_rows = (size_t)floor(flim / dd - lphi) + 1;
     if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
