@@ -178,13 +178,14 @@ static int ws_alloc(const dop *d, dop_ws *w, st_error *err)
 #pragma omp critical(st_fftw_planner)
     w->plan1 = fftw_plan_dft_1d(n, (fftw_complex *)w->u, (fftw_complex *)w->ft,
                                 FFTW_FORWARD, FFTW_ESTIMATE | FFTW_UNALIGNED);
+    /* planned on the arrays it runs on (SIMD codelets where they are
+     * aligned; the unaligned plan took twice the instructions) */
     size_t c0 = (size_t)d->Q * nx;
 #pragma omp critical(st_fftw_planner)
     w->plan_half = fftw_plan_many_dft(1, &n, d->Q + 1,
                                       (fftw_complex *)(w->u + c0), NULL, 1, n,
                                       (fftw_complex *)(w->ft + c0), NULL, 1,
-                                      n, FFTW_FORWARD,
-                                      FFTW_ESTIMATE | FFTW_UNALIGNED);
+                                      n, FFTW_FORWARD, FFTW_ESTIMATE);
     if (!w->plan || !w->plan1 || !w->plan_half)
         return ST_ERROR_SET(err, ST_EINVAL, "Doppler correction: FFTW could "
                             "not plan a transform of %d points", n);
