@@ -16,13 +16,17 @@
  *     Ψ = κGA σ² + ρA ω²,  Q = κGA (w' − ψ) = −κGA ρA ω²,  M = EI ψ' = EI σ Ψ.
  * Nodal forces: (−Q, −M) at x = 0 and (Q, M) at x = L.
  *
+ * The amplitudes depend on the frequency only, the end values on the
+ * length: st_rail_wave_at computes the first once for the many lengths
+ * of a frequency (st_rail_wave_segment), st_timoshenko_segment both.
+ *
  * D is singular at the clamped–clamped resonances of the segment (a free
  * motion with zero end displacements): the stiffness has poles there.  The
  * solvers keep every segment shorter than st_rail_max_segment(), so that its
  * first clamped–clamped resonance lies well above the band. */
 #include <math.h>
 
-#include "st_impl.h"
+#include "rail_impl.h"
 
 #define ST_SEG_KL_FACTOR 1.4 /* segment rule: k ℓ ≤ π / factor */
 
@@ -67,27 +71,37 @@ void st_rail_wavenumbers(const st_rail_params *r, double omega,
         s[j] = csqrt(S[j]); /* principal root: Re s >= 0 */
 }
 
-int st_timoshenko_segment(const st_rail_params *r, double omega, double len,
-                          double complex K[16], st_error *err)
+void st_rail_wave_at(const st_rail_params *r, double omega, st_rail_wave *w)
 {
+    rail_props p = props(r);
+    w->omega = omega;
+    st_rail_wavenumbers(r, omega, w->s);
+    /* Basis k = 0..3: σ = −s1 (left), +s1 (right), −s2, +s2. */
+    for (int k = 0; k < 4; k++) {
+        double complex sig = (k % 2 == 0) ? -w->s[k / 2] : w->s[k / 2];
+        w->W[k] = p.kga * sig;
+        w->Psi[k] = p.kga * sig * sig + p.ra * omega * omega;
+        w->M[k] = p.ei * sig * w->Psi[k];
+    }
+    w->Q = -p.kga * p.ra * omega * omega;
+}
+
+int st_rail_wave_segment(const st_rail_wave *w, double len,
+                         double complex K[16], st_error *err)
+{
+    double omega = w->omega;
     if (!(len > 0.0) || !(omega > 0.0))
         ST_ERROR(err, ST_EINVAL, "timoshenko segment: length %g m and "
                  "omega %g rad/s must be positive", len, omega);
-    rail_props p = props(r);
-    double complex s[2];
-    st_rail_wavenumbers(r, omega, s);
     /* Columns k = 0..3: σ = −s1 (left), +s1 (right), −s2, +s2. */
     double complex Dt[16], Ft[16]; /* transposed: row k = basis function k */
-    double complex far[2] = {cexp(-s[0] * len), cexp(-s[1] * len)};
+    double complex far[2] = {cexp(-w->s[0] * len), cexp(-w->s[1] * len)};
+    double complex Q = w->Q;
     for (int k = 0; k < 4; k++) {
-        double complex sig = (k % 2 == 0) ? -s[k / 2] : s[k / 2];
         double complex e = far[k / 2]; /* value at the far end */
         double complex f0 = (k % 2 == 0) ? 1.0 : e; /* f_k(0) */
         double complex fl = (k % 2 == 0) ? e : 1.0; /* f_k(L) */
-        double complex W = p.kga * sig;
-        double complex Psi = p.kga * sig * sig + p.ra * omega * omega;
-        double complex Q = -p.kga * p.ra * omega * omega;
-        double complex M = p.ei * sig * Psi;
+        double complex W = w->W[k], Psi = w->Psi[k], M = w->M[k];
         /* Dᵀ(k, :) = (w0, ψ0, wL, ψL) of function k; same for Fᵀ. */
         Dt[k + 0 * 4] = W * f0;
         Dt[k + 1 * 4] = Psi * f0;
@@ -118,6 +132,17 @@ int st_timoshenko_segment(const st_rail_params *r, double omega, double len,
             ST_ERROR(err, ST_ENAN, "timoshenko segment of %.4g m at %.6g Hz:"
                      " non-finite stiffness", len, omega / (2.0 * M_PI));
     return ST_OK;
+}
+
+int st_timoshenko_segment(const st_rail_params *r, double omega, double len,
+                          double complex K[16], st_error *err)
+{
+    if (!(len > 0.0) || !(omega > 0.0))
+        ST_ERROR(err, ST_EINVAL, "timoshenko segment: length %g m and "
+                 "omega %g rad/s must be positive", len, omega);
+    st_rail_wave w;
+    st_rail_wave_at(r, omega, &w);
+    return st_rail_wave_segment(&w, len, K, err);
 }
 
 /* The first clamped–clamped resonance of a segment comes near k·ℓ ≈ 4.7

@@ -55,6 +55,9 @@ static st_rec_ws *ws_alloc(const st_track *t, size_t max_points,
     ws->node_s = malloc(nn * sizeof *ws->node_s);
     ws->node_f = malloc(nn * sizeof *ws->node_f);
     ws->pts = malloc(2 * max_points * sizeof *ws->pts);
+    ws->geo_pt = malloc(2 * max_points * sizeof *ws->geo_pt);
+    ws->geo_split = malloc(2 * max_points * sizeof *ws->geo_split);
+    ws->geo_base_s = malloc(nn * sizeof *ws->geo_base_s);
     /* the loaded-cell solution of every force of the last evaluation, kept
      * for st_track_power at the same frequency and points */
     ws->u = malloc(ws->cap_dof * max_points * sizeof *ws->u);
@@ -70,6 +73,7 @@ static st_rec_ws *ws_alloc(const st_track *t, size_t max_points,
     int ok = ws->kseg && ws->mat && ws->rhs && ws->tmp && ws->sm1 &&
              ws->sm2 && ws->sm3 && ws->ipiv && ws->node_s && ws->node_f &&
              ws->pts && ws->u && ws->anti && ws->cache && ws->last_pts &&
+             ws->geo_pt && ws->geo_split && ws->geo_base_s &&
              ws->cache_key && ws->cache_ord &&
              ws->bedw;
     for (int l = 0; l < 2 && ok; l++) {
@@ -124,6 +128,7 @@ void st_rec_ws_free(st_rec_ws *ws)
     free(ws->sm1), free(ws->sm2), free(ws->sm3), free(ws->ipiv);
     free(ws->node_s), free(ws->node_f), free(ws->pts), free(ws->u), free(ws->anti);
     free(ws->last_pts);
+    free(ws->geo_pt), free(ws->geo_split), free(ws->geo_base_s);
     free(ws->cache), free(ws->cache_key), free(ws->cache_ord);
     free(ws->bedw);
     free(ws);

@@ -38,8 +38,7 @@ static void locate(const st_track *t, double x, point_op *p)
         p->s = 0.0;
 }
 
-static int base_segments(const st_track *t, double omega, st_rec_ws *ws,
-                         st_error *err)
+static int base_segments(const st_track *t, st_rec_ws *ws, st_error *err)
 {
     double last = -1.0;
     for (size_t b = 0; b + 1 < t->n_base; b++) {
@@ -49,7 +48,7 @@ static int base_segments(const st_track *t, double omega, st_rec_ws *ws,
             memcpy(K, K - 16, 16 * sizeof *K);
             continue;
         }
-        int rc = st_timoshenko_segment(&t->c.rail, omega, len, K, err);
+        int rc = st_rail_wave_segment(&ws->wave, len, K, err);
         if (rc != ST_OK)
             return rc;
         last = len;
@@ -183,11 +182,12 @@ static const shape_cache *cache_find(const st_rec_ws *ws, double d1,
     return NULL;
 }
 
-/* Append e to the workspace's entries (if there is room) and its key. */
-static void cache_add(st_rec_ws *ws, const shape_cache *e)
+/* Append e to the workspace's entries (if there is room) and its key;
+ * its index, or -1 when there was no room. */
+static int cache_add(st_rec_ws *ws, const shape_cache *e)
 {
     if (ws->n_cache >= ws->cap_cache)
-        return;
+        return -1;
     size_t k = cache_lower(ws, e->d1), n = ws->n_cache;
     memmove(ws->cache_key + 2 * (k + 1), ws->cache_key + 2 * k,
             2 * (n - k) * sizeof *ws->cache_key);
@@ -198,11 +198,18 @@ static void cache_add(st_rec_ws *ws, const shape_cache *e)
     ws->cache_ord[k] = n;
     ws->cache[n] = *e;
     ws->n_cache = n + 1;
+    return (int)n;
 }
 
-/* Shape functions of the point in its segment (one rail; same for all). */
+#define SPLIT_NODE (-2) /* geo_split: the point is on a node */
+
+/* Shape functions of the point in its segment (one rail; same for all),
+ * and into *split the cache entry they are (SPLIT_NODE on a node, -1
+ * none). */
+
 static int point_prepare(const st_track *t, double omega, const st_point *pt,
-                         st_rec_ws *ws, point_op *p, st_error *err)
+                         st_rec_ws *ws, point_op *p, int *split,
+                         st_error *err)
 {
     double x = pt->x;
     p->rail = pt->rail == ST_RAIL_RIGHT;
@@ -229,6 +236,7 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
             p->s = 0.0;
         }
         p->seg = p->node < (int)(t->n_base - 1) ? p->node : p->node - 1;
+        *split = SPLIT_NODE;
         return ST_OK;
     }
     double d1 = p->s - t->base_s[lo], d2 = t->base_s[hi] - p->s;
@@ -236,20 +244,29 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
      * their shape functions (a position sweep hits few distinct ones). */
     double tol = 1e-12 * t->period;
     const shape_cache *sc = cache_find(ws, d1, d2, tol);
+    *split = sc ? (int)(sc - ws->cache) : -1;
     if (!sc && ws->memo_e) { /* kept by an earlier track of this rail */
         sc = shape_find(ws->memo_e, *ws->memo_n, d1, d2, tol);
         if (sc)
-            cache_add(ws, sc); /* st_rec_split_segment's K1, K2 */
+            *split = cache_add(ws, sc); /* st_rec_split_segment's K1, K2 */
     }
     if (sc) {
         memcpy(p->T, sc->T, sizeof p->T);
         memcpy(p->G, sc->G, sizeof p->G);
         return ST_OK;
     }
+    /* the rail's wavenumbers of st_rec_begin (this omega: the two sub-
+     * segments are the lengths of a segment split, not a new frequency) */
+    st_rail_wave wv;
+    const st_rail_wave *w = &ws->wave;
+    if (w->omega != omega) {
+        st_rail_wave_at(&t->c.rail, omega, &wv);
+        w = &wv;
+    }
     double complex K1[16], K2[16];
-    int rc = st_timoshenko_segment(&t->c.rail, omega, d1, K1, err);
+    int rc = st_rail_wave_segment(w, d1, K1, err);
     if (rc == ST_OK)
-        rc = st_timoshenko_segment(&t->c.rail, omega, d2, K2, err);
+        rc = st_rail_wave_segment(w, d2, K2, err);
     if (rc != ST_OK)
         return rc;
     /* node s is end 1 of K1 (DOFs 2,3) and end 0 of K2 (DOFs 0,1) */
@@ -277,7 +294,7 @@ static int point_prepare(const st_track *t, double omega, const st_point *pt,
     memcpy(e.G, p->G, sizeof p->G);
     memcpy(e.K1, K1, sizeof K1);
     memcpy(e.K2, K2, sizeof K2);
-    cache_add(ws, &e);
+    *split = cache_add(ws, &e);
     if (ws->memo_e && *ws->memo_n < t->rail_memo->per_f)
         ws->memo_e[(*ws->memo_n)++] = e;
     return ST_OK;
@@ -331,8 +348,10 @@ static int same_segment_g(const st_track *t, double omega, const point_op *p,
     return ST_OK;
 }
 
-static void matvec(int n, const double complex *M, const double complex *x,
-                   double complex *y)
+/* y = M x, M of order n (the propagators: n = nd, 2 or 4). */
+static inline __attribute__((always_inline)) void
+matvec(int n, const double complex *M, const double complex *x,
+       double complex *y)
 {
     for (int i = 0; i < n; i++) {
         double complex s = 0.0;
@@ -342,31 +361,47 @@ static void matvec(int n, const double complex *M, const double complex *x,
     }
 }
 
+/* st_rec_far_boundary with nd a constant (2 or 4 once inlined): the walk
+ * of a few hops per response is all loop and copy overhead otherwise. */
+static inline __attribute__((always_inline)) void
+far_walk(int nd, const double complex *M, const double complex *ub0,
+         long hops, int rightwards, double complex *ub)
+{
+    double complex v[4], w[4];
+    for (int d = 0; d < nd; d++)
+        v[d] = ub0[d];
+    for (long h = 0; h < hops; h++) {
+        matvec(nd, M, v, w);
+        for (int d = 0; d < nd; d++)
+            v[d] = w[d];
+    }
+    double complex *near = rightwards ? ub : ub + nd;
+    for (int d = 0; d < nd; d++)
+        near[d] = v[d];
+    matvec(nd, M, v, rightwards ? ub + nd : ub);
+}
+
 /* Boundary displacements (left, right: 2 nd values) of the cell `hops`
  * cells beyond a loaded cell, to the right (from the loaded cell's right
  * boundary ub0) or to the left (from its left boundary). */
 void st_rec_far_boundary(const line_state *ls, const double complex *ub0,
                          long hops, int rightwards, double complex *ub)
 {
-    int nd = ls->nd;
     const double complex *M = rightwards ? ls->P : ls->Q;
-    double complex v[4], w[4];
-    memcpy(v, ub0, (size_t)nd * sizeof *v);
-    for (long h = 0; h < hops; h++) {
-        matvec(nd, M, v, w);
-        memcpy(v, w, (size_t)nd * sizeof *v);
-    }
-    memcpy(rightwards ? ub : ub + nd, v, (size_t)nd * sizeof *v);
-    matvec(nd, M, v, rightwards ? ub + nd : ub);
+    if (ls->nd == 2)
+        far_walk(2, M, ub0, hops, rightwards, ub);
+    else
+        far_walk(4, M, ub0, hops, rightwards, ub);
 }
 
 /* w of rail r at point q of a cell whose boundary displacements are ub:
  * only the two end nodes of q's segment are recovered from the interior
- * operator (u_I = −X u_B). */
-static double complex far_point_w(const line_state *ls, const point_op *q,
-                                  const double complex *ub, int r)
+ * operator (u_I = −X u_B); nd a constant once inlined. */
+static inline __attribute__((always_inline)) double complex
+far_point_nd(int nd, const line_state *ls, const point_op *q,
+             const double complex *ub, int r)
 {
-    int nd = ls->nd, nb = 2 * nd, ni = ls->nt - nb, last = ls->nt / nd - 1;
+    int nb = 2 * nd, ni = ls->nt - nb, last = ls->nt / nd - 1;
     double complex u[8];
     int n0 = q->node >= 0 ? q->node : q->seg;
     int nn = q->node >= 0 ? 1 : 2;
@@ -380,10 +415,10 @@ static double complex far_point_w(const line_state *ls, const point_op *q,
             } else if (node == last) {
                 v = ub[nd + dof];
             } else {
-                int row = (node - 1) * nd + dof;
+                const double complex *x = ls->X + (node - 1) * nd + dof;
                 v = 0.0;
                 for (int b = 0; b < nb; b++)
-                    v -= ls->X[row + b * ni] * ub[b];
+                    v -= x[b * ni] * ub[b];
             }
             u[2 * k + d] = v;
         }
@@ -391,6 +426,13 @@ static double complex far_point_w(const line_state *ls, const point_op *q,
     if (q->node >= 0)
         return u[0];
     return q->T[0] * u[0] + q->T[2] * u[1] + q->T[4] * u[2] + q->T[6] * u[3];
+}
+
+static double complex far_point_w(const line_state *ls, const point_op *q,
+                                  const double complex *ub, int r)
+{
+    return ls->nd == 2 ? far_point_nd(2, ls, q, ub, r)
+                       : far_point_nd(4, ls, q, ub, r);
 }
 
 /* Responses resp of line ls to the force at point p (rail index rf for a
@@ -496,12 +538,14 @@ static int one_force(const st_track *t, double omega, line_state *ls,
         }
         int right = q[i].cell > p->cell;
         if (carried[right] < 0 || carried[right] > hops) {
-            memcpy(carry[right], right ? ur : ul, (size_t)nd * sizeof **carry);
+            for (int d = 0; d < nd; d++)
+                carry[right][d] = right ? ur[d] : ul[d];
             carried[right] = 0;
         }
         /* ub: the near boundary of the cell `hops` out, then its far one */
         st_rec_far_boundary(ls, carry[right], hops - carried[right], right, ub);
-        memcpy(carry[right], right ? ub : ub + nd, (size_t)nd * sizeof **carry);
+        for (int d = 0; d < nd; d++)
+            carry[right][d] = right ? ub[d] : ub[nd + d];
         carried[right] = hops;
         out[i] = far_point_w(ls, &q[i], ub, r);
     }
@@ -531,11 +575,59 @@ int st_rec_begin(const st_track *t, double f_hz, size_t n_force,
     ws->n_cache = 0;
     ws->n_last = 0;
     memo_select(t, f_hz, ws);
-    int rc = base_segments(t, 2.0 * M_PI * f_hz, ws, err);
+    st_rail_wave_at(&t->c.rail, 2.0 * M_PI * f_hz, &ws->wave);
+    int rc = base_segments(t, ws, err);
     if (rc == ST_OK) {
         ws->prep_f = f_hz;
         ws->prep_t = t;
     }
+    return rc;
+}
+
+/* Whether the workspace's point locations are t's (the same track, or one
+ * with the same cells). */
+static int geo_same_track(const st_track *t, const st_rec_ws *ws)
+{
+    return ws->geo_t == t && ws->geo_x0 == t->x0 &&
+           ws->geo_period == t->period && t->n_base == ws->n_base_seg + 1 &&
+           memcmp(ws->geo_base_s, t->base_s,
+                  t->n_base * sizeof *t->base_s) == 0;
+}
+
+/* Slot `slot` (operator p) again for the point it held at the last
+ * evaluation, at this frequency: its location stands and its shape
+ * functions are its entry of the cache, if that is already there (the
+ * same points in the same order add the same entries, frequency after
+ * frequency).  0: prepare it afresh. */
+static int point_again(const st_track *t, const st_rec_ws *ws,
+                       const st_point *pt, size_t slot, point_op *p)
+{
+    const st_point *g = &ws->geo_pt[slot];
+    if (g->x != pt->x || g->rail != pt->rail)
+        return 0;
+    int k = ws->geo_split[slot];
+    if (k == SPLIT_NODE)
+        return 1;
+    if (k < 0 || (size_t)k >= ws->n_cache)
+        return 0;
+    const shape_cache *e = &ws->cache[k];
+    double d1 = p->s - t->base_s[p->seg], d2 = t->base_s[p->seg + 1] - p->s;
+    double tol = 1e-12 * t->period;
+    if (!(fabs(e->d1 - d1) <= tol && fabs(e->d2 - d2) <= tol))
+        return 0;
+    memcpy(p->T, e->T, sizeof p->T);
+    memcpy(p->G, e->G, sizeof p->G);
+    return 1;
+}
+
+static int prepare_slot(const st_track *t, double omega, const st_point *pt,
+                        size_t slot, int again, st_rec_ws *ws, st_error *err)
+{
+    point_op *p = &ws->pts[slot];
+    if (again && point_again(t, ws, pt, slot, p))
+        return ST_OK;
+    int rc = point_prepare(t, omega, pt, ws, p, &ws->geo_split[slot], err);
+    ws->geo_pt[slot] = *pt;
     return rc;
 }
 
@@ -545,11 +637,23 @@ int st_rec_prepare_points(const st_track *t, double omega,
                           st_error *err)
 {
     int rc = ST_OK;
+    int same = geo_same_track(t, ws);
+    size_t held_f = same ? ws->geo_n[0] : 0, held_r = same ? ws->geo_n[1] : 0;
     for (size_t j = 0; rc == ST_OK && j < n_force; j++)
-        rc = point_prepare(t, omega, &force[j], ws, &ws->pts[j], err);
+        rc = prepare_slot(t, omega, &force[j], j, j < held_f, ws, err);
     for (size_t i = 0; rc == ST_OK && i < n_resp; i++)
-        rc = point_prepare(t, omega, &resp[i], ws,
-                           &ws->pts[ws->max_points + i], err);
+        rc = prepare_slot(t, omega, &resp[i], ws->max_points + i, i < held_r,
+                          ws, err);
+    /* a failure leaves slots half set: hold none */
+    int keep = rc == ST_OK && t->n_base == ws->n_base_seg + 1;
+    ws->geo_t = keep ? t : NULL;
+    ws->geo_n[0] = keep ? n_force : 0;
+    ws->geo_n[1] = keep ? n_resp : 0;
+    if (keep && !same) {
+        ws->geo_x0 = t->x0;
+        ws->geo_period = t->period;
+        memcpy(ws->geo_base_s, t->base_s, t->n_base * sizeof *t->base_s);
+    }
     return rc;
 }
 

@@ -11,6 +11,7 @@
 #define ST_TRACK_IMPL_H
 
 #include "st_impl.h"
+#include "../rail/rail_impl.h" /* st_rail_wave */
 
 /* How the track bed couples the rails in one line model. */
 typedef enum {
@@ -161,6 +162,7 @@ struct st_rec_ws {
     size_t n_cache, cap_cache;
     double *cache_key;       /* (d1, d2) of the entries, ascending in d1 */
     size_t *cache_ord;       /* ... and the entry each key belongs to */
+    st_rail_wave wave;       /* the rail's wavenumbers at prep_f */
     shape_cache *memo_e;     /* the lent memo's entries at prep_f, or NULL */
     size_t *memo_n;          /* ... and their count */
     size_t max_points;
@@ -175,6 +177,16 @@ struct st_rec_ws {
     double *node_s;
     int *node_f;
     point_op *pts;           /* operators of the force and response points */
+    /* where the points of the last st_rec_prepare_points lie (their cell,
+     * segment, node: pts minus T and G), kept across frequencies: a sweep
+     * that asks for the same points at the next frequency only refreshes
+     * their shape functions */
+    st_point *geo_pt;        /* 2 max_points: the point each pts slot holds */
+    int *geo_split;          /* ... its entry of cache (−1: on a node) */
+    size_t geo_n[2];         /* slots held: forces, responses */
+    const struct st_track *geo_t; /* the track they were located in */
+    double geo_x0, geo_period;
+    double *geo_base_s;      /* its base node positions (n_base_seg + 1) */
     double complex *u;       /* loaded-cell solutions, cap_dof per force */
     st_point *last_pts;      /* the forces whose solutions u holds */
     size_t n_last;           /* how many (0: none valid) */
