@@ -18,6 +18,7 @@
 #include <stdlib.h>
 
 #include "../src/track/track_impl.h"
+#include "shifted_track.h"
 #include "slabtrack.h"
 #include "st_test.h"
 
@@ -76,16 +77,10 @@ static int identity_error(const st_track *t, double f, double *rel,
 static void check(double shift, const char *name)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = ST_BED_BEAM;
-    c.slab.first_fastener += shift;
-    st_track *t = NULL;
-    st_error e;
-    if (st_case_validate(&c, &e) != ST_OK ||
-        st_track_alloc(&c, &t, &e) != ST_OK) {
-        st_test_true(0, "%s: track: %s", name, e.msg);
+    st_track *t;
+    if (st_shifted_track(shift, name, &c, &t))
         return;
-    }
+    st_error e;
     static const double f_try[2] = {31.7, 613.0};
     for (int a = 0; a < 2; a++) {
         double rel = 0.0;

@@ -21,6 +21,7 @@
 #include <stdlib.h>
 
 #include "../src/track/track_impl.h"
+#include "shifted_track.h"
 #include "slabtrack.h"
 #include "st_test.h"
 
@@ -94,16 +95,10 @@ static double identity_error(const double complex *pm, double dk, long q0,
 static void check(double shift, const char *name)
 {
     st_case c;
-    st_case_reference(&c);
-    c.slab.model = ST_BED_BEAM;
-    c.slab.first_fastener += shift;
-    st_track *t = NULL;
-    st_error e;
-    if (st_case_validate(&c, &e) != ST_OK ||
-        st_track_alloc(&c, &t, &e) != ST_OK) {
-        st_test_true(0, "%s: track: %s", name, e.msg);
+    st_track *t;
+    if (st_shifted_track(shift, name, &c, &t))
         return;
-    }
+    st_error e;
     double L = st_case_period(&c);
     double cc = 0.5 * (st_case_fastener_x(&c, 0) +
                        st_case_fastener_x(&c, c.slab.fasteners - 1));

@@ -20,54 +20,11 @@
 
 #include <cblas.h>
 
-#include "../src/modes/modes_impl.h"
+#include "modes_fixture.h"
 #include "st_test.h"
 
 #define F_MAX 200.0
 
-static int bed_at(const st_case *c, const st_bed_modes *free_set, double k,
-                  st_bed_modes **bed)
-{
-    st_section sec;
-    st_error e;
-    if (st_section_eval(&c->slab, &sec, &e) != ST_OK ||
-        st_bed_support(free_set, k, c->isolating_layer.loss_factor, sec.mu,
-                       c->slab.damping_ratio, bed, &e) != ST_OK) {
-        st_test_true(0, "bed at %g Pa/m: %s", k, e.msg);
-        return 1;
-    }
-    return 0;
-}
-
-static int solve(const st_cmodel *cm, st_modes **s)
-{
-    st_modes_opts mo;
-    st_modes_opts_init(&mo);
-    mo.f_max = F_MAX;
-    mo.damped = 0;
-    st_error e;
-    if (st_modes_solve(cm, &mo, s, &e) != ST_OK) {
-        st_test_true(0, "st_modes_solve: %s", e.msg);
-        return 1;
-    }
-    return 0;
-}
-
-/* Whether two mode tables are equal bit for bit. */
-static int same_modes(const st_modes *a, const st_modes *b)
-{
-    if (a->n_modes != b->n_modes || a->n_dof != b->n_dof)
-        return 0;
-    size_t k = a->n_modes, n = a->n_dof;
-    int same = memcmp(a->freq_hz, b->freq_hz, k * sizeof *a->freq_hz) == 0 &&
-               memcmp(a->e_wheel, b->e_wheel, k * sizeof *a->e_wheel) == 0 &&
-               memcmp(a->e_rail, b->e_rail, k * sizeof *a->e_rail) == 0 &&
-               memcmp(a->e_bed, b->e_bed, k * sizeof *a->e_bed) == 0 &&
-               memcmp(a->shape, b->shape, n * k * sizeof *a->shape) == 0;
-    for (size_t r = 0; same && r < k; r++)
-        same = strcmp(a->label[r], b->label[r]) == 0;
-    return same;
-}
 
 /* The cached solver on cm's matrices against dsygvd on the whole pencil:
  * count, frequencies, residuals, M-orthonormality. */
@@ -169,8 +126,8 @@ int main(void)
         st_cmodel *fresh = NULL;
         st_modes *a = NULL, *b = NULL;
         c.isolating_layer.k = ks[i];
-        if (bed_at(&c, free_set, ks[i], &bed) ||
-            bed_at(&c, free_set, ks[i], &bed2))
+        if (st_fx_bed_at(&c, free_set, ks[i], &bed) ||
+            st_fx_bed_at(&c, free_set, ks[i], &bed2))
             break;
         int rc = kept ? st_cmodel_set_bed(kept, &c, bed, &e)
                       : st_cmodel_alloc(&c, bed, &co, &kept, &e);
@@ -180,13 +137,14 @@ int main(void)
             rc = st_cmodel_alloc(&c, bed2, &co, &fresh, &e);
         st_bed_modes_free(kept_bed);
         kept_bed = bed;
-        if (rc != ST_OK || solve(kept, &a) || solve(fresh, &b)) {
+        if (rc != ST_OK || st_fx_solve(kept, F_MAX, &a) ||
+            st_fx_solve(fresh, F_MAX, &b)) {
             st_test_true(0, "model at %g Pa/m: %s", ks[i], e.msg);
             st_cmodel_free(fresh);
             st_bed_modes_free(bed2);
             break;
         }
-        same += same_modes(a, b);
+        same += st_fx_same_modes(a, b);
         st_test_note("k = %g MPa/m: %zu modes, %zu DOFs, cache reused %zu "
                      "times", ks[i] / 1e6, a->n_modes, a->n_dof,
                      st_eig_cache_hits(kept->eig));
@@ -214,11 +172,11 @@ int main(void)
         st_cmodel *fresh = NULL;
         st_modes *a = NULL, *b = NULL;
         size_t hits = st_eig_cache_hits(kept->eig);
-        if (!bed_at(&c2, free_set, c2.isolating_layer.k, &bed) &&
+        if (!st_fx_bed_at(&c2, free_set, c2.isolating_layer.k, &bed) &&
             st_cmodel_set_bed(kept, &c2, kept_bed, &e) == ST_OK &&
             st_cmodel_alloc(&c2, bed, &co, &fresh, &e) == ST_OK &&
-            !solve(kept, &a) && !solve(fresh, &b))
-            st_test_true(same_modes(a, b) &&
+            !st_fx_solve(kept, F_MAX, &a) && !st_fx_solve(fresh, F_MAX, &b))
+            st_test_true(st_fx_same_modes(a, b) &&
                              st_eig_cache_hits(kept->eig) == hits,
                          "fastener stiffness x2: not served from the cache "
                          "(hits %zu -> %zu), = its fresh solve bit for bit",
