@@ -38,7 +38,8 @@ static double norm1_max(const double complex *v, size_t n)
     return s;
 }
 
-/* ‖H‖∞ in |re| + |im|, written out here (not st_hill_norm). */
+/* ‖H‖∞ in |re| + |im|, written out here (the assembly in moving.c sums
+ * it while copying the blocks). */
 static double matrix_norm(const double complex *H, size_t S)
 {
     double a = 0.0;
@@ -82,7 +83,7 @@ static st_hill_path check_solve(st_hill_ws *h, int max_iter, scratch *s,
     size_t S = h->S;
     lapack_int n = (lapack_int)S;
     memcpy(s->H0, h->H, S * S * sizeof *s->H0);
-    double anrm = st_hill_norm(h);
+    double anrm = matrix_norm(h->H, S);
     st_hill_info info;
     lapack_int rc = st_hill_solve(h, anrm, max_iter, s->x, &info);
     memcpy(s->A, s->H0, S * S * sizeof *s->A);

@@ -99,6 +99,55 @@ static long floor_div(long a, long b)
     return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
+/* The centre c of the unit's fasteners, about which a symmetric cell is
+ * mirrored (cell_symmetric, the correction's and the bed power's
+ * mirror). */
+static double fastener_centre(const st_case *c)
+{
+    return 0.5 * (st_case_fastener_x(c, 0) +
+                  st_case_fastener_x(c, c->slab.fasteners - 1));
+}
+
+/* The phases of the Fourier coefficients over the period of a field
+ * sampled on the grid xs + zL/n_xi, |m| ≤ 2N: g_m = e^{−i2πm xs/L}/n_xi
+ * (the grid's shift to x = 0 and the transform's scale), and, for a cell
+ * mirrored about c, mph_m = e^{−i4πmc/L}: p(x; −κ) = p(2c − x; κ) makes
+ * p_m(−κ) = mph_m p_{−m}(κ) (tests/test_bed_power_mirror.c,
+ * tests/test_doppler_mirror.c).  mph may be NULL. */
+static void grid_phases(int N, double xs, double cc, double L, int n_xi,
+                        double complex *g, double complex *mph)
+{
+    for (int m = -2 * N; m <= 2 * N; m++) {
+        g[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * xs / L) / n_xi;
+        if (mph)
+            mph[m + 2 * N] = cexp(-I * 4.0 * M_PI * m * cc / L);
+    }
+}
+
+/* p_m, m = −2N..2N, of one transformed column ft (n_xi ≥ 4N + 1 points):
+ * the transform's rows n_xi + m (m < 0) and m (m ≥ 0), as two runs (the
+ * modulo per entry was 4 % of the Green's row), times g (grid_phases). */
+static void transform_coefficients(const double complex *ft, size_t nx,
+                                   const double complex *g, int N,
+                                   double complex *out)
+{
+    size_t h = (size_t)(2 * N), nm = (size_t)(4 * N + 1);
+    for (size_t mi = 0; mi < h; mi++)
+        out[mi] = g[mi] * ft[nx - h + mi];
+    for (size_t mi = h; mi < nm; mi++)
+        out[mi] = g[mi] * ft[mi - h];
+}
+
+/* The coefficients of −κ from those of κ on a mirrored cell:
+ * out_m = mph_m src_{−m}. */
+static void mirror_coefficients(const double complex *mph,
+                                const double complex *src, size_t nm,
+                                double complex *out)
+{
+    for (size_t mi = 0; mi < nm; mi++)
+        out[mi] = mph[mi] * src[nm - 1 - mi];
+}
+
 /* A chunk's buffer holds the kept Ω_k of rows [k0, k0 + span) only, each
  * nm × nu (on a refined lattice 1 row in r: the slices of every row were
  * r times the memory: 71.6 MB peak for the 20–200 Hz run at 1 Hz on a
@@ -296,20 +345,14 @@ static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
                                  w->phase, err);
 }
 
-/* p_m of one solved column c of w->ft into column q of cm: the
- * transform's rows n_xi + m (m < 0) and m (m ≥ 0; n_xi ≥ 4N + 1), taken
- * as two runs (the modulo per entry was 4 % of the Green's row), the
- * scale 1/n_xi in d->gph (its division per entry was two). */
+/* p_m of one solved column c of w->ft into column q of cm (the scale
+ * 1/n_xi in d->gph: its division per entry was two). */
 static void column_coefficients(const dop *d, const dop_ws *w, size_t c,
                                 long q, double complex *cm)
 {
-    size_t nx = (size_t)d->n_xi, nm = nmh(d), h = (size_t)(2 * d->N);
-    const double complex *ft = w->ft + c * nx, *g = d->gph;
-    double complex *out = cm + (size_t)(q + d->Q) * nm;
-    for (size_t mi = 0; mi < h; mi++)
-        out[mi] = g[mi] * ft[nx - h + mi];
-    for (size_t mi = h; mi < nm; mi++)
-        out[mi] = g[mi] * ft[mi - h];
+    size_t nx = (size_t)d->n_xi;
+    transform_coefficients(w->ft + c * nx, nx, d->gph, d->N,
+                           cm + (size_t)(q + d->Q) * nmh(d));
 }
 
 /* row_coefficients of a band-limited lattice (d->need): the wanted Ω are
@@ -404,12 +447,9 @@ static void mirrored_coefficients(const dop *d, dop_ws *w, long q0,
         }
     for (long q = qs; q <= qm; q += step)
         column_coefficients(d, w, (size_t)((q - q0) / step), q, cm);
-    for (long q = q0; q < 0; q += step) {
-        const double complex *src = cm + (size_t)(-q + d->Q) * nm;
-        double complex *out = cm + (size_t)(q + d->Q) * nm;
-        for (size_t mi = 0; mi < nm; mi++)
-            out[mi] = d->mph[mi] * src[nm - 1 - mi];
-    }
+    for (long q = q0; q < 0; q += step)
+        mirror_coefficients(d->mph, cm + (size_t)(-q + d->Q) * nm, nm,
+                            cm + (size_t)(q + d->Q) * nm);
 }
 
 /* p_m(κ_q, ω_i) for the row's columns q (row_columns; every other column
@@ -459,8 +499,7 @@ static int cell_symmetric(const st_track *t, int n_xi, double *xs, int *sym,
     static const double f_try[2] = {31.7, 613.0}, k_try[2] = {0.77, 3.1};
     const st_case *c = st_track_case(t);
     double L = st_case_period(c);
-    double cc = 0.5 * (st_case_fastener_x(c, 0) +
-                       st_case_fastener_x(c, c->slab.fasteners - 1));
+    double cc = fastener_centre(c);
     *xs = cc - 0.5 * L * (double)(n_xi - 1) / (double)n_xi;
     size_t nx = (size_t)n_xi;
     st_rec_ws *ws = st_rec_ws_alloc(t, nx);
@@ -822,10 +861,7 @@ static lattice correct_lattice(double speed, double delta, double L,
  * ST_ENOMEM when out of memory. */
 static int mirror_tables(dop *d, const double *sep, double L)
 {
-    const st_case *c = st_track_case(d->t);
     size_t nu = d->nu, nm = nmh(d);
-    double cc = 0.5 * (st_case_fastener_x(c, 0) +
-                       st_case_fastener_x(c, c->slab.fasteners - 1));
     /* one block: the complex table first (its alignment), then the ints */
     double complex *mph = malloc(nm * sizeof *mph + nu * sizeof(int));
     if (!mph)
@@ -841,8 +877,6 @@ static int mirror_tables(dop *d, const double *sep, double L)
         }
         neg[u] = (int)v;
     }
-    for (int m = -2 * d->N; m <= 2 * d->N; m++)
-        mph[m + 2 * d->N] = cexp(-I * 4.0 * M_PI * m * cc / L);
     d->mph = mph, d->neg = neg;
     return ST_OK;
 }
@@ -915,8 +949,7 @@ static int correct(const st_track *t, double speed, const double *x0,
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     free(sep);
-    for (int m = -2 * N; m <= 2 * N; m++)
-        d.gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * d.xs / L) / n_xi;
+    grid_phases(N, d.xs, fastener_centre(c), L, n_xi, d.gph, d.mph);
     double flim = fmax(c->solver.fmax, 2500.0); /* the track's design band */
     d.n_rows = (size_t)floor(flim / dd - lphi) + 1;
     if (d.n_rows > ni_in + (size_t)d.Q * (size_t)sk)
@@ -1200,8 +1233,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         int rc0 = cell_symmetric(t, n_xi, &xs, &sym, err);
         if (rc0 != ST_OK)
             return rc0;
-        cc = 0.5 * (st_case_fastener_x(c, 0) +
-                    st_case_fastener_x(c, c->slab.fasteners - 1));
+        cc = fastener_centre(c);
         for (int j = 0; sym && j < c->slab.fasteners; j++)
             sym = fabs(st_case_fastener_x(c, j) +
                           st_case_fastener_x(c, c->slab.fasteners - 1 - j) -
@@ -1256,10 +1288,7 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
         free(prow), free(ex), free(pin);
         ST_ERROR(err, ST_ENOMEM, "moving bed power: out of memory");
     }
-    for (int m = -2 * N; m <= 2 * N; m++) {
-        gph[m + 2 * N] = cexp(-I * 2.0 * M_PI * m * xs / L);
-        mph[m + 2 * N] = cexp(-I * 4.0 * M_PI * m * cc / L);
-    }
+    grid_phases(N, xs, cc, L, n_xi, gph, mph);
     /* e^{−iκ_q x_j} at the fasteners, the same for every row */
     double complex *efx = malloc(nk * (size_t)nf * sizeof *efx);
     if (!efx) {
@@ -1372,23 +1401,12 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
             }
             fftw_execute_dft(plan, (fftw_complex *)(p + q_ft * nr + n),
                              (fftw_complex *)(ft + q_ft * (size_t)n_xi));
-            /* p_m, m = −2N..2N: the transform's rows n_xi + m (m < 0) and
-             * m (n_xi ≥ 4N + 1), as two runs */
-            for (size_t q = q_ft; q < nk; q++) {
-                const double complex *fq = ft + q * (size_t)n_xi;
-                double complex *pq = pm + q * nm;
-                size_t h2 = (size_t)(2 * N);
-                for (size_t mi = 0; mi < h2; mi++)
-                    pq[mi] = gph[mi] * fq[(size_t)n_xi - h2 + mi] / n_xi;
-                for (size_t mi = h2; mi < nm; mi++)
-                    pq[mi] = gph[mi] * fq[mi - h2] / n_xi;
-            }
-            for (size_t q = 0; q < q_ft; q++) { /* κ_q < 0: the mirror's */
-                const double complex *src = pm + (2 * (size_t)Q - q) * nm;
-                double complex *pq = pm + q * nm;
-                for (size_t mi = 0; mi < nm; mi++)
-                    pq[mi] = mph[mi] * src[nm - 1 - mi];
-            }
+            for (size_t q = q_ft; q < nk; q++)
+                transform_coefficients(ft + q * (size_t)n_xi, (size_t)n_xi,
+                                       gph, N, pm + q * nm);
+            for (size_t q = 0; q < q_ft; q++) /* κ_q < 0: the mirror's */
+                mirror_coefficients(mph, pm + (2 * (size_t)Q - q) * nm, nm,
+                                    pm + q * nm);
             for (size_t q = 0; q < nk; q++)
                 for (int rr = 0; rr < R; rr++)
                     for (int j = 0; j < nf; j++)

@@ -79,19 +79,6 @@ static double norm1_max(const double complex *v, size_t n)
     return s;
 }
 
-double st_hill_norm(const st_hill_ws *h)
-{
-    size_t S = h->S;
-    double anrm = 0.0;
-    for (size_t i = 0; i < S; i++) {
-        double rs = 0.0;
-        for (size_t j = 0; j < S; j++)
-            rs += fabs(creal(h->H[i + j * S])) + fabs(cimag(h->H[i + j * S]));
-        anrm = fmax(anrm, rs);
-    }
-    return anrm;
-}
-
 /* Refinement steps of the single-precision solve before it gives up and
  * factorises in double. */
 #define HILL_REFINE_MAX 6

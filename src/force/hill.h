@@ -48,9 +48,6 @@ int st_hill_ws_alloc(st_hill_ws *h, size_t nw, size_t nh, size_t period,
                      st_error *err);
 void st_hill_ws_free(st_hill_ws *h);
 
-/* ‖H‖∞ in the |re| + |im| norm (h->H). */
-double st_hill_norm(const st_hill_ws *h);
-
 /* Solve h->H x = h->rhs to the backward error of a double solve,
  *     ‖b − H x‖ ≤ √S ε ‖H‖ ‖x‖   (max norm of |re| + |im|; anrm = ‖H‖),
  * the test of LAPACK's zcgesv: by GMRES (right-preconditioned by the
