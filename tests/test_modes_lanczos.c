@@ -125,28 +125,12 @@ int main(void)
     size_t labels = 0;
     double dfmax = 0.0;
     for (size_t i = 0; i < nk; i++) {
-        st_bed_modes *bed = NULL, *bed2 = NULL;
+        st_bed_modes *bed2 = NULL;
         st_cmodel *fresh = NULL;
         st_modes *a = NULL, *b = NULL;
-        c.isolating_layer.k = ks[i];
-        if (st_fx_bed_at(&c, free_set, ks[i], &bed) ||
-            st_fx_bed_at(&c, free_set, ks[i], &bed2))
+        if (st_fx_layer(&c, free_set, ks[i], F_MAX, &co, st_cmodel_use_lanczos, &kept,
+                        &kept_bed, &fresh, &bed2, &a, &b))
             break;
-        int rc = kept ? st_cmodel_set_bed(kept, &c, bed, &e)
-                      : st_cmodel_alloc(&c, bed, &co, &kept, &e);
-        if (rc == ST_OK)
-            rc = st_cmodel_use_lanczos(kept, &e);
-        if (rc == ST_OK)
-            rc = st_cmodel_alloc(&c, bed2, &co, &fresh, &e);
-        st_bed_modes_free(kept_bed);
-        kept_bed = bed;
-        if (rc != ST_OK || st_fx_solve(kept, F_MAX, &a) ||
-            st_fx_solve(fresh, F_MAX, &b)) {
-            st_test_true(0, "model at %g Pa/m: %s", ks[i], e.msg);
-            st_cmodel_free(fresh);
-            st_bed_modes_free(bed2);
-            break;
-        }
         int same = a->n_modes == b->n_modes;
         for (size_t r = 0; same && r < a->n_modes; r++) {
             same = strcmp(a->label[r], b->label[r]) == 0;

@@ -16,6 +16,18 @@ int st_fx_bed_at(const st_case *c, const st_bed_modes *free_set, double k,
  * check. */
 int st_fx_solve(const st_cmodel *cm, double f_max, st_modes **s);
 
+/* One layer k (Pa/m) of a study thread's model: *kept re-bedded (built
+ * on the first call) and prepared (its solver chosen: prepare), beside
+ * a *fresh model on the same bed (*fresh_bed), both solved below f_max
+ * into *a and *b; c's layer is set to k, *kept_bed takes the kept
+ * model's bed.  0, or 1 after a failed check (then *fresh and *fresh_bed
+ * are freed). */
+int st_fx_layer(st_case *c, const st_bed_modes *free_set, double k,
+                double f_max, const st_cm_opts *co,
+                int (*prepare)(st_cmodel *, st_error *), st_cmodel **kept,
+                st_bed_modes **kept_bed, st_cmodel **fresh,
+                st_bed_modes **fresh_bed, st_modes **a, st_modes **b);
+
 /* Whether two mode tables are equal bit for bit (frequencies, energies,
  * shapes, labels). */
 int st_fx_same_modes(const st_modes *a, const st_modes *b);
