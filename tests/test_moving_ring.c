@@ -2,7 +2,9 @@
  * the wheel separations (issue 10, docs/MOVING.md "The ring against the
  * wheel separations"): on the damping mat (isolating layer 25 MPa/m, the
  * slab bounce's slow wave, 1.085 dB/m at 33 Hz) the default ring (the
- * decay rule: 21 units) against at least twice its units (the lattice
+ * decay rule: 21 units; since session 10 a ring per Ω, st_moving_solve,
+ * the slab bounce's Ω on the whole ring) against at least twice its units
+ * for every Ω (the lattice
  * refined, and thinned, to 42 or more), reference train at 300 km/h,
  * 8 wheels, to 200 Hz: the force PSD of every wheel within 0.01 dB in every one-third octave 20–200 Hz
  * and within 1 % at every row of the same range; on the 0.5 Hz grid (v/δ
@@ -34,8 +36,12 @@ static void check(const st_track *t, double df, const char *grid)
         st_moving_opts o;
         st_moving_opts_init(&o);
         o.harmonics = 10;
-        if (st_moving_solve_ring(t, &o, FMAX, df, scale[r], &m[r], &e) !=
-            ST_OK) {
+        /* the default (a ring per Ω, session 10) against the rule's ring
+         * doubled for every Ω */
+        int rc = r == 0 ? st_moving_solve(t, &o, FMAX, df, &m[r], &e)
+                        : st_moving_solve_ring(t, &o, FMAX, df, scale[r],
+                                               &m[r], &e);
+        if (rc != ST_OK) {
             st_test_true(0, "damping mat, %s, ring x%g: %s", grid, scale[r],
                          e.msg);
             st_moving_free(m[0]);

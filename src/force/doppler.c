@@ -90,6 +90,9 @@ typedef struct {
     int *neg;           /* nu: the separation −Δ_u (with the mirror; NULL:
                          * the quasi-stationary product in full) */
     double complex *mph; /* nm: e^{−i4πmc/L}, p_m(−κ) = mph_m p_{−m}(κ) */
+    const unsigned char *jk; /* per kept Ω: the step j of its sub-ring (its
+                              * columns q ≡ 0 mod j, weight j: a ring j
+                              * times shorter, sub_ring); NULL: 1 */
 } dop;
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
@@ -97,6 +100,16 @@ static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
 static long floor_div(long a, long b)
 {
     return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+
+static long gcd(long a, long b)
+{
+    a = a < 0 ? -a : a, b = b < 0 ? -b : b;
+    while (b) {
+        long t = a % b;
+        a = b, b = t;
+    }
+    return a;
 }
 
 /* The centre c of the unit's fasteners, about which a symmetric cell is
@@ -252,15 +265,28 @@ static int kept_row(const dop *d, long i)
            (!d->need || d->need[(i - d->off) / d->r]);
 }
 
+/* The sub-ring step j of kept row i's Ω (1: the lattice's whole ring): it
+ * sums the columns q ≡ 0 (mod j) with weight j, a trapezoidal sum on the
+ * κ step j dk, whose ring is j times shorter and a subset of the
+ * lattice's points (docs/MOVING.md, "Session 10: a ring per Ω"). */
+static long sub_step(const dop *d, long i)
+{
+    return d->jk ? (long)d->jk[(i - d->off) / d->r] : 1;
+}
+
 /* Does row i (kept: kept_row(i)) use column q: a quasi-stationary term of
  * its own Ω whose moving partner, row i + q sk, is in the lattice, a
  * moving term of Ω_{i − q sk}, or a mirrored one (*mir)? */
 static int column_used(const dop *d, long li, int kept, long q, int *mir)
 {
     long sk = d->sk, half = d->phi != 0.0;
-    *mir = q * sk - li - half >= 0 && kept_row(d, q * sk - li - half);
-    return (kept && q * sk < (long)d->n_rows - li) ||
-           kept_row(d, li - q * sk) || *mir;
+    long km = q * sk - li - half, kv = li - q * sk;
+    /* each Ω reads the columns of its sub-ring only (sub_step; the
+     * mirrored term of Ω_km is its column −q) */
+    *mir = km >= 0 && kept_row(d, km) && q % sub_step(d, km) == 0;
+    return (kept && q * sk < (long)d->n_rows - li &&
+            q % sub_step(d, li) == 0) ||
+           (kept_row(d, kv) && q % sub_step(d, kv) == 0) || *mir;
 }
 
 /* The columns q row i needs (the reference path: all of them): those of
@@ -280,12 +306,13 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
     if (!d->sub)
         return;
     int kept = kept_row(d, li), mirrored = 0;
-    long qa = d->Q + 1, qb = -d->Q - 1;
+    long qa = d->Q + 1, qb = -d->Q - 1, g = 0;
     for (long q = -d->Q; q <= d->Q; q++) {
         int mir;
         if (column_used(d, li, kept, q, &mir)) {
             qa = q < qa ? q : qa;
             qb = q;
+            g = gcd(g, q - qa);
         }
         mirrored |= mir;
     }
@@ -294,6 +321,15 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
         return;
     }
     *q0 = qa;
+    if (d->jk) {
+        /* sub-rings: the used columns' common step (a kept row whose Ω
+         * takes the sub-ring of step j and whose neighbours' moving
+         * terms lie on multiples of j: step j; a row between the kept Ω
+         * of a refined lattice: a multiple of r) */
+        *step = g > 0 ? g : 1;
+        *nq = (size_t)((qb - qa) / *step + 1);
+        return;
+    }
     /* a mirrored term of row i reaches Ω_k, k = q sk − i − half: on the
      * residue q ≡ i + half + off, that of its moving terms when
      * 2 off + half ≡ 0 (mod r), as lattice_refine places off (the
@@ -556,15 +592,21 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
  * eq[q][u] = eq[−q][neg u] the sum is
  *     S(−Δ, −m) = mph_{−m} S(Δ, m),
  * so only m ≥ 0 is multiplied (2N + 1 of the 4N + 1 columns; the identity
- * on the κ sum is tests/test_doppler_mirror.c's). */
+ * on the κ sum is tests/test_doppler_mirror.c's).  On a sub-ring of step j
+ * (sub_step) the sum runs over q ≡ 0 (mod j), |q| ≤ Q, weight j: as
+ * symmetric. */
 static void mirrored_product(const dop *d, const double complex *c,
-                             double complex *slice, double complex *qs)
+                             double complex *slice, double complex *qs,
+                             long j)
 {
     size_t nu = d->nu, nm = nmh(d), h = (size_t)(2 * d->N);
-    const double complex one = 1.0, zero = 0.0;
+    long qf = -(d->Q / j) * j; /* the sub-ring's first column */
+    const double complex wj = (double)j, zero = 0.0;
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)h + 1,
-                2 * d->Q + 1, &one, d->eq, (int)nu, c + h, (int)nm, &zero, qs,
-                (int)nu);
+                (int)(2 * (d->Q / j) + 1), &wj,
+                d->eq + (size_t)(qf + d->Q) * nu, (int)(j * (long)nu),
+                c + (size_t)(qf + d->Q) * nm + h, (int)(j * (long)nm), &zero,
+                qs, (int)nu);
     for (size_t m = 0; m <= h; m++) {
         const double complex *s = qs + m * nu;
         double complex *pos = slice + (h + m) * nu;
@@ -601,22 +643,28 @@ static void row_terms(const dop *d, size_t i, double complex *c,
          * iδ, where row 0 is its own mirror, the side 0−): its κ is −κ_q,
          * and it is the moving term of Ω_k, k = mirror + q */
         long km = -(long)i - half + q * d->sk;
-        if (kept_row(d, km))
+        /* Ω_km's column −q, on its sub-ring only, with its weight */
+        if (kept_row(d, km) && q % sub_step(d, km) == 0)
             add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
-                     zero ? 0.5 : 1.0, 1);
+                     (zero ? 0.5 : 1.0) * (double)sub_step(d, km), 1);
     }
     if (kept_row(d, (long)i)) {
         /* quasi-stationary term of Ω_i at κ_q, where its moving partner
-         * (row i + q sk) lies in the band: q sk < n_rows − i */
-        long nq = ((long)d->n_rows - 1 - (long)i) / d->sk + 1 + d->Q;
-        if (nq > 2 * d->Q + 1)
-            nq = 2 * d->Q + 1;
-        const double complex mone = -1.0, one = 1.0;
-        if (nq == 2 * d->Q + 1 && d->neg)
-            mirrored_product(d, c, buf_slice(d, buf, k0, (long)i), qs);
+         * (row i + q sk) lies in the band: q sk < n_rows − i; on Ω_i's
+         * sub-ring q ≡ 0 (mod j) from qf, weight j */
+        long j = sub_step(d, (long)i), qf = -(d->Q / j) * j;
+        long qt = ((long)d->n_rows - 1 - (long)i) / d->sk;
+        if (qt > d->Q)
+            qt = d->Q;
+        long nq = qt >= qf ? (qt - qf) / j + 1 : 0;
+        const double complex mwj = -(double)j, one = 1.0;
+        if (qt == d->Q && d->neg)
+            mirrored_product(d, c, buf_slice(d, buf, k0, (long)i), qs, j);
         else if (nq > 0)
             cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
-                        (int)nm, (int)nq, &mone, d->eq, (int)nu, c, (int)nm,
+                        (int)nm, (int)nq, &mwj,
+                        d->eq + (size_t)(qf + d->Q) * nu, (int)(j * (long)nu),
+                        c + (size_t)(qf + d->Q) * nm, (int)(j * (long)nm),
                         &one, buf_slice(d, buf, k0, (long)i), (int)nu);
     }
     for (size_t z = 0; zero && z < nk * nm; z++)
@@ -651,15 +699,19 @@ static void block_moving_terms(const dop *d, size_t i0, size_t i1,
             qa = -d->Q;
         if (qb > d->Q)
             qb = d->Q;
+        /* Ω_k's sub-ring: q ≡ 0 (mod j), weight j (sub_step) */
+        long j = sub_step(d, k);
+        qa = -floor_div(-qa, j) * j, qb = floor_div(qb, j) * j;
         if (qb < qa)
             continue;
         long ia = k + qa * sk;
         const double complex *c =
             cm + ((size_t)(ia - (long)i0) * nk + (size_t)(qa + d->Q)) * nm;
         const double complex *e = d->eq + (size_t)(qa + d->Q) * nu;
+        const double complex wj = (double)j;
         cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)nm,
-                    (int)(qb - qa + 1), &one, e, (int)nu, c,
-                    (int)(((size_t)sk * nk + 1) * nm), &one,
+                    (int)((qb - qa) / j + 1), &wj, e, (int)(j * (long)nu), c,
+                    (int)((size_t)j * ((size_t)sk * nk + 1) * nm), &one,
                     buf_slice(d, buf, k0, k), (int)nu);
     }
 }
@@ -698,14 +750,6 @@ typedef struct {
     double phi; /* the lattice's rows (i + phi) δ/r */
 } lattice;
 
-static long gcd(long a, long b)
-{
-    while (b) {
-        long t = a % b;
-        a = b, b = t;
-    }
-    return a;
-}
 
 /* A lattice row's set-up (the cell's factorisations at its frequency),
  * in units of ring (a unit is κ_max L_u/π columns): perf of the Green's
@@ -881,13 +925,44 @@ static int mirror_tables(dop *d, const double *sep, double L)
     return ST_OK;
 }
 
-/* The Doppler correction (st_doppler_correct_band) with a lattice ring of
- * at least ring_min units. */
+/* The sub-ring steps (sub_step) of the ni Ω on the lattice lat, whose
+ * ring is r v/(δ L) / sk units: Ω_k takes the largest j whose ring, j
+ * times shorter, keeps need[k] units and the floors (DOPPLER_RING_MIN
+ * units, DOPPLER_RING_MIN_M metres).  *jk NULL when every j is 1 (the
+ * lattice's whole ring for every Ω, the path of before); ST_ENOMEM. */
+static int sub_rings(lattice lat, double speed, double delta, double L,
+                     const double *need, size_t ni, unsigned char **jk)
+{
+    *jk = NULL;
+    if (!need)
+        return ST_OK;
+    double ring = floor(speed / (delta * L) + 0.5);
+    double units = (double)lat.r * (ring < 1.0 ? 1.0 : ring) / (double)lat.sk;
+    double floor_units = fmax(DOPPLER_RING_MIN, DOPPLER_RING_MIN_M / L);
+    unsigned char *j = malloc(ni ? ni : 1);
+    if (!j)
+        return ST_ENOMEM;
+    int any = 0;
+    for (size_t k = 0; k < ni; k++) {
+        double want = fmax(need[k], floor_units), s = floor(units / want + 1e-9);
+        j[k] = (unsigned char)(s < 1.0 ? 1 : s > 255.0 ? 255 : s);
+        any |= j[k] > 1;
+    }
+    if (any)
+        *jk = j;
+    else
+        free(j);
+    return ST_OK;
+}
+
+/* The Doppler correction (st_doppler_correct_rings) with a lattice ring of
+ * at least ring_min units, Ω_k's sub-ring keeping need[k] (NULL: the
+ * whole ring for every Ω). */
 static int correct(const st_track *t, double speed, const double *x0,
                    size_t nw, int N, int n_xi, double delta, double phi,
                    size_t ni, double kappa_max, int thin, long ring_min,
-                   const unsigned char *want, double complex *coef,
-                   st_error *err)
+                   const double *need, const unsigned char *want,
+                   double complex *coef, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw == 0 || !(speed > 0.0) || !(kappa_max > 0.0) ||
@@ -915,24 +990,29 @@ static int correct(const st_track *t, double speed, const double *x0,
     dop d = {t, speed, dd, 2.0 * M_PI * dd * (double)sk / speed, L, lphi, x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
              block_rows(sk, r), 0, r, off,
-             thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL, NULL, NULL};
+             thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL, NULL, NULL,
+             NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
     d.chunk = d.block * chunk_blocks(d.block, d.Q, sk);
     d.need = thin ? want : NULL; /* the reference path solves every row */
+    unsigned char *jk = NULL; /* the reference path: the whole ring */
+    if (thin && sub_rings(lat, speed, delta, L, need, ni, &jk) != ST_OK)
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    d.jk = jk;
     d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
     d.pair = malloc(nw * nw * sizeof *d.pair);
     double *sep = malloc(nw * nw * sizeof *sep);
     if (!d.ph || !d.pair || !sep) {
-        free(d.ph), free(d.pair), free(sep);
+        free(d.ph), free(d.pair), free(sep), free(jk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     /* the integrand depends on a wheel pair through X_a − X_b only */
     d.nu = st_doppler_separations(x0, nw, d.period, sep, d.pair);
     d.eq = d.nu ? malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq) : NULL;
     if (!d.eq) {
-        free(d.ph), free(d.pair), free(sep);
+        free(d.ph), free(d.pair), free(sep), free(jk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     for (int m = -2 * N; m <= 2 * N; m++)
@@ -946,6 +1026,7 @@ static int correct(const st_track *t, double speed, const double *x0,
     d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
     if (!d.gph || (mirror && mirror_tables(&d, sep, L) != ST_OK)) {
         free(d.ph), free(d.pair), free(d.eq), free(d.gph), free(sep);
+        free(jk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     free(sep);
@@ -964,6 +1045,7 @@ static int correct(const st_track *t, double speed, const double *x0,
     double complex *acc = calloc(ni * nm * nu, sizeof *acc);
     if (!acc) {
         free(d.ph), free(d.pair), free(d.eq), free(d.gph), free(d.mph);
+        free(jk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     st_first_error fail;
@@ -1042,9 +1124,21 @@ static int correct(const st_track *t, double speed, const double *x0,
                 dst[mi * n2 + z] += d.ph[mi * nw + z % nw] *
                                     src[mi * nu + (size_t)d.pair[z]];
     }
-    free(acc);
+    free(acc), free(jk);
     free(d.ph), free(d.eq), free(d.pair), free(d.gph), free(d.mph);
     return rc;
+}
+
+int st_doppler_correct_rings(const st_track *t, double speed,
+                             const double *x0, size_t nw, int N, int n_xi,
+                             double delta, double phi, size_t ni,
+                             double kappa_max, int thin, long ring_min,
+                             const double *need, const unsigned char *want,
+                             double complex *coef, st_error *err)
+{
+    return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
+                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
+                   need, want, coef, err);
 }
 
 int st_doppler_correct_band(const st_track *t, double speed,
@@ -1054,9 +1148,9 @@ int st_doppler_correct_band(const st_track *t, double speed,
                             const unsigned char *want,
                             double complex *coef, st_error *err)
 {
-    return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
-                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
-                   want, coef, err);
+    return st_doppler_correct_rings(t, speed, x0, nw, N, n_xi, delta, phi, ni,
+                                    kappa_max, thin, ring_min, NULL, want,
+                                    coef, err);
 }
 
 int st_doppler_correct(const st_track *t, double speed, const double *x0,
@@ -1065,7 +1159,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        double complex *coef, st_error *err)
 {
     return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
-                   DOPPLER_RING_MIN, NULL, coef, err);
+                   DOPPLER_RING_MIN, NULL, NULL, coef, err);
 }
 
 /* The parametric lines' grid q f_L is the output grid of a lattice refined
@@ -1083,7 +1177,7 @@ int st_doppler_correct_lines(const st_track *t, double speed,
         ST_ERROR(err, ST_EINVAL, "Doppler correction: the parametric ring "
                  "needs >= 2 units (got %d)", ring);
     return correct(t, speed, x0, nw, N, n_xi, f_pass, 0.0, nq, kappa_max, 1,
-                   ring, NULL, coef, err);
+                   ring, NULL, NULL, coef, err);
 }
 
 /* ---- Track-bed power under the moving formulation ----

@@ -26,6 +26,16 @@ int st_doppler_correct_band(const st_track *t, double speed,
                             double kappa_max, int thin, long ring_min,
                             const unsigned char *want,
                             double complex *coef, st_error *err);
+/* The same with a ring per Ω (docs/MOVING.md, "Session 10: a ring per
+ * Ω"): Ω_k (k < ni) sums its κ on the sub-ring of the lattice's points
+ * j times coarser (a ring j times shorter, the largest j that keeps need[k]
+ * units, 12 units and 78 m); need NULL: st_doppler_correct_band. */
+int st_doppler_correct_rings(const st_track *t, double speed,
+                             const double *x0, size_t nw, int N, int n_xi,
+                             double delta, double phi, size_t ni,
+                             double kappa_max, int thin, long ring_min,
+                             const double *need, const unsigned char *want,
+                             double complex *coef, st_error *err);
 
 /* doppler.c: st_doppler_correct for the parametric lines, on their grid
  * q f_pass (q < nq, phi = 0: the static load is row 0) with a lattice
@@ -61,8 +71,10 @@ int st_doppler_bed_power(const st_track *t, double speed, const double *x0,
                          double *psd, double *in_psd, st_error *err);
 
 /* moving.c: st_moving_solve with the rough-rail lattices' ring (its
- * decay rule, docs/MOVING.md) times ring_scale (1: st_moving_solve; 2:
- * the convergence check of tests/test_moving_ring.c). */
+ * decay rule, docs/MOVING.md) times ring_scale for every Ω (1: the
+ * uniform ring of before session 10; st_moving_solve gives an Ω whose
+ * waves allow it a sub-ring, st_moving_rough_needs; 2: the convergence
+ * checks of tests/test_moving_ring.c). */
 int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
                          double fmax, double df, double ring_scale,
                          st_moving **out, st_error *err);
@@ -96,6 +108,14 @@ double st_moving_spectra_track_fmax(const st_case *c,
 int st_moving_rough_ring(const st_track *t, const double *x0, size_t nw,
                          size_t ni, double delta, double kappa_max,
                          st_moving_ring *ring, st_error *err);
+/* moving.c: the units each of the ni Ω_k = (k + ½)δ of that correction
+ * needs for its own sub-ring (docs/MOVING.md, "Session 10: a ring per
+ * Ω"): the wheels' spread plus the length over which the slowest wave of
+ * its window Ω_k ± v κ_max/2π, decaying as seen from the load, falls by
+ * 60 dB (INFINITY: no decay measured, the whole ring). */
+int st_moving_rough_needs(const st_track *t, const double *x0, size_t nw,
+                          size_t ni, double delta, double kappa_max,
+                          double *need, st_error *err);
 
 /* moving.c: st_moving_parametric, whose Doppler lattice is with
  * full_lattice the one before st_doppler_correct_lines (every κ of every

@@ -571,15 +571,28 @@ int st_moving_rough_ring(const st_track *t, const double *x0, size_t nw,
                     ring, err);
 }
 
+static int solve(const st_track *t, const st_moving_opts *o, double fmax,
+                 double df, double ring_scale, int per_omega,
+                 st_moving **out, st_error *err);
+
 int st_moving_solve(const st_track *t, const st_moving_opts *o, double fmax,
                     double df, st_moving **out, st_error *err)
 {
-    return st_moving_solve_ring(t, o, fmax, df, 1.0, out, err);
+    return solve(t, o, fmax, df, 1.0, 1, out, err);
 }
 
 int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
                          double fmax, double df, double ring_scale,
                          st_moving **out, st_error *err)
+{
+    return solve(t, o, fmax, df, ring_scale, 0, out, err);
+}
+
+/* st_moving_solve; per_omega 0: every Ω on the lattice's whole ring (the
+ * decay rule's ring times ring_scale). */
+static int solve(const st_track *t, const st_moving_opts *o, double fmax,
+                 double df, double ring_scale, int per_omega,
+                 st_moving **out, st_error *err)
 {
     *out = NULL;
     const st_case *c = st_track_case(t);
@@ -641,25 +654,33 @@ int st_moving_solve_ring(const st_track *t, const st_moving_opts *o,
     st_vehicle_free(veh);
     rc = separations(m, x0, st_case_period(c), err);
     m->ring_min = 12;
+    double *need = NULL; /* per Ω: the units of its sub-ring */
     if (rc == ST_OK && !o->quasi_static) {
         st_moving_ring ring;
         rc = st_moving_rough_ring(t, x0, m->nw, m->ni, m->delta, kmax, &ring,
                                   err);
         if (rc == ST_OK)
             m->ring_min = (long)ceil(ring_scale * ring.units - 1e-9);
+        if (rc == ST_OK && per_omega && !o->reference) {
+            need = malloc(m->ni * sizeof *need);
+            rc = need ? st_moving_rough_needs(t, x0, m->nw, m->ni, m->delta,
+                                              kmax, need, err)
+                      : ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: "
+                                     "out of memory");
+        }
     }
     if (rc == ST_OK && o->fmin > 0.0 && !o->reference)
         rc = band_needs(m, o->fmin, o->power, kmax, err);
     if (rc == ST_OK)
         rc = sweep(t, m, err);
     if (rc == ST_OK && !o->quasi_static)
-        rc = st_doppler_correct_band(t, m->speed, x0, m->nw, m->N,
-                                     o->n_xi ? m->n_xi
-                                             : st_moving_n_xi_doppler(t, m->N),
-                                     m->delta, 0.5, m->ni, kmax,
-                                     !o->reference, m->ring_min, m->need_i,
-                                     m->coef, err);
-    free(x0);
+        rc = st_doppler_correct_rings(t, m->speed, x0, m->nw, m->N,
+                                      o->n_xi ? m->n_xi
+                                              : st_moving_n_xi_doppler(t, m->N),
+                                      m->delta, 0.5, m->ni, kmax,
+                                      !o->reference, m->ring_min, need,
+                                      m->need_i, m->coef, err);
+    free(x0), free(need);
     if (rc == ST_OK)
         rc = hill_all(m, err);
     if (rc != ST_OK) {
@@ -869,6 +890,91 @@ int st_moving_parametric_ring(const st_track *t, const double *x0, size_t nw,
 {
     return ring_for(t, x0, nw, f_top, PARAMETRIC_RING_DB,
                     "parametric excitation", ring, err);
+}
+
+/* A ring per Ω (docs/MOVING.md, "Session 10: a ring per Ω"): Ω_k may sum
+ * its κ on a sub-ring of the lattice's points (a ring j times shorter)
+ * where the image of the farthest wheel pair on it, one sub-ring length
+ * minus the wheels' spread away, has fallen by MOVING_SUBRING_DB under
+ * the moving-frame decay of the slowest wave its κ range reaches: the
+ * point receptance's fall per metre between 4 and 8 units (ring_for) times
+ * |c_g| / (|c_g| + v), c_g the group velocity there (the group delay
+ * between the two points): a wave the load leaves behind decays in time
+ * at η = decay · |c_g| and recedes from it at |c_g| + v.  Per-row force
+ * PSD errors measured at 1.8-3.8 times that image's amplitude (session 9's
+ * tables, the slab bounce, the pinned-pinned wave and the rail's waves):
+ * 60 dB leaves about 0.4 % of the 1 % per row. */
+#define MOVING_SUBRING_DB 60.0
+#define SUBRING_STEP 1.01  /* the decay's frequency grid, 1 Hz .. f_top */
+#define GROUP_DELAY_H 1e-4 /* relative frequency step of the group delay */
+
+int st_moving_rough_needs(const st_track *t, const double *x0, size_t nw,
+                          size_t ni, double delta, double kappa_max,
+                          double *need, st_error *err)
+{
+    const st_case *c = st_track_case(t);
+    double L = st_case_period(c), v = c->vehicle.speed;
+    double lo = x0[0], hi = x0[0];
+    for (size_t j = 1; j < nw; j++)
+        lo = fmin(lo, x0[j]), hi = fmax(hi, x0[j]);
+    double sep = hi - lo, w = v * kappa_max / (2.0 * M_PI);
+    double f_top = fmin((double)ni * delta + w, st_moving_design_band(c));
+    int na = (int)ceil(fmax(4.0 * L, 3.0) / L - 1e-9), nb = 2 * na;
+    double span = (double)(nb - na) * L;
+    size_t np = (size_t)ceil(log(fmax(f_top, 1.0)) / log(SUBRING_STEP)) + 2;
+    double *pf = malloc(np * sizeof *pf), *pm = malloc(np * sizeof *pm);
+    st_rec_ws *ws = st_rec_ws_alloc(t, 2);
+    if (!pf || !pm || !ws) {
+        free(pf), free(pm), st_rec_ws_free(ws);
+        ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
+    }
+    st_point f = {x0[0], ST_RAIL_LEFT};
+    st_point r[2] = {{x0[0] + na * L, ST_RAIL_LEFT},
+                     {x0[0] + nb * L, ST_RAIL_LEFT}};
+    int rc = ST_OK;
+    size_t n = 0;
+    for (double fr = 1.0; rc == ST_OK && n < np && fr < f_top * SUBRING_STEP;
+         fr *= SUBRING_STEP) {
+        double fe = fmin(fr, f_top), md = 0.0;
+        double complex a[2], b[2];
+        rc = st_receptance_eval(t, fe, ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, a,
+                                err);
+        if (rc == ST_OK)
+            rc = st_receptance_eval(t, fe * (1.0 + GROUP_DELAY_H),
+                                    ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, b,
+                                    err);
+        if (rc == ST_OK && cabs(a[0]) > 0.0 && cabs(a[1]) > 0.0 &&
+            cabs(b[0]) > 0.0 && cabs(b[1]) > 0.0) {
+            double db = fmin(DECAY_FLOOR_DB,
+                             20.0 * log10(cabs(a[0]) / cabs(a[1])));
+            /* the group delay over the span: the phase of a(nb)/a(na)
+             * against the frequency */
+            double dphi = carg(b[1] * conj(b[0]) * conj(a[1] * conj(a[0])));
+            double tau = fabs(dphi) / (2.0 * M_PI * fe * GROUP_DELAY_H);
+            double cg = tau > 0.0 ? span / tau : INFINITY;
+            md = db / span * (isinf(cg) ? 1.0 : cg / (cg + v));
+        }
+        pf[n] = fe, pm[n++] = md; /* 0 (no decay measured): the whole ring */
+    }
+    st_rec_ws_free(ws);
+    for (size_t k = 0; rc == ST_OK && k < ni; k++) {
+        /* the window Ω_k ± v κ_max/2π (at |ω|), and the profile's points
+         * just outside it */
+        double fk = ((double)k + 0.5) * delta;
+        double wlo = fmax(fk - w, 0.0), whi = fk + w, mmin = INFINITY;
+        for (size_t z = 0; z < n; z++) {
+            int inside = pf[z] >= wlo && pf[z] <= whi;
+            int edge = (z + 1 < n && pf[z] < wlo && pf[z + 1] >= wlo) ||
+                       (z > 0 && pf[z] > whi && pf[z - 1] <= whi);
+            if (inside || edge)
+                mmin = fmin(mmin, pm[z]);
+        }
+        need[k] = mmin > 0.0 && isfinite(mmin)
+                      ? (sep + MOVING_SUBRING_DB / mmin) / L
+                      : INFINITY;
+    }
+    free(pf), free(pm);
+    return rc;
 }
 
 /* The fastener-passing lines n v/d of st_moving_parametric that N and
