@@ -92,7 +92,7 @@ typedef struct {
     double complex *mph; /* nm: e^{−i4πmc/L}, p_m(−κ) = mph_m p_{−m}(κ) */
     const unsigned char *jk; /* per kept Ω: the step j of its sub-ring (its
                               * columns q ≡ 0 mod j, weight j: a ring j
-                              * times shorter, sub_ring); NULL: 1 */
+                              * times shorter, sub_step); NULL: 1 */
 } dop;
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
