@@ -645,6 +645,10 @@ typedef struct {
                         * computed (the others' forces are 0, and the PSD
                         * rows below fmin are incomplete: read rows ≥ fmin);
                         * 0: every Ω_k from 0 */
+    int kappa_auto;    /* 1: each Ω_k takes its own κ range, the one that
+                        * converges its rows (solver.kappa_max automatic,
+                        * docs/MOVING.md "Session 10: a κ range per Ω");
+                        * kappa_max is then not used; 0: kappa_max */
     int power;         /* with fmin > 0: also the Ω_k the moving bed power
                         * of the band needs (st_moving_power_psd, within
                         * N f_L + v kappa_max / 2π of the band) */
@@ -765,7 +769,11 @@ int st_moving_lines_converged(const st_case *c, int N, double kappa_max,
  * (lines_capped: lines below fmax above them are not computed). */
 typedef struct {
     int harmonics;        /* N of the rough-rail Hill system */
-    double kappa_max;     /* its Doppler range, rad/m */
+    double kappa_max;     /* its Doppler range, rad/m (the bed power's) */
+    double kappa_lo, kappa_hi; /* kappa_max_auto: the range per Ω of the
+                                * rough-rail correction (st_moving_opts.
+                                * kappa_auto) spans these, rad/m; else
+                                * kappa_max */
     int par_harmonics;    /* N of the parametric lines */
     double par_kappa_max; /* their Doppler range, rad/m */
     int harmonics_auto, kappa_max_auto; /* 1: chosen here, 0: the case's */

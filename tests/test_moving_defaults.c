@@ -217,10 +217,15 @@ static void test_header(void)
     static const struct {
         const char *set, *want;
     } runs[] = {
+        /* the rough rail's κ range per Ω (st_moving_kappa_span: the rows
+         * to 20 Hz + N f_L, k_free + π/d) */
         {"solver.fmax=20", "solver.harmonics = 10 (auto), solver.kappa_max = "
-                           "12 rad/m (auto); parametric lines: 10 harmonics"},
+                           "per frequency, 6.69-7.51 rad/m (auto); parametric "
+                           "lines: 10 harmonics, kappa_max = 12 rad/m"},
         {"solver.harmonics=12", "solver.harmonics = 12 (set), "
-                                "solver.kappa_max = 12 rad/m (auto)"},
+                                "solver.kappa_max = per frequency, 6.87-7.76 "
+                                "rad/m (auto)"},
+        {"solver.kappa_max=9", "solver.kappa_max = 9 rad/m (set)"},
     };
     for (size_t i = 0; i < sizeof runs / sizeof *runs; i++) {
         snprintf(cmd, sizeof cmd, "%s/slabtrack force cases/rigid_support.ini "

@@ -22,7 +22,12 @@ void cli_moving_choice(FILE *fp, const st_case *c, double fmax, int parametric)
     st_moving_choose(c, fmax, &ch);
     fprintf(fp, "# moving formulation: solver.harmonics = %d (%s)",
             ch.harmonics, how(ch.harmonics_auto));
-    if (c->solver.doppler)
+    if (c->solver.doppler && ch.kappa_max_auto)
+        /* the rough-rail correction's range per Ω (docs/MOVING.md,
+         * "Session 10: a κ range per Ω") */
+        fprintf(fp, ", solver.kappa_max = per frequency, %.3g-%.3g rad/m "
+                "(auto)", ch.kappa_lo, ch.kappa_hi);
+    else if (c->solver.doppler)
         fprintf(fp, ", solver.kappa_max = %.4g rad/m (%s)", ch.kappa_max,
                 how(ch.kappa_max_auto));
     if (parametric) {

@@ -93,6 +93,8 @@ typedef struct {
     const unsigned char *jk; /* per kept Ω: the step j of its sub-ring (its
                               * columns q ≡ 0 mod j, weight j: a ring j
                               * times shorter, sub_ring); NULL: 1 */
+    const int *qk;      /* per kept Ω: its own κ range |q| ≤ qk (≤ Q; the
+                         * automatic κ range per Ω, kappa_columns); NULL: Q */
 } dop;
 
 static size_t nmh(const dop *d) { return (size_t)(4 * d->N + 1); }
@@ -194,6 +196,7 @@ typedef struct {
     fftw_plan plan_half;    /* the Q + 1 columns κ ≥ 0 (a mirrored row) */
     unsigned char *used;    /* 2 nk: the columns a row uses, and those it
                              * solves (a band-limited lattice) */
+    size_t solved;          /* travelling-wave solves (κ columns) so far */
 } dop_ws;
 
 static void ws_free(dop_ws *w)
@@ -274,6 +277,20 @@ static long sub_step(const dop *d, long i)
     return d->jk ? (long)d->jk[(i - d->off) / d->r] : 1;
 }
 
+/* The κ range |q| ≤ sub_top of kept row i's Ω, in columns (its own
+ * automatic range, docs/MOVING.md "Session 10: a κ range per Ω"; Q: the
+ * lattice's). */
+static long sub_top(const dop *d, long i)
+{
+    return d->qk ? (long)d->qk[(i - d->off) / d->r] : (long)d->Q;
+}
+
+/* Is column q on the sub-ring of kept row i's Ω and inside its κ range? */
+static int on_sub_ring(const dop *d, long i, long q)
+{
+    return q % sub_step(d, i) == 0 && labs(q) <= sub_top(d, i);
+}
+
 /* Does row i (kept: kept_row(i)) use column q: a quasi-stationary term of
  * its own Ω whose moving partner, row i + q sk, is in the lattice, a
  * moving term of Ω_{i − q sk}, or a mirrored one (*mir)? */
@@ -281,12 +298,11 @@ static int column_used(const dop *d, long li, int kept, long q, int *mir)
 {
     long sk = d->sk, half = d->phi != 0.0;
     long km = q * sk - li - half, kv = li - q * sk;
-    /* each Ω reads the columns of its sub-ring only (sub_step; the
-     * mirrored term of Ω_km is its column −q) */
-    *mir = km >= 0 && kept_row(d, km) && q % sub_step(d, km) == 0;
-    return (kept && q * sk < (long)d->n_rows - li &&
-            q % sub_step(d, li) == 0) ||
-           (kept_row(d, kv) && q % sub_step(d, kv) == 0) || *mir;
+    /* each Ω reads the columns of its sub-ring and κ range only (sub_step,
+     * sub_top; the mirrored term of Ω_km is its column −q) */
+    *mir = km >= 0 && kept_row(d, km) && on_sub_ring(d, km, q);
+    return (kept && q * sk < (long)d->n_rows - li && on_sub_ring(d, li, q)) ||
+           (kept_row(d, kv) && on_sub_ring(d, kv, q)) || *mir;
 }
 
 /* The columns q row i needs (the reference path: all of them): those of
@@ -321,11 +337,11 @@ static void row_columns(const dop *d, size_t i, long *q0, long *step,
         return;
     }
     *q0 = qa;
-    if (d->jk) {
-        /* sub-rings: the used columns' common step (a kept row whose Ω
-         * takes the sub-ring of step j and whose neighbours' moving
-         * terms lie on multiples of j: step j; a row between the kept Ω
-         * of a refined lattice: a multiple of r) */
+    if (d->jk || d->qk) {
+        /* sub-rings or κ ranges per Ω: the used columns' hull and common
+         * step (a kept row whose Ω takes the sub-ring of step j and whose
+         * neighbours' moving terms lie on multiples of j: step j; a row
+         * between the kept Ω of a refined lattice: a multiple of r) */
         *step = g > 0 ? g : 1;
         *nq = (size_t)((qb - qa) / *step + 1);
         return;
@@ -366,14 +382,17 @@ static int row_samples(const dop *d, dop_ws *w, double f, long q0, long step,
                        size_t nq, st_error *err)
 {
     size_t nx = (size_t)d->n_xi;
-    if (!row_mirrored(d, q0, step))
+    if (!row_mirrored(d, q0, step)) {
+        w->solved += nq;
         return st_wave_load_periodic(d->t, f, (double)q0 * d->dk,
                                      (double)step * d->dk, nq, w->pts, nx,
                                      w->ws, w->u, w->phase, err);
+    }
     long qb = q0 + ((long)nq - 1) * step, qm = qb > -q0 ? qb : -q0;
     long qs = q0 + step * ((-q0 + step - 1) / step); /* the first q ≥ 0 */
     /* κ_qs .. κ_qm at columns (qs − q0)/step .. (qm − q0)/step (≤ 2Q:
      * inside w->u) */
+    w->solved += (size_t)((qm - qs) / step + 1);
     return st_wave_load_periodic(d->t, f, (double)qs * d->dk,
                                  (double)step * d->dk,
                                  (size_t)((qm - qs) / step + 1), w->pts, nx,
@@ -433,6 +452,7 @@ static int row_coefficients_band(const dop *d, dop_ws *w, size_t i,
                 q1 += s;
             size_t n = (size_t)((q1 - q) / s + 1);
             double complex *dst = s == 1 ? w->u + (size_t)(q + Q) * nx : w->ft;
+            w->solved += n;
             int rc = st_wave_load_periodic(d->t, f, (double)q * d->dk,
                                            (double)s * d->dk, n, w->pts, nx,
                                            w->ws, dst, w->phase, err);
@@ -594,16 +614,16 @@ static void add_term(const dop *d, double complex *buf, long k0, long k,
  * so only m ≥ 0 is multiplied (2N + 1 of the 4N + 1 columns; the identity
  * on the κ sum is tests/test_doppler_mirror.c's).  On a sub-ring of step j
  * (sub_step) the sum runs over q ≡ 0 (mod j), |q| ≤ Q, weight j: as
- * symmetric. */
+ * symmetric; so is the Ω's own κ range |q| ≤ top (sub_top). */
 static void mirrored_product(const dop *d, const double complex *c,
                              double complex *slice, double complex *qs,
-                             long j)
+                             long j, long top)
 {
     size_t nu = d->nu, nm = nmh(d), h = (size_t)(2 * d->N);
-    long qf = -(d->Q / j) * j; /* the sub-ring's first column */
+    long qf = -(top / j) * j; /* the sub-ring's first column */
     const double complex wj = (double)j, zero = 0.0;
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu, (int)h + 1,
-                (int)(2 * (d->Q / j) + 1), &wj,
+                (int)(2 * (top / j) + 1), &wj,
                 d->eq + (size_t)(qf + d->Q) * nu, (int)(j * (long)nu),
                 c + (size_t)(qf + d->Q) * nm + h, (int)(j * (long)nm), &zero,
                 qs, (int)nu);
@@ -643,23 +663,26 @@ static void row_terms(const dop *d, size_t i, double complex *c,
          * iδ, where row 0 is its own mirror, the side 0−): its κ is −κ_q,
          * and it is the moving term of Ω_k, k = mirror + q */
         long km = -(long)i - half + q * d->sk;
-        /* Ω_km's column −q, on its sub-ring only, with its weight */
-        if (kept_row(d, km) && q % sub_step(d, km) == 0)
+        /* Ω_km's column −q, on its sub-ring and κ range only, with its
+         * weight */
+        if (kept_row(d, km) && on_sub_ring(d, km, q))
             add_term(d, buf, k0, km, q, c + (size_t)(q + d->Q) * nm,
                      (zero ? 0.5 : 1.0) * (double)sub_step(d, km), 1);
     }
     if (kept_row(d, (long)i)) {
         /* quasi-stationary term of Ω_i at κ_q, where its moving partner
          * (row i + q sk) lies in the band: q sk < n_rows − i; on Ω_i's
-         * sub-ring q ≡ 0 (mod j) from qf, weight j */
-        long j = sub_step(d, (long)i), qf = -(d->Q / j) * j;
+         * sub-ring q ≡ 0 (mod j) from qf, weight j, up to its κ range */
+        long j = sub_step(d, (long)i), top = sub_top(d, (long)i);
+        long qf = -(top / j) * j;
         long qt = ((long)d->n_rows - 1 - (long)i) / d->sk;
-        if (qt > d->Q)
-            qt = d->Q;
+        if (qt > top)
+            qt = top;
         long nq = qt >= qf ? (qt - qf) / j + 1 : 0;
         const double complex mwj = -(double)j, one = 1.0;
-        if (qt == d->Q && d->neg)
-            mirrored_product(d, c, buf_slice(d, buf, k0, (long)i), qs, j);
+        if (qt == top && d->neg)
+            mirrored_product(d, c, buf_slice(d, buf, k0, (long)i), qs, j,
+                             top);
         else if (nq > 0)
             cblas_zgemm(CblasColMajor, CblasNoTrans, CblasTrans, (int)nu,
                         (int)nm, (int)nq, &mwj,
@@ -695,10 +718,11 @@ static void block_moving_terms(const dop *d, size_t i0, size_t i1,
         /* rows i = k + q sk of the block, |q| ≤ Q */
         long qa = -floor_div(k - (long)i0, sk); /* ceil((i0 − k)/sk) */
         long qb = floor_div((long)i1 - 1 - k, sk);
-        if (qa < -d->Q)
-            qa = -d->Q;
-        if (qb > d->Q)
-            qb = d->Q;
+        long top = sub_top(d, k); /* Ω_k's κ range */
+        if (qa < -top)
+            qa = -top;
+        if (qb > top)
+            qb = top;
         /* Ω_k's sub-ring: q ≡ 0 (mod j), weight j (sub_step) */
         long j = sub_step(d, k);
         qa = -floor_div(-qa, j) * j, qb = floor_div(qb, j) * j;
@@ -955,14 +979,35 @@ static int sub_rings(lattice lat, double speed, double delta, double L,
     return ST_OK;
 }
 
-/* The Doppler correction (st_doppler_correct_rings) with a lattice ring of
- * at least ring_min units, Ω_k's sub-ring keeping need[k] (NULL: the
- * whole ring for every Ω). */
+/* The columns |q| ≤ qk[k] of each of the ni Ω whose κ range is kappa[k]
+ * (rad/m; the lattice's Q at most, one column at least), on the κ step
+ * dk: *qk NULL when kappa is NULL (every Ω the lattice's Q); ST_ENOMEM. */
+static int kappa_columns(const double *kappa, size_t ni, double dk, int Q,
+                         int **qk)
+{
+    *qk = NULL;
+    if (!kappa)
+        return ST_OK;
+    int *q = malloc((ni ? ni : 1) * sizeof *q);
+    if (!q)
+        return ST_ENOMEM;
+    for (size_t k = 0; k < ni; k++) {
+        double c = floor(kappa[k] / dk + 1e-9);
+        q[k] = !(c < (double)Q) ? Q : c < 1.0 ? 1 : (int)c;
+    }
+    *qk = q;
+    return ST_OK;
+}
+
+/* The Doppler correction (st_doppler_correct_ranges) with a lattice ring
+ * of at least ring_min units, Ω_k's sub-ring keeping need[k] (NULL: the
+ * whole ring for every Ω) and its κ range kappa[k] (NULL: kappa_max). */
 static int correct(const st_track *t, double speed, const double *x0,
                    size_t nw, int N, int n_xi, double delta, double phi,
                    size_t ni, double kappa_max, int thin, long ring_min,
-                   const double *need, const unsigned char *want,
-                   double complex *coef, st_error *err)
+                   const double *need, const double *kappa,
+                   const unsigned char *want, double complex *coef,
+                   size_t *columns, st_error *err)
 {
     const st_case *c = st_track_case(t);
     if (nw == 0 || !(speed > 0.0) || !(kappa_max > 0.0) ||
@@ -991,7 +1036,7 @@ static int correct(const st_track *t, double speed, const double *x0,
              nw, ni_in, 0, N, n_xi, 0, sk,
              block_rows(sk, r), 0, r, off,
              thin, mirror, xs, NULL, NULL, 0, NULL, NULL, NULL, NULL, NULL,
-             NULL};
+             NULL, NULL};
     d.Q = (int)floor(kappa_max / d.dk);
     if (d.Q < 1)
         d.Q = 1;
@@ -1001,18 +1046,24 @@ static int correct(const st_track *t, double speed, const double *x0,
     if (thin && sub_rings(lat, speed, delta, L, need, ni, &jk) != ST_OK)
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     d.jk = jk;
+    int *qk = NULL; /* NULL: every Ω on the lattice's κ range */
+    if (kappa_columns(kappa, ni, d.dk, d.Q, &qk) != ST_OK) {
+        free(jk);
+        ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
+    }
+    d.qk = qk;
     d.ph = malloc((size_t)(4 * N + 1) * nw * sizeof *d.ph);
     d.pair = malloc(nw * nw * sizeof *d.pair);
     double *sep = malloc(nw * nw * sizeof *sep);
     if (!d.ph || !d.pair || !sep) {
-        free(d.ph), free(d.pair), free(sep), free(jk);
+        free(d.ph), free(d.pair), free(sep), free(jk), free(qk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     /* the integrand depends on a wheel pair through X_a − X_b only */
     d.nu = st_doppler_separations(x0, nw, d.period, sep, d.pair);
     d.eq = d.nu ? malloc((size_t)(2 * d.Q + 1) * d.nu * sizeof *d.eq) : NULL;
     if (!d.eq) {
-        free(d.ph), free(d.pair), free(sep), free(jk);
+        free(d.ph), free(d.pair), free(sep), free(jk), free(qk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     for (int m = -2 * N; m <= 2 * N; m++)
@@ -1026,7 +1077,7 @@ static int correct(const st_track *t, double speed, const double *x0,
     d.gph = malloc((size_t)(4 * N + 1) * sizeof *d.gph);
     if (!d.gph || (mirror && mirror_tables(&d, sep, L) != ST_OK)) {
         free(d.ph), free(d.pair), free(d.eq), free(d.gph), free(sep);
-        free(jk);
+        free(jk), free(qk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     free(sep);
@@ -1045,11 +1096,12 @@ static int correct(const st_track *t, double speed, const double *x0,
     double complex *acc = calloc(ni * nm * nu, sizeof *acc);
     if (!acc) {
         free(d.ph), free(d.pair), free(d.eq), free(d.gph), free(d.mph);
-        free(jk);
+        free(jk), free(qk);
         ST_ERROR(err, ST_ENOMEM, "Doppler correction: out of memory");
     }
     st_first_error fail;
     st_first_error_init(&fail);
+    size_t solved = 0; /* the travelling-wave solves, every thread's */
     /* BLAS threads are the caller's (the CLI runs BLAS on one thread under
      * these OpenMP loops, docs/LIBRARY.md): the library does not set them */
 #pragma omp parallel
@@ -1106,8 +1158,12 @@ static int correct(const st_track *t, double speed, const double *x0,
                 }
             }
         }
+#pragma omp atomic
+        solved += w.solved;
         ws_free(&w);
     }
+    if (columns)
+        *columns = solved;
     /* every pair from its separation's sum, with its wheel factor
      * e^{i2πmX_a/L}: once per Ω (each Ω is summed from about
      * (chunk + 2Q sk)/chunk chunks, which expanded it each time: 3 % of a
@@ -1124,9 +1180,35 @@ static int correct(const st_track *t, double speed, const double *x0,
                 dst[mi * n2 + z] += d.ph[mi * nw + z % nw] *
                                     src[mi * nu + (size_t)d.pair[z]];
     }
-    free(acc), free(jk);
+    free(acc), free(jk), free(qk);
     free(d.ph), free(d.eq), free(d.pair), free(d.gph), free(d.mph);
     return rc;
+}
+
+int st_doppler_correct_ranges(const st_track *t, double speed,
+                              const double *x0, size_t nw, int N, int n_xi,
+                              double delta, double phi, size_t ni,
+                              double kappa_max, int thin, long ring_min,
+                              const double *need, const double *kappa,
+                              const unsigned char *want,
+                              double complex *coef, st_error *err)
+{
+    return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
+                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
+                   need, kappa, want, coef, NULL, err);
+}
+
+int st_doppler_correct_columns(const st_track *t, double speed,
+                               const double *x0, size_t nw, int N, int n_xi,
+                               double delta, double phi, size_t ni,
+                               double kappa_max, long ring_min,
+                               const double *need, const double *kappa,
+                               double complex *coef, size_t *columns,
+                               st_error *err)
+{
+    return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, 1,
+                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
+                   need, kappa, NULL, coef, columns, err);
 }
 
 int st_doppler_correct_rings(const st_track *t, double speed,
@@ -1136,9 +1218,9 @@ int st_doppler_correct_rings(const st_track *t, double speed,
                              const double *need, const unsigned char *want,
                              double complex *coef, st_error *err)
 {
-    return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
-                   ring_min > DOPPLER_RING_MIN ? ring_min : DOPPLER_RING_MIN,
-                   need, want, coef, err);
+    return st_doppler_correct_ranges(t, speed, x0, nw, N, n_xi, delta, phi,
+                                     ni, kappa_max, thin, ring_min, need,
+                                     NULL, want, coef, err);
 }
 
 int st_doppler_correct_band(const st_track *t, double speed,
@@ -1159,7 +1241,7 @@ int st_doppler_correct(const st_track *t, double speed, const double *x0,
                        double complex *coef, st_error *err)
 {
     return correct(t, speed, x0, nw, N, n_xi, delta, phi, ni, kappa_max, thin,
-                   DOPPLER_RING_MIN, NULL, NULL, coef, err);
+                   DOPPLER_RING_MIN, NULL, NULL, NULL, coef, NULL, err);
 }
 
 /* The parametric lines' grid q f_L is the output grid of a lattice refined
@@ -1177,7 +1259,7 @@ int st_doppler_correct_lines(const st_track *t, double speed,
         ST_ERROR(err, ST_EINVAL, "Doppler correction: the parametric ring "
                  "needs >= 2 units (got %d)", ring);
     return correct(t, speed, x0, nw, N, n_xi, f_pass, 0.0, nq, kappa_max, 1,
-                   ring, NULL, NULL, coef, err);
+                   ring, NULL, NULL, NULL, coef, NULL, err);
 }
 
 /* ---- Track-bed power under the moving formulation ----

@@ -37,6 +37,30 @@ int st_doppler_correct_rings(const st_track *t, double speed,
                              const double *need, const unsigned char *want,
                              double complex *coef, st_error *err);
 
+/* The same with a κ range per Ω as well (docs/MOVING.md, "Session 10: a
+ * κ range per Ω"): Ω_k sums its κ over |κ| ≤ kappa[k] (rad/m, at most
+ * kappa_max, the lattice's range); kappa NULL: st_doppler_correct_rings.
+ * A lattice row solves the hull of the columns the Ω it serves use. */
+int st_doppler_correct_ranges(const st_track *t, double speed,
+                              const double *x0, size_t nw, int N, int n_xi,
+                              double delta, double phi, size_t ni,
+                              double kappa_max, int thin, long ring_min,
+                              const double *need, const double *kappa,
+                              const unsigned char *want,
+                              double complex *coef, st_error *err);
+
+/* st_doppler_correct_ranges on the fast path (thin, every Ω wanted),
+ * with the travelling-wave solves it made, the lattice's κ columns solved
+ * over every row, in *columns (the cost the ranges set; the tests'
+ * count). */
+int st_doppler_correct_columns(const st_track *t, double speed,
+                               const double *x0, size_t nw, int N, int n_xi,
+                               double delta, double phi, size_t ni,
+                               double kappa_max, long ring_min,
+                               const double *need, const double *kappa,
+                               double complex *coef, size_t *columns,
+                               st_error *err);
+
 /* doppler.c: st_doppler_correct for the parametric lines, on their grid
  * q f_pass (q < nq, phi = 0: the static load is row 0) with a lattice
  * ring of `ring` units (≥ 2): the lattice runs on f_pass / ring, the rows
@@ -116,6 +140,16 @@ int st_moving_rough_ring(const st_track *t, const double *x0, size_t nw,
 int st_moving_rough_needs(const st_track *t, const double *x0, size_t nw,
                           size_t ni, double delta, double kappa_max,
                           double *need, st_error *err);
+
+/* moving_auto.c: the κ range (rad/m) the rough-rail correction gives
+ * Ω = f (Hz) with solver.kappa_max automatic, N harmonics (docs/MOVING.md,
+ * "Session 10: a κ range per Ω"): the largest a force row of its
+ * sidebands' window f ± N f_L needs, k_free + π/d (at least 6 rad/m), and
+ * k_free + 3π/d near the pinned–pinned frequency. */
+double st_moving_kappa_need(const st_case *c, int N, double f);
+/* ... its least and largest over Ω in [0, f_top]. */
+void st_moving_kappa_span(const st_case *c, int N, double f_top, double *lo,
+                          double *hi);
 
 /* moving.c: st_moving_parametric, whose Doppler lattice is with
  * full_lattice the one before st_doppler_correct_lines (every κ of every

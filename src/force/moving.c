@@ -469,11 +469,16 @@ double st_moving_track_fmax(const st_case *c, double fmax_out)
     double fL = c->vehicle.speed / st_case_period(c);
     int N = c->solver.harmonics;
     double top = fmax(fmax_out + (N + 1) * fL, 2.0 * N * fL);
-    if (c->solver.doppler)
-        top += c->vehicle.speed *
-               (c->solver.kappa_max > 0.0 ? c->solver.kappa_max
-                                          : ST_DOPPLER_KAPPA_MAX) /
-               (2.0 * M_PI);
+    if (c->solver.doppler) {
+        double k = c->solver.kappa_max > 0.0 ? c->solver.kappa_max
+                                             : ST_DOPPLER_KAPPA_MAX;
+        if (c->solver.kappa_max_auto) { /* the largest range per Ω */
+            double lo, hi;
+            st_moving_kappa_span(c, N, fmax_out + N * fL, &lo, &hi);
+            k = fmax(k, hi);
+        }
+        top += c->vehicle.speed * k / (2.0 * M_PI);
+    }
     return top;
 }
 
@@ -605,6 +610,13 @@ static int solve(const st_track *t, const st_moving_opts *o, double fmax,
     if (!(c->vehicle.speed > 0.0))
         ST_ERROR(err, ST_EINVAL, "moving formulation: vehicle.speed must be > 0");
     double kmax = o->kappa_max > 0.0 ? o->kappa_max : ST_DOPPLER_KAPPA_MAX;
+    if (o->kappa_auto && !o->quasi_static) { /* the largest range per Ω */
+        double lo;
+        st_moving_kappa_span(c, o->harmonics,
+                             fmax + o->harmonics * c->vehicle.speed /
+                                        st_case_period(c),
+                             &lo, &kmax);
+    }
     int rc0 = check_band(c, "moving formulation", o->harmonics,
                          fmax + o->harmonics * c->vehicle.speed /
                                     st_case_period(c),
@@ -655,6 +667,15 @@ static int solve(const st_track *t, const st_moving_opts *o, double fmax,
     rc = separations(m, x0, st_case_period(c), err);
     m->ring_min = 12;
     double *need = NULL; /* per Ω: the units of its sub-ring */
+    double *kq = NULL;   /* per Ω: its κ range (kappa_auto) */
+    if (rc == ST_OK && !o->quasi_static && o->kappa_auto) {
+        kq = malloc(m->ni * sizeof *kq);
+        if (!kq)
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: out of "
+                              "memory");
+        for (size_t k = 0; rc == ST_OK && k < m->ni; k++)
+            kq[k] = st_moving_kappa_need(c, m->N, ((double)k + 0.5) * m->delta);
+    }
     if (rc == ST_OK && !o->quasi_static) {
         st_moving_ring ring;
         rc = st_moving_rough_ring(t, x0, m->nw, m->ni, m->delta, kmax, &ring,
@@ -674,13 +695,13 @@ static int solve(const st_track *t, const st_moving_opts *o, double fmax,
     if (rc == ST_OK)
         rc = sweep(t, m, err);
     if (rc == ST_OK && !o->quasi_static)
-        rc = st_doppler_correct_rings(t, m->speed, x0, m->nw, m->N,
-                                      o->n_xi ? m->n_xi
-                                              : st_moving_n_xi_doppler(t, m->N),
-                                      m->delta, 0.5, m->ni, kmax,
-                                      !o->reference, m->ring_min, need,
-                                      m->need_i, m->coef, err);
-    free(x0), free(need);
+        rc = st_doppler_correct_ranges(t, m->speed, x0, m->nw, m->N,
+                                       o->n_xi ? m->n_xi
+                                               : st_moving_n_xi_doppler(t, m->N),
+                                       m->delta, 0.5, m->ni, kmax,
+                                       !o->reference, m->ring_min, need, kq,
+                                       m->need_i, m->coef, err);
+    free(x0), free(need), free(kq);
     if (rc == ST_OK)
         rc = hill_all(m, err);
     if (rc != ST_OK) {

@@ -17,9 +17,77 @@
  *    lines covered (docs/MOVING.md gives the measured cost), and the lines
  *    above are then not computed (lines_capped says so).
  * A value the user set is used as it is for both. */
+#include <complex.h>
 #include <math.h>
 
 #include "force_impl.h"
+#include "../rail/rail_impl.h"
+
+/* The rough-rail correction's automatic κ range per Ω (docs/MOVING.md,
+ * "Session 10: a κ range per Ω").  A force PSD row at f feels κ up to
+ * the wavenumbers where the track's moving-load response has its peaks:
+ * the rail's propagating wave k_free(f) with its Bloch partner across the
+ * fastener zone edge π/d, so k_free + π/d (at least KAPPA_AUTO_FLOOR);
+ * and around the pinned–pinned frequency, where the fasteners couple the
+ * wave strongly to its first space harmonic k_free + 2π/d, that
+ * harmonic's partner too: k_free + 3π/d.  "Around": while k_free lies in
+ * [KAPPA_PP_FROM, KAPPA_PP_TO] π/d.  Measured (session 10, km runs of
+ * κ_max 4 … 40, reference track and damping mat, 300 km/h): rows need
+ * 4–6 rad/m below 450 Hz (k_free < 0.65 π/d), 14–20 in 450–1150 Hz
+ * (0.65–1.15 π/d) for 0.5 % per row, 10–12 above 1200 Hz. */
+#define KAPPA_AUTO_FLOOR 6.0
+#define KAPPA_PP_FROM 0.6
+#define KAPPA_PP_TO 1.2
+
+/* k_free(f): the free Timoshenko rail's propagating bending wavenumber. */
+static double free_wavenumber(const st_rail_params *r, double f)
+{
+    double complex s[2];
+    st_rail_wavenumbers(r, 2.0 * M_PI * fmax(f, 1e-3), s);
+    return fmax(fabs(cimag(s[0])), fabs(cimag(s[1])));
+}
+
+/* The κ a force row at f needs (above). */
+static double row_kappa(const st_case *c, double f, double f_from,
+                        double f_to)
+{
+    double pd = M_PI / c->fastener.spacing, kf = free_wavenumber(&c->rail, f);
+    double j = f >= f_from && f <= f_to ? 3.0 : 1.0;
+    return fmax(KAPPA_AUTO_FLOOR, kf + j * pd);
+}
+
+double st_moving_kappa_need(const st_case *c, int N, double f)
+{
+    double d = c->fastener.spacing, L = st_case_period(c);
+    double w = (double)N * c->vehicle.speed / L;
+    double f_from = st_timo_pinned_freq(&c->rail, d / KAPPA_PP_FROM);
+    double f_to = st_timo_pinned_freq(&c->rail, d / KAPPA_PP_TO);
+    /* the rows its sidebands Ω ± n f_L reach, |n| ≤ N (at |f|: the
+     * window [max(Ω − N f_L, 0), Ω + N f_L]); both branches of
+     * row_kappa grow with f, so their largest is at the window's top and
+     * at the pinned–pinned zone's top inside it */
+    double lo = fmax(fabs(f) - w, 0.0), hi = fabs(f) + w;
+    double need = row_kappa(c, hi, f_from, f_to);
+    if (lo <= f_to && hi >= f_from)
+        need = fmax(need, row_kappa(c, fmin(hi, f_to), f_from, f_to));
+    return need;
+}
+
+void st_moving_kappa_span(const st_case *c, int N, double f_top, double *lo,
+                          double *hi)
+{
+    /* both branches grow with Ω, the zone only adds: the least at Ω = 0,
+     * the largest at f_top or where the window's top meets the zone's */
+    double d = c->fastener.spacing;
+    double w = (double)N * c->vehicle.speed / st_case_period(c);
+    double f_from = st_timo_pinned_freq(&c->rail, d / KAPPA_PP_FROM);
+    double f_to = st_timo_pinned_freq(&c->rail, d / KAPPA_PP_TO);
+    *lo = st_moving_kappa_need(c, N, 0.0);
+    *hi = st_moving_kappa_need(c, N, f_top);
+    if (f_top + w >= f_from)
+        *hi = fmax(*hi, st_moving_kappa_need(c, N,
+                                             fmax(fmin(f_to - w, f_top), 0.0)));
+}
 
 /* Fastener lines the automatic choice converges at most (v/d, 2v/d,
  * 3v/d: 397 Hz at 300 km/h on the reference track). */
@@ -66,6 +134,7 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
     ch->harmonics = s->harmonics_auto ? family + 1 : s->harmonics;
     ch->kappa_max = s->kappa_max_auto || !(s->kappa_max > 0.0)
                         ? ST_DOPPLER_KAPPA_MAX : s->kappa_max;
+    ch->kappa_lo = ch->kappa_hi = ch->kappa_max;
     if (!(v > 0.0) || !(d > 0.0) || !(L > 0.0)) {
         /* no passing frequencies (st_moving_solve refuses the case): the
          * values as they are, for the caller's message */
@@ -76,6 +145,12 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
         ch->par_n_xi_min = 0;
         return ST_OK;
     }
+    /* the rough-rail correction's κ per Ω (st_moving_kappa_need) over the
+     * coefficient rows up to f_top + N f_L */
+    if (s->kappa_max_auto)
+        st_moving_kappa_span(c, ch->harmonics,
+                             f_top + ch->harmonics * v / L, &ch->kappa_lo,
+                             &ch->kappa_hi);
     /* the parametric lines: the fastener lines below f_top, at most
      * MOVING_AUTO_LINES, and at least the first (N ≥ the family + 1) */
     double lines_below = floor(f_top * d / v + 1e-9);
@@ -119,6 +194,8 @@ int st_moving_choose(const st_case *c, double f_top, st_moving_choice *ch)
     ch->lines_hz = f_conv;
     st_case cr = *c, cp = *c;
     cr.solver.harmonics = ch->harmonics, cr.solver.kappa_max = ch->kappa_max;
+    cr.solver.kappa_max_auto = s->kappa_max_auto;
+    cp.solver.kappa_max_auto = 0;
     cp.solver.harmonics = ch->par_harmonics;
     cp.solver.kappa_max = ch->par_kappa_max;
     ch->track_fmax = fmax(st_moving_track_fmax(&cr, f_top),
@@ -155,6 +232,6 @@ double st_moving_spectra_track_fmax(const st_case *c,
         return ch->track_fmax;
     st_case cr = *c;
     cr.solver.harmonics = ch->harmonics;
-    cr.solver.kappa_max = ch->kappa_max;
+    cr.solver.kappa_max = ch->kappa_max; /* kappa_max_auto: its range per Ω */
     return st_moving_track_fmax(&cr, fmax);
 }

@@ -94,16 +94,18 @@ static int doppler_parts(const st_case *c, const st_moving_choice *ch,
                               "of memory");
     }
     st_moving_ring ring = {0};
+    /* the rough-rail lattice's κ range: with solver.kappa_max automatic the
+     * largest of its ranges per Ω (its buffers hold that many columns) */
+    double k_rough = ch->kappa_max_auto ? ch->kappa_hi : ch->kappa_max;
     if (rc == ST_OK) {
         /* the rough-rail ring, by moving.c's rule */
-        rc = st_moving_rough_ring(t, x0, nw, ni, delta, ch->kappa_max, &ring,
-                                  err);
+        rc = st_moving_rough_ring(t, x0, nw, ni, delta, k_rough, &ring, err);
     }
     if (rc == ST_OK) {
         double sh = 0.0, pt = 0.0;
         rc = st_doppler_correct_bytes(t, v, nu, ch->harmonics,
                                       st_moving_n_xi_doppler(t, ch->harmonics), delta,
-                                      0.5, ni, ch->kappa_max, 1, ring.units,
+                                      0.5, ni, k_rough, 1, ring.units,
                                       &sh, &pt, err);
         out->doppler = sh + T * pt;
         out->ring = ring.units;

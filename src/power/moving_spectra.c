@@ -62,9 +62,9 @@ static int compute(const st_track *t, const st_roughness *rough,
     st_moving_opts mo = {.harmonics = ch->harmonics,
                          .quasi_static = !c->solver.doppler,
                          .kappa_max = ch->kappa_max, .fmin = fmin,
-                         .power = power};
+                         .power = power, .kappa_auto = ch->kappa_max_auto};
     st_moving_opts mp = mo;
-    mp.fmin = 0.0, mp.power = 0;
+    mp.fmin = 0.0, mp.power = 0, mp.kappa_auto = 0;
     mp.harmonics = ch->par_harmonics;
     mp.kappa_max = ch->par_kappa_max;
     mp.n_xi = st_moving_choice_n_xi(ch, t);

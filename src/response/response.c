@@ -232,6 +232,7 @@ static int compute(const st_track *t, const st_at *at, size_t n_at,
     mo.harmonics = c->solver.harmonics;
     mo.quasi_static = !c->solver.doppler;
     mo.kappa_max = c->solver.kappa_max;
+    mo.kappa_auto = c->solver.kappa_max_auto; /* its range per Ω */
     st_vehicle *veh = NULL;
     st_roughness *rough = NULL;
     st_moving *m = NULL;

@@ -101,6 +101,7 @@ int st_td_predict(const st_track *t, int N, double fmax, double df,
     o.harmonics = N;
     o.quasi_static = !c->solver.doppler;
     o.kappa_max = c->solver.kappa_max;
+    o.kappa_auto = c->solver.kappa_max_auto; /* its range per Ω */
     int st = st_vehicle_alloc(c, &veh, err);
     if (st == ST_OK && wheel >= st_vehicle_n_wheels(veh)) {
         ST_ERROR_SET(err, ST_EINVAL, "prediction: wheel %zu of %zu", wheel + 1,
