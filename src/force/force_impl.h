@@ -140,6 +140,12 @@ int st_moving_rough_ring(const st_track *t, const double *x0, size_t nw,
 int st_moving_rough_needs(const st_track *t, const double *x0, size_t nw,
                           size_t ni, double delta, double kappa_max,
                           double *need, st_error *err);
+/* ... with Ω_k's window Ω_k ± v kappa[k]/2π, its own κ range (kappa NULL:
+ * kappa_max for every Ω). */
+int st_moving_rough_needs_ranges(const st_track *t, const double *x0,
+                                 size_t nw, size_t ni, double delta,
+                                 double kappa_max, const double *kappa,
+                                 double *need, st_error *err);
 
 /* moving_auto.c: the κ range (rad/m) the rough-rail correction gives
  * Ω = f (Hz) with solver.kappa_max automatic, N harmonics (docs/MOVING.md,

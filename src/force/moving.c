@@ -684,8 +684,9 @@ static int solve(const st_track *t, const st_moving_opts *o, double fmax,
             m->ring_min = (long)ceil(ring_scale * ring.units - 1e-9);
         if (rc == ST_OK && per_omega && !o->reference) {
             need = malloc(m->ni * sizeof *need);
-            rc = need ? st_moving_rough_needs(t, x0, m->nw, m->ni, m->delta,
-                                              kmax, need, err)
+            rc = need ? st_moving_rough_needs_ranges(t, x0, m->nw, m->ni,
+                                                     m->delta, kmax, kq, need,
+                                                     err)
                       : ST_ERROR_SET(err, ST_ENOMEM, "moving formulation: "
                                      "out of memory");
         }
@@ -933,6 +934,15 @@ int st_moving_rough_needs(const st_track *t, const double *x0, size_t nw,
                           size_t ni, double delta, double kappa_max,
                           double *need, st_error *err)
 {
+    return st_moving_rough_needs_ranges(t, x0, nw, ni, delta, kappa_max, NULL,
+                                        need, err);
+}
+
+int st_moving_rough_needs_ranges(const st_track *t, const double *x0,
+                                 size_t nw, size_t ni, double delta,
+                                 double kappa_max, const double *kappa,
+                                 double *need, st_error *err)
+{
     const st_case *c = st_track_case(t);
     double L = st_case_period(c), v = c->vehicle.speed;
     double lo = x0[0], hi = x0[0];
@@ -982,7 +992,8 @@ int st_moving_rough_needs(const st_track *t, const double *x0, size_t nw,
         /* the window Ω_k ± v κ_max/2π (at |ω|), and the profile's points
          * just outside it */
         double fk = ((double)k + 0.5) * delta;
-        double wlo = fmax(fk - w, 0.0), whi = fk + w, mmin = INFINITY;
+        double wk = kappa ? v * fmin(kappa[k], kappa_max) / (2.0 * M_PI) : w;
+        double wlo = fmax(fk - wk, 0.0), whi = fk + wk, mmin = INFINITY;
         for (size_t z = 0; z < n; z++) {
             int inside = pf[z] >= wlo && pf[z] <= whi;
             int edge = (z + 1 < n && pf[z] < wlo && pf[z + 1] >= wlo) ||
