@@ -107,20 +107,29 @@ size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa)
     size_t nt = 4 * t->n_base; /* two rails at most */
     /* points 2 n_resp, segments 4 n_base (phases) + 2·4 n_base (their
      * d − d_p, two rails at most), cells nt, boundaries 8, W and Ψ 2, and
-     * the segments' node phases and e^{−iκh} 2 n_base per κ */
-    return 2 * n_resp + 12 * t->n_base + (nt + 8 + 2 + 2 * t->n_base) * n_kappa;
+     * the segments' node phases and e^{−iκh} 2 n_base per κ; the loads
+     * nt per κ and D_II⁻¹ (nt² at most) for the explicit interior */
+    return 2 * n_resp + 12 * t->n_base + nt * nt +
+           (2 * nt + 8 + 2 + 2 * t->n_base) * n_kappa;
 }
 
-/* z[0..1] = e^{iκa}, e^{iκb}; z[2..3] their steps; re-seeded or advanced. */
+/* The interior solve of a batch of at least this many κ goes through an
+ * explicit D_II⁻¹ (ni identity columns through st_interior_solve, then
+ * one ni × ni × n_kappa zgemm), in units of ni: on the reference cell
+ * (ni = 52) the substructured solve costs about 11 k instructions a
+ * column (the spans' products of order 4 and the coarse zgetrs of order
+ * 16 are mostly call and loop overhead), the product 5.6 k (zgemm3m the
+ * same), so the ni columns of D_II⁻¹ pay off from about 2 ni κ. */
+#define WAVE_INVERSE_MIN_COLS 2
+
+/* z[0..1] = e^{iκa}, e^{iκb}, re-seeded or advanced by their steps
+ * z[2..3] (set once per call). */
 static inline __attribute__((always_inline)) void
-phase_step(double complex *z, double sa, double sb, double k,
-                       double dk, int reseed)
+phase_step(double complex *z, double sa, double sb, double k, int reseed)
 {
     if (reseed) {
         z[0] = cexp(I * k * sa);
         z[1] = cexp(I * k * sb);
-        z[2] = cexp(I * dk * sa);
-        z[3] = cexp(I * dk * sb);
     } else {
         z[0] *= z[2];
         z[1] *= z[3];
@@ -155,19 +164,34 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     double complex *G = U + (size_t)nt * nk;      /* nb × nk: boundary */
     double complex *WP = G + (size_t)nb * nk;     /* 2 × nk: W, Ψ */
     double complex *ZS = WP + 2 * nk;             /* 2 nseg × nk: phases */
+    double complex *F = ZS + 2 * nseg * nk;       /* nt × nk: loads */
+    double complex *Z = F + (size_t)nt * nk;      /* ni × ni: D_II⁻¹ */
+    /* the explicit interior (WAVE_INVERSE_MIN_COLS), or the loads solved
+     * in place column by column (the path before, ws->wave_per_column) */
+    int inverse = !ws->wave_per_column &&
+                  nk >= (size_t)WAVE_INVERSE_MIN_COLS * (size_t)ni;
+    double complex *L = inverse ? F : U;
+    /* the phase steps e^{−iκ dk(x0 + s_b)}, e^{−iκ dk h_b} depend on the
+     * segment only: once per call (they were recomputed at every
+     * re-seed, the same values) */
+    for (size_t b = 0; b < nseg; b++) {
+        double h = t->base_s[b + 1] - t->base_s[b];
+        zs[4 * b + 2] = cexp(-I * dk * (t->x0 + t->base_s[b]));
+        zs[4 * b + 3] = cexp(-I * dk * h);
+    }
     /* 1. equivalent nodal loads of every κ */
-    memset(U, 0, (size_t)nt * nk * sizeof *U);
+    memset(L, 0, (size_t)nt * nk * sizeof *L);
     for (size_t q = 0; q < nk; q++) {
         double k = k0 + dk * (double)q;
         wave_part wp = particular(&t->c.rail, omega, k);
         WP[2 * q] = wp.W;
         WP[2 * q + 1] = wp.Psi;
-        double complex *u = U + q * (size_t)nt, g[4];
+        double complex *u = L + q * (size_t)nt, g[4];
         double h_last = -1.0;
         for (size_t b = 0; b < nseg; b++) {
             double complex *z = zs + 4 * b;
             double h = t->base_s[b + 1] - t->base_s[b];
-            phase_step(z, -(t->x0 + t->base_s[b]), -h, k, dk,
+            phase_step(z, -(t->x0 + t->base_s[b]), -h, k,
                        q % PHASE_RESEED == 0);
             ZS[2 * (b + q * nseg)] = z[0];
             ZS[2 * (b + q * nseg) + 1] = z[1];
@@ -181,10 +205,10 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     /* 2. condensed boundary loads g = f_B − Xᵀ f_I */
     for (size_t q = 0; q < nk; q++)
         for (int a = 0; a < nb; a++)
-            G[a + q * nb] = U[q * nt + (a < nd ? a : nt - nb + a)];
-    const double complex one = 1.0, mone = -1.0;
+            G[a + q * nb] = L[q * nt + (a < nd ? a : nt - nb + a)];
+    const double complex one = 1.0, mone = -1.0, zero = 0.0;
     cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, (int)nk, ni, &mone,
-                ls->X, ni, U + nd, nt, &one, G, nb);
+                ls->X, ni, L + nd, nt, &one, G, nb);
     /* 3. Floquet closure per κ: u_B = (u_L, λ u_L) into G (the nd × nd
      * system by st_small_zsolve: LAPACKE_zgesv_work's call overhead was
      * several times its arithmetic) */
@@ -207,7 +231,16 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
         }
     }
     /* 4. interior: u_I = D_II⁻¹ f_I − X u_B, all κ at once */
-    if (st_interior_solve(&ls->in, U + nd, nt, (int)nk) != ST_OK)
+    if (inverse) {
+        memset(Z, 0, (size_t)ni * (size_t)ni * sizeof *Z);
+        for (int j = 0; j < ni; j++)
+            Z[j + (size_t)j * ni] = 1.0;
+        if (st_interior_solve(&ls->in, Z, ni, ni) != ST_OK)
+            ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve "
+                     "failed");
+        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, (int)nk, ni,
+                    &one, Z, ni, F + nd, nt, &zero, U + nd, nt);
+    } else if (st_interior_solve(&ls->in, U + nd, nt, (int)nk) != ST_OK)
         ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve failed");
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, (int)nk, nb,
                 &mone, ls->X, ni, G, nb, &one, U + nd, nt);
@@ -250,10 +283,11 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             } else {
                 /* z: e^{iκd1} and its step */
                 double complex *z = zp + 2 * i;
-                if (reseed) {
-                    double d1 = qp->s - t->base_s[qp->seg];
-                    z[0] = cexp(I * k * d1);
+                double d1 = qp->s - t->base_s[qp->seg];
+                if (q == 0)
                     z[1] = cexp(I * dk * d1);
+                if (reseed) {
+                    z[0] = cexp(I * k * d1);
                 } else {
                     z[0] *= z[1];
                 }
