@@ -105,11 +105,15 @@ segment_loads(const double complex g[4], double complex ph,
 size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa)
 {
     size_t nt = 4 * t->n_base; /* two rails at most */
-    /* points 2 n_resp, segments 4 n_base (phases) + 2·4 n_base (their
-     * d − d_p, two rails at most), cells nt, boundaries 8, W and Ψ 2, and
+    /* points 2 n_resp (their distinct d1), segments 4 n_base (phases),
+     * cells nt, boundaries 8, W and Ψ 2, and
      * the segments' node phases and e^{−iκh} 2 n_base per κ; the loads
-     * nt per κ and D_II⁻¹ (nt² at most) for the explicit interior */
-    return 2 * n_resp + 12 * t->n_base + nt * nt +
+     * nt per κ and D_II⁻¹ (nt² at most) for the explicit interior; the
+     * response points' block of PHASE_RESEED κ: their segments' end
+     * values d − d_p (8 n_base, two rails at most) and n_resp phases per
+     * κ */
+    return 2 * n_resp + 4 * t->n_base + nt * nt +
+           (8 * t->n_base + n_resp) * PHASE_RESEED +
            (2 * nt + 8 + 2 + 2 * t->n_base) * n_kappa;
 }
 
@@ -159,8 +163,7 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     size_t nseg = t->n_base - 1, nk = n_kappa;
     double complex *zp = scratch;                 /* 2 n_resp: points */
     double complex *zs = zp + 2 * n_resp;         /* 4 n_base: segments */
-    double complex *rs = zs + 4 * t->n_base;      /* 8 n_base: d − d_p */
-    double complex *U = rs + 8 * t->n_base;       /* nt × nk: cells */
+    double complex *U = zs + 4 * t->n_base;       /* nt × nk: cells */
     double complex *G = U + (size_t)nt * nk;      /* nb × nk: boundary */
     double complex *WP = G + (size_t)nb * nk;     /* 2 × nk: W, Ψ */
     double complex *ZS = WP + 2 * nk;             /* 2 nseg × nk: phases */
@@ -249,54 +252,92 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             U[q * nt + j] = G[q * nb + j];
             U[q * nt + nt - nd + j] = G[q * nb + nd + j];
         }
-    /* 5. the response points.  Per segment b (and rail) and κ the
-     * phase-free end values r_b = e^{iκ(x0+s_b)} d − d_p⁰ are formed once;
-     * a point at d1 in it then reads p = W + e^{iκd1} (T r_b) and a node
-     * e^{iκ(x0+s)} d, so the point's own work is one phase step and a dot
-     * product of 4.  Non-finite values are caught by one running sum of
-     * 0·v (NaN for an inf or NaN, never an overflow). */
+    /* 5. the response points, in blocks of the re-seed's PHASE_RESEED κ
+     * with the κ innermost (contiguous, vectorised).  Per segment b (and
+     * rail) and κ the phase-free end values r_b = e^{iκ(x0+s_b)} d − d_p⁰
+     * are formed once; a point at d1 in it then reads
+     * p = W + e^{iκd1} (T r_b), a node e^{iκ(x0+s)} d.  The phases
+     * e^{iκd1} are those of the distinct d1 (two for the 81 positions of
+     * the reference cell's equal segments), by the same recurrence and
+     * re-seeds as per point before.  Non-finite values are caught by one
+     * running sum of 0·v (NaN for an inf or NaN, never an overflow). */
+    enum { BQ = PHASE_RESEED };
+    double complex *RB = Z + (size_t)ni * (size_t)ni; /* 4 nseg R × BQ */
+    double complex *ZD = RB + 4 * nseg * (size_t)R * BQ; /* n_resp × BQ */
+    int *dix = (int *)zp;                    /* the point's distinct d1 */
+    double *dval = (double *)zp + n_resp;    /* the distinct d1 */
+    size_t nd1 = 0;
+    for (size_t i = 0; i < n_resp; i++) {
+        const point_op *qp = &pr[i];
+        dix[i] = -1;
+        if (qp->node >= 0)
+            continue;
+        double d1 = qp->s - t->base_s[qp->seg];
+        size_t j = 0;
+        while (j < nd1 && dval[j] != d1)
+            j++;
+        if (j == nd1)
+            dval[nd1++] = d1;
+        dix[i] = (int)j;
+    }
     double bad = 0.0;
-    for (size_t q = 0; q < nk; q++) {
-        double k = k0 + dk * (double)q;
-        int reseed = q % PHASE_RESEED == 0;
-        const double complex *cell = U + q * (size_t)nt;
-        const double complex *zq = ZS + 2 * q * nseg;
-        double complex W = WP[2 * q], Psi = WP[2 * q + 1];
-        for (size_t b = 0; b < nseg; b++) {
-            double complex zn = conj(zq[2 * b]), e = zq[2 * b + 1];
-            double complex eW = e * W, ePsi = e * Psi;
-            for (int r = 0; r < R; r++) {
-                const double complex *ca = cell + b * nd + 2 * r;
-                double complex *o = rs + 4 * (b * R + r);
-                o[0] = zn * ca[0] - W;
-                o[1] = zn * ca[1] - Psi;
-                o[2] = zn * ca[nd] - eW;
-                o[3] = zn * ca[nd + 1] - ePsi;
+    for (size_t q0 = 0; q0 < nk; q0 += BQ) {
+        size_t nq = nk - q0 < BQ ? nk - q0 : BQ;
+        for (size_t c = 0; c < nq; c++) {
+            size_t q = q0 + c;
+            const double complex *cell = U + q * (size_t)nt;
+            const double complex *zq = ZS + 2 * q * nseg;
+            double complex W = WP[2 * q], Psi = WP[2 * q + 1];
+            for (size_t b = 0; b < nseg; b++) {
+                double complex zn = conj(zq[2 * b]), e = zq[2 * b + 1];
+                double complex eW = e * W, ePsi = e * Psi;
+                for (int r = 0; r < R; r++) {
+                    const double complex *ca = cell + b * nd + 2 * r;
+                    double complex *o = RB + 4 * (b * R + r) * BQ + c;
+                    o[0] = zn * ca[0] - W;
+                    o[BQ] = zn * ca[1] - Psi;
+                    o[2 * BQ] = zn * ca[nd] - eW;
+                    o[3 * BQ] = zn * ca[nd + 1] - ePsi;
+                }
             }
+        }
+        double k = k0 + dk * (double)q0;
+        for (size_t j = 0; j < nd1; j++) {
+            double complex *z = ZD + j * BQ;
+            double complex st = cexp(I * dk * dval[j]);
+            z[0] = cexp(I * k * dval[j]);
+            for (size_t c = 1; c < nq; c++)
+                z[c] = z[c - 1] * st;
         }
         for (size_t i = 0; i < n_resp; i++) {
             const point_op *qp = &pr[i];
             int r = R == 2 ? qp->rail : 0;
-            double complex v;
+            double complex *out = p + i + q0 * n_resp;
             if (qp->node >= 0) {
-                v = conj(zq[2 * qp->node]) * cell[qp->node * nd + 2 * r];
-            } else {
-                /* z: e^{iκd1} and its step */
-                double complex *z = zp + 2 * i;
-                double d1 = qp->s - t->base_s[qp->seg];
-                if (q == 0)
-                    z[1] = cexp(I * dk * d1);
-                if (reseed) {
-                    z[0] = cexp(I * k * d1);
-                } else {
-                    z[0] *= z[1];
+                const double complex *cn = U + q0 * (size_t)nt +
+                                           (size_t)(qp->node * nd + 2 * r);
+                const double complex *zn = ZS + 2 * (q0 * nseg +
+                                                     (size_t)qp->node);
+                for (size_t c = 0; c < nq; c++) {
+                    double complex v = conj(zn[2 * c * nseg]) * cn[c * nt];
+                    bad += 0.0 * creal(v) + 0.0 * cimag(v);
+                    out[c * n_resp] = v;
                 }
-                const double complex *o = rs + 4 * ((size_t)qp->seg * R + r);
-                v = W + z[0] * (qp->T[0] * o[0] + qp->T[2] * o[1] +
-                                qp->T[4] * o[2] + qp->T[6] * o[3]);
+                continue;
             }
-            bad += 0.0 * creal(v) + 0.0 * cimag(v);
-            p[i + q * n_resp] = v;
+            const double complex *o = RB + 4 * ((size_t)qp->seg * R + r) * BQ;
+            const double complex *z = ZD + (size_t)dix[i] * BQ;
+            const double complex *w = WP + 2 * q0;
+            double complex T0 = qp->T[0], T1 = qp->T[2], T2 = qp->T[4],
+                           T3 = qp->T[6];
+            for (size_t c = 0; c < nq; c++) {
+                double complex v = w[2 * c] +
+                                   z[c] * (T0 * o[c] + T1 * o[BQ + c] +
+                                           T2 * o[2 * BQ + c] +
+                                           T3 * o[3 * BQ + c]);
+                bad += 0.0 * creal(v) + 0.0 * cimag(v);
+                out[c * n_resp] = v;
+            }
         }
     }
     if (!isfinite(bad))
