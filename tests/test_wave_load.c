@@ -45,9 +45,12 @@ static double integrand(double x, void *p)
     return w * (g->part ? cimag(a) : creal(a));
 }
 
-static void test_gaussian(int model, double kg)
+static const char *const bed_name[] = {"rigid", "beam", "plate"};
+
+/* The reference track on bed model at isolating-layer stiffness kg, or
+ * NULL (a failed check). */
+static st_track *bed_track(int model, double kg)
 {
-    static const char *name[] = {"rigid", "beam", "plate"};
     st_case c;
     st_case_reference(&c);
     c.slab.model = model;
@@ -56,8 +59,18 @@ static void test_gaussian(int model, double kg)
     st_error e;
     if (st_track_alloc(&c, &t, &e) != ST_OK) {
         st_test_true(0, "track: %s", e.msg);
-        return;
+        return NULL;
     }
+    return t;
+}
+
+static void test_gaussian(int model, double kg)
+{
+    const char *const *name = bed_name;
+    st_track *t = bed_track(model, kg);
+    st_error e;
+    if (!t)
+        return;
     gauss_ref g = {t, st_rec_ws_alloc(t, 1), 0, 0, 3.115, 0.12, 0};
     st_rec_ws *ws = st_rec_ws_alloc(t, 4);
     gsl_integration_workspace *gw = gsl_integration_workspace_alloc(2000);
@@ -120,19 +133,13 @@ static void test_gaussian(int model, double kg)
  * batch is test_gaussian. */
 static void test_batch_guard(int model, double kg)
 {
-    static const char *name[] = {"rigid", "beam", "plate"};
-    st_case c;
-    st_case_reference(&c);
-    c.slab.model = model;
-    c.isolating_layer.k = kg;
-    st_track *t;
+    const char *const *name = bed_name;
+    st_track *t = bed_track(model, kg);
     st_error e;
-    if (st_track_alloc(&c, &t, &e) != ST_OK) {
-        st_test_true(0, "track: %s", e.msg);
+    if (!t)
         return;
-    }
     enum { NP = 82, NK = 321 };
-    double L = st_case_period(&c);
+    double L = st_case_period(st_track_case(t));
     st_point pts[NP];
     for (int z = 0; z < NP - 1; z++)
         pts[z] = (st_point){0.05 + L * z / (NP - 1), ST_RAIL_LEFT};
