@@ -318,11 +318,13 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
                                            (size_t)(qp->node * nd + 2 * r);
                 const double complex *zn = ZS + 2 * (q0 * nseg +
                                                      (size_t)qp->node);
+                double bl = 0.0;
                 for (size_t c = 0; c < nq; c++) {
                     double complex v = conj(zn[2 * c * nseg]) * cn[c * nt];
-                    bad += 0.0 * creal(v) + 0.0 * cimag(v);
+                    bl += 0.0 * creal(v) + 0.0 * cimag(v);
                     out[c * n_resp] = v;
                 }
+                bad += bl;
                 continue;
             }
             const double complex *o = RB + 4 * ((size_t)qp->seg * R + r) * BQ;
@@ -330,14 +332,17 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
             const double complex *w = WP + 2 * q0;
             double complex T0 = qp->T[0], T1 = qp->T[2], T2 = qp->T[4],
                            T3 = qp->T[6];
+            double bl = 0.0; /* per point: one chain through all the
+                              * points serialised the loop (perf) */
             for (size_t c = 0; c < nq; c++) {
                 double complex v = w[2 * c] +
                                    z[c] * (T0 * o[c] + T1 * o[BQ + c] +
                                            T2 * o[2 * BQ + c] +
                                            T3 * o[3 * BQ + c]);
-                bad += 0.0 * creal(v) + 0.0 * cimag(v);
+                bl += 0.0 * creal(v) + 0.0 * cimag(v);
                 out[c * n_resp] = v;
             }
+            bad += bl;
         }
     }
     if (!isfinite(bad))
