@@ -16,7 +16,6 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-#include "../src/track/track_impl.h"
 #include "slabtrack.h"
 #include "st_test.h"
 
@@ -120,64 +119,6 @@ static void test_gaussian(int model, double kg)
     st_track_free(t);
 }
 
-/* Refactoring guard of session 10's batch (src/track/wave_load.c): the
- * interior through an explicit D_II⁻¹ and one product over the κ, and the
- * phase steps set once per call, against the path before (the interior
- * solved column by column, ws->wave_per_column), on the lattice's shape
- * of batch (81 positions over the period and a point 7 m away, 321 κ of
- * step 0.0375 rad/m from −6 rad/m): every κ's responses within 1e-11 of
- * that κ's largest (measured 2.6e-13).  The two paths round differently,
- * and the response W + T (d − d_p) inside a segment cancels the
- * particular field W near the free rail's wavenumber, so single entries
- * differ by more, relative to themselves.  The independent check of the
- * batch is test_gaussian. */
-static void test_batch_guard(int model, double kg)
-{
-    const char *const *name = bed_name;
-    st_track *t = bed_track(model, kg);
-    st_error e;
-    if (!t)
-        return;
-    enum { NP = 82, NK = 321 };
-    double L = st_case_period(st_track_case(t));
-    st_point pts[NP];
-    for (int z = 0; z < NP - 1; z++)
-        pts[z] = (st_point){0.05 + L * z / (NP - 1), ST_RAIL_LEFT};
-    pts[NP - 1] = (st_point){7.0, ST_RAIL_LEFT};
-    st_rec_ws *ws = st_rec_ws_alloc(t, NP);
-    double complex *u0 = malloc(2 * (size_t)NP * NK * sizeof *u0),
-                   *u1 = u0 + (size_t)NP * NK;
-    double complex *sc = malloc(st_wave_load_scratch(t, NP, NK) * sizeof *sc);
-    static const double fs[] = {31.7, 313.0, 1405.0, 1900.0};
-    double worst = 0.0;
-    int ok = ws && u0 && sc;
-    for (int fi = 0; ok && fi < 4; fi++) {
-        ws->wave_per_column = 1;
-        ok = st_wave_load_periodic(t, fs[fi], -6.0, 0.0375, NK, pts, NP, ws,
-                                   u0, sc, &e) == ST_OK;
-        ws->wave_per_column = 0;
-        ok = ok && st_wave_load_periodic(t, fs[fi], -6.0, 0.0375, NK, pts, NP,
-                                         ws, u1, sc, &e) == ST_OK;
-        for (int q = 0; ok && q < NK; q++) {
-            double big = 0.0, diff = 0.0;
-            for (int z = 0; z < NP; z++) {
-                big = fmax(big, cabs(u0[z + q * NP]));
-                diff = fmax(diff, cabs(u1[z + q * NP] - u0[z + q * NP]));
-            }
-            worst = fmax(worst, diff / big);
-        }
-    }
-    st_test_true(ok, "%s bed: both batch paths ran (%s)", name[model],
-                 ok ? "ok" : e.msg);
-    st_test_le(worst, 1e-11, "%s bed (k_g %g MPa/m): travelling-wave batch, "
-               "explicit D_II^-1 vs column-by-column interior, 82 points x "
-               "321 kappa x 4 frequencies 31.7-1900 Hz: worst difference / "
-               "that kappa's largest response", name[model], kg / 1e6);
-    free(u0), free(sc);
-    st_rec_ws_free(ws);
-    st_track_free(t);
-}
-
 /* Bad input: a non-finite wavenumber is an error, not a number. */
 static void test_bad_kappa(void)
 {
@@ -204,9 +145,6 @@ int main(void)
     test_gaussian(ST_BED_BEAM, 25e6);
     test_gaussian(ST_BED_PLATE, 25e6);
     test_gaussian(ST_BED_PLATE, 900e6);
-    test_batch_guard(ST_BED_RIGID, 900e6);
-    test_batch_guard(ST_BED_BEAM, 25e6);
-    test_batch_guard(ST_BED_PLATE, 25e6);
     test_bad_kappa();
     return st_test_summary();
 }

@@ -196,9 +196,6 @@ struct st_rec_ws {
                               * bed compliance (bed_stiffness.c) */
     int dense_cell;          /* 1: dense LU of the cell interior (the path
                               * before cell_interior.c; tests set it) */
-    int wave_per_column;     /* 1: st_wave_load_periodic solves the
-                              * interior column by column (the path before
-                              * session 10's explicit D_II⁻¹; tests set it) */
 };
 
 /* cell.c: node layout, assembly and condensation of one cell. */

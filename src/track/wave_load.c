@@ -107,24 +107,14 @@ size_t st_wave_load_scratch(const st_track *t, size_t n_resp, size_t n_kappa)
     size_t nt = 4 * t->n_base; /* two rails at most */
     /* points 2 n_resp (their distinct d1), segments 4 n_base (phases),
      * cells nt, boundaries 8, W and Ψ 2, and
-     * the segments' node phases and e^{−iκh} 2 n_base per κ; the loads
-     * nt per κ and D_II⁻¹ (nt² at most) for the explicit interior; the
+     * the segments' node phases and e^{−iκh} 2 n_base per κ; the
      * response points' block of PHASE_RESEED κ: their segments' end
      * values d − d_p (8 n_base, two rails at most) and n_resp phases per
      * κ */
-    return 2 * n_resp + 4 * t->n_base + nt * nt +
+    return 2 * n_resp + 4 * t->n_base +
            (8 * t->n_base + n_resp) * PHASE_RESEED +
-           (2 * nt + 8 + 2 + 2 * t->n_base) * n_kappa;
+           (nt + 8 + 2 + 2 * t->n_base) * n_kappa;
 }
-
-/* The interior solve of a batch of at least this many κ goes through an
- * explicit D_II⁻¹ (ni identity columns through st_interior_solve, then
- * one ni × ni × n_kappa zgemm), in units of ni: on the reference cell
- * (ni = 52) the substructured solve costs about 11 k instructions a
- * column (the spans' products of order 4 and the coarse zgetrs of order
- * 16 are mostly call and loop overhead), the product 5.6 k (zgemm3m the
- * same), so the ni columns of D_II⁻¹ pay off from about 2 ni κ. */
-#define WAVE_INVERSE_MIN_COLS 2
 
 /* z[0..1] = e^{iκa}, e^{iκb}, re-seeded or advanced by their steps
  * z[2..3] (set once per call). */
@@ -167,13 +157,6 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     double complex *G = U + (size_t)nt * nk;      /* nb × nk: boundary */
     double complex *WP = G + (size_t)nb * nk;     /* 2 × nk: W, Ψ */
     double complex *ZS = WP + 2 * nk;             /* 2 nseg × nk: phases */
-    double complex *F = ZS + 2 * nseg * nk;       /* nt × nk: loads */
-    double complex *Z = F + (size_t)nt * nk;      /* ni × ni: D_II⁻¹ */
-    /* the explicit interior (WAVE_INVERSE_MIN_COLS), or the loads solved
-     * in place column by column (the path before, ws->wave_per_column) */
-    int inverse = !ws->wave_per_column &&
-                  nk >= (size_t)WAVE_INVERSE_MIN_COLS * (size_t)ni;
-    double complex *L = inverse ? F : U;
     /* the phase steps e^{−iκ dk(x0 + s_b)}, e^{−iκ dk h_b} depend on the
      * segment only: once per call (they were recomputed at every
      * re-seed, the same values) */
@@ -183,13 +166,13 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
         zs[4 * b + 3] = cexp(-I * dk * h);
     }
     /* 1. equivalent nodal loads of every κ */
-    memset(L, 0, (size_t)nt * nk * sizeof *L);
+    memset(U, 0, (size_t)nt * nk * sizeof *U);
     for (size_t q = 0; q < nk; q++) {
         double k = k0 + dk * (double)q;
         wave_part wp = particular(&t->c.rail, omega, k);
         WP[2 * q] = wp.W;
         WP[2 * q + 1] = wp.Psi;
-        double complex *u = L + q * (size_t)nt, g[4];
+        double complex *u = U + q * (size_t)nt, g[4];
         double h_last = -1.0;
         for (size_t b = 0; b < nseg; b++) {
             double complex *z = zs + 4 * b;
@@ -208,10 +191,10 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
     /* 2. condensed boundary loads g = f_B − Xᵀ f_I */
     for (size_t q = 0; q < nk; q++)
         for (int a = 0; a < nb; a++)
-            G[a + q * nb] = L[q * nt + (a < nd ? a : nt - nb + a)];
-    const double complex one = 1.0, mone = -1.0, zero = 0.0;
+            G[a + q * nb] = U[q * nt + (a < nd ? a : nt - nb + a)];
+    const double complex one = 1.0, mone = -1.0;
     cblas_zgemm(CblasColMajor, CblasTrans, CblasNoTrans, nb, (int)nk, ni, &mone,
-                ls->X, ni, L + nd, nt, &one, G, nb);
+                ls->X, ni, U + nd, nt, &one, G, nb);
     /* 3. Floquet closure per κ: u_B = (u_L, λ u_L) into G (the nd × nd
      * system by st_small_zsolve: LAPACKE_zgesv_work's call overhead was
      * several times its arithmetic) */
@@ -234,16 +217,7 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
         }
     }
     /* 4. interior: u_I = D_II⁻¹ f_I − X u_B, all κ at once */
-    if (inverse) {
-        memset(Z, 0, (size_t)ni * (size_t)ni * sizeof *Z);
-        for (int j = 0; j < ni; j++)
-            Z[j + (size_t)j * ni] = 1.0;
-        if (st_interior_solve(&ls->in, Z, ni, ni) != ST_OK)
-            ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve "
-                     "failed");
-        cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, (int)nk, ni,
-                    &one, Z, ni, F + nd, nt, &zero, U + nd, nt);
-    } else if (st_interior_solve(&ls->in, U + nd, nt, (int)nk) != ST_OK)
+    if (st_interior_solve(&ls->in, U + nd, nt, (int)nk) != ST_OK)
         ST_ERROR(err, ST_ESING, "travelling-wave load: interior solve failed");
     cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ni, (int)nk, nb,
                 &mone, ls->X, ni, G, nb, &one, U + nd, nt);
@@ -262,7 +236,7 @@ int st_wave_load_periodic(const st_track *t, double f_hz, double k0,
      * re-seeds as per point before.  Non-finite values are caught by one
      * running sum of 0·v (NaN for an inf or NaN, never an overflow). */
     enum { BQ = PHASE_RESEED };
-    double complex *RB = Z + (size_t)ni * (size_t)ni; /* 4 nseg R × BQ */
+    double complex *RB = ZS + 2 * nseg * nk;      /* 4 nseg R × BQ */
     double complex *ZD = RB + 4 * nseg * (size_t)R * BQ; /* n_resp × BQ */
     int *dix = (int *)zp;                    /* the point's distinct d1 */
     double *dval = (double *)zp + n_resp;    /* the distinct d1 */
