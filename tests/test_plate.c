@@ -12,15 +12,23 @@
  *    Timoshenko beam, whose characteristic equation is derived below and
  *    solved with GSL;
  *  - Φᵀ M Φ = I with the full (unblocked) Ritz mass matrix;
+ *  - the solver on the Legendre basis's diagonal mass (dsyevr of
+ *    D^-1/2 K D^-1/2) against dsygvx on the whole pencil (its reference,
+ *    ST_PLATE_SOLVE_GENERAL); the eigenvalues-only solve against both;
+ *    Φᵀ M_w Φ (two dgemm in the code) against the triple loop with
+ *    st_plate_ritz_matrices' M_w; the sampled shapes (a table by dgemm)
+ *    against the Legendre series evaluated point by point;
  *  - the basis check's solve of order p is the bed build's (plate_memo.c):
  *    the bed built after the check is byte-identical to one built alone,
  *    and the parked solution is taken only for the same inputs. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include <cblas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
@@ -241,6 +249,128 @@ static void test_orthonormal(void)
     free(Mc);
 }
 
+/* The reference slab (p = 24, 2500 Hz) by the three solvers. */
+static void test_solvers(void)
+{
+    st_case c;
+    st_error e;
+    st_plate_ritz *rf = NULL, *rg = NULL, *rv = NULL;
+    st_case_reference(&c);
+    double w2max = pow(2.0 * M_PI * c.slab.f_max, 2.0);
+    size_t n = st_plate_ritz_size(c.slab.basis_order);
+    double *M = malloc(n * n * sizeof *M);
+    if (!M || st_plate_ritz_matrices(&c, 0.0, NULL, M, NULL, &e) ||
+        st_plate_ritz_solve_how(&c, 0.0, w2max, ST_PLATE_SOLVE_FAST, &rf,
+                                &e) ||
+        st_plate_ritz_solve_how(&c, 0.0, w2max, ST_PLATE_SOLVE_GENERAL, &rg,
+                                &e) ||
+        st_plate_ritz_solve_how(&c, 0.0, w2max, ST_PLATE_SOLVE_VALUES, &rv,
+                                &e)) {
+        st_test_true(0, "reference plate solves: %s", e.msg);
+        goto done;
+    }
+    size_t nm = rf->n_modes;
+    if (!st_test_true(rg->n_modes == nm && rv->n_modes == nm &&
+                      rv->coef == NULL,
+                      "modes <= %g Hz: %zu (diagonal mass), %zu (dsygvx), "
+                      "%zu (values only, no shapes)", c.slab.f_max, nm,
+                      rg->n_modes, rv->n_modes))
+        goto done;
+    /* Both solvers are backward stable: |Δω²| <= c ε ω²_top, ω²_top the
+     * largest eigenvalue of the basis (the whole spectrum, values only) */
+    st_plate_ritz *ra = NULL;
+    if (st_plate_ritz_solve_how(&c, 0.0, INFINITY, ST_PLATE_SOLVE_VALUES, &ra,
+                                &e)) {
+        st_test_true(0, "reference plate, whole spectrum: %s", e.msg);
+        goto done;
+    }
+    double top = ra->omega2[ra->n_modes - 1];
+    st_plate_ritz_free(ra);
+    double dw = 0.0, dr = 0.0, dv = 0.0, rigid = 0.0, mac = 0.0;
+    for (size_t i = 0; i < nm; i++) {
+        if (i < 3) {
+            rigid = fmax(rigid, fmax(sqrt(rf->omega2[i]), sqrt(rg->omega2[i])));
+            continue;
+        }
+        dw = fmax(dw, fabs(rf->omega2[i] - rg->omega2[i]));
+        dr = fmax(dr, fabs(rf->omega2[i] - rg->omega2[i]) / rg->omega2[i]);
+        dv = fmax(dv, fabs(rv->omega2[i] - rf->omega2[i]) / rf->omega2[i]);
+    }
+    st_test_note("largest omega^2 of the basis %.4g rad^2/s^2 (%.0f Hz); "
+                 "max relative difference of the elastic omega^2 %.3g",
+                 top, sqrt(top) / (2.0 * M_PI), dr);
+    st_test_le(dw / (DBL_EPSILON * top), 1.0, "elastic omega^2, "
+               "diagonal-mass dsyevr against dsygvx: max |difference| / "
+               "(eps omega^2_top)");
+    st_test_abs(dv, 0.0, 1e-13, "elastic omega^2, values-only solve against "
+                "the one with shapes: max relative difference");
+    st_test_le(rigid, 1e-3 * sqrt(rf->omega2[3]), "rigid-body omega (rad/s) "
+               "of both solvers against 1e-3 of the first elastic one");
+    /* |c_fᵀ M c_g| = 1 for the same M-normalised mode (both symmetric
+     * classes' modes of the reference slab are apart by > 1e-4) */
+    double *MC = malloc(n * nm * sizeof *MC), *G = malloc(nm * nm * sizeof *G);
+    if (!MC || !G) {
+        free(MC), free(G);
+        st_test_true(0, "out of memory");
+        goto done;
+    }
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, (int)n, (int)nm,
+                (int)n, 1.0, M, (int)n, rg->coef, (int)n, 0.0, MC, (int)n);
+    cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, (int)nm, (int)nm,
+                (int)n, 1.0, rf->coef, (int)n, MC, (int)n, 0.0, G, (int)nm);
+    for (size_t i = 3; i < nm; i++)
+        mac = fmax(mac, fabs(1.0 - fabs(G[i + i * nm])));
+    free(MC), free(G);
+    st_test_abs(mac, 0.0, 1e-9, "elastic shapes: max |1 - |c_diag^T M "
+                "c_dsygvx|| (full mass matrix)");
+
+    /* the bed set: mw and the sampled shapes from rf's coefficients */
+    st_bed_modes *m = NULL;
+    double *Mw = malloc(n * n * sizeof *Mw), *T = malloc(n * nm * sizeof *T);
+    if (!Mw || !T || st_plate_ritz_matrices(&c, 0.0, NULL, NULL, Mw, &e) ||
+        st_bed_plate_free_modes_at(&c, NULL, 0, &m, &e) ||
+        m->n_modes != nm) {
+        st_test_true(0, "reference bed set: %s", e.msg);
+        free(Mw), free(T), st_bed_modes_free(m);
+        goto done;
+    }
+    double dmw = 0.0, dsh = 0.0, peak = 0.0;
+    for (size_t j = 0; j < nm; j++)
+        for (size_t a = 0; a < n; a++) {
+            double v = 0.0;
+            for (size_t b = 0; b < n; b++)
+                v += Mw[a + b * n] * rf->coef[b + j * n];
+            T[a + j * n] = v;
+        }
+    for (size_t j = 0; j < nm; j++)
+        for (size_t i = 0; i < nm; i++) {
+            double v = 0.0;
+            for (size_t a = 0; a < n; a++)
+                v += rf->coef[a + i * n] * T[a + j * n];
+            dmw = fmax(dmw, fabs(v - m->mw[i + j * nm]));
+        }
+    st_test_abs(dmw, 0.0, 1e-13, "Phi^T M_w Phi (dgemm) against the triple "
+                "loop over st_plate_ritz_matrices' M_w: max difference");
+    for (size_t i = 0; i < nm; i++) {
+        peak = fmax(peak, m->peak[i]);
+        for (size_t k = 0; k < m->n_grid; k++)
+            dsh = fmax(dsh, fabs(m->grid_shape[k + i * m->n_grid] -
+                                 st_plate_ritz_w(rf, rf->coef + i * n,
+                                                 m->grid_xy[2 * k],
+                                                 m->grid_xy[2 * k + 1])));
+    }
+    st_test_abs(dsh / peak, 0.0, 1e-12, "sampled shapes (%zu points, dgemm "
+                "table) against the Legendre series point by point: max "
+                "difference / max peak", m->n_grid);
+    free(Mw), free(T);
+    st_bed_modes_free(m);
+done:
+    free(M);
+    st_plate_ritz_free(rf);
+    st_plate_ritz_free(rg);
+    st_plate_ritz_free(rv);
+}
+
 static void test_reference(void)
 {
     st_case c;
@@ -372,6 +502,7 @@ int main(void)
     test_leissa();
     test_cylindrical();
     test_orthonormal();
+    test_solvers();
     test_reference();
     test_check_memo();
     test_errors();

@@ -59,6 +59,15 @@ int st_plate_ritz_solve(const st_case *c, double k_w, double omega2_max,
                         st_plate_ritz **out, st_error *err);
 void st_plate_ritz_free(st_plate_ritz *r);
 
+/* st_plate_ritz_solve with a choice of solver: ST_PLATE_SOLVE_FAST (what
+ * st_plate_ritz_solve does: with the Legendre basis's diagonal mass, dsyevr
+ * of D^{-1/2} K D^{-1/2}; dsygvx otherwise), ST_PLATE_SOLVE_VALUES (the
+ * same ω², coef NULL: no shapes), ST_PLATE_SOLVE_GENERAL (dsygvx on the
+ * pencil whatever the mass: the reference the tests compare with). */
+enum { ST_PLATE_SOLVE_FAST, ST_PLATE_SOLVE_VALUES, ST_PLATE_SOLVE_GENERAL };
+int st_plate_ritz_solve_how(const st_case *c, double k_w, double omega2_max,
+                            int how, st_plate_ritz **out, st_error *err);
+
 /* plate_memo.c: one parked st_plate_ritz_solve(c, k_w, omega2_max)
  * solution, so that the basis check's solve of basis order p is the bed
  * build's too.  park takes ownership of r (and frees what was parked);

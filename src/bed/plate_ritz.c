@@ -21,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_sf_legendre.h>
@@ -256,15 +257,42 @@ static int cmp_mode(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The block mass is diagonal when its off-diagonal entries are rounding
+ * next to the diagonal (|B_ij| <= DIAG_MASS_TOL sqrt(B_ii B_jj)): the
+ * Legendre polynomials are orthogonal, so Gauss–Legendre gives zero up to
+ * rounding (about 1e-17 of the diagonal).  Then D^{-1/2} K D^{-1/2} is the
+ * standard problem and LAPACK's Cholesky and dsygst (0.37 G instructions of
+ * the reference slab's two solves, callgrind) are not needed. */
+#define DIAG_MASS_TOL 1e-12
+
+static int mass_is_diagonal(const double *B, size_t nk)
+{
+    for (size_t j = 0; j < nk; j++) {
+        if (!(B[j + j * nk] > 0.0))
+            return 0;
+        for (size_t i = 0; i < j; i++)
+            if (fabs(B[i + j * nk]) >
+                DIAG_MASS_TOL * sqrt(B[i + i * nk] * B[j + j * nk]))
+                return 0;
+    }
+    return 1;
+}
+
 /* One symmetry block: assemble K and M over the unknowns idx[0..nk-1] and
- * find the eigenpairs with ω² <= omega2_max (all if infinite) by dsygvx.
- * A, B are nk × nk scratch, Z receives the eigenvectors (M-normalised),
- * ev the eigenvalues, *found their number.  K is positive semi-definite,
- * so any negative eigenvalue is rounding: the lower end of the search
+ * find the eigenpairs with ω² <= omega2_max (all if infinite).  With a
+ * diagonal mass (mass_is_diagonal, unless how is ST_PLATE_SOLVE_GENERAL)
+ * by dsyevr of the scaled K, else by dsygvx on the pencil.  (dsyevr_2stage
+ * for the eigenvalues only took 5 % more instructions than dsyevr on the
+ * reference slab's blocks of about 400: its bulge chasing outweighs what
+ * its dgemm-rich band reduction saves at this size.)
+ * A, B are nk × nk scratch, Z receives the eigenvectors (M-normalised;
+ * untouched for ST_PLATE_SOLVE_VALUES), ev the eigenvalues, *found their
+ * number; iw has room for 2 nk integers.  K is positive semi-definite, so
+ * any negative eigenvalue is rounding: the lower end of the search
  * interval is −omega2_max. */
 static int solve_block(const plate_ctx *t, double k_w, double omega2_max,
-                       const size_t *idx, size_t nk, double *A, double *B,
-                       double *Z, double *ev, lapack_int *ifail,
+                       int how, const size_t *idx, size_t nk, double *A,
+                       double *B, double *Z, double *ev, lapack_int *iw,
                        size_t *found, st_error *err)
 {
     for (size_t j = 0; j < nk; j++)
@@ -272,16 +300,37 @@ static int solve_block(const plate_ctx *t, double k_w, double omega2_max,
             A[i + j * nk] = k_entry(t, k_w, idx[i], idx[j]);
             B[i + j * nk] = m_entry(t, idx[i], idx[j], 0);
         }
-    lapack_int m = 0, ln = (lapack_int)nk;
+    lapack_int m = 0, ln = (lapack_int)nk, info;
     char range = isfinite(omega2_max) ? 'V' : 'A';
     /* abstol = 2 safe-min: eigenvalues to full relative accuracy. */
     double abstol = 2.0 * LAPACKE_dlamch('S');
-    lapack_int info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1, 'V', range, 'U',
-                                     ln, A, ln, B, ln, -omega2_max,
-                                     omega2_max, 0, 0, abstol, &m, ev, Z, ln,
-                                     ifail);
-    if (info != 0)
-        ST_ERROR(err, ST_ESING, "plate: dsygvx failed (info %d)", (int)info);
+    if (how != ST_PLATE_SOLVE_GENERAL && mass_is_diagonal(B, nk)) {
+        double *s = B; /* the diagonal's D^{-1/2}, in B's first column */
+        for (size_t i = 0; i < nk; i++)
+            s[i] = 1.0 / sqrt(B[i + i * nk]);
+        for (size_t j = 0; j < nk; j++)
+            for (size_t i = 0; i <= j; i++)
+                A[i + j * nk] *= s[i] * s[j];
+        info = LAPACKE_dsyevr(LAPACK_COL_MAJOR,
+                              how == ST_PLATE_SOLVE_VALUES ? 'N' : 'V', range,
+                              'U', ln, A, ln, -omega2_max, omega2_max, 0, 0,
+                              abstol, &m, ev, Z, ln, iw);
+        if (info != 0)
+            ST_ERROR(err, ST_ESING, "plate: dsyevr failed (info %d)",
+                     (int)info);
+        if (how != ST_PLATE_SOLVE_VALUES)
+            for (size_t k = 0; k < (size_t)m; k++)
+                for (size_t i = 0; i < nk; i++)
+                    Z[i + k * nk] *= s[i];
+    } else {
+        info = LAPACKE_dsygvx(LAPACK_COL_MAJOR, 1,
+                              how == ST_PLATE_SOLVE_VALUES ? 'N' : 'V', range,
+                              'U', ln, A, ln, B, ln, -omega2_max, omega2_max,
+                              0, 0, abstol, &m, ev, Z, ln, iw);
+        if (info != 0)
+            ST_ERROR(err, ST_ESING, "plate: dsygvx failed (info %d)",
+                     (int)info);
+    }
     *found = (size_t)m;
     return ST_OK;
 }
@@ -289,20 +338,27 @@ static int solve_block(const plate_ctx *t, double k_w, double omega2_max,
 int st_plate_ritz_solve(const st_case *c, double k_w, double omega2_max,
                         st_plate_ritz **out, st_error *err)
 {
+    return st_plate_ritz_solve_how(c, k_w, omega2_max, ST_PLATE_SOLVE_FAST,
+                                   out, err);
+}
+
+int st_plate_ritz_solve_how(const st_case *c, double k_w, double omega2_max,
+                            int how, st_plate_ritz **out, st_error *err)
+{
     *out = NULL;
     plate_ctx t;
     int rc = ctx_init(c, &t, err);
     if (rc)
         return rc;
-    int p = c->slab.basis_order;
+    int p = c->slab.basis_order, vectors = how != ST_PLATE_SOLVE_VALUES;
     size_t n = t.n, nk[4], nf[4];
     double *Z[4] = {0}, *ev[4] = {0};
     size_t *idx[4] = {0};
     double *A = malloc(n * n / 2 * sizeof *A), *B = malloc(n * n / 2 * sizeof *B);
-    lapack_int *ifail = malloc(n * sizeof *ifail);
+    lapack_int *iw = malloc(2 * n * sizeof *iw);
     mode_ref *ref = malloc(n * sizeof *ref);
     st_plate_ritz *r = calloc(1, sizeof *r);
-    if (!A || !B || !ifail || !ref || !r) {
+    if (!A || !B || !iw || !ref || !r) {
         rc = ST_ERROR_SET(err, ST_ENOMEM, "plate: out of memory (n = %zu)", n);
         goto done;
     }
@@ -314,14 +370,14 @@ int st_plate_ritz_solve(const st_case *c, double k_w, double omega2_max,
             goto done;
         }
         nk[cls] = class_index(p, cls, idx[cls]);
-        Z[cls] = malloc(nk[cls] * nk[cls] * sizeof *Z[cls]);
+        Z[cls] = malloc((vectors ? nk[cls] : 1) * nk[cls] * sizeof *Z[cls]);
         ev[cls] = malloc(nk[cls] * sizeof *ev[cls]);
         if (!Z[cls] || !ev[cls]) {
             rc = ST_ERROR_SET(err, ST_ENOMEM, "plate: out of memory");
             goto done;
         }
-        if ((rc = solve_block(&t, k_w, omega2_max, idx[cls], nk[cls], A, B,
-                              Z[cls], ev[cls], ifail, &nf[cls], err)))
+        if ((rc = solve_block(&t, k_w, omega2_max, how, idx[cls], nk[cls], A,
+                              B, Z[cls], ev[cls], iw, &nf[cls], err)))
             goto done;
         for (size_t k = 0; k < nf[cls]; k++)
             ref[nsel++] = (mode_ref){fmax(ev[cls][k], 0.0), cls, k};
@@ -334,23 +390,25 @@ int st_plate_ritz_solve(const st_case *c, double k_w, double omega2_max,
     r->n_modes = nsel;
     r->omega2 = malloc((nsel ? nsel : 1) * sizeof *r->omega2);
     r->sym = malloc((nsel ? nsel : 1) * sizeof *r->sym);
-    r->coef = calloc((nsel ? nsel : 1) * n, sizeof *r->coef);
-    if (!r->omega2 || !r->sym || !r->coef) {
+    r->coef = vectors ? calloc((nsel ? nsel : 1) * n, sizeof *r->coef) : NULL;
+    if (!r->omega2 || !r->sym || (vectors && !r->coef)) {
         rc = ST_ERROR_SET(err, ST_ENOMEM, "plate: out of memory");
         goto done;
     }
     for (size_t i = 0; i < nsel; i++) {
         int cls = ref[i].cls;
-        const double *z = Z[cls] + ref[i].col * nk[cls];
         r->omega2[i] = ref[i].w2;
         r->sym[i] = cls;
+        if (!vectors)
+            continue;
+        const double *z = Z[cls] + ref[i].col * nk[cls];
         for (size_t k = 0; k < nk[cls]; k++)
             r->coef[idx[cls][k] + i * n] = z[k];
     }
 done:
     free(A);
     free(B);
-    free(ifail);
+    free(iw);
     free(ref);
     for (int cls = 0; cls < 4; cls++) {
         free(Z[cls]);
@@ -383,7 +441,10 @@ double st_plate_ritz_w(const st_plate_ritz *r, const double *coef, double x,
     return w;
 }
 
-/* mw = Φᵀ M_w Φ over the w unknowns (the only ones M_w touches). */
+/* mw = Φᵀ M_w Φ over the w unknowns (the only ones M_w touches), by two
+ * dgemm (the loops they replace took 0.27 G instructions for the
+ * reference slab's 99 modes of 625 w unknowns, the dgemm 0.02 G; the sums
+ * in another order: mw to rounding). */
 static int project_mw(const st_case *c, const st_plate_ritz *r, double *mw,
                       st_error *err)
 {
@@ -401,20 +462,13 @@ static int project_mw(const st_case *c, const st_plate_ritz *r, double *mw,
     for (size_t b = 0; b < nb; b++)
         for (size_t a = 0; a < nb; a++)
             Mw[a + b * nb] = m_entry(&t, a, b, 1);
-    for (size_t j = 0; j < nm; j++)
-        for (size_t a = 0; a < nb; a++) {
-            double s = 0.0;
-            for (size_t b = 0; b < nb; b++)
-                s += Mw[a + b * nb] * r->coef[b + j * n];
-            T[a + j * nb] = s;
-        }
-    for (size_t j = 0; j < nm; j++)
-        for (size_t i = 0; i < nm; i++) {
-            double s = 0.0;
-            for (size_t a = 0; a < nb; a++)
-                s += r->coef[a + i * n] * T[a + j * nb];
-            mw[i + j * nm] = s;
-        }
+    if (nm > 0) {
+        int ib = (int)nb, im = (int)nm, in = (int)n;
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, ib, im, ib,
+                    1.0, Mw, ib, r->coef, in, 0.0, T, ib);
+        cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, im, im, ib, 1.0,
+                    r->coef, in, T, ib, 0.0, mw, im);
+    }
 done:
     free(Mw);
     free(T);
@@ -516,8 +570,13 @@ static int plate_freqs(const st_case *c0, int p, double f_max, int park,
     st_case c = *c0;
     c.slab.basis_order = p;
     double w = 2.0 * M_PI * f_max;
+    /* only p's solve, parked for the bed build, needs the shapes */
     st_plate_ritz *r = park ? st_plate_memo_take(&c, 0.0, w * w) : NULL;
-    int rc = r ? ST_OK : st_plate_ritz_solve(&c, 0.0, w * w, &r, err);
+    int rc = r ? ST_OK
+               : st_plate_ritz_solve_how(&c, 0.0, w * w,
+                                         park ? ST_PLATE_SOLVE_FAST
+                                              : ST_PLATE_SOLVE_VALUES,
+                                         &r, err);
     if (rc)
         return rc;
     *n = r->n_modes;
