@@ -48,7 +48,8 @@ struct st_power_flow_ws {
     double complex *Y;         /* 8 × cap_nt: H_cell U (the rail's forms) */
     double complex *fur, *fus, *ffs, *ffr; /* 8 × cap_nk: their fastener fields */
     double complex *ur, *us;   /* cap_nk */
-    double complex *hseg;      /* 16 × cap_seg: (K − Kᴴ)/2i per segment */
+    double *hseg;              /* 16 × cap_seg: (K − Kᴴ)/2i = Im K per
+                                * segment (K symmetric: real) */
     double *fx;                /* max_forces */
     const point_op **here;     /* max_forces */
     double complex *fk;        /* max_forces */
@@ -133,8 +134,8 @@ static double seg_power(const double complex *K, const double complex *u,
     return 0.5 * omega * cimag(s);
 }
 
-/* ½ω uᴴ H u for a Hermitian 4×4 H: the upper triangle only. */
-static double herm_power(const double complex *H, const double complex *u,
+/* ½ω uᴴ H u for a real symmetric 4×4 H: the upper triangle only. */
+static double herm_power(const double *H, const double complex *u,
                          double omega)
 {
     double s = 0.0;
@@ -142,7 +143,7 @@ static double herm_power(const double complex *H, const double complex *u,
         double complex c = 0.0;
         for (int i = 0; i < j; i++)
             c += conj(u[i]) * H[i + 4 * j];
-        s += creal(H[j + 4 * j]) * creal(u[j] * conj(u[j])) +
+        s += H[j + 4 * j] * creal(u[j] * conj(u[j])) +
              2.0 * creal(c * u[j]);
     }
     return 0.5 * omega * s;
@@ -291,10 +292,19 @@ static void from_boundary(const line_state *ls, const double complex *ub,
  *          minus the bed's,
  *   bed    ¼iω (f_s1* u_s2 − u_s1* f_s2).
  * The fastener fields of the U_b stay in the workspace for the bed power
- * near the forces (near_bed).  Also fills pw->hseg for rail_power. */
-static void far_forms(const st_track *t, double omega, const line_state *ls,
-                      const st_rec_ws *ws, st_power_flow_ws *pw,
-                      double complex M[3][64])
+ * near the forces (near_bed).  Also fills pw->hseg for rail_power.
+ *
+ * A rail segment's K is symmetric, bit for bit (st_rail_wave_segment
+ * symmetrises it), so H = (K − Kᴴ)/(2i) = Im K is real: the products with
+ * it are real × complex, the same numbers as the complex products with a
+ * zero imaginary part they replace (the powers bit for bit; callgrind, a
+ * later design of the reference study: the power flow 0.38 → 0.29 G).
+ * A K that is not symmetric is refused (ST_EINVAL).  The forms are
+ * Hermitian and only their upper triangles are read (forms), so only those
+ * are built. */
+static int far_forms(const st_track *t, double omega, const line_state *ls,
+                     const st_rec_ws *ws, st_power_flow_ws *pw,
+                     double complex M[3][64], st_error *err)
 {
     int nd = ls->nd, nb = 2 * nd, nt = ls->nt, ni = nt - nb, R = ls->R;
     int nk = R * t->nf, ck = pw->cap_nk;
@@ -305,7 +315,8 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
     st_fastener_port(&t->c.fastener, omega, &a, &b, &c);
     for (int e = 0; e < nb; e++) {
         double complex *Ue = pw->U + (size_t)e * (size_t)pw->cap_nt;
-        memset(Ue, 0, (size_t)nt * sizeof *Ue);
+        for (int i = 0; i < nd; i++) /* the boundaries; the interior below */
+            Ue[i] = Ue[nt - nd + i] = 0.0;
         Ue[e < nd ? e : nt - nb + e] = 1.0;
         for (int i = 0; i < ni; i++)
             Ue[nd + i] = -ls->X[i + e * ni];
@@ -326,10 +337,14 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
     memset(pw->Y, 0, (size_t)nb * cnt * sizeof *pw->Y);
     for (size_t g = 0; g + 1 < t->n_base; g++) {
         const double complex *K = ws->kseg + 16 * g;
-        double complex *H = pw->hseg + 16 * g;
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++)
-                H[i + 4 * j] = -0.5 * I * (K[i + 4 * j] - conj(K[j + 4 * i]));
+        double *H = pw->hseg + 16 * g;
+        for (int j = 0; j < 4; j++)
+            for (int i = 0; i <= j; i++) {
+                if (K[i + 4 * j] != K[j + 4 * i])
+                    ST_ERROR(err, ST_EINVAL, "power: rail segment %zu's "
+                             "stiffness is not symmetric", g);
+                H[i + 4 * j] = H[j + 4 * i] = cimag(K[i + 4 * j]);
+            }
         for (int r = 0; r < R; r++) {
             int d[4] = {(int)g * nd + 2 * r, (int)g * nd + 2 * r + 1,
                         (int)(g + 1) * nd + 2 * r, (int)(g + 1) * nd + 2 * r + 1};
@@ -352,7 +367,7 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
             M[0][e + nb * f] = 0.5 * omega * v;
         }
     for (int e = 0; e < nb; e++)
-        for (int f = 0; f < nb; f++) {
+        for (int f = e; f < nb; f++) {
             double complex fast = 0.0, bed = 0.0;
             const double complex *ur1 = pw->fur + e * ck, *ur2 = pw->fur + f * ck;
             const double complex *us1 = pw->fus + e * ck, *us2 = pw->fus + f * ck;
@@ -373,6 +388,7 @@ static void far_forms(const st_track *t, double omega, const line_state *ls,
             M[1][e + nb * f] = fast;
             M[2][e + nb * f] = bed;
         }
+    return ST_OK;
 }
 
 /* The three powers Re(xᴴ M_q x) of the Hermitian forms at once: the
@@ -540,7 +556,8 @@ int st_track_power_flow(const st_track *t, double f_hz, const st_point *pts,
             }
     }
     double complex Mf[3][64];
-    far_forms(t, omega, ls, ws, pw, Mf);
+    if ((rc = far_forms(t, omega, ls, ws, pw, Mf, err)) != ST_OK)
+        return rc;
     double input = 0.0, total = 0.0;
     cell_power sum = {0, 0, 0, 0};
     long cells = 0;
