@@ -384,6 +384,16 @@ typedef struct {
 } st_plate_check;
 int st_plate_basis_check(const st_case *c, double tol, st_plate_check *out,
                          st_error *err);
+/* The same check, with order p's frequencies taken from the free–free set
+ * of c that free_set(ctx) returns (the caller's; NULL: solved here), asked
+ * for after the p ∓ 2 solve: an MPI rank that receives the set from
+ * another rank solves only p ∓ 2 meanwhile (docs/STUDY.md).  The set must
+ * be the one st_bed_modes_for_case builds for c (unsupported, no
+ * baseplate; ST_EINVAL otherwise): the result is then that of
+ * st_plate_basis_check, bit for bit. */
+int st_plate_basis_check_given(const st_case *c, double tol,
+                               const st_bed_modes *(*free_set)(void *ctx),
+                               void *ctx, st_plate_check *out, st_error *err);
 /* Free–free modes of the unit as a Timoshenko beam (exact roots). */
 int st_bed_beam_free_modes(const st_case *c, st_bed_modes **out, st_error *err);
 /* Modes read from slab.modes_file.  *support_included tells whether the

@@ -18,6 +18,10 @@
  *    Φᵀ M_w Φ (two dgemm in the code) against the triple loop with
  *    st_plate_ritz_matrices' M_w; the sampled shapes (a table by dgemm)
  *    against the Legendre series evaluated point by point;
+ *  - the basis check with p's frequencies from a given free-free set
+ *    (st_plate_basis_check_given: what an MPI rank receives) equals the
+ *    check's own, field by field, the set asked for once, after p ∓ 2;
+ *    a supported set refused;
  *  - the basis check's solve of order p is the bed build's (plate_memo.c):
  *    the bed built after the check is byte-identical to one built alone,
  *    and the parked solution is taken only for the same inputs. */
@@ -481,6 +485,67 @@ static void test_check_memo(void)
     st_bed_modes_free(b);
 }
 
+/* st_plate_basis_check_given: the callback's set, asked for once. */
+typedef struct {
+    const st_bed_modes *m;
+    int calls;
+} given_ctx;
+
+static const st_bed_modes *given_set(void *ctx)
+{
+    given_ctx *g = ctx;
+    g->calls++;
+    return g->m;
+}
+
+static void test_check_given(void)
+{
+    st_case c;
+    st_error e;
+    st_case_reference(&c);
+    c.slab.basis_order = 14; /* a failing check: every field is in play */
+    st_bed_modes *m = NULL, *s = NULL;
+    st_plate_check a, b;
+    if (!st_test_true(st_bed_modes_for_case(&c, 0, &m, &e) == ST_OK &&
+                      st_plate_basis_check(&c, ST_PLATE_BASIS_TOL, &a,
+                                           &e) == ST_OK,
+                      "p = 14: free-free set and basis check (%s)",
+                      m ? "ok" : e.msg)) {
+        st_bed_modes_free(m);
+        return;
+    }
+    given_ctx g = {m, 0};
+    int rc = st_plate_basis_check_given(&c, ST_PLATE_BASIS_TOL, given_set, &g,
+                                        &b, &e);
+    st_test_true(rc == ST_OK && g.calls == 1 && a.p == b.p && a.q == b.q &&
+                 a.n_modes == b.n_modes && a.max_diff == b.max_diff &&
+                 a.f_worst == b.f_worst && a.resolved_hz == b.resolved_hz,
+                 "check with p's frequencies from the given set (%zu modes, "
+                 "set asked %d time) = the check's own, bit for bit: max "
+                 "difference %.6g (%.6g) at %.1f Hz, resolved to %.1f Hz",
+                 b.n_modes, g.calls, b.max_diff, a.max_diff, b.f_worst,
+                 b.resolved_hz);
+    g = (given_ctx){NULL, 0};
+    rc = st_plate_basis_check_given(&c, ST_PLATE_BASIS_TOL, given_set, &g, &b,
+                                    &e);
+    st_test_true(rc == ST_OK && g.calls == 1 && a.max_diff == b.max_diff &&
+                 a.resolved_hz == b.resolved_hz,
+                 "no set given (NULL): p solved, the same check");
+    /* what the NULL set's solve parked for a bed build nobody runs */
+    st_plate_ritz_free(st_plate_memo_take(&c, 0.0,
+                                          pow(2.0 * M_PI * c.slab.f_max, 2.0)));
+    if (st_bed_support(m, c.isolating_layer.k, c.isolating_layer.loss_factor,
+                       1000.0, 0.0, &s, &e) == ST_OK) {
+        g = (given_ctx){s, 0};
+        rc = st_plate_basis_check_given(&c, ST_PLATE_BASIS_TOL, given_set, &g,
+                                        &b, &e);
+        st_test_true(rc == ST_EINVAL, "a supported set refused: %s",
+                     rc ? e.msg : "accepted");
+    }
+    st_bed_modes_free(s);
+    st_bed_modes_free(m);
+}
+
 static void test_errors(void)
 {
     st_case c;
@@ -505,6 +570,7 @@ int main(void)
     test_solvers();
     test_reference();
     test_check_memo();
+    test_check_given();
     test_errors();
     return st_test_summary();
 }

@@ -597,6 +597,13 @@ static int plate_freqs(const st_case *c0, int p, double f_max, int park,
 int st_plate_basis_check(const st_case *c, double tol, st_plate_check *out,
                          st_error *err)
 {
+    return st_plate_basis_check_given(c, tol, NULL, NULL, out, err);
+}
+
+int st_plate_basis_check_given(const st_case *c, double tol,
+                               const st_bed_modes *(*free_set)(void *ctx),
+                               void *ctx, st_plate_check *out, st_error *err)
+{
     if (!c || !out)
         ST_ERROR(err, ST_EINVAL, "st_plate_basis_check: NULL argument");
     if (c->slab.model != ST_BED_PLATE)
@@ -608,11 +615,23 @@ int st_plate_basis_check(const st_case *c, double tol, st_plate_check *out,
     int p = c->slab.basis_order, q = p >= 4 ? p - 2 : p + 2;
     double *fp = NULL, *fq = NULL;
     size_t np = 0, nq = 0;
-    /* p's solve is the bed build's: parked for it (plate_memo.c) */
-    int rc = plate_freqs(c, p, c->slab.f_max, 1, &fp, &np, err);
-    /* q's frequencies lie above p's (p - 2) or below (p + 2): room above */
-    if (!rc)
-        rc = plate_freqs(c, q, 1.5 * c->slab.f_max, 0, &fq, &nq, err);
+    /* q's frequencies lie above p's (p - 2) or below (p + 2): room above;
+     * solved first, so that a caller's set can arrive meanwhile */
+    int rc = plate_freqs(c, q, 1.5 * c->slab.f_max, 0, &fq, &nq, err);
+    const st_bed_modes *m = !rc && free_set ? free_set(ctx) : NULL;
+    if (!rc && m) { /* p's frequencies are the set's */
+        if (m->supported || m->base)
+            rc = ST_ERROR_SET(err, ST_EINVAL, "st_plate_basis_check: the "
+                              "given set is not the plate's free-free one");
+        else if (!(fp = malloc((m->n_modes ? m->n_modes : 1) * sizeof *fp)))
+            rc = ST_ERROR_SET(err, ST_ENOMEM, "plate: out of memory");
+        for (size_t i = 0; !rc && i < m->n_modes; i++)
+            fp[i] = sqrt(m->omega2[i]) / (2.0 * M_PI);
+        np = m->n_modes;
+    } else if (!rc) { /* p's solve is the bed build's: parked for it
+                       * (plate_memo.c) */
+        rc = plate_freqs(c, p, c->slab.f_max, 1, &fp, &np, err);
+    }
     if (!rc) {
         *out = (st_plate_check){.p = p, .q = q, .n_modes = np};
         int ok = 1;

@@ -50,6 +50,11 @@ void cli_case_inputs(const char *path, const st_case *c);
 /* cli_basis.c: a warning on stderr when the plate basis does not resolve
  * the modes up to slab.f_max (called by cli_load_case). */
 void cli_warn_plate_basis(const st_case *c);
+/* The same with order p's frequencies from the free–free set free_set(ctx)
+ * returns, asked for after the p ∓ 2 solve (st_plate_basis_check_given). */
+void cli_warn_plate_basis_given(const st_case *c,
+                                const st_bed_modes *(*free_set)(void *ctx),
+                                void *ctx);
 int cli_freq_grid(const st_case *c, cli_freqs *g);
 void cli_freqs_free(cli_freqs *g);
 int cli_fail(const char *fmt, ...);

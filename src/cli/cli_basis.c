@@ -7,11 +7,19 @@
 
 void cli_warn_plate_basis(const st_case *c)
 {
+    cli_warn_plate_basis_given(c, NULL, NULL);
+}
+
+void cli_warn_plate_basis_given(const st_case *c,
+                                const st_bed_modes *(*free_set)(void *ctx),
+                                void *ctx)
+{
     if (c->slab.model != ST_BED_PLATE)
         return;
     st_plate_check k;
     st_error e;
-    if (st_plate_basis_check(c, ST_PLATE_BASIS_TOL, &k, &e) != ST_OK)
+    if (st_plate_basis_check_given(c, ST_PLATE_BASIS_TOL, free_set, ctx, &k,
+                                   &e) != ST_OK)
         return; /* the computation itself reports a failing plate */
     if (k.max_diff <= ST_PLATE_BASIS_TOL)
         return;

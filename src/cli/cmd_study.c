@@ -270,10 +270,14 @@ static int alloc_study(study_run *r)
         return cli_fail("--near %g: must be >= 0 m", o.near_dist);
     o.n_threads = nt;
     st_error e;
-    st_bed_modes *given = study_mpi_bed_recv(r);
-    int rc = st_study_alloc_with_bed(&r->c, r->key, r->n_keys, &o, given,
+    if (!r->have_given) {
+        r->given = study_mpi_bed_recv(r);
+        r->have_given = 1;
+    }
+    int rc = st_study_alloc_with_bed(&r->c, r->key, r->n_keys, &o, r->given,
                                      &r->st, &e);
-    st_bed_modes_free(given);
+    st_bed_modes_free(r->given);
+    r->given = NULL;
     study_mpi_bed_send(r);
     if (rc != ST_OK)
         return cli_fail("study: %s", e.msg);
@@ -587,8 +591,35 @@ static int write_csv(study_run *r)
     return cli_out_commit(&o);
 }
 
+/* Rank 0's free-free set from rank 1, received during the basis check. */
+static const st_bed_modes *received_set(void *ctx)
+{
+    study_run *r = ctx;
+    r->given = study_mpi_bed_recv(r);
+    r->have_given = 1;
+    return r->given;
+}
+
+/* The case, and on rank 0 the plate-basis warning.  With several ranks,
+ * rank 1 builds the free-free set meanwhile (alloc_study), so rank 0
+ * solves only the check's p ∓ 2 basis and takes p's frequencies from the
+ * set it then receives: callgrind, reference case, rank 0's set-up 0.61 →
+ * 0.23 G instructions before it waits for rank 1's 0.46 G. */
+static int load_case(study_run *r)
+{
+    if (r->rank != 0)
+        return cli_load_case_unchecked(&r->a, &r->c);
+    if (r->n_ranks < 2)
+        return cli_load_case(&r->a, &r->c);
+    if (cli_load_case_unchecked(&r->a, &r->c))
+        return 1;
+    cli_warn_plate_basis_given(&r->c, received_set, r);
+    return 0;
+}
+
 static void run_free(study_run *r)
 {
+    st_bed_modes_free(r->given);
     for (size_t i = 0; r->row && i < r->n; i++)
         free(r->row[i]);
     free(r->row);
@@ -663,8 +694,7 @@ int cmd_study(int argc, char **argv)
             rc = cli_fail("study: -o -: give a file (the study is journalled "
                           "beside it)");
         if (rc == 0)
-            rc = (rank == 0 ? cli_load_case(&r->a, &r->c)
-                            : cli_load_case_unchecked(&r->a, &r->c)) ||
+            rc = load_case(r) ||
                  parse_bands(r) ||
                  make_designs(r, names);
         if (rc == 0)

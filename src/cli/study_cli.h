@@ -37,6 +37,8 @@ typedef struct {
     int tty, last_step;
     int rank;              /* MPI rank (0 without MPI) */
     int n_ranks;           /* MPI ranks (1 without MPI) */
+    st_bed_modes *given;   /* rank 0: the set rank 1 sent, once received */
+    int have_given;        /* 1 once rank 0 has received it (or "none") */
 } study_run;
 
 /* cmd_study.c: the row text of design i (malloc'ed, no newline) and the
@@ -64,8 +66,9 @@ int study_mpi_run(study_run *r, int size, st_error *err);
 /* Rank 0's status to every rank (after the journal is read). */
 void study_mpi_bcast_rc(int size, int *rc);
 /* The free–free bed set shared (st_study_alloc_with_bed): rank 1 builds
- * it and sends it to rank 0, which meanwhile checks the plate basis for
- * its warning.  study_mpi_bed_recv: on rank 0 of several, the set rank 1
+ * it and sends it to rank 0, which meanwhile solves the plate basis
+ * check's p ∓ 2 basis for its warning (st_plate_basis_check_given: p's
+ * frequencies are the set's).  study_mpi_bed_recv: on rank 0 of several, the set rank 1
  * sent (NULL: none, build it); elsewhere NULL.  study_mpi_bed_send: on
  * rank 1, r->st's set (or "none").  Both reached by every rank alike. */
 st_bed_modes *study_mpi_bed_recv(const study_run *r);
