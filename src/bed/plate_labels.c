@@ -49,8 +49,8 @@ static int legendre_table(int p, const double *t, size_t nt, double len,
 
 /* Tensor grid of w: out[ix + iy nx] for the w coefficients c (q × q,
  * index m q + n); T is scratch of q × ny.  T = Cᵀ P_y, out = P_xᵀ T by
- * dgemm (72 M instructions of loops for the reference slab's 99 modes on
- * its three point sets, about 4× fewer as dgemm; the same sums in another
+ * dgemm (callgrind, the reference slab's 99 modes on its three point sets:
+ * 81 M instructions as loops, 14 M as dgemm; the same sums in another
  * order). */
 static void grid_w(size_t q, const double *Px, size_t nx, const double *Py,
                    size_t ny, const double *c, double *T, double *out)
