@@ -603,8 +603,8 @@ static const st_bed_modes *received_set(void *ctx)
 /* The case, and on rank 0 the plate-basis warning.  With several ranks,
  * rank 1 builds the free-free set meanwhile (alloc_study), so rank 0
  * solves only the check's p ∓ 2 basis and takes p's frequencies from the
- * set it then receives: callgrind, reference case, rank 0's set-up 0.57 →
- * 0.22 G instructions before it waits for rank 1's 0.43 G. */
+ * set it then receives: callgrind, reference case, rank 0's set-up before
+ * it waits 1.05 G instructions (both solves) → 0.22 G, rank 1's 0.43 G. */
 static int load_case(study_run *r)
 {
     if (r->rank != 0)
