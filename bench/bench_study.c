@@ -14,7 +14,10 @@
  *  - the peak resident memory of the process (getrusage).
  * The MPI speed-up (2 ranks x 1 thread against 1 x 1) is timed by
  * run_bench.sh with build/slabtrack-mpi when it is built.
- * `bench_study moving` runs the moving row only. */
+ * `bench_study moving` runs the moving row only, `bench_study stationary`
+ * the stationary one (its CPU time too: on the shared machine a
+ * comparison of two builds under load reads that rather than the wall
+ * time). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -83,10 +86,11 @@ static int run(const st_case *c, int formulation, size_t n, double *secs,
     return done == nd ? 0 : 1;
 }
 
-/* bench_study [moving]: every row, or only the moving formulation's. */
+/* bench_study [moving|stationary]: every row, or only one of them. */
 int main(int argc, char **argv)
 {
     int only_moving = argc > 1 && strcmp(argv[1], "moving") == 0;
+    int only_stationary = argc > 1 && strcmp(argv[1], "stationary") == 0;
     openblas_set_num_threads(1);
     st_case c;
     st_error e;
@@ -101,12 +105,15 @@ int main(int argc, char **argv)
         printf("study, 100 designs, stationary, 1-2000 Hz every 1 Hz, force "
                "+ power + modes, 2 threads: %.2f s (%.1f designs/s; target <= "
                "10 s)\n", ts, 100.0 / ts);
-    if (run(&c, ST_STUDY_MOVING, 4, &tm, &cm))
+    if (only_stationary)
+        printf("study, stationary: CPU %.2f s (both threads)\n", cs);
+    if (!only_stationary && run(&c, ST_STUDY_MOVING, 4, &tm, &cm))
         return 1;
-    printf("study, 4 designs, moving formulation (moving-load Green's "
-           "function), 2 threads: %.2f s, %.2f s per design: %.0f s for 100 "
-           "(target <= 120 s); CPU %.2f s, %.2f s per design\n", tm, tm / 4.0,
-           25.0 * tm, cm, cm / 4.0);
+    if (!only_stationary)
+        printf("study, 4 designs, moving formulation (moving-load Green's "
+               "function), 2 threads: %.2f s, %.2f s per design: %.0f s for "
+               "100 (target <= 120 s); CPU %.2f s, %.2f s per design\n", tm,
+               tm / 4.0, 25.0 * tm, cm, cm / 4.0);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     printf("study: peak resident memory %.1f MB\n", ru.ru_maxrss / 1024.0);
