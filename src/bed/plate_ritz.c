@@ -331,7 +331,10 @@ static int solve_block(const plate_ctx *t, double k_w, double omega2_max,
     /* abstol = 2 safe-min: eigenvalues to full relative accuracy. */
     double abstol = 2.0 * LAPACKE_dlamch('S');
     if (how != ST_PLATE_SOLVE_GENERAL && mass_is_diagonal(B, nk)) {
-        double *s = B; /* the diagonal's D^{-1/2}, in B's first column */
+        /* D^{-1/2} into B's first column: below its (0, 0) entry (read
+         * first) it is the lower triangle, which the assembly leaves
+         * unused, and no other diagonal entry lies in it */
+        double *s = B;
         for (size_t i = 0; i < nk; i++)
             s[i] = 1.0 / sqrt(B[i + i * nk]);
         for (size_t j = 0; j < nk; j++)
