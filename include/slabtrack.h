@@ -47,9 +47,9 @@
  * it bumps MAJOR and the soname is libslabtrack.so.MAJOR.  PATCH: changes
  * that keep every program built against the headers working. */
 #define ST_VERSION_MAJOR 0
-#define ST_VERSION_MINOR 3
-#define ST_VERSION_PATCH 1
-#define ST_VERSION "0.3.1"
+#define ST_VERSION_MINOR 4
+#define ST_VERSION_PATCH 0
+#define ST_VERSION "0.4.0"
 /* One comparable number: major·10000 + minor·100 + patch. */
 #define ST_VERSION_NUMBER                                                     \
     (ST_VERSION_MAJOR * 10000 + ST_VERSION_MINOR * 100 + ST_VERSION_PATCH)

@@ -189,7 +189,7 @@ def opts(lib, mirror):
 # The library this package is written for: its soname by the 0.x rule
 # (docs/LIBRARY.md: an incompatible change bumps MINOR before 1.0, and the
 # soname is libslabtrack.so.0.MINOR).  _check_version refuses another.
-API_VERSION = (0, 3)
+API_VERSION = (0, 4)
 SONAME = "libslabtrack.so.%d.%d" % API_VERSION
 
 

@@ -15,7 +15,7 @@ RT = 2e-9
 
 
 def test_version():
-    assert slabtrack.version() == "0.3.1"
+    assert slabtrack.version() == "0.4.0"
 
 
 def test_receptance_symmetric_after_set(tmp_path):

@@ -58,7 +58,7 @@ static int write_all(int fd, const char *s, size_t n)
 #define JOURNAL_TAG "# slabtrack "
 
 /* The program that wrote a journal, from its first line s (JOURNAL_TAG
- * VERSION " study journal ..."): "slabtrack 0.3.1" in v, or "" if s is not
+ * VERSION " study journal ..."): "slabtrack 0.4.0" in v, or "" if s is not
  * a journal's first line.  Journals from before the version was written
  * begin "# slabtrack study journal". */
 static void journal_version(const char *s, char *v, size_t n)

@@ -25,7 +25,7 @@ check "pip install --no-build-isolation --no-index ./python" \
     "$venv/bin/pip" install -q --no-build-isolation --no-index "$tmp/src"
 export SLABTRACK_LIBRARY="$build/libslabtrack.so" SLABTRACK_CLI="$build/slabtrack"
 check "the installed package imports and finds $SLABTRACK_LIBRARY" \
-    "$venv/bin/python" -c 'import slabtrack, sys; sys.exit(slabtrack.version() != "0.3.1")'
+    "$venv/bin/python" -c 'import slabtrack, sys; sys.exit(slabtrack.version() != "0.4.0")'
 cd "$tmp" || exit 1  # import the installed copy, not the source tree
 soname=$(readelf -d "$build/libslabtrack.so" | sed -n 's/.*SONAME.*\[\(.*\)\]/\1/p')
 check "without SLABTRACK_LIBRARY the loader asks the dynamic loader for the build's soname $soname" \
