@@ -858,35 +858,70 @@ void st_moving_deflection_psd(const st_moving *m, const double *sr,
 #define DECAY_FLOOR_DB 240.0
 #define DECAY_STEP 1.02 /* the frequency grid of the decay, 1 Hz .. f_top */
 
+/* The probe of the track's slowest wave (ring_for and the ring per Ω):
+ * the point receptance of a load under the first wheel at na and 2 na
+ * units (na ≥ 4 and ≥ 3 m: far enough for the faster waves to have gone),
+ * its fall over span metres, and the wheels' spread. */
+typedef struct {
+    st_point f, r[2];
+    double span, sep;
+    st_rec_ws *ws;
+} decay_probe;
+
+static int probe_open(const st_track *t, const double *x0, size_t nw,
+                      decay_probe *p)
+{
+    double L = st_case_period(st_track_case(t)), lo = x0[0], hi = x0[0];
+    for (size_t j = 1; j < nw; j++)
+        lo = fmin(lo, x0[j]), hi = fmax(hi, x0[j]);
+    int na = (int)ceil(fmax(4.0 * L, 3.0) / L - 1e-9), nb = 2 * na;
+    p->span = (double)(nb - na) * L;
+    p->sep = hi - lo;
+    p->f = (st_point){x0[0], ST_RAIL_LEFT};
+    p->r[0] = (st_point){x0[0] + na * L, ST_RAIL_LEFT};
+    p->r[1] = (st_point){x0[0] + nb * L, ST_RAIL_LEFT};
+    p->ws = st_rec_ws_alloc(t, 2);
+    return p->ws ? ST_OK : ST_ENOMEM;
+}
+
+/* The probe's receptances at f: a[0] at na, a[1] at 2 na units. */
+static int probe_at(const st_track *t, decay_probe *p, double f,
+                    double complex a[2], st_error *err)
+{
+    return st_receptance_eval(t, f, ST_LOAD_SYMMETRIC, &p->f, 1, p->r, 2,
+                              p->ws, a, err);
+}
+
+/* Their fall over the span, dB (at most DECAY_FLOOR_DB). */
+static double probe_fall(const double complex a[2])
+{
+    return cabs(a[1]) > 0.0
+               ? fmin(DECAY_FLOOR_DB, 20.0 * log10(cabs(a[0]) / cabs(a[1])))
+               : DECAY_FLOOR_DB;
+}
+
 static int ring_for(const st_track *t, const double *x0, size_t nw,
                     double f_top, double margin_db, const char *what,
                     st_moving_ring *ring, st_error *err)
 {
-    const st_case *c = st_track_case(t);
-    double L = st_case_period(c), lo = x0[0], hi = x0[0];
-    for (size_t j = 1; j < nw; j++)
-        lo = fmin(lo, x0[j]), hi = fmax(hi, x0[j]);
-    int na = (int)ceil(fmax(4.0 * L, 3.0) / L - 1e-9), nb = 2 * na;
-    double span = (double)(nb - na) * L;
-    st_point f = {x0[0], ST_RAIL_LEFT};
-    st_point r[2] = {{x0[0] + na * L, ST_RAIL_LEFT}, {x0[0] + nb * L, ST_RAIL_LEFT}};
-    st_rec_ws *ws = st_rec_ws_alloc(t, 2);
-    if (!ws)
+    double L = st_case_period(st_track_case(t));
+    decay_probe p;
+    if (probe_open(t, x0, nw, &p) != ST_OK)
         ST_ERROR(err, ST_ENOMEM, "%s: out of memory", what);
-    ring->sep_m = hi - lo;
+    double span = p.span;
+    ring->sep_m = p.sep;
     ring->decay_db_m = INFINITY;
     ring->decay_hz = 0.0;
     int rc = ST_OK;
     for (double fr = 1.0; rc == ST_OK && fr < f_top * DECAY_STEP; fr *= DECAY_STEP) {
-        double fe = fmin(fr, f_top), db = DECAY_FLOOR_DB;
+        double fe = fmin(fr, f_top);
         double complex a[2];
-        rc = st_receptance_eval(t, fe, ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, a, err);
-        if (rc == ST_OK && cabs(a[1]) > 0.0)
-            db = fmin(db, 20.0 * log10(cabs(a[0]) / cabs(a[1])));
+        rc = probe_at(t, &p, fe, a, err);
+        double db = rc == ST_OK ? probe_fall(a) : DECAY_FLOOR_DB;
         if (rc == ST_OK && db / span < ring->decay_db_m)
             ring->decay_db_m = db / span, ring->decay_hz = fe;
     }
-    st_rec_ws_free(ws);
+    st_rec_ws_free(p.ws);
     if (rc != ST_OK)
         return rc;
     double need = ring->decay_db_m > 0.0
@@ -945,39 +980,28 @@ int st_moving_rough_needs_ranges(const st_track *t, const double *x0,
 {
     const st_case *c = st_track_case(t);
     double L = st_case_period(c), v = c->vehicle.speed;
-    double lo = x0[0], hi = x0[0];
-    for (size_t j = 1; j < nw; j++)
-        lo = fmin(lo, x0[j]), hi = fmax(hi, x0[j]);
-    double sep = hi - lo, w = v * kappa_max / (2.0 * M_PI);
+    double w = v * kappa_max / (2.0 * M_PI);
     double f_top = fmin((double)ni * delta + w, st_moving_design_band(c));
-    int na = (int)ceil(fmax(4.0 * L, 3.0) / L - 1e-9), nb = 2 * na;
-    double span = (double)(nb - na) * L;
     size_t np = (size_t)ceil(log(fmax(f_top, 1.0)) / log(SUBRING_STEP)) + 2;
     double *pf = malloc(np * sizeof *pf), *pm = malloc(np * sizeof *pm);
-    st_rec_ws *ws = st_rec_ws_alloc(t, 2);
-    if (!pf || !pm || !ws) {
-        free(pf), free(pm), st_rec_ws_free(ws);
+    decay_probe p;
+    int rc = probe_open(t, x0, nw, &p);
+    if (!pf || !pm || rc != ST_OK) {
+        free(pf), free(pm), st_rec_ws_free(p.ws);
         ST_ERROR(err, ST_ENOMEM, "moving formulation: out of memory");
     }
-    st_point f = {x0[0], ST_RAIL_LEFT};
-    st_point r[2] = {{x0[0] + na * L, ST_RAIL_LEFT},
-                     {x0[0] + nb * L, ST_RAIL_LEFT}};
-    int rc = ST_OK;
+    double sep = p.sep, span = p.span;
     size_t n = 0;
     for (double fr = 1.0; rc == ST_OK && n < np && fr < f_top * SUBRING_STEP;
          fr *= SUBRING_STEP) {
         double fe = fmin(fr, f_top), md = 0.0;
         double complex a[2], b[2];
-        rc = st_receptance_eval(t, fe, ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, a,
-                                err);
+        rc = probe_at(t, &p, fe, a, err);
         if (rc == ST_OK)
-            rc = st_receptance_eval(t, fe * (1.0 + GROUP_DELAY_H),
-                                    ST_LOAD_SYMMETRIC, &f, 1, r, 2, ws, b,
-                                    err);
+            rc = probe_at(t, &p, fe * (1.0 + GROUP_DELAY_H), b, err);
         if (rc == ST_OK && cabs(a[0]) > 0.0 && cabs(a[1]) > 0.0 &&
             cabs(b[0]) > 0.0 && cabs(b[1]) > 0.0) {
-            double db = fmin(DECAY_FLOOR_DB,
-                             20.0 * log10(cabs(a[0]) / cabs(a[1])));
+            double db = probe_fall(a);
             /* the group delay over the span: the phase of a(nb)/a(na)
              * against the frequency */
             double dphi = carg(b[1] * conj(b[0]) * conj(a[1] * conj(a[0])));
@@ -987,7 +1011,7 @@ int st_moving_rough_needs_ranges(const st_track *t, const double *x0,
         }
         pf[n] = fe, pm[n++] = md; /* 0 (no decay measured): the whole ring */
     }
-    st_rec_ws_free(ws);
+    st_rec_ws_free(p.ws);
     for (size_t k = 0; rc == ST_OK && k < ni; k++) {
         /* the window Ω_k ± v κ_max/2π (at |ω|), and the profile's points
          * just outside it */
